@@ -1,0 +1,141 @@
+#include "cli/evaluate_command.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "cli/version.h"
+#include "reports/evaluate_table.h"
+#include "run/evaluate_mesh.h"
+#include "run/manifest.h"
+#include "run/write_atomic.h"
+
+namespace atlas {
+namespace {
+
+struct EvaluateArgs {
+  std::vector<std::string> meshes;
+  std::string up = "+z";
+  std::string profile = "atlas3d";
+  std::string json;
+  std::string manifest;
+  std::string corpus_dir;
+  std::string contacts = "auto";
+  double dt = 1e-3;
+  double T = 2.0;
+  double density = 0;
+  double support_tol = 0.005;
+  double extent = 0;
+  bool no_dso = false;
+  int jobs = 0;
+  bool quiet = false;
+};
+
+int run_evaluate(const EvaluateArgs& a) {
+  EvaluateOptions o;
+  try {
+    o.profile = physics_profile(a.profile);
+    o.contacts = parse_contact_set(a.contacts);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "atlas-bench evaluate: " << e.what() << "\n";
+    return 2;
+  }
+  if (a.density > 0) o.profile.density = a.density;
+  o.sim.dt = a.dt;
+  o.sim.T = a.T;
+  o.support_tolerance = a.support_tol;
+  o.dso = !a.no_dso;
+
+  std::vector<MeshItem> items;
+  for (const std::string& path : a.meshes)
+    items.push_back(MeshItem{std::filesystem::path(path).stem().string(), path, a.up, "", a.extent, ""});
+  std::string run_name = "meshes";
+  if (!a.manifest.empty()) {
+    try {
+      const std::string dir = a.corpus_dir.empty() ? default_corpus_dir() : a.corpus_dir;
+      for (MeshItem& m : load_manifest(a.manifest, dir)) items.push_back(m);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "atlas-bench evaluate: " << e.what() << "\n";
+      return 2;
+    }
+    run_name = std::filesystem::path(a.manifest).stem().string();
+  }
+  if (items.empty()) {
+    std::cerr << "atlas-bench evaluate: no meshes given (name files or --manifest)\n";
+    return 2;
+  }
+
+  std::vector<nlohmann::json> records(items.size());
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex print;
+  const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  auto worker = [&] {
+    for (size_t i = next++; i < items.size(); i = next++) {
+      const auto t0 = std::chrono::steady_clock::now();
+      records[i] = evaluate_mesh(items[i], o);
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const size_t n = ++done;
+      if (!a.quiet) {
+        std::lock_guard<std::mutex> lock(print);
+        std::fprintf(stderr, "[%zu/%zu] %-24s %s (%.2f s)\n", n, items.size(), items[i].id.c_str(),
+                     records[i]["error"].is_null() ? "ok" : "FAILED", s);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(items.size())); ++j) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+
+  nlohmann::json doc = {{"tool", "atlas-bench"}, {"version", kVersion}, {"git_commit", kGitCommit},
+                        {"command", "evaluate"}, {"run", run_name}, {"parameters", to_json(o)},
+                        {"meshes", records}};
+  std::cout << evaluate_table(doc);
+  const std::string out = a.json.empty() ? "results/evaluate-" + run_name + ".json" : a.json;
+  try {
+    write_file_atomic(out, doc.dump(2) + "\n");
+  } catch (const std::runtime_error& e) {
+    std::cerr << "atlas-bench evaluate: " << e.what() << "\n";
+    return 1;
+  }
+  size_t failed = 0;
+  for (const auto& r : records) failed += r["error"].is_null() ? 0 : 1;
+  std::fprintf(stderr, "evaluated %zu meshes, %zu failed; wrote %s\n", records.size(), failed, out.c_str());
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+std::function<int()> add_evaluate_command(CLI::App& app) {
+  auto args = std::make_shared<EvaluateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate",
+      "Does each mesh stand? Static stability (support polygon, margin), TRD over a 2 s simulation as "
+      "Atlas3D's Warp run computes it, final tilt, and the DSO protocol angle. Prints a table and writes JSON.");
+  cmd->add_option("meshes", args->meshes, "mesh files (OBJ, PLY, OFF, STL, GLB/GLTF)");
+  cmd->add_option("--up", args->up, "up axis of the named mesh files: +x -x +y -y +z -z")->capture_default_str();
+  cmd->add_option("--profile", args->profile, "physics: atlas3d (the authors' Warp run), atlas3d-paper-params, exact")
+      ->capture_default_str();
+  cmd->add_option("--json", args->json, "result file (default results/evaluate-<manifest or 'meshes'>.json)");
+  cmd->add_option("--manifest", args->manifest, "evaluate every mesh of a corpus manifest, e.g. prompts/figurines.json");
+  cmd->add_option("--corpus-dir", args->corpus_dir, "directory manifest paths are relative to (default: the setup cache)");
+  cmd->add_option("--contacts", args->contacts, "contact candidates: all vertices, hull vertices, or auto (hull on planes)")
+      ->capture_default_str();
+  cmd->add_option("--dt", args->dt, "integration step, s")->capture_default_str();
+  cmd->add_option("--T", args->T, "simulated time for TRD, s")->capture_default_str();
+  cmd->add_option("--density", args->density, "density, kg/m^3 (default: the profile's, 1000)");
+  cmd->add_option("--extent", args->extent,
+                  "scale the named mesh files so their largest side is this many metres (0: keep the file's units)")
+      ->capture_default_str();
+  cmd->add_option("--support-tol", args->support_tol, "support polygon band, fraction of the mesh height")
+      ->capture_default_str();
+  cmd->add_flag("--no-dso", args->no_dso, "skip the 10 s DSO protocol run");
+  cmd->add_option("-j,--jobs", args->jobs, "meshes evaluated in parallel (default: all cores)");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  return [cmd, args] { return cmd->parsed() ? run_evaluate(*args) : -1; };
+}
+
+}  // namespace atlas

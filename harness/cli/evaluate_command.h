@@ -1,0 +1,12 @@
+// `atlas-bench evaluate`: static stability, TRD and the DSO angle for meshes or a manifest.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace atlas {
+
+/// Registers the subcommand on `app`; the returned callback runs it and gives the exit status.
+std::function<int()> add_evaluate_command(CLI::App& app);
+
+}  // namespace atlas

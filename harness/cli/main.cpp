@@ -1,0 +1,25 @@
+// atlas-bench: does a generated 3-D model stand? The command-line entry point.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cli/evaluate_command.h"
+#include "cli/place_command.h"
+#include "cli/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"atlas-bench: physical self-support benchmark for text-to-3D meshes (Atlas3D's evaluation)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("atlas-bench ") + atlas::kVersion + " (" + atlas::kGitCommit + ")");
+  std::vector<std::function<int()>> commands = {atlas::add_evaluate_command(app), atlas::add_place_command(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  for (auto& run : commands) {
+    const int status = run();
+    if (status >= 0) return status;
+  }
+  return 2;
+}

@@ -1,0 +1,41 @@
+#include "cli/place_command.h"
+
+#include <iostream>
+#include <memory>
+
+#include "mesh/save_obj.h"
+#include "run/load_upright.h"
+
+namespace atlas {
+
+std::function<int()> add_place_command(CLI::App& app) {
+  struct Args {
+    std::string mesh, up = "+z", profile = "atlas3d", out;
+    double extent = 0;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "place", "Write MESH rotated to z-up and placed upright (lowest vertex on z = 0, centre of mass over the "
+               "origin) as OBJ: the exact input a reference simulator needs to reproduce our run.");
+  cmd->add_option("mesh", a->mesh, "mesh file")->required();
+  cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str();
+  cmd->add_option("--profile", a->profile, "whose centre of mass is put over the origin")->capture_default_str();
+  cmd->add_option("--out", a->out, "OBJ file to write")->required();
+  cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units)")
+      ->capture_default_str();
+  return [cmd, a]() -> int {
+    if (!cmd->parsed()) return -1;
+    try {
+      save_obj(load_upright(a->mesh, a->up, physics_profile(a->profile), a->extent), a->out);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "atlas-bench place: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "atlas-bench place: " << e.what() << "\n";
+      return 1;
+    }
+    return 0;
+  };
+}
+
+}  // namespace atlas

@@ -1,0 +1,15 @@
+// Loading meshes from OBJ (with MTL and UVs), PLY, OFF, STL and glTF/GLB through Assimp.
+#pragma once
+
+#include <string>
+
+#include "mesh/mesh.h"
+
+namespace atlas {
+
+/// Reads every triangle of every mesh in `path` (node transforms applied) into one Mesh.
+/// Throws MeshError naming the file when it is missing, empty, truncated or unreadable, has no
+/// triangles, or has non-finite coordinates.
+Mesh load_mesh(const std::string& path);
+
+}  // namespace atlas

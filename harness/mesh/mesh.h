@@ -1,0 +1,20 @@
+// The triangle mesh every stage of the harness shares (libigl's data model).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+namespace atlas {
+
+/// A triangle mesh as loaded from a file, vertex order kept as the file gives it.
+///   V   #V by 3  vertex positions (metres once scaled; z is up after orientation)
+///   F   #F by 3  vertex indices of each triangle, counter-clockwise seen from outside
+///   UV  #V by 2  texture coordinates, or 0 rows when the file has none
+struct Mesh {
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  Eigen::MatrixX2d UV;
+  std::string source;  ///< the file it came from, for error messages
+};
+
+}  // namespace atlas

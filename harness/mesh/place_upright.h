@@ -1,0 +1,14 @@
+// Upright placement (SPEC §1): lowest vertex on z = 0, centre of mass above the origin.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "mesh/mesh.h"
+
+namespace atlas {
+
+/// Translates `mesh` (already z-up) so its lowest vertex is at z = 0 and the point `com` is above
+/// the origin in x and y. Returns the translation applied.
+Eigen::Vector3d place_upright(Mesh& mesh, const Eigen::Vector3d& com);
+
+}  // namespace atlas

@@ -1,0 +1,55 @@
+#include "mesh/up_axis.h"
+
+#include <Eigen/Geometry>
+#include <stdexcept>
+
+namespace atlas {
+
+Eigen::Vector3d parse_up_axis(const std::string& text) {
+  std::string s = text;
+  double sign = 1.0;
+  if (!s.empty() && (s[0] == '+' || s[0] == '-')) {
+    sign = s[0] == '-' ? -1.0 : 1.0;
+    s = s.substr(1);
+  }
+  if (s == "x" || s == "X") return Eigen::Vector3d(sign, 0, 0);
+  if (s == "y" || s == "Y") return Eigen::Vector3d(0, sign, 0);
+  if (s == "z" || s == "Z") return Eigen::Vector3d(0, 0, sign);
+  throw std::invalid_argument("up axis '" + text + "' is not one of +x, -x, +y, -y, +z, -z");
+}
+
+Eigen::Matrix3d rotation_to_z_up(const Eigen::Vector3d& up) {
+  const Eigen::Vector3d u = up.normalized();
+  Eigen::Matrix3d R;
+  // The six axis-aligned cases are written out so that they are exact (no 6e-17 residues).
+  if (u.isApprox(Eigen::Vector3d::UnitZ())) return Eigen::Matrix3d::Identity();
+  if (u.isApprox(-Eigen::Vector3d::UnitZ())) {  // half turn about x
+    R << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+    return R;
+  }
+  if (u.isApprox(Eigen::Vector3d::UnitY())) {  // quarter turn about x: y -> z
+    R << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+    return R;
+  }
+  if (u.isApprox(-Eigen::Vector3d::UnitY())) {  // quarter turn about x: -y -> z
+    R << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+    return R;
+  }
+  if (u.isApprox(Eigen::Vector3d::UnitX())) {  // quarter turn about y: x -> z
+    R << 0, 0, -1, 0, 1, 0, 1, 0, 0;
+    return R;
+  }
+  if (u.isApprox(-Eigen::Vector3d::UnitX())) {  // quarter turn about y: -x -> z
+    R << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+    return R;
+  }
+  return Eigen::Quaterniond::FromTwoVectors(u, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+void orient_z_up(Mesh& mesh, const std::string& up) {
+  const Eigen::Matrix3d R = rotation_to_z_up(parse_up_axis(up));
+  if (R.isIdentity(0.0)) return;
+  mesh.V = (mesh.V * R.transpose()).eval();
+}
+
+}  // namespace atlas

@@ -1,0 +1,32 @@
+// The `evaluate` work item: one mesh in, one result record out, errors recorded, never thrown.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "metrics/dso_protocol.h"
+#include "run/mesh_item.h"
+#include "sim/build_sim_model.h"
+#include "sim/physics_profile.h"
+#include "sim/simulate.h"
+
+namespace atlas {
+
+/// Settings of an evaluation run; every field is written into the result file.
+struct EvaluateOptions {
+  PhysicsProfile profile = physics_profile("atlas3d");
+  ContactSet contacts = ContactSet::kAuto;
+  SimSettings sim;                    ///< the TRD run: dt 1e-3 s, T 2 s, samples every 0.02 s
+  double support_tolerance = 0.005;   ///< support polygon band, as a fraction of the mesh height
+  bool dso = true;                    ///< also run the 10 s DSO protocol
+  DsoSettings dso_settings;
+};
+
+/// The run parameters as JSON (profile constants, dt, T, rules), for the result file header.
+nlohmann::json to_json(const EvaluateOptions& options);
+
+/// Loads, orients, validates, places and simulates one mesh, returning its record (SPEC §3
+/// metrics; keys listed in the README). Any failure becomes a record whose "error" names the file.
+nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& options);
+
+}  // namespace atlas

@@ -1,0 +1,102 @@
+#include "sim/build_sim_model.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+
+#include "mesh/convex_hull.h"
+#include "mesh/mesh_error.h"
+
+namespace atlas {
+namespace {
+
+constexpr int kClusterSize = 32;
+
+// Reorders `ids` (ranges [begin, end)) into spatial clusters by recursive median splits along the
+// widest axis, appending one bounding ball per leaf.
+void split_clusters(const Eigen::MatrixX3d& P, std::vector<int>& ids, int begin, int end,
+                    std::vector<ContactCluster>& out) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (int i = begin; i < end; ++i) {
+    lo = lo.cwiseMin(P.row(ids[static_cast<size_t>(i)]).transpose());
+    hi = hi.cwiseMax(P.row(ids[static_cast<size_t>(i)]).transpose());
+  }
+  if (end - begin <= kClusterSize) {
+    ContactCluster c;
+    c.center = 0.5 * (lo + hi);
+    for (int i = begin; i < end; ++i)
+      c.radius = std::max(c.radius, (P.row(ids[static_cast<size_t>(i)]).transpose() - c.center).norm());
+    c.radius *= 1.0 + 1e-12;
+    c.begin = begin;
+    c.end = end;
+    out.push_back(c);
+    return;
+  }
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  const int mid = begin + (end - begin) / 2;
+  std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end, [&](int a, int b) {
+    return P(a, axis) < P(b, axis) || (P(a, axis) == P(b, axis) && a < b);
+  });
+  split_clusters(P, ids, begin, mid, out);
+  split_clusters(P, ids, mid, end, out);
+}
+
+}  // namespace
+
+ContactSet parse_contact_set(const std::string& text) {
+  if (text == "all") return ContactSet::kAll;
+  if (text == "hull") return ContactSet::kHull;
+  if (text == "auto") return ContactSet::kAuto;
+  throw std::invalid_argument("contact set '" + text + "' is not one of all, hull, auto");
+}
+
+MassProperties profile_mass_properties(const Mesh& mesh, const PhysicsProfile& profile) {
+  return profile.mass == MassConvention::kExact ? exact_mass_properties(mesh.V, mesh.F, profile.density)
+                                                : atlas3d_mass_properties(mesh.V, mesh.F, profile.density);
+}
+
+SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
+                                 const Platform& platform, ContactSet contacts, double hull_band) {
+  if (!(mp.mass > 0) || !std::isfinite(mp.mass)) throw MeshError(mesh.source, "bounds no volume, so the body has no mass");
+  SimModel<double> m;
+  m.mass = mp.mass;
+  m.com_body = mp.com;
+  m.inertia_body = mp.inertia;
+  const double det = mp.inertia.determinant();
+  if (!(std::abs(det) > 0) || !mp.inertia.allFinite())
+    throw MeshError(mesh.source, "has a singular inertia tensor (flat or degenerate solid)");
+  m.inv_inertia_body = mp.inertia.inverse();
+  m.material = profile.material;
+  m.thickness = profile.thickness;
+  m.angular_damping = profile.angular_damping;
+  m.gravity = Eigen::Vector3d(0, 0, -profile.gravity);
+  m.platform = platform;
+
+  const bool use_hull = contacts == ContactSet::kHull ||
+                        (contacts == ContactSet::kAuto && platform.hull_contacts_suffice());
+  std::vector<int> ids;
+  m.contacts = "all";
+  if (use_hull) {
+    try {
+      ids = points_near_hull(mesh.V, convex_hull(mesh.V), hull_band);
+      m.contacts = "hull";
+    } catch (const std::runtime_error&) {
+      ids.clear();  // no 3-D hull (flat point set): fall back to every vertex
+    }
+  }
+  if (ids.empty()) {
+    ids.resize(static_cast<size_t>(mesh.V.rows()));
+    std::iota(ids.begin(), ids.end(), 0);
+  }
+  const Eigen::MatrixX3d rel = mesh.V.rowwise() - mp.com.transpose();
+  split_clusters(rel, ids, 0, static_cast<int>(ids.size()), m.clusters);
+  m.contact_points.resize(3, static_cast<Eigen::Index>(ids.size()));
+  m.contact_vertex = ids;
+  for (size_t i = 0; i < ids.size(); ++i) m.contact_points.col(static_cast<Eigen::Index>(i)) = rel.row(ids[i]).transpose();
+  return m;
+}
+
+}  // namespace atlas

@@ -1,0 +1,33 @@
+// From a placed mesh and a physics profile to the constant simulation model.
+#pragma once
+
+#include <string>
+
+#include "mesh/mass_properties.h"
+#include "mesh/mesh.h"
+#include "sim/physics_profile.h"
+#include "sim/platform.h"
+#include "sim/sim_model.h"
+
+namespace atlas {
+
+/// Which mesh vertices are contact candidates.
+enum class ContactSet {
+  kAll,   ///< every vertex (what Warp does)
+  kHull,  ///< vertices within `hull_band` of the convex hull's surface
+  kAuto,  ///< kHull where the platform allows it (planes), else kAll
+};
+
+/// Parses "all", "hull" or "auto"; throws std::invalid_argument otherwise.
+ContactSet parse_contact_set(const std::string& text);
+
+/// The mass properties the profile prescribes for `mesh` (exact or Atlas3D's Warp quirks).
+MassProperties profile_mass_properties(const Mesh& mesh, const PhysicsProfile& profile);
+
+/// The model of `mesh` (in its placed pose: the body frame is the mesh frame) on `platform`.
+/// `hull_band` is how far inside the hull surface a vertex may lie and still be a candidate (m);
+/// SimModel::contacts records the set actually used. Throws MeshError for a body with no mass.
+SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
+                                 const Platform& platform, ContactSet contacts, double hull_band);
+
+}  // namespace atlas

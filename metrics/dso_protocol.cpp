@@ -1,0 +1,30 @@
+#include "metrics/dso_protocol.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "metrics/tilt.h"
+#include "sim/simulate_body.h"
+
+namespace atlas {
+
+DsoResult dso_protocol(const Mesh& mesh, const PhysicsProfile& profile, const DsoSettings& settings) {
+  Mesh m = mesh;
+  m.V.rowwise() -= m.V.colwise().mean();
+  const double extent = m.V.cwiseAbs().maxCoeff();
+  if (extent > 0) m.V *= 0.5 / extent;
+  m.V.col(2).array() -= m.V.col(2).minCoeff();
+  const MassProperties mp = profile_mass_properties(m, profile);
+  SimSettings sim;
+  sim.dt = settings.dt;
+  sim.T = settings.T;
+  const BodyRun run = simulate_body(m, mp, profile, ground_plane(), ContactSet::kHull, sim);
+  const Eigen::Quaterniond& q = run.trajectory.states.back().q;
+  DsoResult r;
+  r.angle_deg = 2.0 * std::acos(std::clamp(q.w(), -1.0, 1.0)) * 180.0 / M_PI;
+  r.tilt_deg = tilt_deg(run.trajectory.states.front().q, q);
+  r.unstable = r.angle_deg > settings.threshold_deg;
+  return r;
+}
+
+}  // namespace atlas

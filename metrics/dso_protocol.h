@@ -1,0 +1,28 @@
+// DSO's stability check (RuiningLi/dso evaluate_stability.py, SPEC §3) run with our simulator.
+#pragma once
+
+#include "mesh/mesh.h"
+#include "sim/physics_profile.h"
+
+namespace atlas {
+
+/// The protocol's fixed settings: 10 s at 1 ms, unstable above 20 degrees.
+struct DsoSettings {
+  double T = 10.0;
+  double dt = 1e-3;
+  double threshold_deg = 20.0;
+};
+
+/// DSO's score and our folded companion to it.
+struct DsoResult {
+  double angle_deg = 0;   ///< 2 acos(w) of the final quaternion: total rotation, yaw included
+  double tilt_deg = 0;    ///< angle the up axis turned: what the protocol means to measure
+  bool unstable = false;  ///< angle_deg > threshold, as DSO decides
+};
+
+/// Normalises a copy of `mesh` (z up) as DSO does (centred on the vertex mean, scaled so the
+/// largest absolute coordinate is 0.5, lowest vertex at z = 0), collides it through its convex
+/// hull on the ground plane and reports the final rotation.
+DsoResult dso_protocol(const Mesh& mesh, const PhysicsProfile& profile, const DsoSettings& settings);
+
+}  // namespace atlas

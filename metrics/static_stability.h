@@ -1,0 +1,24 @@
+// Static stability without simulation (Make-It-Stand's view, SPEC §3): support polygon, whether the
+// centre of mass projects inside it, and the smallest toppling angle.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace atlas {
+
+/// The support polygon and the stability margin of a body resting on z = min z.
+struct StaticStability {
+  bool standable = false;
+  /// Smallest toppling angle atan(distance to edge / COM height) over the support edges, rad;
+  /// negative (minus the angle to the nearest point of the polygon) when the COM projects outside.
+  double margin_rad = 0;
+  double com_height = 0;                      ///< above the lowest vertex, m
+  std::vector<Eigen::Vector2d> support_polygon; ///< counter-clockwise, x y
+};
+
+/// Support polygon = 2-D hull of the vertices of `V` (#V by 3, z up) within `tolerance` metres of
+/// the lowest one; `com` is the centre of mass in the same frame.
+StaticStability static_stability(const Eigen::MatrixX3d& V, const Eigen::Vector3d& com, double tolerance);
+
+}  // namespace atlas

@@ -1,0 +1,49 @@
+#include "reports/evaluate_table.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace atlas {
+namespace {
+
+std::string num(const nlohmann::json& v, const char* fmt) {
+  if (!v.is_number()) return "-";
+  char b[48];
+  std::snprintf(b, sizeof b, fmt, v.get<double>());
+  return b;
+}
+
+}  // namespace
+
+std::string evaluate_table(const nlohmann::json& doc) {
+  std::string out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-22s %8s %10s %6s %10s %8s %9s %9s %8s\n", "mesh", "verts", "mass_kg",
+                "stands", "margin_deg", "trd", "tilt_deg", "dso_deg", "dso");
+  out += line;
+  for (const auto& r : doc.at("meshes")) {
+    const std::string id = r.value("id", std::string("?"));
+    if (!r["error"].is_null()) {
+      std::snprintf(line, sizeof line, "%-22s ERROR %s\n", id.c_str(), r["error"].get<std::string>().c_str());
+      out += line;
+      continue;
+    }
+    const nlohmann::json& val = r["validation"];
+    const std::string verts = val.is_object() ? std::to_string(val["vertices"].get<int>()) : "-";
+    const nlohmann::json margin_deg = r["stability_margin_rad"].is_number()
+                                          ? nlohmann::json(r["stability_margin_rad"].get<double>() * 180.0 / M_PI)
+                                          : nlohmann::json(nullptr);
+    const std::string dso = r.contains("dso_error") && !r["dso_error"].is_null() ? "diverged"
+                            : r["dso_unstable"].is_boolean() ? (r["dso_unstable"].get<bool>() ? "unstable" : "stable")
+                                                             : "-";
+    std::snprintf(line, sizeof line, "%-22s %8s %10s %6s %10s %8s %9s %9s %8s\n", id.substr(0, 22).c_str(),
+                  verts.c_str(), num(r["mass"], "%.4g").c_str(),
+                  r["standable_static"].is_boolean() ? (r["standable_static"].get<bool>() ? "yes" : "no") : "-",
+                  num(margin_deg, "%.2f").c_str(), num(r["trd"], "%.4f").c_str(),
+                  num(r["final_tilt_deg"], "%.2f").c_str(), num(r["dso_angle_deg"], "%.2f").c_str(), dso.c_str());
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace atlas

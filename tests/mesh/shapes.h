@@ -1,0 +1,26 @@
+// Closed-form test solids as triangle meshes (outward winding unless a function says otherwise).
+#pragma once
+
+#include "mesh/mesh.h"
+
+namespace atlas::test {
+
+/// Axis-aligned box of size sx × sy × sz centred at `c`, each face split into n × n quads.
+Mesh box(double sx, double sy, double sz, const Eigen::Vector3d& c = Eigen::Vector3d::Zero(), int n = 1);
+
+/// Geodesic sphere of radius r: an icosahedron subdivided `levels` times, projected to the sphere.
+Mesh sphere(double r, int levels);
+
+/// Torus about the z axis, tube radius r around a circle of radius R; nu × nv quads.
+Mesh torus(double R, double r, int nu, int nv);
+
+/// Cone with its apex at the origin pointing down (-z) and base disc of radius r at z = h.
+Mesh cone(double r, double h, int segments);
+
+/// Concatenates b into a (a's vertex indices first); flips b's winding if `invert_b`.
+Mesh merge(const Mesh& a, const Mesh& b, bool invert_b);
+
+/// A copy rotated by R about the origin.
+Mesh rotated(const Mesh& m, const Eigen::Matrix3d& R);
+
+}  // namespace atlas::test
