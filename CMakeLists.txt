@@ -32,6 +32,7 @@ add_library(atlas_core
   harness/mesh/validate_mesh.cpp
   harness/mesh/mass_properties.cpp
   harness/mesh/convex_hull.cpp
+  harness/mesh/point_clusters.cpp
   harness/mesh/place_upright.cpp
   harness/mesh/save_obj.cpp
   harness/sim/physics_profile.cpp

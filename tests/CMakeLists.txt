@@ -14,3 +14,18 @@ add_executable(atlas_tests
 target_include_directories(atlas_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atlas_tests PRIVATE atlas_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(atlas_tests DISCOVERY_TIMEOUT 60)
+
+if(ATLAS_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(atlas_benchmarks bench/bench_simulation.cpp mesh/shapes.cpp)
+  target_include_directories(atlas_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(atlas_benchmarks PRIVATE atlas_core benchmark::benchmark)
+endif()
+
+# Parity with the simulator the Atlas3D authors ran (NVIDIA Warp 1.0.2, CPU): analytic shapes and
+# the first 12 corpus meshes, same stand/fall verdict, final up axes within 1 degree, TRD within 0.01.
+add_test(NAME warp_parity
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/run_reference.sh test_warp_parity.py
+                 --atlas-bench $<TARGET_FILE:atlas-bench> --corpus ${CMAKE_SOURCE_DIR}/prompts/figurines.json
+                 --report ${CMAKE_BINARY_DIR}/warp_parity.md)
+set_tests_properties(warp_parity PROPERTIES TIMEOUT 1500 LABELS reference)

@@ -1,5 +1,7 @@
 #include "mesh/convex_hull.h"
 
+#include "mesh/point_clusters.h"
+
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
@@ -53,19 +55,33 @@ ConvexHull convex_hull(const Eigen::MatrixX3d& P) {
 }
 
 std::vector<int> points_near_hull(const Eigen::MatrixX3d& P, const ConvexHull& hull, double band) {
-  std::vector<int> near;
-  // Signed distance of each point to each facet plane; inside points have all values <= 0 and
-  // their distance to the surface is the smallest magnitude.
-  for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    const Eigen::Vector3d p = P.row(i).transpose();
-    double closest = -std::numeric_limits<double>::infinity();
-    for (Eigen::Index f = 0; f < hull.normals.rows(); ++f) {
-      closest = std::max(closest, hull.normals.row(f).dot(p) + hull.offsets(f));
-      if (closest >= -band) break;
+  // A point inside the hull is within `band` of its surface iff some facet plane has
+  // n . p + offset >= -band. Two levels of point clusters let each facet skip every ball that lies
+  // wholly deeper than that, so the work is about (#facets x #coarse balls) plus the near points.
+  std::vector<int> all(static_cast<size_t>(P.rows()));
+  std::iota(all.begin(), all.end(), 0);
+  const ClusterHierarchy h = cluster_hierarchy(P, std::move(all), 1024, 32);
+  const std::vector<int>& ids = h.order;
+  std::vector<char> near(static_cast<size_t>(P.rows()), 0);
+  for (Eigen::Index f = 0; f < hull.normals.rows(); ++f) {
+    const Eigen::Vector3d n = hull.normals.row(f).transpose();
+    const double off = hull.offsets(f) + band;  // test n . p + off >= 0
+    for (size_t c = 0; c < h.coarse.size(); ++c) {
+      if (n.dot(h.coarse[c].center) + off + h.coarse[c].radius < 0) continue;
+      for (int k = h.fine_range[c].first; k < h.fine_range[c].second; ++k) {
+        const PointCluster& leaf = h.fine[static_cast<size_t>(k)];
+        if (n.dot(leaf.center) + off + leaf.radius < 0) continue;
+        for (int i = leaf.begin; i < leaf.end; ++i) {
+          const int id = ids[static_cast<size_t>(i)];
+          if (!near[static_cast<size_t>(id)] && n.dot(P.row(id).transpose()) + off >= 0) near[static_cast<size_t>(id)] = 1;
+        }
+      }
     }
-    if (closest >= -band) near.push_back(static_cast<int>(i));
   }
-  return near;
+  std::vector<int> out;
+  for (size_t i = 0; i < near.size(); ++i)
+    if (near[i]) out.push_back(static_cast<int>(i));
+  return out;
 }
 
 std::vector<int> convex_hull_2d(const Eigen::MatrixX2d& Q) {

@@ -5,18 +5,63 @@
 
 #include <assimp/Importer.hpp>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <system_error>
 #include <vector>
 
 #include "mesh/mesh_error.h"
 
 namespace atlas {
+namespace {
+
+// OFF and PLY headers declare element counts up front; a file that declares more vertices or
+// faces than its size could hold is corrupt, and handing it to Assimp would make it try to
+// allocate for the declared count (seconds of work, or memory exhaustion) before failing.
+void check_declared_counts(const std::string& path, uintmax_t bytes) {
+  std::ifstream in(path, std::ios::binary);
+  std::string first;
+  if (!(in >> first)) return;
+  auto too_many = [&](const std::string& what, long double count, long double min_bytes_each) {
+    if (count < 0 || count * min_bytes_each > static_cast<long double>(bytes))
+      throw MeshError(path, "header declares " + std::to_string(static_cast<long long>(count)) + " " + what +
+                                " but the file has only " + std::to_string(bytes) + " bytes (truncated or corrupt)");
+  };
+  if (first == "OFF" || first == "COFF" || first == "NOFF" || first == "CNOFF") {
+    long double nv = 0, nf = 0;
+    if (in >> nv >> nf) {
+      too_many("vertices", nv, 6);  // "0 0 0\n"
+      too_many("faces", nf, 8);     // "3 0 1 2\n"
+    }
+  } else if (first == "ply") {
+    std::string line;
+    bool binary = false;
+    while (std::getline(in, line) && line.rfind("end_header", 0) != 0) {
+      std::istringstream ls(line);
+      std::string word, name;
+      ls >> word;
+      if (word == "format") {
+        ls >> name;
+        binary = name != "ascii";
+      } else if (word == "element") {
+        long double n = 0;
+        ls >> name >> n;
+        too_many(name + " elements", n, binary ? 1 : 2);
+      }
+    }
+  }
+}
+
+}  // namespace
 
 Mesh load_mesh(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw MeshError(path, "no such file");
   if (std::filesystem::is_directory(path, ec)) throw MeshError(path, "is a directory, not a mesh");
-  if (std::filesystem::file_size(path, ec) == 0) throw MeshError(path, "empty file");
+  const uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (ec) throw MeshError(path, "cannot read its size: " + ec.message());
+  if (bytes == 0) throw MeshError(path, "empty file");
+  check_declared_counts(path, bytes);
 
   Assimp::Importer importer;
   // Points and lines are dropped: only surfaces carry volume. Identical vertices are joined so that

@@ -7,42 +7,13 @@
 
 #include "mesh/convex_hull.h"
 #include "mesh/mesh_error.h"
+#include "mesh/point_clusters.h"
 
 namespace atlas {
 namespace {
 
 constexpr int kClusterSize = 32;
-
-// Reorders `ids` (ranges [begin, end)) into spatial clusters by recursive median splits along the
-// widest axis, appending one bounding ball per leaf.
-void split_clusters(const Eigen::MatrixX3d& P, std::vector<int>& ids, int begin, int end,
-                    std::vector<ContactCluster>& out) {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  for (int i = begin; i < end; ++i) {
-    lo = lo.cwiseMin(P.row(ids[static_cast<size_t>(i)]).transpose());
-    hi = hi.cwiseMax(P.row(ids[static_cast<size_t>(i)]).transpose());
-  }
-  if (end - begin <= kClusterSize) {
-    ContactCluster c;
-    c.center = 0.5 * (lo + hi);
-    for (int i = begin; i < end; ++i)
-      c.radius = std::max(c.radius, (P.row(ids[static_cast<size_t>(i)]).transpose() - c.center).norm());
-    c.radius *= 1.0 + 1e-12;
-    c.begin = begin;
-    c.end = end;
-    out.push_back(c);
-    return;
-  }
-  int axis = 0;
-  (hi - lo).maxCoeff(&axis);
-  const int mid = begin + (end - begin) / 2;
-  std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end, [&](int a, int b) {
-    return P(a, axis) < P(b, axis) || (P(a, axis) == P(b, axis) && a < b);
-  });
-  split_clusters(P, ids, begin, mid, out);
-  split_clusters(P, ids, mid, end, out);
-}
+constexpr int kGroupSize = 1024;
 
 }  // namespace
 
@@ -92,7 +63,11 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
     std::iota(ids.begin(), ids.end(), 0);
   }
   const Eigen::MatrixX3d rel = mesh.V.rowwise() - mp.com.transpose();
-  split_clusters(rel, ids, 0, static_cast<int>(ids.size()), m.clusters);
+  const ClusterHierarchy h = cluster_hierarchy(rel, std::move(ids), kGroupSize, kClusterSize);
+  for (const PointCluster& c : h.fine) m.clusters.push_back(ContactCluster{c.center, c.radius, c.begin, c.end});
+  for (size_t g = 0; g < h.coarse.size(); ++g)
+    m.groups.push_back(ContactCluster{h.coarse[g].center, h.coarse[g].radius, h.fine_range[g].first, h.fine_range[g].second});
+  ids = h.order;
   m.contact_points.resize(3, static_cast<Eigen::Index>(ids.size()));
   m.contact_vertex = ids;
   for (size_t i = 0; i < ids.size(); ++i) m.contact_points.col(static_cast<Eigen::Index>(i)) = rel.row(ids[i]).transpose();

@@ -37,9 +37,17 @@ ContactWrench<T> contact_forces(const SimModel<T>& m, const SimState<T>& s) {
   const Eigen::Matrix3d Rd = R.unaryExpr([](const T& x) { return scalar_part(x); });
   const Eigen::Vector3d xd = s.x_com.unaryExpr([](const T& x) { return scalar_part(x); });
   std::vector<Touch> touches;
-  for (const ContactCluster& cl : m.clusters) {
-    const Eigen::Vector3d c = xd + Rd * cl.center;
-    if (m.platform.signed_distance(c) - m.thickness - cl.radius >= 1e-12 * (1.0 + c.norm())) continue;
+  // A ball is skipped when its centre is more than its radius (plus the thickness) above the
+  // platform; the slack keeps rounding from ever skipping a ball that touches.
+  auto clear_of_platform = [&](const ContactCluster& b) {
+    const Eigen::Vector3d c = xd + Rd * b.center;
+    return m.platform.signed_distance(c) - m.thickness - b.radius >= 1e-12 * (1.0 + c.norm());
+  };
+  for (const ContactCluster& group : m.groups) {
+    if (clear_of_platform(group)) continue;
+    for (int k = group.begin; k < group.end; ++k) {
+    const ContactCluster& cl = m.clusters[static_cast<size_t>(k)];
+    if (clear_of_platform(cl)) continue;
     for (int i = cl.begin; i < cl.end; ++i) {
       const Vec3 p = s.x_com + R * m.contact_points.col(i);
       const Vec3 n = m.platform.normal_at(p);
@@ -47,6 +55,7 @@ ContactWrench<T> contact_forces(const SimModel<T>& m, const SimState<T>& s) {
       const Vec3 pc = p - T(m.thickness) * n;
       const T d = m.platform.signed_distance(pc);
       if (d < T(0)) touches.push_back(Touch{m.contact_vertex[static_cast<size_t>(i)], pc, n, d});
+    }
     }
   }
   std::sort(touches.begin(), touches.end(), [](const Touch& a, const Touch& b) { return a.vertex < b.vertex; });

@@ -17,7 +17,7 @@ namespace atlas {
 struct ContactCluster {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double radius = 0;
-  int begin = 0;  ///< first column of SimModel::contact_points in this cluster
+  int begin = 0;  ///< first column of SimModel::contact_points (or first fine cluster, for a group)
   int end = 0;    ///< one past the last
 };
 
@@ -37,7 +37,8 @@ struct SimModel {
   /// vertex order, so any candidate set that contains every touching vertex gives the same sums.
   Eigen::Matrix<T, 3, Eigen::Dynamic> contact_points;
   std::vector<int> contact_vertex;
-  std::vector<ContactCluster> clusters;
+  std::vector<ContactCluster> clusters;  ///< leaves of about 32 candidates
+  std::vector<ContactCluster> groups;    ///< balls of about 1024 candidates over ranges of `clusters`
   ContactMaterial material;
   double thickness = 1e-5;
   double angular_damping = 0.05;

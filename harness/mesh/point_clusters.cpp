@@ -1,0 +1,50 @@
+#include "mesh/point_clusters.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace atlas {
+
+void cluster_points(const Eigen::MatrixX3d& P, std::vector<int>& ids, int begin, int end, int leaf_size,
+                    std::vector<PointCluster>& out) {
+  if (end <= begin) return;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (int i = begin; i < end; ++i) {
+    lo = lo.cwiseMin(P.row(ids[static_cast<size_t>(i)]).transpose());
+    hi = hi.cwiseMax(P.row(ids[static_cast<size_t>(i)]).transpose());
+  }
+  if (end - begin <= leaf_size) {
+    PointCluster c;
+    c.center = 0.5 * (lo + hi);
+    for (int i = begin; i < end; ++i)
+      c.radius = std::max(c.radius, (P.row(ids[static_cast<size_t>(i)]).transpose() - c.center).norm());
+    c.radius *= 1.0 + 1e-12;  // rounding in the distance must never exclude a point
+    c.begin = begin;
+    c.end = end;
+    out.push_back(c);
+    return;
+  }
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  const int mid = begin + (end - begin) / 2;
+  std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end, [&](int a, int b) {
+    return P(a, axis) < P(b, axis) || (P(a, axis) == P(b, axis) && a < b);
+  });
+  cluster_points(P, ids, begin, mid, leaf_size, out);
+  cluster_points(P, ids, mid, end, leaf_size, out);
+}
+
+ClusterHierarchy cluster_hierarchy(const Eigen::MatrixX3d& P, std::vector<int> ids, int coarse_size, int fine_size) {
+  ClusterHierarchy h;
+  h.order = std::move(ids);
+  cluster_points(P, h.order, 0, static_cast<int>(h.order.size()), coarse_size, h.coarse);
+  for (const PointCluster& c : h.coarse) {
+    const int first = static_cast<int>(h.fine.size());
+    cluster_points(P, h.order, c.begin, c.end, fine_size, h.fine);
+    h.fine_range.emplace_back(first, static_cast<int>(h.fine.size()));
+  }
+  return h;
+}
+
+}  // namespace atlas

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Creates, idempotently, the Python venv holding the reference simulators used by the parity
+# tests: NVIDIA Warp 1.0.2 (the version the Atlas3D authors ran) with numpy<2 (Warp 1.0.2 predates
+# numpy 2), and MuJoCo (DSO's stability protocol). Prints the venv path as its last line.
+#
+#   ATLAS_BENCH_VENV   venv location (default: $ATLAS_BENCH_CACHE/venv-ref)
+#   ATLAS_BENCH_CACHE  cache root    (default: $HOME/.cache/atlas-bench)
+#   PYTHON             interpreter used to create the venv (default: python3)
+set -euo pipefail
+
+cache="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}"
+venv="${ATLAS_BENCH_VENV:-$cache/venv-ref}"
+python="${PYTHON:-python3}"
+
+warp_version="1.0.2"
+requirements=("warp-lang==${warp_version}" "numpy<2" "mujoco")
+
+# Exits 0 when the venv imports the pinned Warp, a numpy below 2 and MuJoCo.
+venv_satisfied() {
+  [ -x "$venv/bin/python" ] || return 1
+  "$venv/bin/python" - "$warp_version" <<'EOF' >/dev/null 2>&1
+import sys
+import numpy
+import warp
+import mujoco
+ok = warp.config.version == sys.argv[1] and int(numpy.__version__.split(".")[0]) < 2
+sys.exit(0 if ok else 1)
+EOF
+}
+
+# Prints the versions the venv ended up with, for the log.
+report_versions() {
+  "$venv/bin/python" - <<'EOF' >&2
+import numpy, warp, mujoco
+print(f"setup_reference: warp {warp.config.version}, numpy {numpy.__version__}, mujoco {mujoco.__version__}")
+EOF
+}
+
+if venv_satisfied; then
+  echo "setup_reference: $venv already satisfied" >&2
+else
+  if [ ! -x "$venv/bin/python" ]; then
+    echo "setup_reference: creating venv $venv" >&2
+    mkdir -p "$(dirname "$venv")"
+    rm -rf "$venv"
+    "$python" -m venv "$venv"
+  fi
+  echo "setup_reference: installing ${requirements[*]}" >&2
+  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "${requirements[@]}" >&2
+  if ! venv_satisfied; then
+    echo "setup_reference: $venv still lacks ${requirements[*]} after installing" >&2
+    exit 1
+  fi
+fi
+report_versions
+echo "$venv"

@@ -1,0 +1,95 @@
+// Google Benchmark: simulation steps per second and TRD wall time per mesh, all-vertex vs hull
+// contacts. Meshes: a built-in 54k-vertex figure-like solid plus every placed OBJ named in
+// $ATLAS_BENCH_MESHES (comma-separated), registered as BM_Trd/<contacts>/<file stem>.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "metrics/trd.h"
+#include "mesh/load_mesh.h"
+#include "mesh/place_upright.h"
+#include "mesh/shapes.h"
+#include "sim/build_sim_model.h"
+#include "sim/simulate_body.h"
+#include "sim/step.h"
+
+namespace atlas {
+namespace {
+
+// A 53,772-vertex figure-like solid: a bumpy body (40,962 vertices), a head and four feet
+// (2,562 each), as overlapping shells the way generated meshes often come. It stands on its feet.
+Mesh figure_54k() {
+  Mesh m = test::sphere(0.5, 6);
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    m.V.row(i) *= 1.0 + 0.04 * std::sin(9 * m.V(i, 0)) * std::cos(7 * m.V(i, 1));
+  Mesh head = test::sphere(0.18, 4);
+  head.V.col(2).array() += 0.6;
+  m = test::merge(m, head, false);
+  for (const auto& [x, y] : {std::pair{0.25, 0.25}, std::pair{-0.25, 0.25}, std::pair{0.25, -0.25}, std::pair{-0.25, -0.25}}) {
+    Mesh foot = test::sphere(0.12, 4);
+    foot.V.rowwise() += Eigen::RowVector3d(x, y, -0.5);
+    m = test::merge(m, foot, false);
+  }
+  m.source = "figure-54k";
+  place_upright(m, exact_mass_properties(m.V, m.F, 1000).com);
+  return m;
+}
+
+SimModel<double> model(const Mesh& m, ContactSet c) {
+  const PhysicsProfile p = physics_profile("atlas3d");
+  return build_sim_model(m, profile_mass_properties(m, p), p, ground_plane(), c, default_hull_band(m));
+}
+
+void BM_Trd(benchmark::State& state, const Mesh* mesh, ContactSet contacts) {
+  const SimModel<double> m = model(*mesh, contacts);
+  double value = 0;
+  for (auto _ : state) {
+    value = trd(simulate(m, rest_state(m), SimSettings{}));
+    benchmark::DoNotOptimize(value);
+  }
+  state.counters["vertices"] = static_cast<double>(mesh->V.rows());
+  state.counters["candidates"] = static_cast<double>(m.contact_points.cols());
+  state.counters["trd"] = value;
+  state.counters["steps_per_s"] = benchmark::Counter(2000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_BuildModel(benchmark::State& state, const Mesh* mesh, ContactSet contacts) {
+  for (auto _ : state) benchmark::DoNotOptimize(model(*mesh, contacts).contact_points.data());
+}
+
+std::vector<std::unique_ptr<Mesh>>& meshes() {
+  static std::vector<std::unique_ptr<Mesh>> store;
+  return store;
+}
+
+void register_mesh(const std::string& name, Mesh mesh) {
+  meshes().push_back(std::make_unique<Mesh>(std::move(mesh)));
+  const Mesh* m = meshes().back().get();
+  for (const auto& [label, c] : {std::pair{"all", ContactSet::kAll}, std::pair{"hull", ContactSet::kHull}}) {
+    benchmark::RegisterBenchmark(("BM_Trd/" + std::string(label) + "/" + name).c_str(), BM_Trd, m, c)
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("BM_BuildModel/" + std::string(label) + "/" + name).c_str(), BM_BuildModel, m, c)
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+  }
+}
+
+}  // namespace
+}  // namespace atlas
+
+int main(int argc, char** argv) {
+  atlas::register_mesh("figure-54k", atlas::figure_54k());
+  if (const char* list = std::getenv("ATLAS_BENCH_MESHES"); list != nullptr) {
+    std::stringstream ss(list);
+    for (std::string path; std::getline(ss, path, ',');) {
+      if (path.empty()) continue;
+      atlas::Mesh m = atlas::load_mesh(path);  // placed OBJs, as `atlas-bench place` writes them
+      atlas::register_mesh(std::filesystem::path(path).stem().string(), std::move(m));
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
