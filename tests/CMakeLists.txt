@@ -29,3 +29,7 @@ add_test(NAME warp_parity
                  --atlas-bench $<TARGET_FILE:atlas-bench> --corpus ${CMAKE_SOURCE_DIR}/prompts/figurines.json
                  --report ${CMAKE_BINARY_DIR}/warp_parity.md)
 set_tests_properties(warp_parity PROPERTIES TIMEOUT 1500 LABELS reference)
+
+# The command line end to end: exit statuses, record keys, errors naming files, atomic output.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME cli_evaluate COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:atlas-bench>)

@@ -28,6 +28,7 @@ struct EvaluateArgs {
   double dt = 1e-3;
   double T = 2.0;
   double density = 0;
+  double ke = -1, kd = -1, kf = -1, mu = -1;
   double support_tol = 0.005;
   double extent = 0;
   bool no_dso = false;
@@ -45,6 +46,10 @@ int run_evaluate(const EvaluateArgs& a) {
     return 2;
   }
   if (a.density > 0) o.profile.density = a.density;
+  if (a.ke >= 0) o.profile.material.ke = a.ke;
+  if (a.kd >= 0) o.profile.material.kd = a.kd;
+  if (a.kf >= 0) o.profile.material.kf = a.kf;
+  if (a.mu >= 0) o.profile.material.mu = a.mu;
   o.sim.dt = a.dt;
   o.sim.T = a.T;
   o.support_tolerance = a.support_tol;
@@ -127,6 +132,10 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
   cmd->add_option("--dt", args->dt, "integration step, s")->capture_default_str();
   cmd->add_option("--T", args->T, "simulated time for TRD, s")->capture_default_str();
   cmd->add_option("--density", args->density, "density, kg/m^3 (default: the profile's, 1000)");
+  cmd->add_option("--ke", args->ke, "contact normal stiffness, N/m (default: the profile's)");
+  cmd->add_option("--kd", args->kd, "contact normal damping, N s/m (default: the profile's)");
+  cmd->add_option("--kf", args->kf, "friction stiffness, N s/m (default: the profile's)");
+  cmd->add_option("--mu", args->mu, "Coulomb friction coefficient (default: the profile's)");
   cmd->add_option("--extent", args->extent,
                   "scale the named mesh files so their largest side is this many metres (0: keep the file's units)")
       ->capture_default_str();

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Speed, as ratios in one run: our Google Benchmark TRD timings (all-vertex and hull contacts) against
+# NVIDIA Warp 1.0.2 on CPU, on five corpus meshes placed as the simulator sees them.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+bash scripts/setup.sh
+bash scripts/build.sh
+corpus="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}/cgal/data/meshes"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+for id in cow camel bear armadillo refined_elephant; do
+  ./build/atlas-bench place "$corpus/$id.off" --up=+y --extent 1 --out "$work/$id.obj"
+done
+mkdir -p results
+bash tests/reference/run_reference.sh ../bench/warp_timing.py --benchmark-binary build/tests/atlas_benchmarks \
+  --meshes "$work"/*.obj --json results/benchmark-warp-ratio.json

@@ -1,0 +1,80 @@
+"""End-to-end checks of `atlas-bench evaluate` and `place`: exit statuses, the JSON record keys,
+errors that name the file while the other meshes go on, and atomic output."""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+KEYS = ["mesh", "profile", "mass", "com", "standable_static", "stability_margin_rad", "trd", "final_tilt_deg",
+        "dso_angle_deg", "dso_unstable", "validation", "error"]
+
+
+def box_obj(path, w, h):
+    """Writes a w x w x h box as OBJ (outward winding)."""
+    v = [(x, y, z) for z in (0, h) for y in (-w / 2, w / 2) for x in (-w / 2, w / 2)]
+    f = [(1, 3, 4, 2), (5, 6, 8, 7), (1, 2, 6, 5), (2, 4, 8, 6), (4, 3, 7, 8), (3, 1, 5, 7)]
+    with open(path, "w") as fh:
+        for p in v:
+            fh.write("v %g %g %g\n" % p)
+        for q in f:
+            fh.write("f %d %d %d %d\n" % q)
+
+
+def run(binary, *args):
+    return subprocess.run([binary, *args], capture_output=True, text=True, timeout=300)
+
+
+def main():
+    binary = sys.argv[1]
+    failures = []
+    passed = []
+
+    def check(cond, what):
+        print(("ok   " if cond else "FAIL ") + what)
+        (passed if cond else failures).append(what)
+
+    with tempfile.TemporaryDirectory() as tmp:
+        good = os.path.join(tmp, "box.obj")
+        box_obj(good, 0.4, 0.8)
+        bad = os.path.join(tmp, "broken.off")
+        with open(bad, "w") as fh:
+            fh.write("OFF\n3 1 0\n0 0 0\n")
+        out = os.path.join(tmp, "out", "eval.json")
+
+        r = run(binary, "evaluate", good, "--json", out)
+        check(r.returncode == 0, "evaluate on a good mesh exits 0")
+        doc = json.load(open(out))
+        rec = doc["meshes"][0]
+        check(all(k in rec for k in KEYS), "record has every required key")
+        check(rec["error"] is None and rec["standable_static"] is True, "upright box is standable")
+        check(abs(rec["stability_margin_rad"] - 0.4636476) < 1e-6, "margin of 0.4 x 0.8 box is atan(0.5)")
+        check(rec["trd"] < 1e-4 and rec["dso_unstable"] is False, "upright box stays")
+        check(doc["parameters"]["profile"] == "atlas3d" and "version" in doc and "trd_rule" in doc["parameters"],
+              "header records profile, version and the TRD rule")
+        check(not [n for n in os.listdir(os.path.dirname(out)) if ".tmp." in n], "no temporary file left behind")
+
+        r = run(binary, "evaluate", good, bad, "--json", out, "--no-dso")
+        check(r.returncode == 1, "one bad mesh among good ones exits 1")
+        recs = json.load(open(out))["meshes"]
+        check(recs[0]["error"] is None and recs[0]["trd"] is not None, "the good mesh is still evaluated")
+        check(recs[1]["error"] is not None and bad in recs[1]["error"], "the bad mesh's error names its file")
+
+        check(run(binary, "evaluate", good, "--profile", "nonsense").returncode == 2, "unknown profile exits 2")
+        check(run(binary, "evaluate", "--bogus-flag").returncode == 2, "unknown flag exits 2")
+        check(run(binary, "evaluate").returncode == 2, "no meshes exits 2")
+        check(run(binary, "evaluate", "--manifest", bad).returncode == 2, "unreadable manifest exits 2")
+        check(run(binary, "--help").returncode == 0 and "evaluate" in run(binary, "--help").stdout, "--help works")
+
+        placed = os.path.join(tmp, "placed.obj")
+        r = run(binary, "place", good, "--up=+y", "--out", placed)
+        check(r.returncode == 0 and os.path.exists(placed), "place writes an OBJ")
+        zs = [float(l.split()[3]) for l in open(placed) if l.startswith("v ")]
+        check(abs(min(zs)) < 1e-12 and abs(max(zs) - 0.4) < 1e-6, "place with +y up stands the box on its side")
+
+    print(f"{len(passed)} passed, {len(failures)} failed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
