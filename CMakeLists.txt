@@ -47,6 +47,7 @@ add_library(atlas_core
   metrics/tilt.cpp
   metrics/static_stability.cpp
   metrics/dso_protocol.cpp
+  metrics/perturbation_success.cpp
   reports/evaluate_table.cpp
 )
 target_include_directories(atlas_core PUBLIC ${CMAKE_SOURCE_DIR}/harness ${CMAKE_SOURCE_DIR}
@@ -59,6 +60,7 @@ add_executable(atlas-bench
   harness/cli/main.cpp
   harness/cli/evaluate_command.cpp
   harness/cli/place_command.cpp
+  harness/cli/replay_command.cpp
 )
 target_link_libraries(atlas-bench PRIVATE atlas_core CLI11::CLI11)
 target_compile_options(atlas-bench PRIVATE -Wall -Wextra)

@@ -10,6 +10,7 @@ add_executable(atlas_tests
   sim/test_rigid_rotation.cpp
   sim/test_contacts.cpp
   metrics/test_box_stability.cpp
+  metrics/test_perturbation.cpp
 )
 target_include_directories(atlas_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atlas_tests PRIVATE atlas_core GTest::gtest GTest::gtest_main)

@@ -32,6 +32,10 @@ struct EvaluateArgs {
   double support_tol = 0.005;
   double extent = 0;
   bool no_dso = false;
+  std::vector<std::string> metrics;
+  int trials = 100;
+  uint64_t seed = 0;
+  std::vector<double> phi_max;
   int jobs = 0;
   bool quiet = false;
 };
@@ -54,6 +58,21 @@ int run_evaluate(const EvaluateArgs& a) {
   o.sim.T = a.T;
   o.support_tolerance = a.support_tol;
   o.dso = !a.no_dso;
+  for (const std::string& m : a.metrics) {
+    if (m == "perturbation") {
+      o.perturbation = true;
+    } else {
+      std::cerr << "atlas-bench evaluate: unknown metric '" << m << "' (known: perturbation)\n";
+      return 2;
+    }
+  }
+  o.perturbation_settings.trials = a.trials;
+  o.perturbation_settings.seed = a.seed;
+  if (!a.phi_max.empty()) o.perturbation_settings.phi_max = a.phi_max;
+  if (a.trials < 1) {
+    std::cerr << "atlas-bench evaluate: --trials must be at least 1\n";
+    return 2;
+  }
 
   std::vector<MeshItem> items;
   for (const std::string& path : a.meshes)
@@ -141,6 +160,14 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--support-tol", args->support_tol, "support polygon band, fraction of the mesh height")
       ->capture_default_str();
+  cmd->add_option("--metrics", args->metrics,
+                  "extra metrics beyond static, TRD and DSO: perturbation (success rate per phi_max, paper Table 2)")
+      ->delimiter(',');
+  cmd->add_option("--trials", args->trials, "perturbation trials per phi_max")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "perturbation seed (draws depend on mesh id, phi_max, trial, seed)")
+      ->capture_default_str();
+  cmd->add_option("--phi-max", args->phi_max, "perturbation phi_max values, rad (default 0,0.01,...,0.12)")
+      ->delimiter(',');
   cmd->add_flag("--no-dso", args->no_dso, "skip the 10 s DSO protocol run");
   cmd->add_option("-j,--jobs", args->jobs, "meshes evaluated in parallel (default: all cores)");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");

@@ -4,13 +4,15 @@
 
 #include "cli/evaluate_command.h"
 #include "cli/place_command.h"
+#include "cli/replay_command.h"
 #include "cli/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"atlas-bench: physical self-support benchmark for text-to-3D meshes (Atlas3D's evaluation)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("atlas-bench ") + atlas::kVersion + " (" + atlas::kGitCommit + ")");
-  std::vector<std::function<int()>> commands = {atlas::add_evaluate_command(app), atlas::add_place_command(app)};
+  std::vector<std::function<int()>> commands = {atlas::add_evaluate_command(app), atlas::add_place_command(app),
+                                                atlas::add_replay_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

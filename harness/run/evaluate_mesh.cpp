@@ -51,7 +51,16 @@ nlohmann::json to_json(const EvaluateOptions& o) {
           {"support_tolerance_fraction_of_height", o.support_tolerance},
           {"dso", o.dso ? nlohmann::json{{"T", o.dso_settings.T}, {"dt", o.dso_settings.dt},
                                          {"threshold_deg", o.dso_settings.threshold_deg}}
-                        : nlohmann::json(nullptr)}};
+                        : nlohmann::json(nullptr)},
+          {"perturbation", o.perturbation ? nlohmann::json{{"phi_max", o.perturbation_settings.phi_max},
+                                                          {"trials", o.perturbation_settings.trials},
+                                                          {"seed", o.perturbation_settings.seed},
+                                                          {"T", o.perturbation_settings.sim.T},
+                                                          {"height_tolerance", o.perturbation_settings.height_tolerance},
+                                                          {"rotation", "R_y(phi_y) R_x(phi_x), phi uniform in (-phi_max, phi_max)"},
+                                                          {"success_rule", "top height within the tolerance of its initial value at every 0.02 s sample"},
+                                                          {"early_exit", o.perturbation_settings.early_exit}}
+                                          : nlohmann::json(nullptr)}};
 }
 
 nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& o) {
@@ -96,6 +105,12 @@ nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& o) {
     r["final_up"] = vec_json(tr.states.back().q * Eigen::Vector3d::UnitZ());
     r["final_tilt_deg"] = tilt_deg(tr.states.front().q, tr.states.back().q);
     r["final_com"] = vec_json(tr.states.back().x_com);
+    if (o.perturbation) {
+      const PerturbationBody body(mesh, mp, o.profile);
+      const PerturbationResult pr = perturbation_sweep(body, item.id, o.perturbation_settings);
+      r["perturbation"] = {{"phi_max", pr.phi_max}, {"success_rate", pr.success_rate}, {"trials", pr.trials},
+                           {"seed", pr.seed}};
+    }
     if (o.dso) {
       // The 10 s protocol can blow up where the 2 s run did not (explicit penalty contact on a
       // light body); that is recorded as the protocol's own failure, not the mesh's.

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "metrics/dso_protocol.h"
+#include "metrics/perturbation_success.h"
 #include "run/mesh_item.h"
 #include "sim/build_sim_model.h"
 #include "sim/physics_profile.h"
@@ -20,6 +21,8 @@ struct EvaluateOptions {
   double support_tolerance = 0.005;   ///< support polygon band, as a fraction of the mesh height
   bool dso = true;                    ///< also run the 10 s DSO protocol
   DsoSettings dso_settings;
+  bool perturbation = false;          ///< also run the perturbation sweep (SPEC §3)
+  PerturbationSettings perturbation_settings;
 };
 
 /// The run parameters as JSON (profile constants, dt, T, rules), for the result file header.

@@ -66,6 +66,22 @@ def main():
         check(run(binary, "evaluate", "--manifest", bad).returncode == 2, "unreadable manifest exits 2")
         check(run(binary, "--help").returncode == 0 and "evaluate" in run(binary, "--help").stdout, "--help works")
 
+        # A thin box (margin atan(0.1) = 0.0997 rad): tilting it barely moves its top, so under the
+        # 3 % top-height rule it succeeds exactly when it rights itself.
+        thin = os.path.join(tmp, "thin.obj")
+        box_obj(thin, 0.1, 1.0)
+        r = run(binary, "evaluate", thin, "--json", out, "--no-dso", "--metrics", "perturbation", "--trials", "10",
+                "--phi-max", "0,0.05,0.8")
+        pert = json.load(open(out))["meshes"][0].get("perturbation") or {}
+        check(r.returncode == 0 and pert.get("phi_max") == [0, 0.05, 0.8] and pert.get("trials") == 10,
+              "--metrics perturbation adds the sweep")
+        rates = pert.get("success_rate", [0, 0, 1])
+        check(rates[0] == 1 and rates[1] == 1 and rates[2] < 1, "box sweep: stands inside its margin, falls past it")
+        r = run(binary, "replay", thin, "--phi-x", "0.05", "--phi-y", "0.02")
+        check(r.returncode == 0 and "SUCCESS" in r.stdout, "replay of a small tilt succeeds")
+        r = run(binary, "replay", thin, "--phi-x", "0.15", "--phi-y", "0")
+        check(r.returncode == 0 and "FAILURE" in r.stdout, "replay past the margin fails")
+
         placed = os.path.join(tmp, "placed.obj")
         r = run(binary, "place", good, "--up=+y", "--out", placed)
         check(r.returncode == 0 and os.path.exists(placed), "place writes an OBJ")

@@ -1,0 +1,57 @@
+#include "cli/replay_command.h"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "metrics/perturbation_success.h"
+#include "run/load_upright.h"
+#include "sim/build_sim_model.h"
+
+namespace atlas {
+
+std::function<int()> add_replay_command(CLI::App& app) {
+  struct Args {
+    std::string mesh, up = "+z", profile = "atlas3d";
+    double phi_x = 0, phi_y = 0, extent = 0, T = 2.0;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "replay", "Replay one perturbation trial: tilt MESH by R_y(phi_y) R_x(phi_x), drop it, and print its top "
+                "height and tilt every 0.1 s and the verdict (success: top within 3 % of its start throughout).");
+  cmd->add_option("mesh", a->mesh, "mesh file")->required();
+  cmd->add_option("--phi-x", a->phi_x, "tilt about x, rad")->required();
+  cmd->add_option("--phi-y", a->phi_y, "tilt about y, rad")->required();
+  cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str();
+  cmd->add_option("--profile", a->profile, "physics profile")->capture_default_str();
+  cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units)");
+  cmd->add_option("--T", a->T, "simulated time, s")->capture_default_str();
+  return [cmd, a]() -> int {
+    if (!cmd->parsed()) return -1;
+    try {
+      const PhysicsProfile profile = physics_profile(a->profile);
+      const Mesh mesh = load_upright(a->mesh, a->up, profile, a->extent);
+      const PerturbationBody body(mesh, profile_mass_properties(mesh, profile), profile);
+      PerturbationSettings st;
+      st.sim.T = a->T;
+      st.early_exit = false;
+      st.record_samples = true;
+      const TrialResult r = body.run_trial(a->phi_x, a->phi_y, st);
+      std::printf("%8s %12s %10s\n", "t_s", "top_m", "tilt_deg");
+      for (size_t k = 0; k < r.samples.size(); ++k)
+        if ((k + 1) % 5 == 0) std::printf("%8.2f %12.6f %10.4f\n", r.samples[k].t, r.samples[k].height, r.samples[k].tilt_deg);
+      std::printf("initial top %.6f m, worst deviation %.4f %%, final tilt %.4f deg, contacts %s: %s\n",
+                  r.initial_height, 100 * r.worst_deviation, r.final_tilt_deg,
+                  r.hull_fallback ? "all (hull band exceeded)" : "hull", r.success ? "SUCCESS" : "FAILURE");
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "atlas-bench replay: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "atlas-bench replay: " << e.what() << "\n";
+      return 1;
+    }
+    return 0;
+  };
+}
+
+}  // namespace atlas

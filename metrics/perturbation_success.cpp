@@ -1,0 +1,165 @@
+#include "metrics/perturbation_success.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "mesh/convex_hull.h"
+#include "metrics/tilt.h"
+#include "sim/build_sim_model.h"
+#include "sim/simulate_body.h"
+#include "sim/step.h"
+
+namespace atlas {
+namespace {
+
+// SplitMix64: a counter-based generator, the same on every platform and standard library.
+uint64_t splitmix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+uint64_t fnv1a(const std::string& s) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
+  return h;
+}
+
+// A double in [0, 1) from the top 53 bits.
+double unit(uint64_t x) { return static_cast<double>(x >> 11) * 0x1.0p-53; }
+
+// Rest test for early exit: speeds below these for a whole window of samples, after settling.
+constexpr double kRestSpeed = 1e-5;     // m/s at the centre of mass, and rad/s
+constexpr int kRestSamples = 10;        // 0.2 s at the default 0.02 s sampling
+constexpr double kEarliestRest = 0.5;   // s
+
+}  // namespace
+
+TrialTilt trial_tilt(const std::string& mesh_id, double phi_max, int trial, uint64_t seed) {
+  uint64_t bits = 0;
+  std::memcpy(&bits, &phi_max, sizeof bits);
+  uint64_t key = splitmix64(fnv1a(mesh_id) ^ splitmix64(seed));
+  key = splitmix64(key ^ bits);
+  key = splitmix64(key ^ static_cast<uint64_t>(trial));
+  const uint64_t a = splitmix64(key), b = splitmix64(a);
+  return TrialTilt{phi_max * (2.0 * unit(a) - 1.0), phi_max * (2.0 * unit(b) - 1.0)};
+}
+
+struct PerturbationBody::Impl {
+  SimModel<double> hull_model;  // candidates near the hull (the plane's shortcut)
+  SimModel<double> all_model;   // every vertex, for trials that sink deeper than the band
+  Eigen::Matrix3Xd top_points;  // hull vertices relative to the COM: the top is always one of them
+  double band = 0;
+};
+
+PerturbationBody::PerturbationBody(const Mesh& upright, const MassProperties& mp, const PhysicsProfile& profile)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->band = default_hull_band(upright);
+  impl_->hull_model = build_sim_model(upright, mp, profile, ground_plane(), ContactSet::kHull, impl_->band);
+  impl_->all_model = build_sim_model(upright, mp, profile, ground_plane(), ContactSet::kAll, impl_->band);
+  std::vector<int> hull;
+  try {
+    hull = convex_hull(upright.V).vertices;
+  } catch (const std::runtime_error&) {
+    hull.resize(static_cast<size_t>(upright.V.rows()));
+    for (size_t i = 0; i < hull.size(); ++i) hull[i] = static_cast<int>(i);
+  }
+  impl_->top_points.resize(3, static_cast<Eigen::Index>(hull.size()));
+  for (size_t i = 0; i < hull.size(); ++i)
+    impl_->top_points.col(static_cast<Eigen::Index>(i)) = upright.V.row(hull[i]).transpose() - mp.com;
+}
+
+PerturbationBody::~PerturbationBody() = default;
+
+TrialResult PerturbationBody::run_trial(double phi_x, double phi_y, const PerturbationSettings& st) const {
+  const Eigen::Quaterniond q0 = Eigen::Quaterniond(Eigen::AngleAxisd(phi_y, Eigen::Vector3d::UnitY())) *
+                                Eigen::Quaterniond(Eigen::AngleAxisd(phi_x, Eigen::Vector3d::UnitX()));
+  auto heights = [&](const SimState<double>& s) {
+    const Eigen::Matrix3Xd z = (s.q.toRotationMatrix() * impl_->top_points).colwise() + s.x_com;
+    return std::pair{z.row(2).minCoeff(), z.row(2).maxCoeff()};
+  };
+  auto attempt = [&](const SimModel<double>& m, bool* deep) {
+    SimState<double> s;
+    s.q = q0;
+    s.x_com = Eigen::Vector3d::Zero();
+    s.x_com.z() = -heights(s).first;  // lowest point on the ground
+    TrialResult r;
+    r.initial_height = heights(s).second;
+    const long stride = std::lround(st.sim.sample_dt / st.sim.dt);
+    const long samples = std::lround(st.sim.T / st.sim.sample_dt);
+    int resting = 0;
+    double max_depth = 0;
+    r.success = true;
+    for (long k = 1; k <= samples; ++k) {
+      for (long j = 0; j < stride; ++j) {
+        const ContactWrench<double> c = contact_forces(m, s);
+        max_depth = std::max(max_depth, c.max_depth);
+        s = integrate(m, s, c, st.sim.dt);
+      }
+      r.t_end = static_cast<double>(k) * st.sim.sample_dt;
+      const double dev = std::abs(heights(s).second - r.initial_height) / r.initial_height;
+      r.worst_deviation = std::max(r.worst_deviation, dev);
+      if (st.record_samples) r.samples.push_back({r.t_end, heights(s).second, tilt_deg(q0, s.q)});
+      if (!std::isfinite(dev) || dev > st.height_tolerance) {
+        r.success = false;  // the verdict is decided: the top has left the band
+        if (st.early_exit) {
+          r.stopped_early = k < samples;
+          break;
+        }
+      }
+      resting = (s.v.norm() < kRestSpeed && s.w.norm() < kRestSpeed) ? resting + 1 : 0;
+      if (st.early_exit && r.success && resting >= kRestSamples && r.t_end >= kEarliestRest) {
+        r.stopped_early = k < samples;
+        break;
+      }
+    }
+    r.final_tilt_deg = tilt_deg(q0, s.q);
+    *deep = max_depth >= impl_->band;
+    return r;
+  };
+  bool deep = false;
+  TrialResult r = attempt(impl_->hull_model, &deep);
+  if (deep) {
+    bool ignored = false;
+    r = attempt(impl_->all_model, &ignored);
+    r.hull_fallback = true;
+  }
+  return r;
+}
+
+PerturbationResult perturbation_sweep(const PerturbationBody& body, const std::string& mesh_id,
+                                      const PerturbationSettings& st) {
+  const size_t n_phi = st.phi_max.size(), n = n_phi * static_cast<size_t>(st.trials);
+  std::vector<char> success(n, 0);
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i = next++; i < n; i = next++) {
+      const double phi = st.phi_max[i / static_cast<size_t>(st.trials)];
+      const int trial = static_cast<int>(i % static_cast<size_t>(st.trials));
+      const TrialTilt t = trial_tilt(mesh_id, phi, trial, st.seed);
+      success[i] = body.run_trial(t.phi_x, t.phi_y, st).success ? 1 : 0;
+    }
+  };
+  const int threads = st.threads > 0 ? st.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  PerturbationResult out;
+  out.phi_max = st.phi_max;
+  out.trials = st.trials;
+  out.seed = st.seed;
+  for (size_t p = 0; p < n_phi; ++p) {
+    int ok = 0;
+    for (int t = 0; t < st.trials; ++t) ok += success[p * static_cast<size_t>(st.trials) + static_cast<size_t>(t)];
+    out.success_rate.push_back(static_cast<double>(ok) / st.trials);
+  }
+  return out;
+}
+
+}  // namespace atlas

@@ -1,0 +1,83 @@
+// Success under perturbation (Atlas3D §5, SPEC §3): tilt the upright model by random small angles,
+// drop it onto the ground, and count the trials in which its top stays within 3 % of where it began.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mesh/mass_properties.h"
+#include "mesh/mesh.h"
+#include "sim/physics_profile.h"
+#include "sim/simulate.h"
+
+namespace atlas {
+
+/// The sweep's settings; defaults are the paper's (13 values of phi_max to 0.12 rad, 100 trials).
+struct PerturbationSettings {
+  std::vector<double> phi_max = {0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.09, 0.10, 0.11, 0.12};
+  int trials = 100;
+  uint64_t seed = 0;
+  SimSettings sim;                 ///< dt 1 ms, T 2 s; heights checked at every sample (0.02 s)
+  double height_tolerance = 0.03;  ///< success: |h(t) - h(0)| <= 3 % of h(0) at every sample
+  bool early_exit = true;          ///< stop a trial once its verdict can no longer change
+  int threads = 0;                 ///< 0: all cores; results do not depend on it
+  bool record_samples = false;     ///< keep (t, top height, tilt) at every sample, for replay
+};
+
+/// One trial's tilt: phi_x, phi_y uniform in (-phi_max, phi_max), drawn from a counter-based
+/// generator keyed by (mesh id, phi_max, trial, seed), so any trial can be replayed alone.
+struct TrialTilt {
+  double phi_x = 0;
+  double phi_y = 0;
+};
+TrialTilt trial_tilt(const std::string& mesh_id, double phi_max, int trial, uint64_t seed);
+
+/// What happened in one trial.
+struct TrialResult {
+  bool success = false;
+  double initial_height = 0;   ///< top of the model above the ground after placement, m
+  double worst_deviation = 0;  ///< largest |h(t) - h(0)| / h(0) seen
+  double final_tilt_deg = 0;   ///< how far the up axis turned from its tilted start
+  double t_end = 0;            ///< simulated time when the trial stopped, s
+  bool stopped_early = false;
+  bool hull_fallback = false;
+  struct Sample {
+    double t, height, tilt_deg;
+  };
+  std::vector<Sample> samples;  ///< filled when PerturbationSettings::record_samples
+};
+
+/// The sweep's result: one success rate per phi_max.
+struct PerturbationResult {
+  std::vector<double> phi_max;
+  std::vector<double> success_rate;
+  int trials = 0;
+  uint64_t seed = 0;
+};
+
+/// A prepared body: the models of the upright mesh, built once and shared by every trial.
+class PerturbationBody {
+ public:
+  /// `upright` is the mesh in its upright placement (z up), `mp` its mass properties.
+  PerturbationBody(const Mesh& upright, const MassProperties& mp, const PhysicsProfile& profile);
+  ~PerturbationBody();
+  PerturbationBody(const PerturbationBody&) = delete;
+  PerturbationBody& operator=(const PerturbationBody&) = delete;
+
+  /// Rotates the upright model by R_y(phi_y) R_x(phi_x), puts its lowest point on the ground,
+  /// releases it at rest and simulates it (the rotation is about the x axis first, then y).
+  TrialResult run_trial(double phi_x, double phi_y, const PerturbationSettings& settings) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs the whole sweep over `settings.phi_max` x `settings.trials`, in parallel; identical for any
+/// thread count.
+PerturbationResult perturbation_sweep(const PerturbationBody& body, const std::string& mesh_id,
+                                      const PerturbationSettings& settings);
+
+}  // namespace atlas
