@@ -1,8 +1,8 @@
 #include "cli/place_command.h"
 
-#include <iostream>
 #include <memory>
 
+#include "cli/exit_status.h"
 #include "mesh/save_obj.h"
 #include "run/load_upright.h"
 
@@ -25,16 +25,9 @@ std::function<int()> add_place_command(CLI::App& app) {
       ->capture_default_str();
   return [cmd, a]() -> int {
     if (!cmd->parsed()) return -1;
-    try {
+    return exit_status_of("place", [&] {
       save_obj(load_upright(a->mesh, a->up, physics_profile(a->profile), a->extent), a->out);
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "atlas-bench place: " << e.what() << "\n";
-      return 2;
-    } catch (const std::exception& e) {
-      std::cerr << "atlas-bench place: " << e.what() << "\n";
-      return 1;
-    }
-    return 0;
+    });
   };
 }
 

@@ -1,9 +1,9 @@
 #include "cli/replay_command.h"
 
 #include <cstdio>
-#include <iostream>
 #include <memory>
 
+#include "cli/exit_status.h"
 #include "metrics/perturbation_success.h"
 #include "run/load_upright.h"
 #include "sim/build_sim_model.h"
@@ -28,7 +28,7 @@ std::function<int()> add_replay_command(CLI::App& app) {
   cmd->add_option("--T", a->T, "simulated time, s")->capture_default_str();
   return [cmd, a]() -> int {
     if (!cmd->parsed()) return -1;
-    try {
+    return exit_status_of("replay", [&] {
       const PhysicsProfile profile = physics_profile(a->profile);
       const Mesh mesh = load_upright(a->mesh, a->up, profile, a->extent);
       const PerturbationBody body(mesh, profile_mass_properties(mesh, profile), profile);
@@ -43,14 +43,7 @@ std::function<int()> add_replay_command(CLI::App& app) {
       std::printf("initial top %.6f m, worst deviation %.4f %%, final tilt %.4f deg, contacts %s: %s\n",
                   r.initial_height, 100 * r.worst_deviation, r.final_tilt_deg,
                   r.hull_fallback ? "all (hull band exceeded)" : "hull", r.success ? "SUCCESS" : "FAILURE");
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "atlas-bench replay: " << e.what() << "\n";
-      return 2;
-    } catch (const std::exception& e) {
-      std::cerr << "atlas-bench replay: " << e.what() << "\n";
-      return 1;
-    }
-    return 0;
+    });
   };
 }
 

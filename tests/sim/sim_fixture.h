@@ -5,6 +5,7 @@
 #include "mesh/shapes.h"
 #include "sim/build_sim_model.h"
 #include "sim/simulate.h"
+#include "sim/simulate_body.h"
 
 namespace atlas::test {
 
@@ -18,8 +19,7 @@ inline Mesh placed(Mesh m) {
 inline SimModel<double> model_of(const Mesh& m, const std::string& profile = "atlas3d",
                                  ContactSet contacts = ContactSet::kAll) {
   const PhysicsProfile p = physics_profile(profile);
-  return build_sim_model(m, profile_mass_properties(m, p), p, ground_plane(), contacts,
-                         0.01 * (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm());
+  return build_sim_model(m, profile_mass_properties(m, p), p, ground_plane(), contacts, default_hull_band(m));
 }
 
 }  // namespace atlas::test

@@ -1,0 +1,26 @@
+// How a subcommand's failures become exit statuses and one readable line on stderr.
+#pragma once
+
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <stdexcept>
+
+namespace atlas {
+
+/// Runs `body`; returns 0, or prints "atlas-bench <command>: <what>" and returns 2 for a bad
+/// argument (std::invalid_argument) and 1 for any other failure.
+inline int exit_status_of(const char* command, const std::function<void()>& body) {
+  try {
+    body();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "atlas-bench " << command << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "atlas-bench " << command << ": " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace atlas
