@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -12,8 +13,8 @@
 namespace atlas {
 namespace {
 
-constexpr int kClusterSize = 8;
-constexpr int kGroupSize = 512;
+constexpr int kBlockSize = 64;
+constexpr int kBlocksPerGroup = 8;
 
 }  // namespace
 
@@ -63,15 +64,44 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
     std::iota(ids.begin(), ids.end(), 0);
   }
   const Eigen::MatrixX3d rel = mesh.V.rowwise() - mp.com.transpose();
-  const ClusterHierarchy h = cluster_hierarchy(rel, std::move(ids), kGroupSize, kClusterSize);
-  for (const PointCluster& c : h.fine) m.clusters.push_back(ContactCluster{c.center, c.radius, c.begin, c.end});
-  for (size_t g = 0; g < h.coarse.size(); ++g)
-    m.groups.push_back(ContactCluster{h.coarse[g].center, h.coarse[g].radius, h.fine_range[g].first, h.fine_range[g].second});
+  const ClusterHierarchy h = cluster_hierarchy(rel, std::move(ids), kBlockSize, kContactClusterSize);
+  for (const PointCluster& c : h.fine) m.clusters.push_back(ContactCluster{c.center, c.radius, 0.0, c.begin, c.end});
+  for (size_t b = 0; b < h.coarse.size(); ++b)
+    m.blocks.push_back(ContactCluster{h.coarse[b].center, h.coarse[b].radius, 0.0, h.fine_range[b].first, h.fine_range[b].second});
+  // Groups are runs of blocks, which the median cuts laid out side by side; the group's ball is
+  // centred on the middle of its blocks' bounding box and holds every block ball.
+  for (int first = 0; first < static_cast<int>(m.blocks.size()); first += kBlocksPerGroup) {
+    const int last = std::min(first + kBlocksPerGroup, static_cast<int>(m.blocks.size()));
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (int b = first; b < last; ++b) {
+      const ContactCluster& k = m.blocks[static_cast<size_t>(b)];
+      lo = lo.cwiseMin(k.center - Eigen::Vector3d::Constant(k.radius));
+      hi = hi.cwiseMax(k.center + Eigen::Vector3d::Constant(k.radius));
+    }
+    ContactCluster g{0.5 * (lo + hi), 0.0, 0.0, first, last};
+    for (int b = first; b < last; ++b) {
+      const ContactCluster& k = m.blocks[static_cast<size_t>(b)];
+      g.radius = std::max(g.radius, ((k.center - g.center).norm() + k.radius) * (1.0 + 1e-12));
+    }
+    m.groups.push_back(g);
+  }
   ids = h.order;
   m.contact_points.resize(3, static_cast<Eigen::Index>(ids.size()));
   m.contact_vertex = ids;
   for (size_t i = 0; i < ids.size(); ++i) m.contact_points.col(static_cast<Eigen::Index>(i)) = rel.row(ids[i]).transpose();
+  m.contact_xyz = m.contact_points.transpose();
   m.reach = m.contact_points.colwise().norm().maxCoeff();
+  // Gravity is along -z at rest, so the body rocks about the bottom point below its centre of mass.
+  m.pivot = Eigen::Vector3d(0, 0, m.contact_points.row(2).minCoeff());
+  m.pivot_reach.resize(ids.size());
+  for (size_t i = 0; i < ids.size(); ++i)
+    m.pivot_reach[i] = (m.contact_points.col(static_cast<Eigen::Index>(i)) - m.pivot).norm();
+  for (ContactCluster& c : m.clusters)
+    for (int i = c.begin; i < c.end; ++i) c.pivot_reach = std::max(c.pivot_reach, m.pivot_reach[static_cast<size_t>(i)]);
+  for (ContactCluster& b : m.blocks)
+    for (int k = b.begin; k < b.end; ++k) b.pivot_reach = std::max(b.pivot_reach, m.clusters[static_cast<size_t>(k)].pivot_reach);
+  for (ContactCluster& g : m.groups)
+    for (int b = g.begin; b < g.end; ++b) g.pivot_reach = std::max(g.pivot_reach, m.blocks[static_cast<size_t>(b)].pivot_reach);
   return m;
 }
 

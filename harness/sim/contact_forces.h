@@ -18,39 +18,67 @@
 namespace atlas {
 
 /// Per-trajectory memory that lets contact_forces skip candidates without changing its result.
-/// It accumulates an upper bound on how far any candidate can have moved since the scratch was
-/// made (|Δx_com| + 2 r_max |vec(q_new q_old⁻¹)|, the chord of the rotation), and remembers for
-/// each ball and candidate the travel at which its last measured clearance runs out. Because the
-/// platform's signed distance is 1-Lipschitz, a candidate skipped that way cannot be touching.
+/// It accumulates two bounds since the scratch was made: `lift`, on how far the model's pivot
+/// point can have moved towards the platform, and `turn`, on how far the rotation can have moved
+/// a point at unit distance from the pivot. A candidate at distance ρ from the pivot has then
+/// moved at most lift + ρ turn (its "travel"). Balls of candidates remember the travel at which
+/// their last measured clearance runs out; because the platform's signed distance is 1-Lipschitz
+/// (and on a plane only the height counts), a ball skipped that way cannot be touching. Clusters
+/// with a touching candidate are kept on a list and measured every step instead.
 /// Any sequence of states may be passed; one scratch per trajectory and thread.
 struct ContactScratch {
-  std::vector<double> group_until, cluster_until, point_until;
-  double travel = 0;
+  std::vector<double> group_until, block_until, cluster_until;
+  std::vector<int> touching;      ///< clusters with a candidate touching at the last step
+  std::vector<char> is_touching;  ///< membership of `touching`, per cluster
+  std::vector<int> block_of;      ///< the block of each cluster
+  std::vector<int> group_of;      ///< the group of each block
+  double lift = 0, turn = 0;
   bool started = false;
-  Eigen::Vector3d last_x = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_pivot = Eigen::Vector3d::Zero();   ///< world pivot, or (height, 0, 0) on a plane
+  Eigen::Vector3d last_normal = Eigen::Vector3d::Zero();  ///< the plane's normal in the body frame
   Eigen::Vector4d last_q = Eigen::Vector4d::Zero();
-  double r_max = 0;
   bool record_touches = false;  ///< when set, contact_forces appends the columns it found touching
   std::vector<int> touched;     ///< candidate columns touching, in summation order, step after step
 
-  /// Records the new pose (xyzw quaternion coefficients) and returns the accumulated travel bound.
+  /// Records the new pose (centre of mass `x`, rotation `R` from xyzw quaternion `q`) and
+  /// grows `lift` and `turn` by the largest change it can have made.
   template <class T>
-  double advance(const SimModel<T>& m, const Eigen::Vector3d& x, const Eigen::Vector4d& q) {
+  void advance(const SimModel<T>& m, const Eigen::Vector3d& x, const Eigen::Vector4d& q, const Eigen::Matrix3d& R) {
+    const bool plane = m.platform.kind == Platform::Kind::kPlane;
+    // On a plane a candidate's height is n·(pivot) + (Rᵀn)·(c - pivot): only the pivot's height
+    // and the body-frame normal matter. Elsewhere the point itself moves by |Δpivot| + chord ρ.
+    const Eigen::Vector3d u = R.transpose() * m.platform.normal;
+    const Eigen::Vector3d p = x + R * m.pivot;
+    const Eigen::Vector3d pivot = plane ? Eigen::Vector3d((p - m.platform.point).dot(m.platform.normal), 0, 0) : p;
     if (!started) {
       started = true;
       group_until.assign(m.groups.size(), 0.0);
+      block_until.assign(m.blocks.size(), 0.0);
       cluster_until.assign(m.clusters.size(), 0.0);
-      point_until.assign(static_cast<size_t>(m.contact_points.cols()), 0.0);
-      r_max = m.reach;
+      touching.clear();
+      is_touching.assign(m.clusters.size(), 0);
+      block_of.assign(m.clusters.size(), 0);
+      group_of.assign(m.blocks.size(), 0);
+      for (size_t b = 0; b < m.blocks.size(); ++b)
+        for (int k = m.blocks[b].begin; k < m.blocks[b].end; ++k) block_of[static_cast<size_t>(k)] = static_cast<int>(b);
+      for (size_t g = 0; g < m.groups.size(); ++g)
+        for (int b = m.groups[g].begin; b < m.groups[g].end; ++b) group_of[static_cast<size_t>(b)] = static_cast<int>(g);
     } else {
-      const Eigen::Quaterniond a(last_q(3), last_q(0), last_q(1), last_q(2)), b(q(3), q(0), q(1), q(2));
-      const double chord = 2.0 * (b * a.conjugate()).vec().norm() / std::max(1e-300, a.norm() * b.norm());
-      // A little extra for rounding in this bound itself.
-      travel += ((x - last_x).norm() + r_max * chord) * (1.0 + 1e-9) + 1e-15 * (1.0 + x.norm() + r_max);
+      double rotation;
+      if (plane) {
+        rotation = (u - last_normal).norm();
+      } else {
+        const Eigen::Quaterniond a(last_q(3), last_q(0), last_q(1), last_q(2)), b(q(3), q(0), q(1), q(2));
+        rotation = 2.0 * (b * a.conjugate()).vec().norm() / std::max(1e-300, a.norm() * b.norm());
+      }
+      // A little extra for rounding in these bounds themselves.
+      const double pad = 1e-15 * (1.0 + x.norm() + m.reach);
+      lift += (pivot - last_pivot).norm() * (1.0 + 1e-9) + pad;
+      turn += rotation * (1.0 + 1e-9) + 1e-15;
     }
-    last_x = x;
+    last_pivot = pivot;
+    last_normal = u;
     last_q = q;
-    return travel;
   }
 };
 
@@ -136,7 +164,7 @@ ContactWrench<T> contact_forces(const SimModel<T>& m, const SimState<T>& s, Cont
   thread_local std::vector<std::array<int, 3>> order;
   found.clear();
   order.clear();
-  const double travel = scratch ? scratch->advance(m, xd, s.q.coeffs().unaryExpr([](const T& x) { return scalar_part(x); })) : 0.0;
+  if (scratch) scratch->advance(m, xd, s.q.coeffs().unaryExpr([](const T& x) { return scalar_part(x); }), Rd);
   // On a plane a candidate's height is one dot product with the body-frame normal; a candidate
   // clearly above the plane (by more than any rounding: `slack`) is settled without the full formula.
   const bool plane = m.platform.kind == Platform::Kind::kPlane;
@@ -144,79 +172,127 @@ ContactWrench<T> contact_forces(const SimModel<T>& m, const SimState<T>& s, Cont
   const double height0 = (xd - m.platform.point).dot(m.platform.normal) - m.thickness;
   const double slack = 1e-12 * (1.0 + xd.norm() + m.reach);
   // A ball is skipped when its centre is more than its radius (plus the thickness) above the
-  // platform; the slack keeps rounding from ever skipping a ball that touches. With a scratch, the
-  // clearance is also remembered: the ball cannot touch before the body has travelled that far.
-  // The loops are compiled twice, with and without that memory, so neither pays for the other.
-  auto scan = [&](auto remember) {
-    constexpr bool kRemember = decltype(remember)::value;
-    double* const group_until = kRemember ? scratch->group_until.data() : nullptr;
-    double* const cluster_until = kRemember ? scratch->cluster_until.data() : nullptr;
-    double* const point_until = kRemember ? scratch->point_until.data() : nullptr;
-    auto clear_of_platform = [&](const ContactCluster& b, double* skip_until) {
-      if constexpr (kRemember) {
-        if (travel < *skip_until) return true;
-      }
-      const double above = plane ? height0 + normal_body.dot(b.center)
-                                 : m.platform.signed_distance(Eigen::Vector3d(xd + Rd * b.center)) - m.thickness;
-      const double clearance = above - b.radius - slack;
-      if constexpr (kRemember) {
-        if (clearance > 0) *skip_until = travel + clearance;
-      }
-      return clearance >= 0;
-    };
-    constexpr double kNever = std::numeric_limits<double>::infinity();
-    for (size_t g = 0; g < m.groups.size(); ++g) {
-      const ContactCluster& group = m.groups[g];
-      if (clear_of_platform(group, kRemember ? group_until + g : nullptr)) continue;
-      double group_min = kNever;
-      for (int k = group.begin; k < group.end; ++k) {
-        const ContactCluster& cl = m.clusters[static_cast<size_t>(k)];
-        if (clear_of_platform(cl, kRemember ? cluster_until + k : nullptr)) {
-          if constexpr (kRemember) group_min = std::min(group_min, cluster_until[k]);
-          continue;
-        }
-        double cluster_min = kNever;
-        for (int i = cl.begin; i < cl.end; ++i) {
-          if constexpr (kRemember) {
-            if (travel < point_until[i]) {
-              cluster_min = std::min(cluster_min, point_until[i]);
-              continue;
-            }
-          }
-          if (plane) {
-            const Eigen::Vector3d c(scalar_part(m.contact_points(0, i)), scalar_part(m.contact_points(1, i)),
-                                    scalar_part(m.contact_points(2, i)));
-            const double h = height0 + normal_body.dot(c);
-            if (h > slack) {
-              if constexpr (kRemember) {
-                point_until[i] = travel + h - slack;
-                cluster_min = std::min(cluster_min, point_until[i]);
-              }
-              continue;
-            }
-          }
-          const ContactPoint<T> cp = contact_point<T>(m.platform, m.thickness, s.x_com, R, m.contact_points.col(i));
-          if (cp.d < T(0)) {
-            order.push_back({m.contact_vertex[static_cast<size_t>(i)], static_cast<int>(found.size()), i});
-            found.push_back(cp);
-            cluster_min = travel;  // in contact: rescan next time
-          } else if constexpr (kRemember) {
-            // The thickness shift moves the point by exactly the thickness, and the signed distance
-            // is 1-Lipschitz, so d is a true lower bound on the distance still to travel.
-            point_until[i] = travel + scalar_part(cp.d) - slack;
-            cluster_min = std::min(cluster_min, point_until[i]);
-          }
-        }
-        if constexpr (kRemember) cluster_until[k] = cluster_min;
-        group_min = std::min(group_min, cluster_min);
-      }
-      if constexpr (kRemember) group_until[g] = group_min;
-    }
+  // platform; the slack keeps rounding from ever skipping a ball that touches.
+  auto measured_clearance = [&](const ContactCluster& b) {
+    const double above = plane ? height0 + normal_body.dot(b.center)
+                               : m.platform.signed_distance(Eigen::Vector3d(xd + Rd * b.center)) - m.thickness;
+    return above - b.radius - slack;
   };
-  if (scratch) {
-    scan(std::true_type{});
+  constexpr double kNever = std::numeric_limits<double>::infinity();
+  // Measures every candidate of `cl`, records the touching ones, and returns the least clearance
+  // left among them (0 when one touches). On a plane the heights come first, in one pass without
+  // branches over the coordinates stored apart; only candidates within the slack of the plane
+  // take the full formula.
+  auto measure_cluster = [&](const ContactCluster& cl) {
+    const int n = cl.end - cl.begin;
+    double height[kContactClusterSize];
+    if (plane) {
+      const double* const X = m.contact_xyz.col(0).data() + cl.begin;
+      const double* const Y = m.contact_xyz.col(1).data() + cl.begin;
+      const double* const Z = m.contact_xyz.col(2).data() + cl.begin;
+      for (int j = 0; j < n; ++j) height[j] = height0 + normal_body.x() * X[j] + normal_body.y() * Y[j] + normal_body.z() * Z[j];
+    }
+    double least = kNever;
+    for (int j = 0; j < n; ++j) {
+      if (plane && height[j] > slack) {
+        least = std::min(least, height[j] - slack);
+        continue;
+      }
+      const int i = cl.begin + j;
+      const ContactPoint<T> cp = contact_point<T>(m.platform, m.thickness, s.x_com, R, m.contact_points.col(i));
+      if (cp.d < T(0)) {
+        order.push_back({m.contact_vertex[static_cast<size_t>(i)], static_cast<int>(found.size()), i});
+        found.push_back(cp);
+        least = 0;
+      } else {
+        // The thickness shift moves the point by exactly the thickness, and the signed distance
+        // is 1-Lipschitz, so d is a true lower bound on the distance still to travel.
+        least = std::min(least, std::max(0.0, scalar_part(cp.d) - slack));
+      }
+    }
+    return least;
+  };
+  if (!scratch) {
+    for (const ContactCluster& group : m.groups) {
+      if (measured_clearance(group) > 0) continue;
+      for (int b = group.begin; b < group.end; ++b) {
+        const ContactCluster& block = m.blocks[static_cast<size_t>(b)];
+        if (measured_clearance(block) > 0) continue;
+        for (int k = block.begin; k < block.end; ++k) {
+          const ContactCluster& cl = m.clusters[static_cast<size_t>(k)];
+          if (measured_clearance(cl) <= 0) measure_cluster(cl);
+        }
+      }
+    }
   } else {
-    scan(std::false_type{});
+    // With a scratch, the clusters that touched at the last step are measured first. One whose
+    // candidates all stand clear now leaves the list, and its clearance joins its block's and
+    // group's memory (valid: their points lie no nearer the pivot, so their travel grows at least
+    // as fast). A block's or group's memory covers only its other clusters, so a group with a
+    // foot on the ground is not searched again until one of those could arrive.
+    ContactScratch& sc = *scratch;
+    const double lift = sc.lift, turn = sc.turn;
+    auto moved = [&](const ContactCluster& b) { return lift + b.pivot_reach * turn; };
+    size_t kept = 0;
+    for (size_t a = 0; a < sc.touching.size(); ++a) {
+      const int k = sc.touching[a];
+      const ContactCluster& cl = m.clusters[static_cast<size_t>(k)];
+      const double least = measure_cluster(cl);
+      if (least <= 0) {
+        sc.touching[kept++] = k;
+        continue;
+      }
+      sc.is_touching[static_cast<size_t>(k)] = 0;
+      sc.cluster_until[static_cast<size_t>(k)] = moved(cl) + least;
+      const size_t b = static_cast<size_t>(sc.block_of[static_cast<size_t>(k)]);
+      const size_t g = static_cast<size_t>(sc.group_of[b]);
+      sc.block_until[b] = std::min(sc.block_until[b], moved(m.blocks[b]) + least);
+      sc.group_until[g] = std::min(sc.group_until[g], moved(m.groups[g]) + least);
+    }
+    sc.touching.resize(kept);
+    // Searches ball `ball` with memory `until` (its travel `now`); `inside` searches its children
+    // and returns the least clearance left among them. Returns the clearance left to the ball.
+    auto search = [&](const ContactCluster& ball, double& until, auto&& inside) {
+      const double now = moved(ball);
+      if (now < until) return until - now;
+      double least = measured_clearance(ball);
+      if (least <= 0) least = inside(ball);
+      until = now + least;
+      return least;
+    };
+    for (size_t g = 0; g < m.groups.size(); ++g) {
+      search(m.groups[g], sc.group_until[g], [&](const ContactCluster& group) {
+        double group_least = kNever;
+        for (int b = group.begin; b < group.end; ++b) {
+          const size_t bu = static_cast<size_t>(b);
+          const double left = search(m.blocks[bu], sc.block_until[bu], [&](const ContactCluster& block) {
+            double block_least = kNever;  // least clearance left among the block's clusters not touching
+            for (int k = block.begin; k < block.end; ++k) {
+              const size_t ku = static_cast<size_t>(k);
+              if (sc.is_touching[ku]) continue;  // measured above
+              const ContactCluster& cl = m.clusters[ku];
+              const double now = moved(cl);
+              if (now < sc.cluster_until[ku]) {
+                block_least = std::min(block_least, sc.cluster_until[ku] - now);
+                continue;
+              }
+              double least = measured_clearance(cl);
+              if (least <= 0) least = measure_cluster(cl);
+              if (least <= 0) {
+                sc.is_touching[ku] = 1;
+                sc.touching.push_back(k);
+              } else {
+                sc.cluster_until[ku] = now + least;
+                block_least = std::min(block_least, least);
+              }
+            }
+            return block_least;
+          });
+          group_least = std::min(group_least, left);
+        }
+        return group_least;
+      });
+    }
   }
   std::sort(order.begin(), order.end(), [](const std::array<int, 3>& a, const std::array<int, 3>& b) { return a[0] < b[0]; });
   for (const std::array<int, 3>& o : order) {

@@ -17,9 +17,13 @@ namespace atlas {
 struct ContactCluster {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double radius = 0;
+  double pivot_reach = 0;  ///< largest distance of a point in the ball from SimModel::pivot
   int begin = 0;  ///< first column of SimModel::contact_points (or first fine cluster, for a group)
   int end = 0;    ///< one past the last
 };
+
+/// Most candidates in one leaf ball of SimModel::clusters.
+constexpr int kContactClusterSize = 8;
 
 /// One rigid body against one static platform. The body frame is the mesh frame at placement:
 /// at t = 0 the body's rotation is the identity and its origin is the mesh origin.
@@ -37,9 +41,18 @@ struct SimModel {
   /// vertex order, so any candidate set that contains every touching vertex gives the same sums.
   Eigen::Matrix<T, 3, Eigen::Dynamic> contact_points;
   std::vector<int> contact_vertex;
+  /// The same candidates as scalars, one coordinate per column (#C by 3), so that a plane's
+  /// heights of a cluster are computed together.
+  Eigen::Matrix<double, Eigen::Dynamic, 3> contact_xyz;
   double reach = 0;                      ///< largest |contact point|: scale of the rounding slack
-  std::vector<ContactCluster> clusters;  ///< leaves of about 32 candidates
-  std::vector<ContactCluster> groups;    ///< balls of about 1024 candidates over ranges of `clusters`
+  /// The point under the centre of mass at the level of the lowest candidate (body frame, about
+  /// the centre of mass): where a standing body rocks. Candidates near it barely move when the
+  /// body rocks, which is what lets the culling bound their travel tightly.
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  std::vector<double> pivot_reach;       ///< |contact point i - pivot|
+  std::vector<ContactCluster> clusters;  ///< leaves of at most kContactClusterSize candidates
+  std::vector<ContactCluster> blocks;    ///< balls of about 64 candidates over ranges of `clusters`
+  std::vector<ContactCluster> groups;    ///< balls of about 512 candidates over ranges of `blocks`
   ContactMaterial material;
   double thickness = 1e-5;
   double angular_damping = 0.05;
