@@ -12,6 +12,10 @@ struct AdamSettings {
   double beta1 = 0.9;   ///< first-moment decay
   double beta2 = 0.99;  ///< second-moment decay
   double eps = 1e-15;   ///< added to sqrt(v_hat)
+  /// Also added to sqrt(v_hat): this fraction of the largest sqrt(v_hat) over all coordinates, so
+  /// that coordinates whose gradient is far below the largest move in proportion to it rather
+  /// than by a full step, whatever the loss's overall scale (0: plain Adam).
+  double eps_relative = 0;
 };
 
 /// Adam's state for a #V by 3 parameter block: first and second moments and the step count.

@@ -109,7 +109,8 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
   auto not_worse = [&](const std::string& reason) -> Mesh {
     if (stand_input < 0) stand_input = timed(log, "stand", [&] { return stand_of(upright.V, c.T_max).value; });
     const double stand_result = timed(log, "stand", [&] { return stand_at(c.T_max).value; });
-    if (stand_result > stand_input) {
+    // A copy moved sideways simulates the same up to rounding: only a real rise counts.
+    if (stand_result > stand_input * (1 + 1e-9) + 1e-12) {
       char why[160];
       std::snprintf(why, sizeof why, "; L_stand(T_max) %.3g is above the input's %.3g: returned unchanged", stand_result,
                     stand_input);
@@ -125,6 +126,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
   as.beta1 = c.beta1;
   as.beta2 = c.beta2;
   as.eps = c.eps;
+  as.eps_relative = c.eps_relative;
   Adam adam(V.rows(), as);
   // Smooth steps: Adam on U = M V, M = I + smoothing K, factored once.
   const bool smooth = c.smoothing > 0;

@@ -108,6 +108,7 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     r.number("beta1", c.beta1, 0, 0.999999);
     r.number("beta2", c.beta2, 0, 0.999999);
     r.number("eps", c.eps, 0, 1);
+    r.number("eps_relative", c.eps_relative, 0, 1);
     r.number("smoothing", c.smoothing, 0, 1e6);
     r.number("lr_decay", c.lr_decay, 1e-6, 1e6);
   });
@@ -159,7 +160,7 @@ nlohmann::json to_json(const RefineConfig& c) {
       {"chamfer_pairs_every", c.chamfer_pairs_every},
       {"weights", {{"normal", w.normal}, {"stand", w.stand}, {"stable", w.stable}, {"b_lap", w.b_lap},
                    {"laplacian", w.laplacian}, {"chamfer", w.chamfer}, {"guidance", w.guidance}}},
-      {"adam", {{"lr_fraction", c.lr_fraction}, {"beta1", c.beta1}, {"beta2", c.beta2}, {"eps", c.eps},
+      {"adam", {{"lr_fraction", c.lr_fraction}, {"beta1", c.beta1}, {"beta2", c.beta2}, {"eps", c.eps}, {"eps_relative", c.eps_relative},
                 {"smoothing", c.smoothing}, {"lr_decay", c.lr_decay}}},
       {"stand", {{"every", c.stand_every}, {"reuse_gradient", c.stand_reuse_gradient}, {"T_min", c.T_min}, {"T_max", c.T_max}, {"T_step", c.T_step},
                  {"T_adapt_below", c.T_adapt_below}, {"dt", c.dt}, {"profile", c.profile}}},

@@ -32,8 +32,10 @@ struct RefineConfig {
   int iterations = 1000;          ///< most Adam steps (the stop rule usually ends the loop earlier)
   int chamfer_pairs_every = 10;   ///< L_chamfer's nearest-vertex pairs are searched anew every this many iterations
   // Adam: lr is a length in vertex space, lr_fraction times the input's bounding-box diagonal.
-  double lr_fraction = 2e-4;
-  double beta1 = 0.9, beta2 = 0.99, eps = 1e-15;
+  // eps_relative: coordinates whose gradient is well below that fraction of the largest move in
+  // proportion to it rather than by a full step (AdamSettings; the README gives the measurements).
+  double lr_fraction = 1e-3;
+  double beta1 = 0.9, beta2 = 0.99, eps = 1e-15, eps_relative = 1e-2;
   /// Smooth steps (Nicolet et al. 2021, "Large steps in inverse rendering of geometry"): Adam acts
   /// on u = (I + smoothing K) V, K the combinatorial Laplacian of the edge graph (degree - adjacency),
   /// and V = (I + smoothing K)^-1 u, so a gradient on a few vertices moves a smooth patch around

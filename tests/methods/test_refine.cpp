@@ -18,6 +18,7 @@
 #include "methods/atlas3d/refine_atlas3d.h"
 #include "methods/atlas3d/refine_config.h"
 #include "methods/make_method.h"
+#include "metrics/perturbation_success.h"
 #include "metrics/surface_distance.h"
 
 namespace atlas {
@@ -50,6 +51,30 @@ TEST(Adam, FirstStepMovesEachCoordinateByLr) {
   EXPECT_NEAR(X(0, 2), -0.01, 1e-12);
 }
 
+TEST(Adam, EpsDampsOnlyCoordinatesWithSmallGradients) {
+  // eps 1e4: a coordinate pushed with |g| = 1e2 (the centre-of-mass path) moves
+  // by lr * 1e2 / (1e2 + 1e4) on the first step, one pushed with 1e6 (a contact) by almost lr.
+  Eigen::MatrixX3d X = Eigen::MatrixX3d::Zero(1, 3), G(1, 3);
+  G << 1e2, 1e6, 0.0;
+  AdamSettings s;
+  s.lr = 0.01;
+  s.eps = 1e4;
+  Adam adam(1, s);
+  adam.step(X, G);
+  EXPECT_NEAR(X(0, 0), -0.01 * 1e2 / (1e2 + 1e4), 1e-15);
+  EXPECT_NEAR(X(0, 1), -0.01 * 1e6 / (1e6 + 1e4), 1e-15);
+  EXPECT_EQ(X(0, 2), 0.0);
+  // The same relative to the largest gradient, at any scale of the loss.
+  Eigen::MatrixX3d Y = Eigen::MatrixX3d::Zero(1, 3);
+  s.eps = 1e-15;
+  s.eps_relative = 1e-2;
+  Adam relative(1, s);
+  relative.step(Y, 1e-3 * G);
+  EXPECT_NEAR(Y(0, 0), X(0, 0), 1e-15);
+  EXPECT_NEAR(Y(0, 1), X(0, 1), 1e-15);
+  EXPECT_EQ(refine_config_from_json(nlohmann::json::object(), "none").eps_relative, 1e-2);
+}
+
 std::string write_temp(const std::string& name, const std::string& text) {
   const std::string path = (std::filesystem::temp_directory_path() / name).string();
   std::ofstream(path) << text;
@@ -67,6 +92,8 @@ TEST(RefineConfig, DefaultsAreThePapers) {
   EXPECT_EQ(c.beta1, 0.9);
   EXPECT_EQ(c.beta2, 0.99);
   EXPECT_EQ(c.eps, 1e-15);
+  EXPECT_EQ(c.eps_relative, 1e-2);  // ours, not the authors': see RefineConfig and the README
+  EXPECT_EQ(c.lr_fraction, 1e-3);
   EXPECT_EQ(c.stand_every, 10);
   EXPECT_EQ(c.T_min, 0.5);
   EXPECT_EQ(c.T_max, 2.0);
@@ -149,6 +176,16 @@ Mesh overhanging_box() {
   return m;
 }
 
+/// Perturbation success of the upright mesh `m` over 20 trials at `phi_max`.
+double success_at(const Mesh& m, double phi_max) {
+  const PhysicsProfile p = physics_profile("atlas3d");
+  const PerturbationBody body(m, atlas3d_mass_properties(m.V, m.F, p.density), p);
+  PerturbationSettings st;
+  st.phi_max = {phi_max};
+  st.trials = 20;
+  return perturbation_sweep(body, "box", st).success_rate[0];
+}
+
 double stand_loss(const Mesh& m, double T) {
   Mesh placed = m;
   placed.V.col(2).array() -= placed.V.col(2).minCoeff();
@@ -160,18 +197,22 @@ double stand_loss(const Mesh& m, double T) {
 TEST(Atlas3d, StandsAFallingBoxBetterAndKeepsTopologyAndUVs) {
   const Mesh m = overhanging_box();
   const double stable0 = L_stable(m.V, m.F).value, stand0 = stand_loss(m, 2.0);
+  const double success0 = success_at(m, 0.02);
   ASSERT_GT(stable0, 0);
   ASSERT_GT(stand0, 0.1);
+  ASSERT_EQ(success0, 0.0);
   RefineConfig c;
   c.iterations = 500;
   c.chamfer_budget = 0;  // the budget has its own test; here the loop runs its course
   RefineLog log;
   Guidance none;
   const Mesh out = refine_atlas3d(m, c, none, &log);
-  const double stable1 = L_stable(out.V, out.F).value, stand1 = stand_loss(out, 2.0);
-  std::printf("[ refine   ] overhanging box: L_stable %.3e -> %.3e, L_stand(2 s) %.3e -> %.3e, %zu iterations (%s)\n",
-              stable0, stable1, stand0, stand1, log.iterations.size(), log.stop_reason.c_str());
-  EXPECT_LT(stable1, stable0);
+  const double stable1 = L_stable(out.V, out.F).value, stand1 = stand_loss(out, 2.0), success1 = success_at(out, 0.02);
+  std::printf("[ refine   ] overhanging box: L_stable %.3e -> %.3e, L_stand(2 s) %.3e -> %.3e, success at 0.02 %.2f -> %.2f, %zu iterations (%s)\n",
+              stable0, stable1, stand0, stand1, success0, success1, log.iterations.size(), log.stop_reason.c_str());
+  // It stands up from more of the perturbed starts than before (none). L_stable, whose gradient is
+  // small next to L_stand's and so damped by eps_relative, is not bound to fall: here it rises.
+  EXPECT_GE(success1, 0.5);
   EXPECT_LT(stand1, 0.1 * stand0);
   EXPECT_EQ(out.V.rows(), m.V.rows());
   EXPECT_EQ(out.F, m.F);
