@@ -68,18 +68,41 @@ std::pair<double, double> one_way(const std::vector<K::Point_3>& p, const Tree& 
 
 }  // namespace
 
-SurfaceDistance surface_distance(const Mesh& a, const Mesh& b, const SurfaceDistanceSettings& s) {
-  const Triangles ta = triangles(a), tb = triangles(b);
-  Tree tree_a(ta.begin(), ta.end()), tree_b(tb.begin(), tb.end());
-  tree_a.accelerate_distance_queries();
+struct SurfaceReference::Impl {
+  SurfaceDistanceSettings settings;
+  Triangles triangles;
+  Tree tree;
+  std::vector<K::Point_3> samples;
+  double diagonal = 0;
+};
+
+SurfaceReference::SurfaceReference(const Mesh& a, const SurfaceDistanceSettings& s) : impl_(std::make_unique<Impl>()) {
+  impl_->settings = s;
+  impl_->triangles = triangles(a);
+  impl_->tree.insert(impl_->triangles.begin(), impl_->triangles.end());
+  impl_->tree.build();
+  impl_->tree.accelerate_distance_queries();
+  impl_->samples = samples(a, impl_->triangles, s.samples, s.seed);
+  impl_->diagonal = (a.V.colwise().maxCoeff() - a.V.colwise().minCoeff()).norm();
+}
+
+SurfaceReference::~SurfaceReference() = default;
+
+SurfaceDistance SurfaceReference::distance_to(const Mesh& b) const {
+  const Triangles tb = triangles(b);
+  Tree tree_b(tb.begin(), tb.end());
   tree_b.accelerate_distance_queries();
   SurfaceDistance out;
-  std::tie(out.a_to_b_mean, out.a_to_b_max) = one_way(samples(a, ta, s.samples, s.seed), tree_b);
-  std::tie(out.b_to_a_mean, out.b_to_a_max) = one_way(samples(b, tb, s.samples, s.seed + 1), tree_a);
+  std::tie(out.a_to_b_mean, out.a_to_b_max) = one_way(impl_->samples, tree_b);
+  std::tie(out.b_to_a_mean, out.b_to_a_max) = one_way(samples(b, tb, impl_->settings.samples, impl_->settings.seed + 1), impl_->tree);
   out.chamfer = 0.5 * (out.a_to_b_mean + out.b_to_a_mean);
   out.hausdorff = std::max(out.a_to_b_max, out.b_to_a_max);
-  out.diagonal = (a.V.colwise().maxCoeff() - a.V.colwise().minCoeff()).norm();
+  out.diagonal = impl_->diagonal;
   return out;
+}
+
+SurfaceDistance surface_distance(const Mesh& a, const Mesh& b, const SurfaceDistanceSettings& s) {
+  return SurfaceReference(a, s).distance_to(b);
 }
 
 }  // namespace atlas

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 
 #include "mesh/mesh.h"
 
@@ -22,6 +23,24 @@ struct SurfaceDistance {
   double chamfer = 0;    ///< symmetric Chamfer distance (a_to_b_mean + b_to_a_mean) / 2
   double hausdorff = 0;  ///< max(a_to_b_max, b_to_a_max), over the samples (a lower bound of the exact value)
   double diagonal = 0;   ///< bounding-box diagonal of A
+};
+
+/// Surface A prepared once (its triangles, search tree and samples) for distances to many B: the
+/// refinement loop measures its iterates against the input this way.
+class SurfaceReference {
+ public:
+  /// Prepares `a`; throws std::invalid_argument when it has no triangle of positive area.
+  explicit SurfaceReference(const Mesh& a, const SurfaceDistanceSettings& settings = {});
+  ~SurfaceReference();
+  SurfaceReference(const SurfaceReference&) = delete;
+  SurfaceReference& operator=(const SurfaceReference&) = delete;
+
+  /// surface_distance(a, b) for the prepared a: the same samples, the same result.
+  SurfaceDistance distance_to(const Mesh& b) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// The distances between the surfaces of `a` and `b` (#F by 3 triangles each; zero-area triangles

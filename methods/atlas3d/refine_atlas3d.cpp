@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -148,6 +149,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
   Eigen::MatrixX3d stand_gradient = Eigen::MatrixX3d::Zero(V.rows(), 3);  // the last L_stand's, weighted
   Eigen::MatrixX3d within_budget = V;  // the last iterate checked against the fidelity budget and within it
   int within_budget_iteration = 0;
+  std::unique_ptr<SurfaceReference> budget_reference;  // the input's surface, prepared once
   for (int it = 0; it < c.iterations; ++it) {
     IterationRecord rec;
     rec.iteration = it;
@@ -158,9 +160,12 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
       if (weight != 0) G += weight * l.gradient;
     };
     if (c.chamfer_budget > 0 && it % c.chamfer_budget_every == 0) {
-      SurfaceDistanceSettings sds;
-      sds.samples = c.chamfer_budget_samples;
-      const double d = timed(log, "budget", [&] { return surface_distance(upright, cur, sds).chamfer; }) / ref.diagonal;
+      if (!budget_reference) {
+        SurfaceDistanceSettings sds;
+        sds.samples = c.chamfer_budget_samples;
+        budget_reference = timed(log, "budget", [&] { return std::make_unique<SurfaceReference>(upright, sds); });
+      }
+      const double d = timed(log, "budget", [&] { return budget_reference->distance_to(cur).chamfer; }) / ref.diagonal;
       if (d > c.chamfer_budget) {
         V = within_budget;
         char why[200];

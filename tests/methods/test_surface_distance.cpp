@@ -38,3 +38,26 @@ TEST(SurfaceDistance, ALocalBumpMovesHausdorffMoreThanChamfer) {
 
 }  // namespace
 }  // namespace atlas
+
+namespace atlas {
+namespace {
+
+TEST(SurfaceDistance, APreparedReferenceGivesTheSameDistances) {
+  // The refinement measures every iterate against its input prepared once: same samples, same values.
+  const Mesh a = test::sphere(1.0, 3), b = test::sphere(1.05, 3), c = test::box(1, 1, 1, Eigen::Vector3d::Zero(), 4);
+  SurfaceDistanceSettings s;
+  s.samples = 3000;
+  const SurfaceReference ref(a, s);
+  for (const Mesh* other : {&b, &c}) {
+    const SurfaceDistance once = surface_distance(a, *other, s), prepared = ref.distance_to(*other);
+    EXPECT_EQ(prepared.chamfer, once.chamfer);
+    EXPECT_EQ(prepared.hausdorff, once.hausdorff);
+    EXPECT_EQ(prepared.a_to_b_mean, once.a_to_b_mean);
+    EXPECT_EQ(prepared.b_to_a_max, once.b_to_a_max);
+    EXPECT_EQ(prepared.diagonal, once.diagonal);
+    EXPECT_GT(prepared.chamfer, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace atlas
