@@ -52,6 +52,23 @@ LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const S
   const std::vector<Eigen::Index> low0 = argmin_ties(z, tol);
   const double h0 = c.z() - z.minCoeff();
 
+  // Only vertices near the bottom can be lowest under a tilt of at most max_tilt: against the
+  // lowest vertex m, vertex i sits at least cos(t) (z_i - z_m) - sin(t) |xy_i - xy_m| higher, so
+  // one with z_i - z_m > tan(max_tilt) |xy_i - xy_m| + 2 tol / cos(max_tilt) is never within tol
+  // of a minimum. The heights below are taken over the rest only (the same minima and ties).
+  // (Tilts near a right angle or beyond keep every vertex.)
+  const Eigen::Index m = low0.front();
+  const double t = std::abs(settings.max_tilt);
+  const bool filter = t < 1.4;
+  const double slope = filter ? std::tan(t) : 0.0, rise = filter ? 2 * tol / std::cos(t) : 0.0;
+  std::vector<Eigen::Index> bottom;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double across = std::hypot(V(i, 0) - V(m, 0), V(i, 1) - V(m, 1));
+    if (!filter || z[i] - z[m] <= slope * across * (1 + 1e-12) + rise) bottom.push_back(i);
+  }
+  Eigen::MatrixX3d B(static_cast<Eigen::Index>(bottom.size()), 3);
+  for (size_t r = 0; r < bottom.size(); ++r) B.row(static_cast<Eigen::Index>(r)) = V.row(bottom[r]);
+
   const int J = settings.azimuths, K = settings.tilts;
   const double weight = 1.0 / (double(J) * double(K));
   Eigen::Vector3d grad_c = Eigen::Vector3d::Zero();
@@ -62,7 +79,7 @@ LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const S
       const double theta = settings.max_tilt * k / K;
       // z after Y @ R_z(phi) @ R_y(theta) is Y . d, d = R_z(phi) R_y(theta) e_z.
       const Eigen::Vector3d d(std::cos(phi) * std::sin(theta), std::sin(phi) * std::sin(theta), std::cos(theta));
-      const Eigen::VectorXd p = V * d;
+      const Eigen::VectorXd p = B * d;
       const double h = d.dot(c) - p.minCoeff();
       const double gap = h0 - h;
       if (!(gap > 0)) continue;  // hinge inactive, or exactly at its kink: no gradient
@@ -71,7 +88,7 @@ LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const S
       // d(gap) = (e_z - d) . dc - dz_low0 + d . dx_low
       grad_c += weight * (Eigen::Vector3d::UnitZ() - d);
       const std::vector<Eigen::Index> low = argmin_ties(p, tol);
-      for (Eigen::Index i : low) out.gradient.row(i) += (weight / double(low.size())) * d.transpose();
+      for (Eigen::Index i : low) out.gradient.row(bottom[static_cast<size_t>(i)]) += (weight / double(low.size())) * d.transpose();
     }
   }
   if (active == 0) return out;
