@@ -35,7 +35,7 @@ struct RefineConfig {
   // eps_relative: coordinates whose gradient is well below that fraction of the largest move in
   // proportion to it rather than by a full step (AdamSettings; the README gives the measurements).
   double lr_fraction = 1e-3;
-  double beta1 = 0.9, beta2 = 0.99, eps = 1e-15, eps_relative = 1e-2;
+  double beta1 = 0.9, beta2 = 0.99, eps = 1e-15, eps_relative = 5e-3;
   /// Smooth steps (Nicolet et al. 2021, "Large steps in inverse rendering of geometry"): Adam acts
   /// on u = (I + smoothing K) V, K the combinatorial Laplacian of the edge graph (degree - adjacency),
   /// and V = (I + smoothing K)^-1 u, so a gradient on a few vertices moves a smooth patch around

@@ -72,7 +72,7 @@ TEST(Adam, EpsDampsOnlyCoordinatesWithSmallGradients) {
   relative.step(Y, 1e-3 * G);
   EXPECT_NEAR(Y(0, 0), X(0, 0), 1e-15);
   EXPECT_NEAR(Y(0, 1), X(0, 1), 1e-15);
-  EXPECT_EQ(refine_config_from_json(nlohmann::json::object(), "none").eps_relative, 1e-2);
+  EXPECT_EQ(refine_config_from_json(nlohmann::json::object(), "none").eps_relative, 5e-3);
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
@@ -92,7 +92,7 @@ TEST(RefineConfig, DefaultsAreThePapers) {
   EXPECT_EQ(c.beta1, 0.9);
   EXPECT_EQ(c.beta2, 0.99);
   EXPECT_EQ(c.eps, 1e-15);
-  EXPECT_EQ(c.eps_relative, 1e-2);  // ours, not the authors': see RefineConfig and the README
+  EXPECT_EQ(c.eps_relative, 5e-3);  // ours, not the authors': see RefineConfig and the README
   EXPECT_EQ(c.lr_fraction, 1e-3);
   EXPECT_EQ(c.stand_every, 10);
   EXPECT_EQ(c.T_min, 0.5);
@@ -202,7 +202,7 @@ TEST(Atlas3d, StandsAFallingBoxBetterAndKeepsTopologyAndUVs) {
   ASSERT_GT(stand0, 0.1);
   ASSERT_EQ(success0, 0.0);
   RefineConfig c;
-  c.iterations = 500;
+  c.iterations = 1000;
   c.chamfer_budget = 0;  // the budget has its own test; here the loop runs its course
   RefineLog log;
   Guidance none;
@@ -210,9 +210,10 @@ TEST(Atlas3d, StandsAFallingBoxBetterAndKeepsTopologyAndUVs) {
   const double stable1 = L_stable(out.V, out.F).value, stand1 = stand_loss(out, 2.0), success1 = success_at(out, 0.02);
   std::printf("[ refine   ] overhanging box: L_stable %.3e -> %.3e, L_stand(2 s) %.3e -> %.3e, success at 0.02 %.2f -> %.2f, %zu iterations (%s)\n",
               stable0, stable1, stand0, stand1, success0, success1, log.iterations.size(), log.stop_reason.c_str());
-  // It stands up from more of the perturbed starts than before (none). L_stable, whose gradient is
-  // small next to L_stand's and so damped by eps_relative, is not bound to fall: here it rises.
-  EXPECT_GE(success1, 0.5);
+  // Within the default 1000 iterations it stands up from the perturbed starts (before: none).
+  // L_stable, whose gradient is small next to L_stand's and so damped by eps_relative, is not
+  // bound to fall: here it rises a little.
+  EXPECT_GE(success1, 0.95);
   EXPECT_LT(stand1, 0.1 * stand0);
   EXPECT_EQ(out.V.rows(), m.V.rows());
   EXPECT_EQ(out.F, m.F);
