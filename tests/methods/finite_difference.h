@@ -2,8 +2,12 @@
 // gradient test of the methods.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
+#include <cstdio>
 #include <functional>
+#include <string>
 
 namespace atlas::test {
 
@@ -29,6 +33,16 @@ inline Eigen::MatrixX3d central_difference(const VertexLoss& loss, Eigen::Matrix
 /// Largest entry error of `g` against `fd`, relative to the largest finite-difference entry.
 inline double relative_error(const Eigen::MatrixX3d& g, const Eigen::MatrixX3d& fd) {
   return (g - fd).cwiseAbs().maxCoeff() / fd.cwiseAbs().maxCoeff();
+}
+
+/// relative_error of an analytic `gradient` against central_difference(loss, V, h), printed and
+/// recorded in the test's properties under `what`.
+inline double gradient_error(const char* what, const VertexLoss& loss, const Eigen::MatrixX3d& gradient,
+                             const Eigen::MatrixX3d& V, double h) {
+  const double error = relative_error(gradient, central_difference(loss, V, h));
+  std::printf("[ fd       ] %s: max relative gradient error %.3e\n", what, error);
+  ::testing::Test::RecordProperty(what, std::to_string(error));
+  return error;
 }
 
 }  // namespace atlas::test

@@ -15,8 +15,7 @@
 namespace atlas {
 namespace {
 
-using test::central_difference;
-using test::relative_error;
+using test::gradient_error;
 
 /// The input (a generic sphere) and a moved copy of it: every vertex displaced independently.
 struct Pair {
@@ -37,10 +36,8 @@ TEST(Fidelity, LaplacianGradientMatchesCentralDifferences) {
   const FidelityReference ref = fidelity_reference(p.input.V, p.input.F);
   const LossValue l = L_laplacian(p.moved, ref);
   ASSERT_GT(l.value, 0);
-  const Eigen::MatrixX3d fd =
-      central_difference([&](const Eigen::MatrixX3d& V) { return L_laplacian(V, ref).value; }, p.moved, 1e-6);
-  const double err = relative_error(l.gradient, fd);
-  std::printf("[ fd       ] L_laplacian: max relative gradient error %.3e\n", err);
+  const double err = gradient_error(
+      "L_laplacian", [&](const Eigen::MatrixX3d& V) { return L_laplacian(V, ref).value; }, l.gradient, p.moved, 1e-6);
   EXPECT_LT(err, 1e-6);
 }
 
@@ -50,10 +47,8 @@ TEST(Fidelity, ChamferGradientMatchesCentralDifferences) {
   const LossValue l = L_chamfer(p.moved, ref);
   ASSERT_GT(l.value, 0);
   // h far below the gap between nearest and second-nearest distances: assignments do not switch.
-  const Eigen::MatrixX3d fd =
-      central_difference([&](const Eigen::MatrixX3d& V) { return L_chamfer(V, ref).value; }, p.moved, 1e-7);
-  const double err = relative_error(l.gradient, fd);
-  std::printf("[ fd       ] L_chamfer: max relative gradient error %.3e\n", err);
+  const double err = gradient_error(
+      "L_chamfer", [&](const Eigen::MatrixX3d& V) { return L_chamfer(V, ref).value; }, l.gradient, p.moved, 1e-7);
   EXPECT_LT(err, 1e-5);
 }
 

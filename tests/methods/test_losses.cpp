@@ -23,13 +23,7 @@
 namespace atlas {
 namespace {
 
-using test::central_difference;
-using test::relative_error;
-
-void report(const char* what, double error) {
-  std::printf("[ fd       ] %s: max relative gradient error %.3e\n", what, error);
-  ::testing::Test::RecordProperty(what, std::to_string(error));
-}
+using test::gradient_error;
 
 /// The authors' _stability_loss read literally (Y @ R_z @ R_y, row vectors), with how close the
 /// evaluation is to a kink: the smallest |h0 - h_jk| and the smallest gap between the lowest and
@@ -138,12 +132,10 @@ TEST(LStable, GradientMatchesCentralDifferences) {
   ASSERT_GT(ref.active, 20);   // both hinge branches are exercised
   ASSERT_LT(ref.active, 180);
   const LossValue L = L_stable(m.V, m.F);
-  const Eigen::MatrixX3d fd =
-      central_difference([&](const Eigen::MatrixX3d& W) { return L_stable(W, m.F).value; }, m.V, h);
   // Every vertex is reached through the centre of mass.
   EXPECT_EQ((L.gradient.rowwise().norm().array() > 0).count(), m.V.rows());
-  const double error = relative_error(L.gradient, fd);
-  report("L_stable", error);
+  const double error =
+      gradient_error("L_stable", [&](const Eigen::MatrixX3d& W) { return L_stable(W, m.F).value; }, L.gradient, m.V, h);
   EXPECT_LT(error, 1e-4);
 }
 
@@ -195,10 +187,8 @@ TEST(LNormal, GradientMatchesCentralDifferences) {
     const int opposed = int(std::count_if(A.pairs.begin(), A.pairs.end(), [](const FacePair& p) { return p.opposed; }));
     EXPECT_EQ(opposed, int(A.pairs.size()) - (flip_one ? 3 : 0));
     const LossValue L = L_normal(m.V, A);
-    const Eigen::MatrixX3d fd =
-        central_difference([&](const Eigen::MatrixX3d& W) { return L_normal(W, A).value; }, m.V, 1e-6);
-    const double error = relative_error(L.gradient, fd);
-    report(flip_one ? "L_normal (one face flipped)" : "L_normal", error);
+    const double error = gradient_error(flip_one ? "L_normal (one face flipped)" : "L_normal",
+                                        [&](const Eigen::MatrixX3d& W) { return L_normal(W, A).value; }, L.gradient, m.V, 1e-6);
     EXPECT_LT(error, 1e-4);
   }
 }
@@ -300,10 +290,9 @@ TEST(LBLap, GradientMatchesCentralDifferencesForBothForms) {
     const BLapSettings settings{form};
     const LossValue L = L_b_lap(m.V, m.F, settings);
     ASSERT_GT(L.value, 0);
-    const Eigen::MatrixX3d fd =
-        central_difference([&](const Eigen::MatrixX3d& W) { return L_b_lap(W, m.F, settings).value; }, m.V, h);
-    const double error = relative_error(L.gradient, fd);
-    report(form == BLapForm::abs_z ? "L_b-lap |delta_z|" : "L_b-lap ||delta||", error);
+    const double error = gradient_error(form == BLapForm::abs_z ? "L_b-lap |delta_z|" : "L_b-lap ||delta||",
+                                        [&](const Eigen::MatrixX3d& W) { return L_b_lap(W, m.F, settings).value; },
+                                        L.gradient, m.V, h);
     EXPECT_LT(error, 1e-4);
   }
 }
