@@ -30,5 +30,6 @@ target_sources(atlas_methods PRIVATE
   atlas3d/l_fidelity.cpp
   atlas3d/refine_config.cpp
   atlas3d/refine_atlas3d.cpp
+  atlas3d/stand_check.cpp
   atlas3d/atlas3d_method.cpp
 )

@@ -24,7 +24,10 @@ struct IterationRecord {
   std::vector<TermValue> terms;  ///< in the loop's order; L_stand only on the iterations it ran
   bool stand_evaluated = false;  ///< L_stand was simulated (and applied) on this iteration
   double T = 0;                  ///< simulated time of this iteration's L_stand, s (0 when not evaluated)
-  double seconds = 0;            ///< wall time since the loop started, s
+  bool backtracked = false;      ///< this L_stand overshot: the loop went back to the best iterate at T
+  double lr = 0;                 ///< Adam's step size on this iteration, in mesh units
+  double seconds = 0;            ///< wall time since the refinement started, s
+  int attempt = 0;               ///< 0 for the first run of the loop, k for its k-th restart
 };
 
 /// The whole record of one refinement. The method fills it; `on_iteration`, when set, is called
@@ -36,11 +39,16 @@ struct RefineLog {
   std::string stop_reason;
   std::map<std::string, double> timings;  ///< seconds per stage (each loss, the optimiser)
   double seconds = 0;                     ///< wall time of the whole refinement
+  /// One entry per run of the loop when a method restarts it: {attempt, stop_reason, iterations,
+  /// seconds, check: {trd, success, passed}}, and which attempt was returned (`returned_attempt`).
+  nlohmann::json attempts = nlohmann::json::array();
+  int returned_attempt = 0;
   std::function<void(const IterationRecord&)> on_iteration;
 };
 
 /// The log as JSON: method, config, stop_reason, seconds, timings and an "iterations" array with
-/// {iteration, total, terms: {name: {raw, weighted}}, stand_evaluated, T, seconds} each.
+/// {iteration, total, terms: {name: {raw, weighted}}, stand_evaluated, backtracked, lr, T, seconds,
+/// attempt} each, the attempts and the returned attempt.
 nlohmann::json to_json(const RefineLog& log);
 
 }  // namespace atlas

@@ -60,6 +60,7 @@ void run_refine(const RefineArgs& a) {
   if (!a.quiet)
     log.on_iteration = [](const IterationRecord& r) {
       if (!r.stand_evaluated && r.iteration % 10 != 0) return;
+      if (r.attempt > 0) std::fprintf(stderr, "restart %d  ", r.attempt);
       std::fprintf(stderr, "iter %5d  total %11.4e ", r.iteration, r.total);
       for (const TermValue& t : r.terms) std::fprintf(stderr, " %s %.3e", t.name.c_str(), t.raw);
       if (r.stand_evaluated) std::fprintf(stderr, "  T %.1f s", r.T);

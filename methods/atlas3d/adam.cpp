@@ -21,4 +21,10 @@ void Adam::step(Eigen::MatrixX3d& X, const Eigen::MatrixX3d& G) {
   X.array() -= s_.lr * (m_.array() / c1) / ((v_.array() / c2).sqrt() + eps);
 }
 
+void Adam::restart() {
+  m_.setZero();
+  v_.setZero();
+  t_ = 0;
+}
+
 }  // namespace atlas

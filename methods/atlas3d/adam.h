@@ -30,6 +30,9 @@ class Adam {
   /// Changes the step size for the following updates (a schedule); the moments are kept.
   void set_lr(double lr) { s_.lr = lr; }
 
+  /// Forgets the moments and the step count: the next update is a first step again.
+  void restart();
+
   /// Updates taken so far.
   int steps() const { return t_; }
 

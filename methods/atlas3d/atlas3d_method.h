@@ -1,4 +1,5 @@
-// Atlas3D as a refinement method: the loop of refine_atlas3d behind the Method interface.
+// Atlas3D as a refinement method: the loop of refine_atlas3d behind the Method interface, restarted
+// under other settings when its result does not stand.
 #pragma once
 
 #include <memory>
@@ -21,7 +22,8 @@ class Atlas3dMethod : public Method {
   std::string name() const override { return "atlas3d"; }
   /// to_json(refine_config_from_json(config)): every value, readable back as a config file.
   nlohmann::json resolved_config(const MethodConfig& config) const override;
-  /// refine_atlas3d with the config read from `config`.
+  /// refine_atlas3d with the config read from `config`; a result that fails the config's stand
+  /// check is refined again from the input under each restart in turn (RefineConfig::restarts).
   Mesh refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const override;
 
  private:

@@ -54,6 +54,46 @@ Recording forward(const Mesh& placed, const MassProperties& mp, const StandSetti
   return r;
 }
 
+// The contact law's value f(vel, n, d) and its 3 x 7 Jacobian over (vel, n, d), from Jets. On a
+// plane the normal is the same everywhere, so only (vel, d) are seeded and the n columns are zero.
+struct LawJacobian {
+  Eigen::Vector3d f;
+  Eigen::Matrix<double, 3, 7> J;
+};
+
+LawJacobian law_jacobian(const ContactMaterial& mat, const Eigen::Vector3d& vel, const Eigen::Vector3d& n, double d,
+                         bool normal_varies) {
+  LawJacobian out;
+  out.J.setZero();
+  if (normal_varies) {
+    using J7 = ceres::Jet<double, 7>;
+    Eigen::Matrix<J7, 3, 1> velj, nj;
+    for (int i = 0; i < 3; ++i) {
+      velj[i] = J7(vel[i], i);
+      nj[i] = J7(n[i], 3 + i);
+    }
+    const Eigen::Matrix<J7, 3, 1> fj = contact_force<J7>(mat, velj, nj, J7(d, 6));
+    for (int i = 0; i < 3; ++i) {
+      out.f[i] = fj[i].a;
+      out.J.row(i) = fj[i].v.transpose();
+    }
+  } else {
+    using J4 = ceres::Jet<double, 4>;
+    Eigen::Matrix<J4, 3, 1> velj, nj;
+    for (int i = 0; i < 3; ++i) {
+      velj[i] = J4(vel[i], i);
+      nj[i] = J4(n[i]);
+    }
+    const Eigen::Matrix<J4, 3, 1> fj = contact_force<J4>(mat, velj, nj, J4(d, 3));
+    for (int i = 0; i < 3; ++i) {
+      out.f[i] = fj[i].a;
+      out.J.block<1, 3>(i, 0) = fj[i].v.head<3>().transpose();
+      out.J(i, 6) = fj[i].v[3];
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 LossValue L_stand(const Mesh& placed, const StandSettings& st) {
@@ -92,8 +132,8 @@ LossValue L_stand(const Mesh& placed, const StandSettings& st) {
   using J10 = ceres::Jet<double, 10>;
   using J19 = ceres::Jet<double, 19>;
   using J3 = ceres::Jet<double, 3>;
-  using J7 = ceres::Jet<double, 7>;
   using J4 = ceres::Jet<double, 4>;
+  const bool normal_varies = m.platform.kind != Platform::Kind::kPlane;
   Eigen::MatrixX3d g_points = Eigen::MatrixX3d::Zero(m.contact_points.cols(), 3);  // dL/dc per candidate
   double g_mass = 0;
   Eigen::Matrix3d g_inertia = Eigen::Matrix3d::Zero();
@@ -149,7 +189,7 @@ LossValue L_stand(const Mesh& placed, const StandSettings& st) {
     }
 
     // Contacts. The nonlinear pieces get their Jacobians from Jets: the geometry at the world point
-    // p = x + R c (3 variables: contact point, normal, depth) and the law f(vel, n, d) (7); the
+    // p = x + R c (3 variables: contact point, normal, depth) and the law f(vel, n, d) (7, or 4 on a plane); the
     // kinematics between them (r = point - x, vel = v + w x r, torque r x f) are linear or
     // bilinear and pulled back by hand.
     Eigen::Matrix3d g_R = Eigen::Matrix3d::Zero();
@@ -165,19 +205,13 @@ LossValue L_stand(const Mesh& placed, const StandSettings& st) {
       const Eigen::Vector3d n(geo.n[0].a, geo.n[1].a, geo.n[2].a);
       const Eigen::Vector3d r = pc - s.x_com;
       const Eigen::Vector3d vel = s.v + s.w.cross(r);
-      Eigen::Matrix<J7, 3, 1> velj, nj;
-      for (int i = 0; i < 3; ++i) {
-        velj[i] = J7(vel[i], i);
-        nj[i] = J7(n[i], 3 + i);
-      }
-      const Eigen::Matrix<J7, 3, 1> fj = contact_force<J7>(m.material, velj, nj, J7(geo.d.a, 6));
-      const Eigen::Vector3d f(fj[0].a, fj[1].a, fj[2].a);
+      const LawJacobian law = law_jacobian(m.material, vel, n, geo.d.a, normal_varies);
+      const Eigen::Vector3d& f = law.f;
       // torque = r x f
       const Eigen::Vector3d g_f = g_force + g_torque.cross(r);
       Eigen::Vector3d g_r = f.cross(g_torque);
       // f = law(vel, n, d)
-      Eigen::Matrix<double, 7, 1> g_law = Eigen::Matrix<double, 7, 1>::Zero();
-      for (int i = 0; i < 3; ++i) g_law += g_f[i] * fj[i].v;
+      const Eigen::Matrix<double, 7, 1> g_law = law.J.transpose() * g_f;
       const Eigen::Vector3d g_vel = g_law.head<3>();
       // vel = v + w x r
       g_state.segment<3>(7) += g_vel;

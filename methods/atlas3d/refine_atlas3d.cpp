@@ -150,6 +150,12 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
   Eigen::MatrixX3d within_budget = V;  // the last iterate checked against the fidelity budget and within it
   int within_budget_iteration = 0;
   std::unique_ptr<SurfaceReference> budget_reference;  // the input's surface, prepared once
+  // Backtracking: the iterate with the lowest L_stand at the current T, and the step-size factor.
+  struct BestAtT {
+    double T = -1, value = 0;
+    Eigen::MatrixX3d V, U, stand_gradient;
+  } best;
+  double lr_scale = 1;
   for (int it = 0; it < c.iterations; ++it) {
     IterationRecord rec;
     rec.iteration = it;
@@ -192,15 +198,49 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
       const LossValue s = timed(log, "stand", [&] { return stand_at(T); });
       rec.terms.push_back({"stand", s.value, c.weights.stand * s.value});
       rec.total += c.weights.stand * s.value;
-      stand_gradient = c.weights.stand * s.gradient;
-      if (!c.stand_reuse_gradient) G += stand_gradient;
       rec.stand_evaluated = true;
       rec.T = stand.T;
+      const bool same_T = std::abs(best.T - stand.T) < 1e-12;
       const bool at_max = T >= c.T_max - 1e-9;
+      // A rise counts only when it is also above the bar this T has to pass.
+      const double bar = at_max ? c.stop_stand_below : c.T_adapt_below;
+      if (c.stand_backtrack > 0 && same_T && s.value > std::max(c.stand_backtrack * best.value, bar)) {
+        // Overshot: back to the best iterate at this T, with a fresh Adam and a shorter step. The
+        // other terms are evaluated there on the next iteration.
+        rec.backtracked = true;
+        V = best.V;
+        if (smooth) U = best.U;
+        stand_gradient = best.stand_gradient;
+        adam.restart();
+        lr_scale *= c.stand_backtrack_lr;
+        passed = 0;
+        rec.lr = as.lr * lr_scale;
+        rec.seconds = since(start);
+        if (log != nullptr) {
+          log->iterations.push_back(rec);
+          if (log->on_iteration) log->on_iteration(rec);
+        }
+        continue;
+      }
+      stand_gradient = c.weights.stand * s.gradient;
+      if (c.stand_backtrack > 0 && (!same_T || s.value < best.value)) {
+        best.T = stand.T;
+        best.value = s.value;
+        best.V = V;
+        if (smooth) best.U = U;
+        best.stand_gradient = stand_gradient;
+      }
+      if (!c.stand_reuse_gradient) G += stand_gradient;
       passed = (at_max && s.value < c.stop_stand_below && stable.value == 0) ? passed + 1 : 0;
-      if (s.value < c.T_adapt_below && !at_max) T = std::min(T + c.T_step, c.T_max);
+      if (s.value < c.T_adapt_below && !at_max) {
+        T = std::min(T + c.T_step, c.T_max);
+        lr_scale = 1;  // a new T is a new problem: backtracking starts over
+      }
     }
     if (c.stand_reuse_gradient) G += stand_gradient;  // the last L_stand's, on every iteration
+    double lr = as.lr * lr_scale;
+    if (c.lr_decay != 1 && c.iterations > 1) lr *= std::pow(c.lr_decay, double(it) / double(c.iterations - 1));
+    rec.lr = lr;
     rec.seconds = since(start);
     if (log != nullptr) {
       log->iterations.push_back(rec);
@@ -215,8 +255,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     }
     if (!G.allFinite()) throw std::runtime_error(upright.source + ": non-finite gradient at iteration " + std::to_string(it));
     timed(log, "adam", [&] {
-      if (c.lr_decay != 1 && c.iterations > 1)
-        adam.set_lr(as.lr * std::pow(c.lr_decay, double(it) / double(c.iterations - 1)));
+      adam.set_lr(lr);
       if (smooth) {
         // dL/dU = M^-1 dL/dV (M symmetric); then V = M^-1 U.
         const Eigen::MatrixX3d GU = solver.solve(G);

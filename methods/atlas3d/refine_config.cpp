@@ -58,6 +58,8 @@ class ObjectReader {
     body(sub);
     sub.finish();
   }
+  /// Marks `key` as read by the caller itself.
+  void known(const std::string& key) { known_.push_back(key); }
   /// Rejects every key no reader asked for.
   void finish() const {
     for (const auto& [key, value] : j_.items()) {
@@ -115,6 +117,8 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
   top.object("stand", [&](ObjectReader& r) {
     r.integer("every", c.stand_every, 1, 1000000);
     r.boolean("reuse_gradient", c.stand_reuse_gradient);
+    r.number("backtrack", c.stand_backtrack, 0, kBig);
+    r.number("backtrack_lr", c.stand_backtrack_lr, 1e-6, 1);
     r.number("T_min", c.T_min, 1e-3, 100);
     r.number("T_max", c.T_max, 1e-3, 100);
     r.number("T_step", c.T_step, 0, 100);
@@ -149,8 +153,34 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     c.b_lap.form = form == "abs_z" ? BLapForm::abs_z : BLapForm::norm;
     r.number("bottom_fraction", c.b_lap.bottom_fraction, 0, 1);
   });
+  top.known("restarts");
+  if (j.contains("restarts")) {
+    const nlohmann::json& r = j.at("restarts");
+    if (!r.is_array()) top.fail_key("restarts", "must be an array of partial configs");
+    c.restarts.clear();
+    for (size_t k = 0; k < r.size(); ++k) {
+      if (!r[k].is_object() || r[k].contains("restarts") || r[k].contains("check"))
+        top.fail_key("restarts[" + std::to_string(k) + "]", "must be a partial config without \"restarts\" or \"check\"");
+      c.restarts.push_back(r[k]);
+    }
+  }
+  top.object("check", [&](ObjectReader& r) {
+    r.number("trd_below", c.check.trd_below, 0, kBig);
+    r.number("phi_max", c.check.phi_max, 0, 1.5);
+    r.integer("trials", c.check.trials, 1, 1000000);
+    r.number("success_at_least", c.check.success_at_least, 0, 1);
+  });
   top.finish();
+  // Each restart must read as a config over this one: its errors name the file and the restart.
+  for (size_t k = 0; k < c.restarts.size(); ++k) restart_config(c, k, source);
   return c;
+}
+
+RefineConfig restart_config(const RefineConfig& base, size_t k, const std::string& source) {
+  nlohmann::json merged = to_json(base);
+  merged.merge_patch(base.restarts.at(k));
+  merged["restarts"] = nlohmann::json::array();
+  return refine_config_from_json(merged, source + " restarts[" + std::to_string(k) + "]");
 }
 
 nlohmann::json to_json(const RefineConfig& c) {
@@ -162,13 +192,17 @@ nlohmann::json to_json(const RefineConfig& c) {
                    {"laplacian", w.laplacian}, {"chamfer", w.chamfer}, {"guidance", w.guidance}}},
       {"adam", {{"lr_fraction", c.lr_fraction}, {"beta1", c.beta1}, {"beta2", c.beta2}, {"eps", c.eps}, {"eps_relative", c.eps_relative},
                 {"smoothing", c.smoothing}, {"lr_decay", c.lr_decay}}},
-      {"stand", {{"every", c.stand_every}, {"reuse_gradient", c.stand_reuse_gradient}, {"T_min", c.T_min}, {"T_max", c.T_max}, {"T_step", c.T_step},
+      {"stand", {{"every", c.stand_every}, {"reuse_gradient", c.stand_reuse_gradient},
+                 {"backtrack", c.stand_backtrack}, {"backtrack_lr", c.stand_backtrack_lr}, {"T_min", c.T_min}, {"T_max", c.T_max}, {"T_step", c.T_step},
                  {"T_adapt_below", c.T_adapt_below}, {"dt", c.dt}, {"profile", c.profile}}},
       {"stop", {{"stand_below", c.stop_stand_below}, {"checks", c.stop_checks}, {"skip_if_standing", c.skip_if_standing},
                 {"skip_stand_below", c.skip_stand_below}, {"chamfer_budget", c.chamfer_budget},
                 {"chamfer_budget_every", c.chamfer_budget_every}, {"chamfer_budget_samples", c.chamfer_budget_samples}}},
       {"stable", {{"azimuths", c.stable.azimuths}, {"tilts", c.stable.tilts}, {"max_tilt", c.stable.max_tilt}}},
       {"b_lap", {{"form", c.b_lap.form == BLapForm::abs_z ? "abs_z" : "norm"}, {"bottom_fraction", c.b_lap.bottom_fraction}}},
+      {"restarts", c.restarts},
+      {"check", {{"trd_below", c.check.trd_below}, {"phi_max", c.check.phi_max}, {"trials", c.check.trials},
+                 {"success_at_least", c.check.success_at_least}}},
   };
 }
 

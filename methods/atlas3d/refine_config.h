@@ -3,9 +3,11 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "methods/atlas3d/l_b_lap.h"
 #include "methods/atlas3d/l_stable.h"
+#include "methods/atlas3d/stand_check.h"
 
 namespace atlas {
 
@@ -51,6 +53,12 @@ struct RefineConfig {
   double T_max = 2.0;             ///< s
   double T_step = 0.1;            ///< s, added after an L_stand below T_adapt_below while T < T_max
   double T_adapt_below = 1e-3;
+  /// Backtracking (ours): an L_stand above stand_backtrack times the lowest one seen at the same T
+  /// (and above the bar that T must pass: T_adapt_below, or stop_stand_below at T_max) means the
+  /// last steps overshot. The loop goes back to that lowest iterate, restarts Adam and multiplies
+  /// lr by stand_backtrack_lr, until T next grows (lr is then restored). 0: off (the authors' loop).
+  double stand_backtrack = 0;
+  double stand_backtrack_lr = 0.5;
   double dt = 1e-3;               ///< s
   std::string profile = "atlas3d";
   // Stop rule, checked on L_stand iterations.
@@ -67,7 +75,18 @@ struct RefineConfig {
   int chamfer_budget_samples = 4000;
   StableSettings stable;
   BLapSettings b_lap;
+  /// Restarts (ours): a result that fails `check` is refined again from the input under the next
+  /// of `restarts`, each a partial config over this one (it may not hold "restarts" itself). The
+  /// first attempt that passes is returned; when none does, the one that stands best (success,
+  /// then TRD). The default second attempt backtracks on L_stand and weighs L_stable 5e5.
+  std::vector<nlohmann::json> restarts = {
+      nlohmann::json{{"stand", {{"backtrack", 10.0}}}, {"weights", {{"stable", 5e5}}}}};
+  StandCheckSettings check;
 };
+
+/// The config of restart `k` (0-based) of `base`: base with restarts[k] over it and no restarts of
+/// its own. Throws std::invalid_argument naming `source` and the restart for a bad key or value.
+RefineConfig restart_config(const RefineConfig& base, size_t k, const std::string& source = "config");
 
 /// The config in `j` over the defaults. Throws std::invalid_argument naming `source` (the file)
 /// and the key for an unknown key, a value of the wrong type or out of range.

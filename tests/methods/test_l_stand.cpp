@@ -65,6 +65,20 @@ TEST_P(StandGradient, MatchesCentralDifferences) {
 INSTANTIATE_TEST_SUITE_P(TippingBox, StandGradient,
                          ::testing::Combine(::testing::Values(0.05, 0.5, 2.0), ::testing::Values("atlas3d", "exact")));
 
+// On a sphere the normal turns with the contact point, so the law's Jacobian has its normal
+// columns too (on planes they are zero and not seeded).
+TEST(StandGradient, MatchesCentralDifferencesOnASphere) {
+  StandSettings st;
+  st.platform = sphere_platform(20.0);
+  const Mesh box = tipping_box(0.0005);
+  st.held_mass_inertia = profile_mass_properties(box, st.profile);
+  for (const double T : {0.05, 0.5}) {
+    st.T = T;
+    EXPECT_GT(L_stand(box, st).value, 0.0);
+    EXPECT_LT(relative_fd_error(box, st, 1e-6), 1e-4) << "T = " << T << " s on a sphere of radius 20 m";
+  }
+}
+
 TEST(StandGradient, ZeroForABoxThatStands) {
   // Resting flat, nothing turns: L = 0 and the gradient vanishes.
   Mesh box = test::box(0.4, 0.4, 0.4);

@@ -141,6 +141,37 @@ TEST(RefineConfig, UnknownKeysAndBadValuesNameTheFileAndKey) {
   EXPECT_THROW(load_method_config("/nonexistent/config.json"), std::invalid_argument);
 }
 
+TEST(RefineConfig, RestartsAreConfigsOverTheBase) {
+  const RefineConfig c = refine_config_from_json(
+      nlohmann::json::parse(R"({"iterations": 50, "weights": {"normal": 7},
+                                "restarts": [{"weights": {"stable": 3e5}}, {"iterations": 9, "stand": {"backtrack": 4}}],
+                                "check": {"trials": 5}})"),
+      "f");
+  ASSERT_EQ(c.restarts.size(), 2u);
+  EXPECT_EQ(c.check.trials, 5);
+  const RefineConfig r0 = restart_config(c, 0), r1 = restart_config(c, 1);
+  EXPECT_EQ(r0.weights.stable, 3e5);
+  EXPECT_EQ(r0.weights.normal, 7);  // the base's, not the default
+  EXPECT_EQ(r0.iterations, 50);
+  EXPECT_EQ(r1.iterations, 9);
+  EXPECT_EQ(r1.stand_backtrack, 4);
+  EXPECT_EQ(r1.weights.stable, c.weights.stable);
+  EXPECT_TRUE(r0.restarts.empty());
+  EXPECT_EQ(to_json(refine_config_from_json(to_json(c), "round trip")), to_json(c));
+  // "restarts": [] turns them off.
+  EXPECT_TRUE(refine_config_from_json(nlohmann::json::parse(R"({"restarts": []})"), "f").restarts.empty());
+  // A bad key inside a restart names the file and the restart.
+  try {
+    refine_config_from_json(nlohmann::json::parse(R"({"restarts": [{}, {"stand": {"backtrak": 1}}]})"), "cfg.json");
+    FAIL() << "bad restart accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cfg.json restarts[1]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("stand.backtrak"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(refine_config_from_json(nlohmann::json::parse(R"({"restarts": {"iterations": 3}})"), "f"), std::invalid_argument);
+  EXPECT_THROW(refine_config_from_json(nlohmann::json::parse(R"({"restarts": [{"restarts": []}]})"), "f"), std::invalid_argument);
+}
+
 TEST(Methods, RegistryKnowsBaselineAndAtlas3d) {
   EXPECT_EQ(make_method("baseline")->name(), "baseline");
   EXPECT_EQ(make_method("atlas3d")->name(), "atlas3d");
@@ -232,6 +263,65 @@ TEST(Atlas3d, AStandingBoxIsReturnedUnchanged) {
   EXPECT_TRUE(log.iterations.empty());
   EXPECT_NE(log.stop_reason.find("already stands"), std::string::npos) << log.stop_reason;
   EXPECT_EQ(log.config["weights"]["stable"], 1e5);
+  EXPECT_EQ(log.attempts.size(), 1u);  // no restart for what already stands
+}
+
+TEST(Atlas3d, BacktrackingReturnsToTheBestIterateAtT) {
+  const Mesh m = overhanging_box();
+  RefineConfig c;
+  c.iterations = 400;
+  c.chamfer_budget = 0;
+  c.lr_fraction = 1e-2;  // ten times the default step: L_stand overshoots
+  c.stand_backtrack = 2;
+  RefineLog log;
+  Guidance none;
+  refine_atlas3d(m, c, none, &log);
+  auto raw = [](const IterationRecord& r, const std::string& name) {
+    for (const TermValue& t : r.terms)
+      if (t.name == name) return t.raw;
+    return -1.0;
+  };
+  int backtracks = 0;
+  for (size_t k = 1; k + 1 < log.iterations.size(); ++k) {
+    const IterationRecord& r = log.iterations[k];
+    if (!r.backtracked) continue;
+    ++backtracks;
+    // The best iterate at this T: the lowest L_stand of the earlier, accepted checks at the same T.
+    size_t b = k;
+    for (size_t j = 0; j < k; ++j) {
+      const IterationRecord& q = log.iterations[j];
+      if (q.stand_evaluated && !q.backtracked && q.T == r.T && (b == k || raw(q, "stand") < raw(log.iterations[b], "stand"))) b = j;
+    }
+    ASSERT_LT(b, k);
+    EXPECT_GT(raw(r, "stand"), c.stand_backtrack * raw(log.iterations[b], "stand"));
+    // The next iteration starts from that iterate's vertices: its other losses are bitwise the same.
+    EXPECT_EQ(raw(log.iterations[k + 1], "stable"), raw(log.iterations[b], "stable")) << "iteration " << k;
+    EXPECT_EQ(raw(log.iterations[k + 1], "normal"), raw(log.iterations[b], "normal")) << "iteration " << k;
+    EXPECT_EQ(log.iterations[k + 1].lr, c.stand_backtrack_lr * log.iterations[k - 1].lr) << "iteration " << k;
+  }
+  std::printf("[ refine   ] overhanging box, lr 1e-2: %d backtracks in %zu iterations (%s)\n", backtracks,
+              log.iterations.size(), log.stop_reason.c_str());
+  EXPECT_GE(backtracks, 1);
+}
+
+TEST(Atlas3d, AResultThatFailsTheCheckIsRefinedAgain) {
+  const Mesh m = overhanging_box();
+  MethodConfig mc;
+  mc.values = nlohmann::json::parse(R"({"iterations": 5, "stop": {"chamfer_budget": 0},
+                                        "restarts": [{"iterations": 1000}], "check": {"trials": 10, "trd_below": 0.1}})");
+  // (The box settles onto its base with TRD about 0.025 whatever the attempt: the check here is on success.)
+  RefineLog log;
+  const Mesh out = make_method("atlas3d")->refine(m, mc, &log);
+  ASSERT_EQ(log.attempts.size(), 2u) << log.attempts.dump();
+  EXPECT_FALSE(log.attempts[0]["check"]["passed"].get<bool>());  // 5 iterations do not make it stand
+  EXPECT_TRUE(log.attempts[1]["check"]["passed"].get<bool>()) << log.attempts.dump();
+  EXPECT_EQ(log.returned_attempt, 1);
+  EXPECT_EQ(log.iterations.front().attempt, 0);
+  EXPECT_EQ(log.iterations.back().attempt, 1);
+  EXPECT_EQ(log.iterations.size(), 5 + log.attempts[1]["iterations"].get<size_t>());
+  EXPECT_GE(success_at(out, 0.02), 0.95);  // under other tilts than the check's
+  EXPECT_EQ(out.F, m.F);
+  EXPECT_EQ(out.UV, m.UV);
 }
 
 TEST(Atlas3d, AMeshThatOnlySettlesIsRefinedNotSkipped) {

@@ -1,0 +1,27 @@
+#include "methods/atlas3d/stand_check.h"
+
+#include "mesh/mass_properties.h"
+#include "mesh/place_upright.h"
+#include "metrics/perturbation_success.h"
+#include "metrics/trd.h"
+#include "sim/build_sim_model.h"
+#include "sim/simulate_body.h"
+
+namespace atlas {
+
+StandCheck check_standing(const Mesh& upright, const PhysicsProfile& profile, const StandCheckSettings& settings) {
+  Mesh m = upright;
+  place_upright(m, profile_mass_properties(m, profile).com);
+  const MassProperties mp = profile_mass_properties(m, profile);
+  StandCheck out;
+  out.trd = trd(simulate_body(m, mp, profile, ground_plane(), ContactSet::kAuto, SimSettings{}).trajectory);
+  const PerturbationBody body(m, mp, profile);
+  PerturbationSettings ps;
+  ps.phi_max = {settings.phi_max};
+  ps.trials = settings.trials;
+  out.success = perturbation_sweep(body, settings.tilt_key, ps).success_rate[0];
+  out.passed = out.trd < settings.trd_below && out.success >= settings.success_at_least;
+  return out;
+}
+
+}  // namespace atlas
