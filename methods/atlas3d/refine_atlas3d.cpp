@@ -8,7 +8,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
+#include <map>
 #include <memory>
+#include <string>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -28,12 +31,14 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-/// Runs `f`, adding its wall time to timings[name] when there is a log.
+using Timings = std::map<std::string, double>;
+
+/// Runs `f`, adding its wall time to (*times)[name] when `times` is set.
 template <typename F>
-auto timed(RefineLog* log, const char* name, F&& f) {
+auto timed(Timings* times, const char* name, F&& f) {
   const auto t0 = Clock::now();
   auto r = f();
-  if (log != nullptr) log->timings[name] += since(t0);
+  if (times != nullptr) (*times)[name] += since(t0);
   return r;
 }
 
@@ -58,13 +63,14 @@ Eigen::SparseMatrix<double> smoothing_operator(const Eigen::MatrixX3i& F, Eigen:
 
 Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidance, RefineLog* log) {
   const auto start = Clock::now();
+  Timings* times = log != nullptr ? &log->timings : nullptr;
   if (upright.V.rows() == 0 || upright.F.rows() == 0)
     throw std::invalid_argument(upright.source + ": nothing to refine (no vertices or faces)");
   Mesh cur = upright;
   const Eigen::MatrixX3i& F = cur.F;
   Eigen::MatrixX3d& V = cur.V;
-  const FidelityReference ref = timed(log, "setup", [&] { return fidelity_reference(upright.V, F); });
-  const FaceAdjacency adjacency = timed(log, "setup", [&] { return face_adjacency(F); });
+  const FidelityReference ref = timed(times, "setup", [&] { return fidelity_reference(upright.V, F); });
+  const FaceAdjacency adjacency = timed(times, "setup", [&] { return face_adjacency(F); });
 
   StandSettings stand;
   stand.dt = c.dt;
@@ -88,7 +94,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
   // L_stand(T_max) of the input: the skip test, and the bar the result must beat (not_worse).
   double stand_input = -1;
   if (c.skip_if_standing) {
-    const LossValue s = timed(log, "stand", [&] { return stand_at(c.T_max); });
+    const LossValue s = timed(times, "stand", [&] { return stand_at(c.T_max); });
     stand_input = s.value;
     // A mesh that settles onto another foot barely turns but is not standable as placed (cow):
     // it is refined, not skipped. The support band is evaluate's, 0.5 % of the height.
@@ -96,7 +102,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     const bool standable =
         static_stability(V, profile_mass_properties(upright, stand.profile).com, 0.005 * height).standable;
     if (s.value < c.skip_stand_below && standable) {
-      const LossValue st = timed(log, "stable", [&] { return L_stable(V, F, c.stable); });
+      const LossValue st = timed(times, "stable", [&] { return L_stable(V, F, c.stable); });
       char why[200];
       std::snprintf(why, sizeof why, "already stands: L_stand(T_max = %g s) = %.3g < %g, statically standable (L_stable = %.3g); returned unchanged",
                     c.T_max, s.value, c.skip_stand_below, st.value);
@@ -108,8 +114,8 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
   // A loop that ends without standing returns the input when its result turns further after
   // T_max than the input did (a refinement must not make a mesh fall more).
   auto not_worse = [&](const std::string& reason) -> Mesh {
-    if (stand_input < 0) stand_input = timed(log, "stand", [&] { return stand_of(upright.V, c.T_max).value; });
-    const double stand_result = timed(log, "stand", [&] { return stand_at(c.T_max).value; });
+    if (stand_input < 0) stand_input = timed(times, "stand", [&] { return stand_of(upright.V, c.T_max).value; });
+    const double stand_result = timed(times, "stand", [&] { return stand_at(c.T_max).value; });
     // A copy moved sideways simulates the same up to rounding: only a real rise counts.
     if (stand_result > stand_input * (1 + 1e-9) + 1e-12) {
       char why[160];
@@ -134,7 +140,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
   Eigen::MatrixX3d U;
   if (smooth) {
-    timed(log, "setup", [&] {
+    timed(times, "setup", [&] {
       const Eigen::SparseMatrix<double> M = smoothing_operator(F, V.rows(), c.smoothing);
       solver.compute(M);
       if (solver.info() != Eigen::Success) throw std::runtime_error(upright.source + ": smoothing operator did not factor");
@@ -165,37 +171,55 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
       rec.total += weight * l.value;
       if (weight != 0) G += weight * l.gradient;
     };
-    if (c.chamfer_budget > 0 && it % c.chamfer_budget_every == 0) {
-      if (!budget_reference) {
-        SurfaceDistanceSettings sds;
-        sds.samples = c.chamfer_budget_samples;
-        budget_reference = timed(log, "budget", [&] { return std::make_unique<SurfaceReference>(upright, sds); });
-      }
-      const double d = timed(log, "budget", [&] { return budget_reference->distance_to(cur).chamfer; }) / ref.diagonal;
-      if (d > c.chamfer_budget) {
+    const bool budget_due = c.chamfer_budget > 0 && it % c.chamfer_budget_every == 0;
+    const bool stand_due = it % c.stand_every == 0;
+    if (budget_due && !budget_reference) {
+      SurfaceDistanceSettings sds;
+      sds.samples = c.chamfer_budget_samples;
+      budget_reference = timed(times, "budget", [&] { return std::make_unique<SurfaceReference>(upright, sds); });
+    }
+    // The iteration's terms in two halves at the same time: the budget's measure and L_stable on
+    // a second thread, the rest here. Each is a function of V alone and they are summed below in
+    // a fixed order, so the result is the same as one after the other.
+    Timings times_a;
+    double budget_d = 0;
+    auto half_a = std::async(std::launch::async, [&] {
+      if (budget_due) budget_d = timed(&times_a, "budget", [&] { return budget_reference->distance_to(cur).chamfer; }) / ref.diagonal;
+      return timed(&times_a, "stable", [&] { return L_stable(V, F, c.stable); });
+    });
+    const LossValue normal = timed(times, "normal", [&] { return L_normal(V, adjacency); });
+    const LossValue b_lap = timed(times, "b_lap", [&] { return L_b_lap(V, F, c.b_lap); });
+    const LossValue laplacian = timed(times, "laplacian", [&] { return L_laplacian(V, ref); });
+    if (it % c.chamfer_pairs_every == 0) {
+      pairs = timed(times, "chamfer_pairs", [&] { return chamfer_pairs(V, ref); });
+    }
+    const LossValue chamfer = timed(times, "chamfer", [&] { return L_chamfer(V, ref, pairs); });
+    LossValue guided;
+    if (c.weights.guidance != 0) guided = timed(times, "guidance", [&] { return guidance.guidance(cur, it); });
+    LossValue s;
+    if (stand_due) s = timed(times, "stand", [&] { return stand_at(T); });
+    const LossValue stable = half_a.get();
+    if (times != nullptr)
+      for (const auto& [stage, t] : times_a) (*times)[stage] += t;
+    if (budget_due) {
+      if (budget_d > c.chamfer_budget) {
         V = within_budget;
         char why[200];
         std::snprintf(why, sizeof why,
                       "fidelity budget: Chamfer %.4g of the diagonal > %g at iteration %d; returned iteration %d's vertices",
-                      d, c.chamfer_budget, it, within_budget_iteration);
+                      budget_d, c.chamfer_budget, it, within_budget_iteration);
         return not_worse(why);
       }
       within_budget = V;
       within_budget_iteration = it;
     }
-    const LossValue stable = timed(log, "stable", [&] { return L_stable(V, F, c.stable); });
     add("stable", c.weights.stable, stable);
-    add("normal", c.weights.normal, timed(log, "normal", [&] { return L_normal(V, adjacency); }));
-    add("b_lap", c.weights.b_lap, timed(log, "b_lap", [&] { return L_b_lap(V, F, c.b_lap); }));
-    add("laplacian", c.weights.laplacian, timed(log, "laplacian", [&] { return L_laplacian(V, ref); }));
-    if (it % c.chamfer_pairs_every == 0) {
-      pairs = timed(log, "chamfer_pairs", [&] { return chamfer_pairs(V, ref); });
-    }
-    add("chamfer", c.weights.chamfer, timed(log, "chamfer", [&] { return L_chamfer(V, ref, pairs); }));
-    if (c.weights.guidance != 0)
-      add("guidance", c.weights.guidance, timed(log, "guidance", [&] { return guidance.guidance(cur, it); }));
-    if (it % c.stand_every == 0) {
-      const LossValue s = timed(log, "stand", [&] { return stand_at(T); });
+    add("normal", c.weights.normal, normal);
+    add("b_lap", c.weights.b_lap, b_lap);
+    add("laplacian", c.weights.laplacian, laplacian);
+    add("chamfer", c.weights.chamfer, chamfer);
+    if (c.weights.guidance != 0) add("guidance", c.weights.guidance, guided);
+    if (stand_due) {
       rec.terms.push_back({"stand", s.value, c.weights.stand * s.value});
       rec.total += c.weights.stand * s.value;
       rec.stand_evaluated = true;
@@ -254,7 +278,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
       return cur;
     }
     if (!G.allFinite()) throw std::runtime_error(upright.source + ": non-finite gradient at iteration " + std::to_string(it));
-    timed(log, "adam", [&] {
+    timed(times, "adam", [&] {
       adam.set_lr(lr);
       if (smooth) {
         // dL/dU = M^-1 dL/dV (M symmetric); then V = M^-1 U.
