@@ -266,6 +266,21 @@ TEST(Atlas3d, AStandingBoxIsReturnedUnchanged) {
   EXPECT_EQ(log.attempts.size(), 1u);  // no restart for what already stands
 }
 
+TEST(Atlas3d, TwoRunsGiveBitwiseTheSameMesh) {
+  // The loop evaluates its terms on two threads; the sums are taken in a fixed order.
+  const Mesh m = overhanging_box();
+  RefineConfig c;
+  c.iterations = 80;
+  c.chamfer_budget = 0.5;
+  Guidance none;
+  RefineLog a, b;
+  const Mesh first = refine_atlas3d(m, c, none, &a), second = refine_atlas3d(m, c, none, &b);
+  EXPECT_GT((first.V - m.V).cwiseAbs().maxCoeff(), 0);
+  EXPECT_EQ(first.V, second.V);
+  ASSERT_EQ(a.iterations.size(), b.iterations.size());
+  for (size_t k = 0; k < a.iterations.size(); ++k) EXPECT_EQ(a.iterations[k].total, b.iterations[k].total) << k;
+}
+
 TEST(Atlas3d, BacktrackingReturnsToTheBestIterateAtT) {
   const Mesh m = overhanging_box();
   RefineConfig c;
