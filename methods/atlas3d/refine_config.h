@@ -78,9 +78,10 @@ struct RefineConfig {
   /// Restarts (ours): a result that fails `check` is refined again from the input under the next
   /// of `restarts`, each a partial config over this one (it may not hold "restarts" itself). The
   /// first attempt that passes is returned; when none does, the one that stands best (success,
-  /// then TRD). The default second attempt backtracks on L_stand and weighs L_stable 5e5.
+  /// then TRD). The default second attempt backtracks on L_stand, weighs L_stable 5e5 and may take
+  /// 2000 iterations.
   std::vector<nlohmann::json> restarts = {
-      nlohmann::json{{"stand", {{"backtrack", 10.0}}}, {"weights", {{"stable", 5e5}}}}};
+      nlohmann::json{{"iterations", 2000}, {"stand", {{"backtrack", 10.0}}}, {"weights", {{"stable", 5e5}}}}};
   StandCheckSettings check;
 };
 

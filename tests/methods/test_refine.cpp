@@ -101,6 +101,13 @@ TEST(RefineConfig, DefaultsAreThePapers) {
   EXPECT_EQ(c.T_adapt_below, 1e-3);
   EXPECT_EQ(c.stable.azimuths, 20);
   EXPECT_TRUE(c.b_lap.form == BLapForm::abs_z);
+  ASSERT_EQ(c.restarts.size(), 1u);  // ours: one restart when the result fails the check
+  EXPECT_EQ(restart_config(c, 0).iterations, 2000);
+  EXPECT_EQ(restart_config(c, 0).stand_backtrack, 10);
+  EXPECT_EQ(restart_config(c, 0).weights.stable, 5e5);
+  EXPECT_EQ(c.check.trd_below, 0.02);
+  EXPECT_EQ(c.check.phi_max, 0.02);
+  EXPECT_EQ(c.check.success_at_least, 0.95);
 }
 
 TEST(RefineConfig, OverridesFromAFileAndRoundTrips) {
