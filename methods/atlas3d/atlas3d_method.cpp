@@ -16,6 +16,7 @@ nlohmann::json Atlas3dMethod::resolved_config(const MethodConfig& config) const 
 
 Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const {
   const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const RefineConfig base = refine_config_from_json(config.values, config.source);
   if (log != nullptr) {
     log->method = name();
@@ -26,7 +27,7 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
   StandCheck best_check;
   for (size_t k = 0; k <= base.restarts.size(); ++k) {
     const RefineConfig c = k == 0 ? base : restart_config(base, k - 1, config.source);
-    const double offset = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double offset = elapsed();
     RefineLog attempt;
     if (log != nullptr && log->on_iteration)
       attempt.on_iteration = [&](const IterationRecord& r) {
@@ -65,7 +66,7 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
     if (check.passed) break;
   }
   if (log != nullptr) {
-    log->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    log->seconds = elapsed();
     if (log->attempts.size() > 1) {
       char why[160];
       std::snprintf(why, sizeof why, " (attempt %d of %zu; check: TRD %.4f, success %.2f at %g rad)", log->returned_attempt,

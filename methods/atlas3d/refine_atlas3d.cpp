@@ -162,6 +162,14 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     Eigen::MatrixX3d V, U, stand_gradient;
   } best;
   double lr_scale = 1;
+  // Stamps an iteration's record with the time and hands it to the log and its progress callback.
+  auto emit = [&](IterationRecord& rec) {
+    rec.seconds = since(start);
+    if (log != nullptr) {
+      log->iterations.push_back(rec);
+      if (log->on_iteration) log->on_iteration(rec);
+    }
+  };
   for (int it = 0; it < c.iterations; ++it) {
     IterationRecord rec;
     rec.iteration = it;
@@ -239,11 +247,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
         lr_scale *= c.stand_backtrack_lr;
         passed = 0;
         rec.lr = as.lr * lr_scale;
-        rec.seconds = since(start);
-        if (log != nullptr) {
-          log->iterations.push_back(rec);
-          if (log->on_iteration) log->on_iteration(rec);
-        }
+        emit(rec);
         continue;
       }
       stand_gradient = c.weights.stand * s.gradient;
@@ -265,11 +269,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     double lr = as.lr * lr_scale;
     if (c.lr_decay != 1 && c.iterations > 1) lr *= std::pow(c.lr_decay, double(it) / double(c.iterations - 1));
     rec.lr = lr;
-    rec.seconds = since(start);
-    if (log != nullptr) {
-      log->iterations.push_back(rec);
-      if (log->on_iteration) log->on_iteration(rec);
-    }
+    emit(rec);
     if (passed >= c.stop_checks) {
       char why[160];
       std::snprintf(why, sizeof why, "stands: L_stand(T_max) < %g and L_stable = 0 on %d check(s), iteration %d",

@@ -29,7 +29,8 @@ class MeshExport : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(MeshExport, RoundTripKeepsVerticesFacesAndUVs) {
   const Mesh m = textured();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "atlas_mesh_export";
+  // One folder per format: ctest runs the formats as parallel processes, and each empties its own.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / (std::string("atlas_mesh_export") + GetParam());
   std::filesystem::remove_all(dir);
   const std::string path = (dir / (std::string("m") + GetParam())).string();
   save_mesh(m, path);
