@@ -17,22 +17,44 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Qhull REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(yaml-cpp REQUIRED)
 
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE ATLAS_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ATLAS_GIT_COMMIT)
-  set(ATLAS_GIT_COMMIT "unknown")
-endif()
-configure_file(harness/cli/version.h.in ${CMAKE_BINARY_DIR}/generated/cli/version.h @ONLY)
+# The version header, rewritten at every build when the commit changes (cmake/write_version.cmake).
+set(ATLAS_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/run/version.h)
+add_custom_target(atlas_version_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${ATLAS_VERSION_HEADER}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${ATLAS_VERSION_HEADER}
+  COMMENT "version header")
 
-# The engine: mesh stages, simulator, metrics, run bookkeeping and report writers.
-add_library(atlas_core
+# The floors, each a library that links only the floors below it, so the linker keeps the layering:
+#   atlas_io, atlas_parallel  <-  atlas_mesh  <-  atlas_sim  <-  atlas_metrics  <-  atlas_methods
+#   <-  atlas_run  <-  atlas-bench (cli);  atlas_reports reads only result documents (JSON).
+function(atlas_floor name)
+  add_library(${name} ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/harness ${CMAKE_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+endfunction()
+
+# Files: written whole (temporary name, then rename), and content hashes.
+atlas_floor(atlas_io harness/io/write_atomic.cpp harness/io/sha256.cpp)
+target_link_libraries(atlas_io PRIVATE OpenSSL::Crypto)
+
+# The process's one scheduler.
+atlas_floor(atlas_parallel harness/parallel/task_pool.cpp)
+target_link_libraries(atlas_parallel PUBLIC Threads::Threads)
+
+# Meshes: load, orient, validate, mass properties, hulls, placement, writers.
+atlas_floor(atlas_mesh
   harness/mesh/load_mesh.cpp
   harness/mesh/load_obj.cpp
+  harness/mesh/load_upright.cpp
   harness/mesh/edge_graph.cpp
   harness/mesh/up_axis.cpp
   harness/mesh/validate_mesh.cpp
   harness/mesh/mass_properties.cpp
+  harness/mesh/convention_mass_properties.cpp
   harness/mesh/convex_hull.cpp
   harness/mesh/point_clusters.cpp
   harness/mesh/place_upright.cpp
@@ -40,30 +62,43 @@ add_library(atlas_core
   harness/mesh/save_ply.cpp
   harness/mesh/save_glb.cpp
   harness/mesh/save_mesh.cpp
+)
+target_link_libraries(atlas_mesh PUBLIC atlas_io Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE assimp::assimp
+                                        Qhull::qhull_r)
+
+# The simulator: profiles, models, contacts, the one stepping loop, platforms.
+atlas_floor(atlas_sim
   harness/sim/physics_profile.cpp
   harness/sim/build_sim_model.cpp
   harness/sim/simulate.cpp
   harness/sim/simulate_body.cpp
   harness/sim/platform.cpp
   harness/sim/place_on_platform.cpp
-  harness/run/write_atomic.cpp
-  harness/run/manifest.cpp
-  harness/run/load_upright.cpp
-  harness/run/evaluate_mesh.cpp
+)
+target_link_libraries(atlas_sim PUBLIC atlas_mesh)
+
+# Metrics: each a function of (mesh, physics profile, settings), and the metric registry.
+atlas_floor(atlas_metrics
   metrics/trd.cpp
   metrics/tilt.cpp
   metrics/static_stability.cpp
   metrics/dso_protocol.cpp
   metrics/perturbation_success.cpp
   metrics/surface_distance.cpp
-  reports/evaluate_table.cpp
+  metrics/metric_params.cpp
+  metrics/standard_metrics.cpp
+  metrics/make_metric.cpp
 )
-target_include_directories(atlas_core PUBLIC ${CMAKE_SOURCE_DIR}/harness ${CMAKE_SOURCE_DIR}
-                                      ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(atlas_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json assimp::assimp
-                                        Qhull::qhull_r Threads::Threads)
-target_compile_options(atlas_core PRIVATE -Wall -Wextra)
+target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_parallel)
+
 add_subdirectory(methods)
+
+# Report writers: they read result documents only, and link nothing of the engine.
+atlas_floor(atlas_reports reports/evaluate_table.cpp)
+target_link_libraries(atlas_reports PUBLIC nlohmann_json::nlohmann_json)
+
+# The benchmark run: work items, suites, the results store, provenance, sharding.
+add_subdirectory(harness/run)
 
 add_executable(atlas-bench
   harness/cli/main.cpp
@@ -71,8 +106,11 @@ add_executable(atlas-bench
   harness/cli/place_command.cpp
   harness/cli/replay_command.cpp
   harness/cli/refine_command.cpp
+  harness/cli/run_command.cpp
+  harness/cli/ingest_command.cpp
+  harness/cli/prompts_command.cpp
 )
-target_link_libraries(atlas-bench PRIVATE atlas_core atlas_methods CLI11::CLI11)
+target_link_libraries(atlas-bench PRIVATE atlas_run atlas_reports CLI11::CLI11)
 target_compile_options(atlas-bench PRIVATE -Wall -Wextra)
 
 if(ATLAS_BUILD_TESTS)

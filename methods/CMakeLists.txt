@@ -1,4 +1,4 @@
-# Methods the benchmark runs; for now Atlas3D's geometric losses (SPEC §5).
+# Methods the benchmark runs (floor above the metrics): Atlas3D's losses and refinement, the baseline.
 
 # ceres::Jet is header-only: take Ceres's include directory for it, not the solver library with
 # its glog, gflags and SuiteSparse link closure.
@@ -8,15 +8,14 @@ target_include_directories(atlas_jet SYSTEM INTERFACE
                            $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(atlas_jet INTERFACE Eigen3::Eigen)
 
-add_library(atlas_methods
+atlas_floor(atlas_methods
   atlas3d/l_stable.cpp
   atlas3d/l_normal.cpp
   atlas3d/l_b_lap.cpp
   atlas3d/l_stand.cpp
   atlas3d/mass_properties_vjp.cpp
 )
-target_link_libraries(atlas_methods PUBLIC atlas_core PRIVATE atlas_jet)
-target_compile_options(atlas_methods PRIVATE -Wall -Wextra)
+target_link_libraries(atlas_methods PUBLIC atlas_metrics PRIVATE atlas_jet)
 
 # The Method interface and the refinement methods behind it (baseline; Atlas3D's loop in
 # post-processing mode: Adam, the fidelity term standing in for SDS, the Guidance seam).

@@ -14,7 +14,7 @@ DsoResult dso_protocol(const Mesh& mesh, const PhysicsProfile& profile, const Ds
   const double extent = m.V.cwiseAbs().maxCoeff();
   if (extent > 0) m.V *= 0.5 / extent;
   m.V.col(2).array() -= m.V.col(2).minCoeff();
-  const MassProperties mp = profile_mass_properties(m, profile);
+  const MassProperties mp = mass_properties(m, profile.mass, profile.density);
   SimSettings sim;
   sim.dt = settings.dt;
   sim.T = settings.T;

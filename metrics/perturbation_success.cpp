@@ -2,39 +2,22 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <map>
-#include <thread>
 
 #include "mesh/convex_hull.h"
+#include "parallel/task_pool.h"
+#include "random/counter_rng.h"
 #include "metrics/tilt.h"
 #include "sim/build_sim_model.h"
 #include "sim/place_on_platform.h"
 #include "sim/simulate_body.h"
-#include "sim/step.h"
+#include "sim/step_loop.h"
 
 namespace atlas {
 namespace {
-
-// SplitMix64: a counter-based generator, the same on every platform and standard library.
-uint64_t splitmix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-uint64_t fnv1a(const std::string& s) {
-  uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
-  return h;
-}
-
-// A double in [0, 1) from the top 53 bits.
-double unit(uint64_t x) { return static_cast<double>(x >> 11) * 0x1.0p-53; }
 
 // Rest test for early exit: speeds below these for a whole window of samples, after settling.
 constexpr double kRestSpeed = 1e-5;     // m/s at the centre of mass, and rad/s
@@ -50,7 +33,7 @@ TrialTilt trial_tilt(const std::string& mesh_id, double phi_max, int trial, uint
   key = splitmix64(key ^ bits);
   key = splitmix64(key ^ static_cast<uint64_t>(trial));
   const uint64_t a = splitmix64(key), b = splitmix64(a);
-  return TrialTilt{phi_max * (2.0 * unit(a) - 1.0), phi_max * (2.0 * unit(b) - 1.0)};
+  return TrialTilt{phi_max * (2.0 * unit_interval(a) - 1.0), phi_max * (2.0 * unit_interval(b) - 1.0)};
 }
 
 struct PerturbationBody::Impl {
@@ -109,54 +92,54 @@ TrialResult PerturbationBody::run_trial(double phi_x, double phi_y, const Pertur
   const Eigen::Matrix3d R0 = q0.toRotationMatrix();
   const Eigen::Vector3d x0 =
       resting_com(platform, R0 * (impl_->use_hull ? impl_->top_points : impl_->all_points));  // lowest point touching
-  auto attempt = [&](const SimModel<double>& m, bool* deep) {
-    SimState<double> s;
-    s.q = q0;
-    s.x_com = x0;
+  // The trial's observer: the top's deviation at every sample, the verdict, and the early exit.
+  struct TrialObserver : StepObserver {
+    const PerturbationSettings& st;
+    const decltype(top)& top_of;
+    const Eigen::Quaterniond& q0;
+    double h0 = 0;  // the top's height at the tilted start
     TrialResult r;
-    r.initial_height = top(s);
-    const long stride = std::lround(st.sim.sample_dt / st.sim.dt);
-    const long samples = std::lround(st.sim.T / st.sim.sample_dt);
     int resting = 0;
-    double max_depth = 0;
-    r.success = true;
-    ContactScratch scratch;
-    for (long k = 1; k <= samples; ++k) {
-      for (long j = 0; j < stride; ++j) {
-        const ContactWrench<double> c = contact_forces(m, s, &scratch);
-        max_depth = std::max(max_depth, c.max_depth);
-        s = integrate(m, s, c, st.sim.dt);
-      }
-      r.t_end = static_cast<double>(k) * st.sim.sample_dt;
-      const double h = top(s);
+    TrialObserver(const PerturbationSettings& settings, const decltype(top)& t, const Eigen::Quaterniond& q)
+        : st(settings), top_of(t), q0(q) {}
+    void restart() {
+      r = TrialResult{};
+      r.initial_height = h0;
+      r.success = true;
+      resting = 0;
+    }
+    bool on_sample(long /*k*/, double t, const SimState<double>& s) {
+      r.t_end = t;
+      const double h = top_of(s);
       const double dev = std::abs(h - r.initial_height) / r.initial_height;
       r.worst_deviation = std::max(r.worst_deviation, dev);
-      if (st.record_samples) r.samples.push_back({r.t_end, h, tilt_deg(q0, s.q)});
+      if (st.record_samples) r.samples.push_back({t, h, tilt_deg(q0, s.q)});
       if (!std::isfinite(dev) || dev > st.height_tolerance) {
         r.success = false;  // the verdict is decided: the top has left the band
-        if (st.early_exit) {
-          r.stopped_early = k < samples;
-          break;
-        }
+        if (st.early_exit) return false;
       }
       resting = (s.v.norm() < kRestSpeed && s.w.norm() < kRestSpeed) ? resting + 1 : 0;
-      if (st.early_exit && r.success && resting >= kRestSamples && r.t_end >= kEarliestRest) {
-        r.stopped_early = k < samples;
-        break;
-      }
+      return !(st.early_exit && r.success && resting >= kRestSamples && t >= kEarliestRest);
     }
-    r.final_tilt_deg = tilt_deg(q0, s.q);
-    *deep = max_depth >= impl_->band;
-    return r;
   };
-  bool deep = false;
-  if (!impl_->use_hull) return attempt(impl_->all_model, &deep);
-  TrialResult r = attempt(impl_->hull_model, &deep);
-  if (deep) {
-    bool ignored = false;
-    r = attempt(impl_->all_model, &ignored);
-    r.hull_fallback = true;
+  SimState<double> s0;
+  s0.q = q0;
+  s0.x_com = x0;
+  TrialObserver obs(st, top, q0);
+  obs.h0 = top(s0);
+  obs.restart();
+  const SimModel<double>& first = impl_->use_hull ? impl_->hull_model : impl_->all_model;
+  bool fell_back = false;
+  const LoopEnd end = step_loop_with_fallback(
+      first, [&]() -> const SimModel<double>& { return impl_->all_model; }, impl_->band, s0, st.sim, obs, &fell_back);
+  TrialResult r = std::move(obs.r);
+  if (end.diverged) {
+    r.success = false;  // a state that stops being finite has left every band
+    r.t_end = end.t;
   }
+  r.stopped_early = end.stopped;
+  r.final_tilt_deg = tilt_deg(q0, end.state.q);
+  r.hull_fallback = fell_back;
   return r;
 }
 
@@ -175,16 +158,9 @@ PerturbationResult perturbation_sweep(const PerturbationBody& body, const std::s
     tilt_of[i] = it->second;
   }
   std::vector<char> tilt_success(tilts.size(), 0);
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i = next++; i < tilts.size(); i = next++)
-      tilt_success[i] = body.run_trial(tilts[i].phi_x, tilts[i].phi_y, st).success ? 1 : 0;
-  };
-  const int threads = st.threads > 0 ? st.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  parallel_for(tilts.size(), [&](size_t i) {
+    tilt_success[i] = body.run_trial(tilts[i].phi_x, tilts[i].phi_y, st).success ? 1 : 0;
+  });
   std::vector<char> success(n, 0);
   for (size_t i = 0; i < n; ++i) success[i] = tilt_success[tilt_of[i]];
   PerturbationResult out;

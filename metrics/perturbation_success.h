@@ -23,7 +23,6 @@ struct PerturbationSettings {
   SimSettings sim;                 ///< dt 1 ms, T 2 s; heights checked at every sample (0.02 s)
   double height_tolerance = 0.03;  ///< success: |h(t) - h(0)| <= 3 % of h(0) at every sample
   bool early_exit = true;          ///< stop a trial once its verdict can no longer change
-  int threads = 0;                 ///< 0: all cores; results do not depend on it
   bool record_samples = false;     ///< keep (t, top height, tilt) at every sample, for replay
 };
 
@@ -82,8 +81,8 @@ class PerturbationBody {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Runs the whole sweep over `settings.phi_max` x `settings.trials`, in parallel; identical for any
-/// thread count.
+/// Runs the whole sweep over `settings.phi_max` x `settings.trials` on the process's task pool;
+/// identical for any thread count.
 PerturbationResult perturbation_sweep(const PerturbationBody& body, const std::string& mesh_id,
                                       const PerturbationSettings& settings);
 

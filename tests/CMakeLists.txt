@@ -14,7 +14,7 @@ add_executable(atlas_tests
   metrics/test_perturbation.cpp
 )
 target_include_directories(atlas_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(atlas_tests PRIVATE atlas_core GTest::gtest GTest::gtest_main)
+target_link_libraries(atlas_tests PRIVATE atlas_metrics GTest::gtest GTest::gtest_main)
 gtest_discover_tests(atlas_tests DISCOVERY_TIMEOUT 60)
 
 # Atlas3D's geometric losses and their vertex gradients (closed forms, finite differences, invariances).
@@ -33,15 +33,21 @@ target_sources(atlas_method_tests PRIVATE
   methods/test_surface_distance.cpp
 )
 target_include_directories(atlas_method_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(atlas_method_tests PRIVATE atlas_methods GTest::gtest GTest::gtest_main)
+target_link_libraries(atlas_method_tests PRIVATE atlas_methods atlas_run GTest::gtest GTest::gtest_main)
 target_compile_options(atlas_method_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(atlas_method_tests DISCOVERY_TIMEOUT 60)
+
+# The run floor: the process's task pool, suites, rows and shards.
+add_executable(atlas_run_tests run/test_task_pool.cpp run/test_suite.cpp run/test_ingest.cpp run/test_prompt_selection.cpp)
+target_link_libraries(atlas_run_tests PRIVATE atlas_run GTest::gtest GTest::gtest_main)
+target_compile_options(atlas_run_tests PRIVATE -Wall -Wextra)
+gtest_discover_tests(atlas_run_tests DISCOVERY_TIMEOUT 60)
 
 if(ATLAS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(atlas_benchmarks bench/bench_simulation.cpp bench/bench_l_stand.cpp mesh/shapes.cpp)
   target_include_directories(atlas_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(atlas_benchmarks PRIVATE atlas_core atlas_methods benchmark::benchmark)
+  target_link_libraries(atlas_benchmarks PRIVATE atlas_methods benchmark::benchmark)
 endif()
 
 # Parity with the simulator the Atlas3D authors ran (NVIDIA Warp 1.0.2, CPU): analytic shapes and
@@ -55,6 +61,16 @@ set_tests_properties(warp_parity PROPERTIES TIMEOUT 1500 LABELS reference SKIP_R
 # The command line end to end: exit statuses, record keys, errors naming files, atomic output.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli_evaluate COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:atlas-bench>)
+
+# `atlas-bench run` end to end: store layout, error records, caching by key, shards, kill -9 resume.
+add_test(NAME run_store COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run/test_run_store.py $<TARGET_FILE:atlas-bench>)
+set_tests_properties(run_store PROPERTIES TIMEOUT 900)
+
+# Shards on a real Slurm: a private single-node cluster (munge, slurmctld, slurmd) started by the test;
+# a 4-task array job must give the store of one process. Exits 77 (skipped) only when Slurm is not installed.
+add_test(NAME slurm_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run/test_slurm.sh $<TARGET_FILE:atlas-bench>
+                                   ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(slurm_shards PROPERTIES TIMEOUT 300 LABELS slurm SKIP_RETURN_CODE 77)
 
 # DSO's stability protocol (MuJoCo, 10 s at 1 ms, unstable above 20 degrees) against our `dso`
 # numbers on the analytic shapes and every corpus mesh: the same verdict on at least 90 % of them.

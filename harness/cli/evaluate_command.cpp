@@ -6,13 +6,13 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
-#include <thread>
 
-#include "cli/version.h"
+#include "parallel/task_pool.h"
+#include "run/provenance.h"
 #include "reports/evaluate_table.h"
 #include "run/evaluate_mesh.h"
 #include "run/manifest.h"
-#include "run/write_atomic.h"
+#include "io/write_atomic.h"
 
 namespace atlas {
 namespace {
@@ -87,7 +87,7 @@ int run_evaluate(const EvaluateArgs& a) {
     try {
       const std::string dir = a.corpus_dir.empty() ? default_corpus_dir() : a.corpus_dir;
       for (MeshItem& m : load_manifest(a.manifest, dir)) items.push_back(m);
-    } catch (const std::runtime_error& e) {
+    } catch (const std::exception& e) {
       std::cerr << "atlas-bench evaluate: " << e.what() << "\n";
       return 2;
     }
@@ -99,29 +99,23 @@ int run_evaluate(const EvaluateArgs& a) {
   }
 
   std::vector<nlohmann::json> records(items.size());
-  std::atomic<size_t> next{0}, done{0};
+  std::atomic<size_t> done{0};
   std::mutex print;
-  const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  auto worker = [&] {
-    for (size_t i = next++; i < items.size(); i = next++) {
-      const auto t0 = std::chrono::steady_clock::now();
-      records[i] = evaluate_mesh(items[i], o);
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const size_t n = ++done;
-      if (!a.quiet) {
-        std::lock_guard<std::mutex> lock(print);
-        std::fprintf(stderr, "[%zu/%zu] %-24s %s (%.2f s)\n", n, items.size(), items[i].id.c_str(),
-                     records[i]["error"].is_null() ? "ok" : "FAILED", s);
-      }
+  set_worker_threads(a.jobs);
+  parallel_for(items.size(), [&](size_t i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    records[i] = evaluate_mesh(items[i], o);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const size_t n = ++done;
+    if (!a.quiet) {
+      std::lock_guard<std::mutex> lock(print);
+      std::fprintf(stderr, "[%zu/%zu] %-24s %s (%.2f s)\n", n, items.size(), items[i].id.c_str(),
+                   records[i]["error"].is_null() ? "ok" : "FAILED", s);
     }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(items.size())); ++j) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
+  });
 
-  nlohmann::json doc = {{"tool", "atlas-bench"}, {"version", kVersion}, {"git_commit", kGitCommit},
-                        {"command", "evaluate"}, {"run", run_name}, {"parameters", to_json(o)},
-                        {"meshes", records}};
+  nlohmann::json doc = provenance("evaluate");
+  doc.update({{"run", run_name}, {"parameters", to_json(o)}, {"meshes", records}});
   std::cout << evaluate_table(doc);
   const std::string out = a.json.empty() ? "results/evaluate-" + run_name + ".json" : a.json;
   try {
@@ -178,7 +172,7 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
   cmd->add_option("--phi-max", args->phi_max, "perturbation phi_max values, rad (default 0,0.01,...,0.12)")
       ->delimiter(',');
   cmd->add_flag("--no-dso", args->no_dso, "skip the 10 s DSO protocol run");
-  cmd->add_option("-j,--jobs", args->jobs, "meshes evaluated in parallel (default: all cores)");
+  cmd->add_option("-j,--jobs", args->jobs, "threads shared by meshes and their perturbation trials (default: all cores)");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   return [cmd, args] { return cmd->parsed() ? run_evaluate(*args) : -1; };
 }

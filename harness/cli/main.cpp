@@ -3,17 +3,22 @@
 #include <iostream>
 
 #include "cli/evaluate_command.h"
+#include "cli/ingest_command.h"
 #include "cli/place_command.h"
+#include "cli/prompts_command.h"
 #include "cli/refine_command.h"
 #include "cli/replay_command.h"
-#include "cli/version.h"
+#include "cli/run_command.h"
+#include "run/provenance.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"atlas-bench: physical self-support benchmark for text-to-3D meshes (Atlas3D's evaluation)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("atlas-bench ") + atlas::kVersion + " (" + atlas::kGitCommit + ")");
+  app.set_version_flag("--version", atlas::version_line());
   std::vector<std::function<int()>> commands = {atlas::add_evaluate_command(app), atlas::add_place_command(app),
-                                                atlas::add_replay_command(app), atlas::add_refine_command(app)};
+                                                atlas::add_replay_command(app), atlas::add_refine_command(app),
+                                                atlas::add_run_command(app), atlas::add_ingest_command(app),
+                                                atlas::add_prompts_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

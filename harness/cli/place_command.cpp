@@ -4,7 +4,8 @@
 
 #include "cli/exit_status.h"
 #include "mesh/save_obj.h"
-#include "run/load_upright.h"
+#include "sim/physics_profile.h"
+#include "mesh/load_upright.h"
 
 namespace atlas {
 
@@ -26,7 +27,7 @@ std::function<int()> add_place_command(CLI::App& app) {
   return [cmd, a]() -> int {
     if (!cmd->parsed()) return -1;
     return exit_status_of("place", [&] {
-      save_obj(load_upright(a->mesh, a->up, physics_profile(a->profile), a->extent), a->out);
+      save_obj(load_upright(a->mesh, a->up, physics_profile(a->profile).mass, a->extent), a->out);
     });
   };
 }

@@ -6,18 +6,12 @@
 #include <memory>
 
 #include "cli/exit_status.h"
-#include "cli/version.h"
-#include "mesh/mass_properties.h"
-#include "mesh/place_upright.h"
 #include "mesh/save_mesh.h"
 #include "methods/make_method.h"
-#include "metrics/static_stability.h"
-#include "metrics/surface_distance.h"
-#include "metrics/trd.h"
-#include "run/load_upright.h"
-#include "run/write_atomic.h"
-#include "sim/build_sim_model.h"
-#include "sim/simulate_body.h"
+#include "run/provenance.h"
+#include "run/refine_measures.h"
+#include "mesh/load_upright.h"
+#include "io/write_atomic.h"
 
 namespace atlas {
 namespace {
@@ -27,19 +21,6 @@ struct RefineArgs {
   double extent = 0;
   bool quiet = false;
 };
-
-/// Whether `m` stands, cheaply: static margin (support band 0.5 % of the height, as evaluate) and
-/// TRD over 2 s on the ground plane, the mesh first put back with its lowest vertex on z = 0.
-nlohmann::json stand_metrics(Mesh m, const PhysicsProfile& profile) {
-  const MassProperties mp0 = profile_mass_properties(m, profile);
-  place_upright(m, mp0.com);
-  const MassProperties mp = profile_mass_properties(m, profile);
-  const double height = m.V.col(2).maxCoeff() - m.V.col(2).minCoeff();
-  const StaticStability st = static_stability(m.V, mp.com, 0.005 * height);
-  const BodyRun run = simulate_body(m, mp, profile, ground_plane(), ContactSet::kAuto, SimSettings{});
-  return {{"trd", trd(run.trajectory)}, {"standable_static", st.standable},
-          {"stability_margin_rad", st.margin_rad}, {"volume", exact_mass_properties(m.V, m.F, 1.0).volume}};
-}
 
 /// The default log path: OUT with its extension replaced by ".log.json".
 std::string default_log_path(const std::string& out) {
@@ -55,7 +36,7 @@ void run_refine(const RefineArgs& a) {
   check_saveable(a.out);
   const PhysicsProfile profile = physics_profile(a.profile);
 
-  const Mesh input = load_upright(a.mesh, a.up, profile, a.extent);
+  const Mesh input = load_upright(a.mesh, a.up, profile.mass, a.extent);
   RefineLog log;
   if (!a.quiet)
     log.on_iteration = [](const IterationRecord& r) {
@@ -69,22 +50,13 @@ void run_refine(const RefineArgs& a) {
   const Mesh refined = method->refine(input, config, &log);
   save_mesh(refined, a.out);
 
-  nlohmann::json metrics = {{"before", stand_metrics(input, profile)}, {"after", stand_metrics(refined, profile)}};
-  const SurfaceDistance d = surface_distance(input, refined);
-  metrics["chamfer"] = d.chamfer;
-  metrics["hausdorff"] = d.hausdorff;
-  metrics["diagonal"] = d.diagonal;
-  metrics["chamfer_fraction_of_diagonal"] = d.chamfer / d.diagonal;
-  metrics["hausdorff_fraction_of_diagonal"] = d.hausdorff / d.diagonal;
-  const double v0 = metrics["before"]["volume"], v1 = metrics["after"]["volume"];
-  metrics["volume_change_percent"] = v0 != 0 ? 100 * (v1 - v0) / std::abs(v0) : 0.0;
-  metrics["vertex_order_kept"] = refined.V.rows() == input.V.rows() && refined.F == input.F &&
-                                 refined.UV.rows() == input.UV.rows() && refined.UV == input.UV;
+  nlohmann::json metrics = {{"before", stand_summary(input, profile)}, {"after", stand_summary(refined, profile)}};
+  metrics.update(refine_cost(input, refined, profile));
 
   nlohmann::json doc = to_json(log);
   doc["config"] = used;
-  doc.update({{"tool", "atlas-bench"}, {"version", kVersion}, {"git_commit", kGitCommit}, {"command", "refine"},
-              {"mesh", a.mesh}, {"up", a.up}, {"extent", a.extent}, {"profile", a.profile},
+  doc.update(provenance("refine"));
+  doc.update({{"mesh", a.mesh}, {"up", a.up}, {"extent", a.extent}, {"profile", a.profile},
               {"config_file", a.config.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.config)},
               {"out", a.out}, {"frame", "upright: z up, lowest input vertex on z = 0, input centre of mass over the origin"},
               {"vertices", refined.V.rows()}, {"faces", refined.F.rows()}, {"metrics", metrics},
@@ -97,7 +69,8 @@ void run_refine(const RefineArgs& a) {
                  "wrote %s and %s\n",
                  a.method.c_str(), log.stop_reason.c_str(), log.iterations.size(), log.seconds,
                  metrics["before"]["trd"].get<double>(), metrics["after"]["trd"].get<double>(),
-                 100 * d.chamfer / d.diagonal, 100 * d.hausdorff / d.diagonal, a.out.c_str(), log_path.c_str());
+                 100 * metrics["chamfer_fraction_of_diagonal"].get<double>(),
+                 100 * metrics["hausdorff_fraction_of_diagonal"].get<double>(), a.out.c_str(), log_path.c_str());
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 
 #include "cli/exit_status.h"
 #include "metrics/perturbation_success.h"
-#include "run/load_upright.h"
+#include "mesh/load_upright.h"
 #include "sim/build_sim_model.h"
 
 namespace atlas {
@@ -31,9 +31,9 @@ std::function<int()> add_replay_command(CLI::App& app) {
     if (!cmd->parsed()) return -1;
     return exit_status_of("replay", [&] {
       const PhysicsProfile profile = physics_profile(a->profile);
-      const Mesh mesh = load_upright(a->mesh, a->up, profile, a->extent);
+      const Mesh mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
       const Platform platform = parse_platform(a->platform);
-      const PerturbationBody body(mesh, profile_mass_properties(mesh, profile), profile, platform);
+      const PerturbationBody body(mesh, mass_properties(mesh, profile.mass, profile.density), profile, platform);
       PerturbationSettings st;
       st.sim.T = a->T;
       st.early_exit = false;

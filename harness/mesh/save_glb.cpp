@@ -6,7 +6,7 @@
 #include <assimp/Exporter.hpp>
 #include <stdexcept>
 
-#include "run/write_atomic.h"
+#include "io/write_atomic.h"
 
 namespace atlas {
 

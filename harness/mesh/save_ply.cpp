@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "run/write_atomic.h"
+#include "io/write_atomic.h"
 
 namespace atlas {
 

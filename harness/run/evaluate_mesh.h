@@ -7,9 +7,7 @@
 #include "metrics/dso_protocol.h"
 #include "metrics/perturbation_success.h"
 #include "run/mesh_item.h"
-#include "sim/build_sim_model.h"
-#include "sim/physics_profile.h"
-#include "sim/platform.h"
+#include "run/record.h"
 #include "sim/simulate.h"
 
 namespace atlas {
@@ -26,6 +24,10 @@ struct EvaluateOptions {
   bool perturbation = false;          ///< also run the perturbation sweep (SPEC §3)
   PerturbationSettings perturbation_settings;
 };
+
+/// The metrics `evaluate` runs with `options`, in record order: static, trd, then perturbation
+/// and dso when asked for.
+MetricList evaluate_metrics(const EvaluateOptions& options);
 
 /// The run parameters as JSON (profile constants, dt, T, rules), for the result file header.
 nlohmann::json to_json(const EvaluateOptions& options);

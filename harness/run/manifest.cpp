@@ -1,10 +1,8 @@
 #include "run/manifest.h"
 
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
-#include <stdexcept>
+
+#include "run/suite.h"
 
 namespace atlas {
 
@@ -21,43 +19,15 @@ std::string default_corpus_dir() {
 }
 
 std::vector<MeshItem> load_manifest(const std::string& manifest_path, const std::string& corpus_dir) {
-  std::ifstream in(manifest_path);
-  if (!in) throw std::runtime_error(manifest_path + ": cannot open manifest");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(manifest_path + ": not valid JSON: " + e.what());
-  }
-  if (!doc.is_object() || !doc.contains("meshes") || !doc["meshes"].is_array())
-    throw std::runtime_error(manifest_path + ": expected an object with a \"meshes\" array");
-  double extent = 0;
-  if (doc.contains("normalize_extent")) {
-    if (!doc["normalize_extent"].is_number() || doc["normalize_extent"].get<double>() < 0)
-      throw std::runtime_error(manifest_path + ": \"normalize_extent\" must be a non-negative number of metres");
-    extent = doc["normalize_extent"].get<double>();
-  }
+  const Suite suite = load_suite(manifest_path, corpus_dir, PathBase::kCorpus);
   std::vector<MeshItem> items;
-  int index = 0;
-  for (const auto& e : doc["meshes"]) {
-    MeshItem item;
-    item.extent = extent;
-    item.id = "entry-" + std::to_string(index++);
-    if (!e.is_object()) {
-      item.error = manifest_path + ": " + item.id + " is not an object";
-      items.push_back(item);
+  for (const SuiteEntry& e : suite.entries) {
+    if (!e.error.empty()) {
+      items.push_back(MeshItem{e.id, "", "+z", e.prompt, 0, e.error});
       continue;
     }
-    if (e.contains("id") && e["id"].is_string()) item.id = e["id"];
-    if (e.contains("prompt") && e["prompt"].is_string()) item.prompt = e["prompt"];
-    if (e.contains("up") && e["up"].is_string()) item.up = e["up"];
-    if (!e.contains("path") || !e["path"].is_string()) {
-      item.error = manifest_path + ": entry '" + item.id + "' has no string field \"path\"";
-    } else {
-      const std::filesystem::path p(e["path"].get<std::string>());
-      item.path = p.is_absolute() ? p.string() : (std::filesystem::path(corpus_dir) / p).string();
-    }
-    items.push_back(item);
+    for (const SuiteSource& s : e.sources)
+      items.push_back(MeshItem{s.label == "given" ? e.id : e.id + "@" + s.label, s.path, s.up, e.prompt, s.extent, ""});
   }
   return items;
 }

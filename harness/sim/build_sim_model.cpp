@@ -25,11 +25,6 @@ ContactSet parse_contact_set(const std::string& text) {
   throw std::invalid_argument("contact set '" + text + "' is not one of all, hull, auto");
 }
 
-MassProperties profile_mass_properties(const Mesh& mesh, const PhysicsProfile& profile) {
-  return profile.mass == MassConvention::kExact ? exact_mass_properties(mesh.V, mesh.F, profile.density)
-                                                : atlas3d_mass_properties(mesh.V, mesh.F, profile.density);
-}
-
 SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
                                  const Platform& platform, ContactSet contacts, double hull_band) {
   if (!(mp.mass > 0) || !std::isfinite(mp.mass)) throw MeshError(mesh.source, "bounds no volume, so the body has no mass");

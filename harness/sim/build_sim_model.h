@@ -21,9 +21,6 @@ enum class ContactSet {
 /// Parses "all", "hull" or "auto"; throws std::invalid_argument otherwise.
 ContactSet parse_contact_set(const std::string& text);
 
-/// The mass properties the profile prescribes for `mesh` (exact or Atlas3D's Warp quirks).
-MassProperties profile_mass_properties(const Mesh& mesh, const PhysicsProfile& profile);
-
 /// The model of `mesh` (in its placed pose: the body frame is the mesh frame) on `platform`.
 /// `hull_band` is how far inside the hull surface a vertex may lie and still be a candidate (m);
 /// SimModel::contacts records the set actually used. Throws MeshError for a body with no mass.

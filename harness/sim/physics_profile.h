@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "mesh/convention_mass_properties.h"
+
 namespace atlas {
 
 /// Penalty contact constants (Warp's names): normal stiffness, normal damping, friction
@@ -14,9 +16,6 @@ struct ContactMaterial {
   double kf = 1e3;  ///< N s/m
   double mu = 0.5;
 };
-
-/// How the body's mass properties are computed.
-enum class MassConvention { kExact, kAtlas3d };
 
 /// Everything a profile fixes about the physics; dt and T stay run settings.
 struct PhysicsProfile {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
@@ -12,7 +13,7 @@
 #include "sim/build_sim_model.h"
 #include "sim/simulate.h"
 #include "sim/simulate_body.h"
-#include "sim/step.h"
+#include "sim/step_loop.h"
 
 namespace atlas {
 namespace {
@@ -30,27 +31,52 @@ struct Recording {
   double max_depth = 0;
 };
 
-Recording forward(const Mesh& placed, const MassProperties& mp, const StandSettings& st, ContactSet contacts,
-                  double band, long steps) {
-  Recording r{build_sim_model(placed, mp, st.profile, st.platform, contacts, band), {}, {}, {0}, {}, 0.0};
+// Keeps every state, summed wrench and touching column of the run (the reverse pass needs them).
+struct Recorder : StepObserver {
+  static constexpr bool kRecordTouches = true;
+  Recording* rec;
+  long steps;
+  Recorder(Recording* r, long n) : rec(r), steps(n) {}
+  void restart() {
+    rec->states.resize(1);
+    rec->wrenches.clear();
+    rec->offsets.assign(1, 0);
+    rec->touched.clear();
+  }
+  void on_step(long k, const ContactWrench<double>& c, const SimState<double>& after, const ContactScratch& scratch) {
+    rec->wrenches.push_back(c);
+    rec->states.push_back(after);
+    rec->offsets.push_back(scratch.touched.size());
+    if (k + 1 == steps) rec->touched = scratch.touched;  // the run's touching columns, step after step
+  }
+};
+
+// The recorded run of `placed` from rest for `steps` steps, on the hull-band candidates where the
+// platform allows it, falling back to every vertex (the one stepping loop's rule).
+Recording forward(const Mesh& placed, const MassProperties& mp, const StandSettings& st, double band, long steps) {
+  Recording r{build_sim_model(placed, mp, st.profile, st.platform, ContactSet::kAuto, band), {}, {}, {0}, {}, 0.0};
   r.wrenches.reserve(static_cast<size_t>(steps));
   r.states.reserve(static_cast<size_t>(steps) + 1);
   r.offsets.reserve(static_cast<size_t>(steps) + 1);
-  SimState<double> s = rest_state(r.model);
-  r.states.push_back(s);
-  ContactScratch scratch;
-  scratch.record_touches = true;
-  for (long k = 0; k < steps; ++k) {
-    const ContactWrench<double> c = contact_forces(r.model, s, &scratch);
-    r.max_depth = std::max(r.max_depth, c.max_depth);
-    r.wrenches.push_back(c);
-    s = integrate(r.model, s, c, st.dt);
-    if (!s.x_com.allFinite() || !s.q.coeffs().allFinite())
-      throw std::runtime_error(placed.source + ": L_stand simulation diverged at t = " + std::to_string((k + 1) * st.dt) + " s");
-    r.states.push_back(s);
-    r.offsets.push_back(scratch.touched.size());
-  }
-  r.touched = std::move(scratch.touched);
+  r.states.push_back(rest_state(r.model));
+  SimSettings sim;
+  sim.dt = st.dt;
+  sim.sample_dt = st.dt;
+  sim.T = static_cast<double>(steps) * st.dt;
+  Recorder recorder(&r, steps);
+  std::optional<SimModel<double>> all;
+  bool fell_back = false;
+  const LoopEnd end = step_loop_with_fallback(
+      r.model,
+      [&]() -> const SimModel<double>& {
+        all = build_sim_model(placed, mp, st.profile, st.platform, ContactSet::kAll, band);
+        return *all;
+      },
+      band, r.states.front(), sim, recorder, &fell_back);
+  if (end.diverged)
+    throw std::runtime_error(placed.source + ": L_stand simulation diverged at t = " + std::to_string(end.t) + " s");
+  if (fell_back) r.model = std::move(*all);
+  r.max_depth = end.max_depth;
   return r;
 }
 
@@ -104,14 +130,13 @@ LossValue L_stand(const Mesh& placed, const StandSettings& st) {
   // Mass and inertia are differentiated only in the exact profile, and only when not held.
   const bool exact = st.profile.mass == MassConvention::kExact;
   const bool through_inertia = exact && !st.held_mass_inertia;
-  MassProperties mp = profile_mass_properties(placed, st.profile);
+  MassProperties mp = mass_properties(placed, st.profile.mass, st.profile.density);
   if (st.held_mass_inertia) {
     mp.mass = st.held_mass_inertia->mass;
     mp.inertia = st.held_mass_inertia->inertia;
   }
   const double band = default_hull_band(placed);
-  Recording rec = forward(placed, mp, st, ContactSet::kAuto, band, steps);
-  if (rec.model.contacts == "hull" && rec.max_depth >= band) rec = forward(placed, mp, st, ContactSet::kAll, band, steps);
+  const Recording rec = forward(placed, mp, st, band, steps);
   const SimModel<double>& m = rec.model;
 
   LossValue out;

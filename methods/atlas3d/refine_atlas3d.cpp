@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <future>
 #include <map>
 #include <memory>
 #include <string>
@@ -21,6 +20,7 @@
 #include "methods/atlas3d/l_normal.h"
 #include "methods/atlas3d/l_stand.h"
 #include "metrics/static_stability.h"
+#include "parallel/task_pool.h"
 #include "metrics/surface_distance.h"
 #include "sim/build_sim_model.h"
 
@@ -100,7 +100,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     // it is refined, not skipped. The support band is evaluate's, 0.5 % of the height.
     const double height = V.col(2).maxCoeff() - V.col(2).minCoeff();
     const bool standable =
-        static_stability(V, profile_mass_properties(upright, stand.profile).com, 0.005 * height).standable;
+        static_stability(V, mass_properties(upright, stand.profile.mass, stand.profile.density).com, 0.005 * height).standable;
     if (s.value < c.skip_stand_below && standable) {
       const LossValue st = timed(times, "stable", [&] { return L_stable(V, F, c.stable); });
       char why[200];
@@ -186,27 +186,28 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
       sds.samples = c.chamfer_budget_samples;
       budget_reference = timed(times, "budget", [&] { return std::make_unique<SurfaceReference>(upright, sds); });
     }
-    // The iteration's terms in two halves at the same time: the budget's measure and L_stable on
-    // a second thread, the rest here. Each is a function of V alone and they are summed below in
+    // The iteration's terms in two halves on the process's task pool: the budget's measure and
+    // L_stable in one, the rest in the other. Each is a function of V alone and they are summed below in
     // a fixed order, so the result is the same as one after the other.
     Timings times_a;
     double budget_d = 0;
-    auto half_a = std::async(std::launch::async, [&] {
-      if (budget_due) budget_d = timed(&times_a, "budget", [&] { return budget_reference->distance_to(cur).chamfer; }) / ref.diagonal;
-      return timed(&times_a, "stable", [&] { return L_stable(V, F, c.stable); });
+    LossValue stable, normal, b_lap, laplacian, chamfer, guided, s;
+    parallel_for(2, [&](size_t half) {
+      if (half == 0) {
+        if (budget_due) budget_d = timed(&times_a, "budget", [&] { return budget_reference->distance_to(cur).chamfer; }) / ref.diagonal;
+        stable = timed(&times_a, "stable", [&] { return L_stable(V, F, c.stable); });
+        return;
+      }
+      normal = timed(times, "normal", [&] { return L_normal(V, adjacency); });
+      b_lap = timed(times, "b_lap", [&] { return L_b_lap(V, F, c.b_lap); });
+      laplacian = timed(times, "laplacian", [&] { return L_laplacian(V, ref); });
+      if (it % c.chamfer_pairs_every == 0) {
+        pairs = timed(times, "chamfer_pairs", [&] { return chamfer_pairs(V, ref); });
+      }
+      chamfer = timed(times, "chamfer", [&] { return L_chamfer(V, ref, pairs); });
+      if (c.weights.guidance != 0) guided = timed(times, "guidance", [&] { return guidance.guidance(cur, it); });
+      if (stand_due) s = timed(times, "stand", [&] { return stand_at(T); });
     });
-    const LossValue normal = timed(times, "normal", [&] { return L_normal(V, adjacency); });
-    const LossValue b_lap = timed(times, "b_lap", [&] { return L_b_lap(V, F, c.b_lap); });
-    const LossValue laplacian = timed(times, "laplacian", [&] { return L_laplacian(V, ref); });
-    if (it % c.chamfer_pairs_every == 0) {
-      pairs = timed(times, "chamfer_pairs", [&] { return chamfer_pairs(V, ref); });
-    }
-    const LossValue chamfer = timed(times, "chamfer", [&] { return L_chamfer(V, ref, pairs); });
-    LossValue guided;
-    if (c.weights.guidance != 0) guided = timed(times, "guidance", [&] { return guidance.guidance(cur, it); });
-    LossValue s;
-    if (stand_due) s = timed(times, "stand", [&] { return stand_at(T); });
-    const LossValue stable = half_a.get();
     if (times != nullptr)
       for (const auto& [stage, t] : times_a) (*times)[stage] += t;
     if (budget_due) {

@@ -11,8 +11,8 @@ namespace atlas {
 
 StandCheck check_standing(const Mesh& upright, const PhysicsProfile& profile, const StandCheckSettings& settings) {
   Mesh m = upright;
-  place_upright(m, profile_mass_properties(m, profile).com);
-  const MassProperties mp = profile_mass_properties(m, profile);
+  place_upright(m, mass_properties(m, profile.mass, profile.density).com);
+  const MassProperties mp = mass_properties(m, profile.mass, profile.density);
   StandCheck out;
   out.trd = trd(simulate_body(m, mp, profile, ground_plane(), ContactSet::kAuto, SimSettings{}).trajectory);
   const PerturbationBody body(m, mp, profile);

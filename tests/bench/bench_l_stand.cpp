@@ -21,7 +21,7 @@ namespace {
 void BM_StandValue(benchmark::State& state, const Mesh* mesh) {
   const StandSettings st;
   for (auto _ : state) {
-    const SimModel<double> m = build_sim_model(*mesh, profile_mass_properties(*mesh, st.profile), st.profile,
+    const SimModel<double> m = build_sim_model(*mesh, mass_properties(*mesh, st.profile.mass, st.profile.density), st.profile,
                                                st.platform, ContactSet::kAuto, default_hull_band(*mesh));
     SimSettings sim;
     sim.T = st.T;
@@ -32,7 +32,7 @@ void BM_StandValue(benchmark::State& state, const Mesh* mesh) {
 
 void BM_StandSimulate(benchmark::State& state, const Mesh* mesh) {
   const StandSettings st;
-  const SimModel<double> m = build_sim_model(*mesh, profile_mass_properties(*mesh, st.profile), st.profile,
+  const SimModel<double> m = build_sim_model(*mesh, mass_properties(*mesh, st.profile.mass, st.profile.density), st.profile,
                                              st.platform, ContactSet::kAuto, default_hull_band(*mesh));
   for (auto _ : state) benchmark::DoNotOptimize(simulate(m, rest_state(m), SimSettings{}).states.back().q.w());
 }

@@ -14,6 +14,7 @@
 #include "mesh/load_mesh.h"
 #include "mesh/place_upright.h"
 #include "mesh/shapes.h"
+#include "parallel/task_pool.h"
 #include "sim/build_sim_model.h"
 #include "sim/simulate_body.h"
 #include "sim/step.h"
@@ -43,7 +44,7 @@ Mesh figure_54k() {
 
 SimModel<double> model(const Mesh& m, ContactSet c) {
   const PhysicsProfile p = physics_profile("atlas3d");
-  return build_sim_model(m, profile_mass_properties(m, p), p, ground_plane(), c, default_hull_band(m));
+  return build_sim_model(m, mass_properties(m, p.mass, p.density), p, ground_plane(), c, default_hull_band(m));
 }
 
 void BM_Trd(benchmark::State& state, const Mesh* mesh, ContactSet contacts) {
@@ -67,9 +68,9 @@ void BM_BuildModel(benchmark::State& state, const Mesh* mesh, ContactSet contact
 // by the tests, here only the wall time matters.
 void BM_PerturbationSweep(benchmark::State& state, const Mesh* mesh, const std::string& id) {
   const PhysicsProfile p = physics_profile("atlas3d");
-  const PerturbationBody body(*mesh, profile_mass_properties(*mesh, p), p);
+  const PerturbationBody body(*mesh, mass_properties(*mesh, p.mass, p.density), p);
   PerturbationSettings st;
-  st.threads = static_cast<int>(state.range(0));
+  set_worker_threads(static_cast<int>(state.range(0)));
   double mean_rate = 0;
   for (auto _ : state) {
     const PerturbationResult r = perturbation_sweep(body, id, st);

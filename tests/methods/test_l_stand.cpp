@@ -14,7 +14,7 @@
 #include "mesh/shapes.h"
 #include "methods/atlas3d/l_stand.h"
 #include "methods/finite_difference.h"
-#include "run/load_upright.h"
+#include "mesh/load_upright.h"
 #include "run/manifest.h"
 #include "sim/build_sim_model.h"
 
@@ -56,7 +56,7 @@ TEST_P(StandGradient, MatchesCentralDifferences) {
   st.profile = physics_profile(profile);
   const Mesh box = tipping_box(0.0005);
   if (st.profile.mass == MassConvention::kAtlas3d)  // constants in the gradient: hold them in the differences too
-    st.held_mass_inertia = profile_mass_properties(box, st.profile);
+    st.held_mass_inertia = mass_properties(box, st.profile.mass, st.profile.density);
   const double value = L_stand(box, st).value;
   EXPECT_GT(value, 0.0);
   EXPECT_LT(relative_fd_error(box, st, 1e-6), 1e-4) << "T = " << T << " s, profile " << profile << ", L = " << value;
@@ -71,7 +71,7 @@ TEST(StandGradient, MatchesCentralDifferencesOnASphere) {
   StandSettings st;
   st.platform = sphere_platform(20.0);
   const Mesh box = tipping_box(0.0005);
-  st.held_mass_inertia = profile_mass_properties(box, st.profile);
+  st.held_mass_inertia = mass_properties(box, st.profile.mass, st.profile.density);
   for (const double T : {0.05, 0.5}) {
     st.T = T;
     EXPECT_GT(L_stand(box, st).value, 0.0);
@@ -97,8 +97,8 @@ TEST(StandGradient, CorpusMeshAlongRandomDirections) {
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "corpus not extracted (scripts/setup.sh): " << path;
   StandSettings st;
   st.T = 0.05;
-  const Mesh elk = load_upright(path, "+y", st.profile, 1.0);
-  st.held_mass_inertia = profile_mass_properties(elk, st.profile);
+  const Mesh elk = load_upright(path, "+y", st.profile.mass, 1.0);
+  st.held_mass_inertia = mass_properties(elk, st.profile.mass, st.profile.density);
   const LossValue lv = L_stand(elk, st);
   ASSERT_GT(lv.value, 0.0);
   std::mt19937_64 rng(7);

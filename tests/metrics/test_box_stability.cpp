@@ -23,7 +23,7 @@ Outcome simulate_tipped(const Mesh& upright, double tilt_rad, ContactSet contact
   const Eigen::Matrix3d R = Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Mesh m = test::placed(test::rotated(upright, R));
   const PhysicsProfile p = physics_profile("atlas3d");
-  const BodyRun run = simulate_body(m, profile_mass_properties(m, p), p, ground_plane(), contacts, SimSettings{});
+  const BodyRun run = simulate_body(m, mass_properties(m, p.mass, p.density), p, ground_plane(), contacts, SimSettings{});
   const Eigen::Vector3d own_up = run.trajectory.states.back().q * (R * Eigen::Vector3d::UnitZ());
   return {trd(run.trajectory), std::acos(std::clamp(own_up.z(), -1.0, 1.0)) * 180 / M_PI};
 }

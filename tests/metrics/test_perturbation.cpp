@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "metrics/perturbation_success.h"
+#include "parallel/task_pool.h"
 #include "metrics/static_stability.h"
 #include "sim/sim_fixture.h"
 
@@ -14,7 +15,7 @@ namespace {
 
 PerturbationBody body_of(const Mesh& upright, const std::string& profile = "atlas3d") {
   const PhysicsProfile p = physics_profile(profile);
-  return PerturbationBody(upright, profile_mass_properties(upright, p), p);
+  return PerturbationBody(upright, mass_properties(upright, p.mass, p.density), p);
 }
 
 // Quasi-static prediction: the tilted box returns to its base iff its centre of mass projects
@@ -56,14 +57,17 @@ TEST(Perturbation, BoxCurvesMatchQuasiStaticPrediction) {
 TEST(Perturbation, ResultsAreIdenticalForAnyThreadCount) {
   const Mesh box = test::placed(test::box(0.09, 0.09, 1.0));
   const PerturbationBody body = body_of(box);
-  PerturbationSettings one, two;
-  one.trials = two.trials = 20;
-  one.threads = 1;
-  two.threads = 2;
-  EXPECT_EQ(perturbation_sweep(body, "b", one).success_rate, perturbation_sweep(body, "b", two).success_rate);
+  PerturbationSettings st;
+  st.trials = 20;
+  set_worker_threads(1);
+  const PerturbationResult one = perturbation_sweep(body, "b", st);
+  set_worker_threads(2);
+  const PerturbationResult two = perturbation_sweep(body, "b", st);
+  set_worker_threads(0);
+  EXPECT_EQ(one.success_rate, two.success_rate);
   // Any trial can be replayed alone: the same draw gives the same outcome.
   const TrialTilt t = trial_tilt("b", 0.1, 7, 0);
-  EXPECT_EQ(body.run_trial(t.phi_x, t.phi_y, one).worst_deviation, body.run_trial(t.phi_x, t.phi_y, two).worst_deviation);
+  EXPECT_EQ(body.run_trial(t.phi_x, t.phi_y, st).worst_deviation, body.run_trial(t.phi_x, t.phi_y, st).worst_deviation);
   EXPECT_NE(trial_tilt("b", 0.1, 7, 0).phi_x, trial_tilt("b", 0.1, 8, 0).phi_x);
   EXPECT_NE(trial_tilt("b", 0.1, 7, 0).phi_x, trial_tilt("c", 0.1, 7, 0).phi_x);
 }

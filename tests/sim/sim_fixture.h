@@ -19,7 +19,7 @@ inline Mesh placed(Mesh m) {
 inline SimModel<double> model_of(const Mesh& m, const std::string& profile = "atlas3d",
                                  ContactSet contacts = ContactSet::kAll) {
   const PhysicsProfile p = physics_profile(profile);
-  return build_sim_model(m, profile_mass_properties(m, p), p, ground_plane(), contacts, default_hull_band(m));
+  return build_sim_model(m, mass_properties(m, p.mass, p.density), p, ground_plane(), contacts, default_hull_band(m));
 }
 
 }  // namespace atlas::test

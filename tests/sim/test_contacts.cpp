@@ -56,7 +56,7 @@ TEST(Contacts, SimulateBodyFallsBackWhenTheBandIsExceeded) {
   const Mesh box = test::placed(test::box(0.5, 0.5, 0.5, Eigen::Vector3d::Zero(), 4));
   PhysicsProfile soft = physics_profile("atlas3d");
   soft.material.ke = 2e3;  // 125 kg on 25 springs sinks ~2.5 cm, past the 8.7 mm band
-  const BodyRun r = simulate_body(box, profile_mass_properties(box, soft), soft, ground_plane(), ContactSet::kHull,
+  const BodyRun r = simulate_body(box, mass_properties(box, soft.mass, soft.density), soft, ground_plane(), ContactSet::kHull,
                                   SimSettings{1e-3, 1.0, 0.02});
   EXPECT_TRUE(r.hull_fallback);
   EXPECT_EQ(r.model.contacts, "all");
@@ -89,7 +89,7 @@ TEST(Contacts, RememberedClearancesChangeNothing) {
   ball.point.x() -= 0.01;
   const SimModel<double> models[] = {
       test::model_of(torus, "atlas3d", ContactSet::kHull),
-      build_sim_model(cube, profile_mass_properties(cube, p), p, ball, ContactSet::kAll, default_hull_band(cube))};
+      build_sim_model(cube, mass_properties(cube, p.mass, p.density), p, ball, ContactSet::kAll, default_hull_band(cube))};
   for (const SimModel<double>& m : models) {
     long touched_with = 0, touched_without = 0;
     const auto with = stepped(m, 1500, true, &touched_with);

@@ -29,8 +29,8 @@ PlatformRun run_on(const Mesh& upright, const Platform& platform, double mu, dou
                    const std::string& profile_name = "exact") {
   PhysicsProfile p = physics_profile(profile_name);
   p.material.mu = mu;
-  const Mesh on = place_on_platform(upright, profile_mass_properties(upright, p).com, platform);
-  const SimModel<double> m = build_sim_model(on, profile_mass_properties(on, p), p, platform, ContactSet::kAuto,
+  const Mesh on = place_on_platform(upright, mass_properties(upright, p.mass, p.density).com, platform);
+  const SimModel<double> m = build_sim_model(on, mass_properties(on, p.mass, p.density), p, platform, ContactSet::kAuto,
                                              default_hull_band(on));
   return {m, simulate(m, rest_state(m), SimSettings{1e-3, T, 0.02})};
 }
@@ -137,9 +137,9 @@ double cube_on_sphere_worst_tilt(double R) {
   const Mesh cube = test::placed(test::box(0.3, 0.3, 0.3, Eigen::Vector3d::Zero(), 20));
   PhysicsProfile p = physics_profile("exact");
   Platform sphere = sphere_platform(R);
-  const Mesh on = place_on_platform(cube, profile_mass_properties(cube, p).com, sphere);
+  const Mesh on = place_on_platform(cube, mass_properties(cube, p.mass, p.density).com, sphere);
   sphere.point.x() -= 2e-3;  // the face is flat, so the moved sphere still touches it
-  const SimModel<double> m = build_sim_model(on, profile_mass_properties(on, p), p, sphere, ContactSet::kAuto,
+  const SimModel<double> m = build_sim_model(on, mass_properties(on, p.mass, p.density), p, sphere, ContactSet::kAuto,
                                              default_hull_band(on));
   EXPECT_EQ(m.contacts, "all") << "the hull shortcut is not exact on a sphere";
   const Trajectory t = simulate(m, rest_state(m), SimSettings{1e-3, 2.0, 0.02});

@@ -1,14 +1,13 @@
-#include "run/load_upright.h"
+#include "mesh/load_upright.h"
 
 #include "mesh/load_mesh.h"
 #include "mesh/mesh_error.h"
 #include "mesh/place_upright.h"
 #include "mesh/up_axis.h"
-#include "sim/build_sim_model.h"
 
 namespace atlas {
 
-Mesh load_upright(const std::string& path, const std::string& up, const PhysicsProfile& profile, double extent) {
+Mesh load_upright(const std::string& path, const std::string& up, MassConvention convention, double extent) {
   Mesh mesh = load_mesh(path);
   orient_z_up(mesh, up);
   if (extent > 0) {
@@ -21,7 +20,7 @@ Mesh load_upright(const std::string& path, const std::string& up, const PhysicsP
   // in the same frame however far from the origin the file put the mesh.
   const Eigen::Vector3d mean = mesh.V.colwise().mean().transpose();
   place_upright(mesh, mean);
-  place_upright(mesh, profile_mass_properties(mesh, profile).com);
+  place_upright(mesh, mass_properties(mesh, convention, 1.0).com);
   return mesh;
 }
 

@@ -1,13 +1,30 @@
-#include "run/write_atomic.h"
+#include "io/write_atomic.h"
 
 #include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
 
 namespace atlas {
+namespace {
+
+// This host's short name, for temporary names that stay unique on a shared file system.
+std::string host_name() {
+  char name[256] = {0};
+  if (::gethostname(name, sizeof name - 1) != 0) return "host";
+  return name;
+}
+
+}  // namespace
+
+std::string temporary_name_for(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
+  static const std::string host = host_name();
+  return path + ".tmp." + host + "." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+}
 
 void write_file_atomic(const std::string& path, const std::string& contents) {
   namespace fs = std::filesystem;
@@ -17,7 +34,7 @@ void write_file_atomic(const std::string& path, const std::string& contents) {
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw std::runtime_error(path + ": cannot create directory: " + ec.message());
   }
-  const fs::path tmp = target.string() + ".tmp." + std::to_string(::getpid());
+  const fs::path tmp = temporary_name_for(path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error(path + ": cannot open for writing");

@@ -1,0 +1,174 @@
+#include "cli/run_command.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "cli/exit_status.h"
+#include "parallel/task_pool.h"
+#include "run/benchmark_run.h"
+#include "run/manifest.h"
+
+namespace atlas {
+namespace {
+
+struct RunArgs {
+  std::string suite, out, metric_params, corpus_dir, shard = "1/1";
+  std::string profile = "atlas3d", platform = "plane", contacts = "auto";
+  std::vector<std::string> methods, metrics, configs;
+  int jobs = 0;
+  bool force = false, quiet = false;
+};
+
+nlohmann::json read_json_object(const std::string& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot open " + what);
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(path + ": not valid JSON: " + e.what());
+  }
+  if (!doc.is_object()) throw std::invalid_argument(path + ": " + what + " must be a JSON object");
+  return doc;
+}
+
+std::string duration_text(double s) {
+  char b[32];
+  if (s < 60) std::snprintf(b, sizeof b, "%.0f s", s);
+  else if (s < 3600) std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  else std::snprintf(b, sizeof b, "%dh%02dm", static_cast<int>(s) / 3600, static_cast<int>(s) / 60 % 60);
+  return b;
+}
+
+// Progress: one line rewritten in place on a terminal, a plain line per finished row otherwise.
+class Progress {
+ public:
+  explicit Progress(bool quiet) : quiet_(quiet), tty_(::isatty(2) != 0), t0_(std::chrono::steady_clock::now()) {}
+
+  void operator()(const RowEvent& e) {
+    if (quiet_) return;
+    const std::string row = e.row->source_label + "/" + e.row->method + "/" + e.row->entry->id;
+    if (e.kind == RowEvent::Kind::kComputed || e.kind == RowEvent::Kind::kFailed) computed_ += 1;
+    if (e.kind == RowEvent::Kind::kFailed) ++failed_;
+    if (e.kind == RowEvent::Kind::kCached) ++cached_;
+    if (e.kind == RowEvent::Kind::kStarted) current_ = row;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    const size_t left = e.total - e.finished;
+    const std::string eta = computed_ > 0 ? duration_text(elapsed / static_cast<double>(computed_) * static_cast<double>(left)) : "?";
+    if (tty_) {
+      std::fprintf(stderr, "\r\033[K[%zu/%zu] %s  cached %zu, failed %zu, ETA %s", e.finished, e.total,
+                   current_.c_str(), cached_, failed_, eta.c_str());
+      if (e.kind == RowEvent::Kind::kFailed) std::fprintf(stderr, "\r\033[KFAILED %s: %s\n", row.c_str(), e.error.c_str());
+      if (e.finished == e.total && e.kind != RowEvent::Kind::kStarted) std::fprintf(stderr, "\n");
+      return;
+    }
+    if (e.kind == RowEvent::Kind::kStarted) return;
+    const char* what = e.kind == RowEvent::Kind::kCached ? "cached" : e.kind == RowEvent::Kind::kFailed ? "FAILED" : "ok";
+    std::fprintf(stderr, "[%zu/%zu] %-40s %s", e.finished, e.total, row.c_str(), what);
+    if (e.kind != RowEvent::Kind::kCached) std::fprintf(stderr, " (%.1f s, ETA %s)", e.seconds, eta.c_str());
+    if (e.kind == RowEvent::Kind::kFailed) std::fprintf(stderr, ": %s", e.error.c_str());
+    std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool quiet_, tty_;
+  std::chrono::steady_clock::time_point t0_;
+  size_t computed_ = 0, cached_ = 0, failed_ = 0;
+  std::string current_;
+};
+
+int run_run(const RunArgs& a) {
+  Suite suite;
+  RunOptions o;
+  std::string out;
+  try {
+    suite = load_suite(a.suite, a.corpus_dir.empty() ? default_corpus_dir() : a.corpus_dir);
+    o.methods = !a.methods.empty() ? a.methods : !suite.methods.empty() ? suite.methods : o.methods;
+    o.metrics = !a.metrics.empty() ? a.metrics : !suite.metrics.empty() ? suite.metrics : o.metrics;
+    o.metric_params = suite.metric_params;
+    o.params_source = a.suite + ": metric_params";
+    if (!a.metric_params.empty()) {
+      // The file's parameters replace the suite's, metric by metric.
+      const nlohmann::json file = read_json_object(a.metric_params, "metric parameters");
+      for (const auto& [name, params] : file.items()) o.metric_params[name] = params;
+      o.params_source = a.metric_params;
+    }
+    for (const std::string& c : a.configs) {
+      const size_t eq = c.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == c.size())
+        throw std::invalid_argument("--config '" + c + "': expected METHOD=FILE, e.g. atlas3d=config.json");
+      o.configs[c.substr(0, eq)] = load_method_config(c.substr(eq + 1));
+    }
+    o.physics.profile = physics_profile(a.profile);
+    o.physics.platform = parse_platform(a.platform);
+    o.physics.contacts = parse_contact_set(a.contacts);
+    if (o.physics.contacts == ContactSet::kHull && !o.physics.platform.hull_contacts_suffice())
+      throw std::invalid_argument("--contacts hull is not exact on " + a.platform + "; use auto or all");
+    o.shard = parse_shard(a.shard);
+    o.force = a.force;
+    set_worker_threads(a.jobs);
+    out = a.out.empty() ? "results/" + suite.name : a.out;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "atlas-bench run: %s\n", e.what());
+    return 2;
+  }
+  Progress progress(a.quiet);
+  RunSummary s;
+  try {
+    s = run_benchmark(suite, out, o, [&](const RowEvent& e) { progress(e); });
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "atlas-bench run: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "atlas-bench run: %s\n", e.what());
+    return 1;
+  }
+  std::fprintf(stderr, "run %s: %zu rows", suite.name.c_str(), s.rows);
+  if (o.shard.n > 1) std::fprintf(stderr, ", shard %d/%d took %zu", o.shard.k, o.shard.n, s.taken);
+  std::fprintf(stderr, ": %zu computed, %zu cached, %zu failed in %s on %d threads; store %s\n", s.computed, s.cached,
+               s.failed, duration_text(s.seconds).c_str(), worker_threads(), out.c_str());
+  if (!s.stage_seconds.empty()) {
+    std::fprintf(stderr, "time by stage (summed over rows):");
+    for (const auto& [stage, t] : s.stage_seconds) std::fprintf(stderr, " %s %.1f s", stage.c_str(), t);
+    std::fprintf(stderr, "\n");
+  }
+  return s.failed == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+std::function<int()> add_run_command(CLI::App& app) {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "Run the benchmark: every prompt x source mesh x method of SUITE through the metrics into a results store "
+      "(STORE/run.json, STORE/items/<source>/<method>/<id>.json, refined meshes under STORE/meshes/). Rows already in "
+      "the store with the same key (mesh bytes, method config, metric parameters, tool version) are not recomputed, so "
+      "the same command resumes an interrupted run; --shard K/N takes a deterministic part of the rows. Exit status: 0 "
+      "all rows evaluated, 1 some failed (recorded in their items), 2 bad arguments.");
+  cmd->add_option("suite", a->suite, "suite file, e.g. prompts/figurines.json (a manifest; entries may carry sources)")
+      ->required();
+  cmd->add_option("--out", a->out, "results store folder (default results/<suite name>)");
+  cmd->add_option("--methods", a->methods, "methods to run (default: the suite's, else baseline,atlas3d)")->delimiter(',');
+  cmd->add_option("--metrics", a->metrics, "metrics: static, trd, perturbation, dso (default: the suite's, else all four)")
+      ->delimiter(',');
+  cmd->add_option("--config", a->configs, "METHOD=FILE: a method's JSON config (repeatable)");
+  cmd->add_option("--metric-params", a->metric_params,
+                  "JSON {metric: {parameter: value}}, e.g. {\"perturbation\": {\"trials\": 20}}; replaces the suite's per metric");
+  cmd->add_option("--profile", a->profile, "physics: atlas3d, atlas3d-paper-params, exact")->capture_default_str();
+  cmd->add_option("--platform", a->platform, "plane, incline:DEG or sphere:RADIUS")->capture_default_str();
+  cmd->add_option("--contacts", a->contacts, "contact candidates: auto, all or hull")->capture_default_str();
+  cmd->add_option("--corpus-dir", a->corpus_dir, "where a suite's corpus paths resolve (default: the setup cache)");
+  cmd->add_option("--shard", a->shard, "take rows k-1, k-1+n, ... of the run (K/N, 1 <= K <= N)")->capture_default_str();
+  cmd->add_option("-j,--jobs", a->jobs, "threads shared by rows, trials and the refinement (default: all cores)");
+  cmd->add_flag("--force", a->force, "recompute every row, even those the store already holds");
+  cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");
+  return [cmd, a]() -> int { return cmd->parsed() ? run_run(*a) : -1; };
+}
+
+}  // namespace atlas

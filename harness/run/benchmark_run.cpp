@@ -1,0 +1,232 @@
+#include "run/benchmark_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+#include "io/sha256.h"
+#include "mesh/load_upright.h"
+#include "mesh/place_upright.h"
+#include "mesh/save_mesh.h"
+#include "methods/make_method.h"
+#include "metrics/make_metric.h"
+#include "parallel/task_pool.h"
+#include "run/provenance.h"
+#include "run/refine_measures.h"
+#include "run/results_store.h"
+
+namespace atlas {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// What every row of the run shares, checked before any row starts.
+struct RunPlan {
+  std::map<std::string, std::unique_ptr<Method>> methods;
+  std::map<std::string, MethodConfig> configs;
+  std::map<std::string, nlohmann::json> resolved_configs;
+  MetricList metrics;  // in metric_names() order
+  nlohmann::json metric_parameters = nlohmann::json::object();
+};
+
+RunPlan plan_of(const RunOptions& o) {
+  if (o.methods.empty()) throw std::invalid_argument("no methods to run (known: baseline, atlas3d)");
+  if (o.metrics.empty()) throw std::invalid_argument("no metrics to compute");
+  RunPlan plan;
+  for (const std::string& name : o.methods) {
+    if (plan.methods.count(name)) throw std::invalid_argument("method '" + name + "' is named twice");
+    plan.methods[name] = make_method(name);
+    const auto it = o.configs.find(name);
+    plan.configs[name] = it != o.configs.end() ? it->second : MethodConfig{};
+    plan.resolved_configs[name] = plan.methods[name]->resolved_config(plan.configs[name]);
+  }
+  for (const auto& [name, config] : o.configs)
+    if (!plan.methods.count(name))
+      throw std::invalid_argument("--config " + name + "=" + config.source + ": '" + name + "' is not a method of this run");
+  if (!o.metric_params.is_object())
+    throw std::invalid_argument(o.params_source + ": metric parameters must be an object {metric: {parameter: value}}");
+  const std::vector<std::string> known = metric_names();
+  for (const auto& [name, params] : o.metric_params.items())
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw std::invalid_argument(o.params_source + ": '" + name + "' is not a metric");
+  for (const std::string& name : o.metrics)
+    if (std::find(known.begin(), known.end(), name) == known.end()) make_metric(name);  // throws, listing the known
+  for (const std::string& name : known) {
+    if (std::find(o.metrics.begin(), o.metrics.end(), name) == o.metrics.end()) continue;
+    const nlohmann::json params = o.metric_params.contains(name) ? o.metric_params[name] : nlohmann::json::object();
+    plan.metrics.push_back(make_metric(name, params, o.params_source));
+    plan.metric_parameters[name] = plan.metrics.back()->parameters();
+  }
+  return plan;
+}
+
+nlohmann::json run_document(const Suite& suite, size_t rows, const RunOptions& o, const RunPlan& plan) {
+  nlohmann::json methods = nlohmann::json::object();
+  for (const auto& [name, config] : plan.resolved_configs) methods[name] = config;
+  nlohmann::json metric_names_used = nlohmann::json::array();
+  for (const auto& m : plan.metrics) metric_names_used.push_back(m->name());
+  nlohmann::json doc = provenance("run");
+  doc.update({{"suite", {{"name", suite.name}, {"path", suite.path}, {"sha256", suite.sha256},
+                         {"entries", suite.entries.size()}}},
+              {"rows", rows},
+              {"row_order", "entries in suite order, each entry's sources by label, methods in the order given"},
+              {"methods", methods},
+              {"method_order", o.methods},
+              {"metrics", metric_names_used},
+              {"metric_parameters", plan.metric_parameters},
+              {"physics", to_json(o.physics)},
+              {"reference_engines",
+               {{"atlas3d_profile", "reproduces NVIDIA Warp 1.0.2 warp.sim (semi-implicit Euler), as the Atlas3D authors ran it; "
+                                    "cross-checked by the warp_parity test"},
+                {"dso", "native approximation of DSO's MuJoCo protocol; agreement measured by the mujoco_dso_parity test"}}},
+              {"layout", {{"items", "items/<source>/<method>/<id>.json"},
+                          {"refined_meshes", "meshes/<source>/<method>/<id>.obj and <id>.log.json"}}}});
+  return doc;
+}
+
+// The key of a row: what its result depends on. An unchanged key means an unchanged result.
+std::string row_key(const BenchmarkRow& row, const RunOptions& o, const RunPlan& plan, const std::string& mesh_sha256) {
+  const nlohmann::json what = {{"mesh_sha256", mesh_sha256},
+                               {"up", row.source->up},
+                               {"extent", row.source->extent},
+                               {"id", row.entry->id},
+                               {"method", row.method},
+                               {"config", plan.resolved_configs.at(row.method)},
+                               {"metrics", plan.metric_parameters},
+                               {"physics", to_json(o.physics)},
+                               {"tool", provenance("run")}};
+  return sha256_hex(what.dump());
+}
+
+// The record of one row, computed. Never throws: a failure is the record's "error".
+nlohmann::json compute_row(const BenchmarkRow& row, const std::string& key, const RunOptions& o, const RunPlan& plan,
+                           const ResultsStore& store) {
+  const auto t0 = Clock::now();
+  nlohmann::json r = provenance("run");
+  r.update({{"id", row.entry->id}, {"prompt", row.entry->prompt}, {"source", row.source_label}, {"method", row.method},
+            {"profile", o.physics.profile.name}, {"key", key}, {"refined_mesh", nullptr}, {"refine", nullptr},
+            {"refine_cost", nullptr}});
+  r["mesh"] = row.source != nullptr ? nlohmann::json(row.source->path) : nlohmann::json(nullptr);
+  r["up"] = row.source != nullptr ? nlohmann::json(row.source->up) : nlohmann::json(nullptr);
+  r["normalize_extent"] =
+      row.source != nullptr && row.source->extent > 0 ? nlohmann::json(row.source->extent) : nlohmann::json(nullptr);
+  null_record_keys(plan.metrics, r);
+  r["error"] = nullptr;
+  std::map<std::string, double> stages;
+  if (row.source == nullptr) {
+    r["error"] = row.entry->error;
+  } else {
+    const std::string& path = row.source->path;
+    try {
+      auto t = Clock::now();
+      const Mesh input = load_upright(path, row.source->up, o.physics.profile.mass, row.source->extent);
+      stages["load"] = since(t);
+      Mesh placed = input;
+      if (row.method != "baseline") {
+        t = Clock::now();
+        RefineLog log;
+        const Method& method = *plan.methods.at(row.method);
+        Mesh refined = method.refine(input, plan.configs.at(row.method), &log);
+        stages["refine"] = since(t);
+        const std::string mesh_name = ResultsStore::mesh_name(row.source_label, row.method, row.entry->id, ".obj");
+        const std::string log_name = ResultsStore::mesh_name(row.source_label, row.method, row.entry->id, ".log.json");
+        save_mesh(refined, store.path_of(mesh_name));
+        nlohmann::json log_doc = to_json(log);
+        log_doc["config"] = plan.resolved_configs.at(row.method);
+        log_doc.update(provenance("run"));
+        log_doc.update({{"mesh", path}, {"id", row.entry->id}, {"source", row.source_label}});
+        store.write(log_name, log_doc);
+        r["refined_mesh"] = mesh_name;
+        r["refine"] = {{"log", log_name},
+                       {"stop_reason", log.stop_reason},
+                       {"iterations", log.iterations.size()},
+                       {"attempts", log.attempts.size()},
+                       {"returned_attempt", log.returned_attempt},
+                       {"seconds", log.seconds}};
+        t = Clock::now();
+        r["refine_cost"] = refine_cost(input, refined, o.physics.profile);
+        stages["refine_cost"] = since(t);
+        // The metrics judge the refined mesh placed upright again (its lowest vertex may have moved).
+        if (refined.V != input.V)
+          place_upright(refined, mass_properties(refined, o.physics.profile.mass, o.physics.profile.density).com);
+        placed = std::move(refined);
+      }
+      fill_record(row.entry->id, placed, o.physics, plan.metrics, r, &stages);
+    } catch (const std::exception& e) {
+      std::string message = e.what();
+      if (message.find(path) == std::string::npos) message = path + ": " + message;
+      r["error"] = message;
+    }
+  }
+  r["stage_seconds"] = stages;
+  r["seconds"] = since(t0);
+  return r;
+}
+
+}  // namespace
+
+RunSummary run_benchmark(const Suite& suite, const std::string& store_dir, const RunOptions& o,
+                         const std::function<void(const RowEvent&)>& on_row) {
+  const auto t0 = Clock::now();
+  const RunPlan plan = plan_of(o);
+  const std::vector<BenchmarkRow> all = benchmark_rows(suite, o.methods);
+  const std::vector<BenchmarkRow> rows = shard_rows(all, o.shard);
+  const ResultsStore store(store_dir);
+  RunSummary summary;
+  summary.rows = all.size();
+  summary.taken = rows.size();
+  summary.stale_temporaries_removed = store.remove_stale_temporaries();
+  store.write("run.json", run_document(suite, all.size(), o, plan));
+
+  std::mutex lock;
+  size_t finished = 0;
+  auto report = [&](const BenchmarkRow& row, RowEvent::Kind kind, double seconds, const std::string& error) {
+    std::lock_guard<std::mutex> guard(lock);
+    if (kind != RowEvent::Kind::kStarted) ++finished;
+    if (kind == RowEvent::Kind::kComputed) ++summary.computed;
+    if (kind == RowEvent::Kind::kCached) ++summary.cached;
+    if (kind == RowEvent::Kind::kFailed) ++summary.failed;
+    if (on_row) on_row(RowEvent{&row, kind, finished, rows.size(), seconds, error});
+  };
+  parallel_for(rows.size(), [&](size_t i) {
+    const BenchmarkRow& row = rows[i];
+    const std::string name = ResultsStore::item_name(row.source_label, row.method, row.entry->id);
+    std::string key;
+    if (row.source != nullptr) {
+      try {
+        key = row_key(row, o, plan, sha256_file(row.source->path));
+      } catch (const std::runtime_error&) {
+        key.clear();  // an unreadable mesh: computed, and failing, every time
+      }
+    }
+    if (!o.force && !key.empty()) {
+      const std::optional<nlohmann::json> old = store.read(name);
+      if (old && old->value("key", "") == key && old->contains("error") && (*old)["error"].is_null()) {
+        report(row, RowEvent::Kind::kCached, 0, "");
+        return;
+      }
+    }
+    report(row, RowEvent::Kind::kStarted, 0, "");
+    nlohmann::json record = compute_row(row, key, o, plan, store);
+    std::string error = record["error"].is_null() ? "" : record["error"].get<std::string>();
+    try {
+      store.write(name, record);
+    } catch (const std::runtime_error& e) {
+      error = e.what();
+    }
+    {
+      std::lock_guard<std::mutex> guard(lock);
+      for (const auto& [stage, s] : record["stage_seconds"].items()) summary.stage_seconds[stage] += s.get<double>();
+    }
+    report(row, error.empty() ? RowEvent::Kind::kComputed : RowEvent::Kind::kFailed, record["seconds"], error);
+  });
+  summary.seconds = since(t0);
+  return summary;
+}
+
+}  // namespace atlas

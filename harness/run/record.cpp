@@ -1,0 +1,69 @@
+#include "run/record.h"
+
+#include <chrono>
+#include <string>
+
+#include "mesh/convention_mass_properties.h"
+#include "mesh/validate_mesh.h"
+
+namespace atlas {
+namespace {
+
+nlohmann::json vec_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json mat_json(const Eigen::Matrix3d& m) {
+  return {vec_json(m.row(0).transpose()), vec_json(m.row(1).transpose()), vec_json(m.row(2).transpose())};
+}
+
+const char* contact_set_name(ContactSet c) {
+  return c == ContactSet::kAll ? "all" : c == ContactSet::kHull ? "hull" : "auto";
+}
+
+std::string platform_placement(const Platform& p) {
+  if (p.kind == Platform::Kind::kSphere)
+    return "sphere centre (0, 0, -R), top at the origin; the upright model's centre of mass above it, lowest point "
+           "touching; contacts from every vertex (the convex-hull shortcut is exact only on planes)";
+  return "plane through the origin with normal " + std::to_string(p.normal.x()) + " " + std::to_string(p.normal.y()) +
+         " " + std::to_string(p.normal.z()) + "; the upright model turned with it, lowest point touching";
+}
+
+}  // namespace
+
+void null_record_keys(const MetricList& metrics, nlohmann::json& record) {
+  for (const char* key : {"mass", "volume", "com", "inertia", "validation"}) record[key] = nullptr;
+  for (const auto& m : metrics)
+    for (const std::string& key : m->keys()) record[key] = nullptr;
+}
+
+void fill_record(const std::string& id, const Mesh& upright, const Physics& physics, const MetricList& metrics,
+                 nlohmann::json& record, std::map<std::string, double>* seconds) {
+  record["validation"] = to_json(validate_mesh(upright));
+  const MassProperties mp = mass_properties(upright, physics.profile.mass, physics.profile.density);
+  record["mass"] = mp.mass;
+  record["volume"] = mp.volume;
+  record["com"] = vec_json(mp.com);
+  record["inertia"] = mat_json(mp.inertia);
+  const MetricInput in{id, upright, mp, physics.profile, physics.platform, physics.contacts};
+  for (const auto& m : metrics) {
+    const auto t0 = std::chrono::steady_clock::now();
+    record.update(m->evaluate(in));
+    if (seconds != nullptr)
+      (*seconds)[m->name()] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+}
+
+nlohmann::json to_json(const Physics& physics) {
+  const PhysicsProfile& p = physics.profile;
+  return {{"profile", p.name},
+          {"mass_properties", p.mass == MassConvention::kExact ? "exact" : "atlas3d"},
+          {"density", p.density},
+          {"gravity", p.gravity},
+          {"contact", {{"ke", p.material.ke}, {"kd", p.material.kd}, {"kf", p.material.kf}, {"mu", p.material.mu},
+                       {"thickness", p.thickness}}},
+          {"angular_damping", p.angular_damping},
+          {"contacts", contact_set_name(physics.contacts)},
+          {"platform", physics.platform.name},
+          {"platform_placement", platform_placement(physics.platform)}};
+}
+
+}  // namespace atlas

@@ -1,0 +1,42 @@
+// Assembling an item's record: the body's mass properties and validation, then each metric's part.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "mesh/mesh.h"
+#include "metrics/metric.h"
+#include "sim/build_sim_model.h"
+#include "sim/physics_profile.h"
+#include "sim/platform.h"
+
+namespace atlas {
+
+/// The physics every metric of a run is judged under.
+struct Physics {
+  PhysicsProfile profile = physics_profile("atlas3d");
+  ContactSet contacts = ContactSet::kAuto;
+  Platform platform = ground_plane();
+};
+
+/// The metrics of a run, in record order.
+using MetricList = std::vector<std::unique_ptr<Metric>>;
+
+/// Sets every key the body part and `metrics` would fill to null in `record` (an item that
+/// fails keeps the record's shape).
+void null_record_keys(const MetricList& metrics, nlohmann::json& record);
+
+/// Fills `record` for the upright mesh `upright` (lowest vertex on z = 0, centre of mass over the
+/// origin): validation, mass, volume, centre of mass and inertia under the profile, then each
+/// metric's part in order; each metric's wall time is added to (*seconds)[name] when `seconds` is
+/// set. Throws what a metric throws.
+void fill_record(const std::string& id, const Mesh& upright, const Physics& physics, const MetricList& metrics,
+                 nlohmann::json& record, std::map<std::string, double>* seconds = nullptr);
+
+/// The physics as JSON: profile constants, contact set and platform (for result headers).
+nlohmann::json to_json(const Physics& physics);
+
+}  // namespace atlas

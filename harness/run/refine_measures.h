@@ -1,0 +1,22 @@
+// What a refinement did to a mesh: whether it stands before and after, and what it cost in shape.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "mesh/mesh.h"
+#include "sim/physics_profile.h"
+
+namespace atlas {
+
+/// Whether `m` stands, cheaply: static margin (support band 0.5 % of the height, as evaluate) and
+/// TRD over 2 s on the ground plane, the mesh first put back upright (lowest vertex on z = 0,
+/// centre of mass over the origin); and its exact volume. Keys: trd, standable_static,
+/// stability_margin_rad, volume.
+nlohmann::json stand_summary(Mesh m, const PhysicsProfile& profile);
+
+/// The refinement's cost: symmetric Chamfer and Hausdorff distances between the surfaces (also as
+/// fractions of the input's bounding-box diagonal), the volume change in percent of the input's
+/// (both put upright under `profile` first), and whether vertex order, faces and UVs were kept.
+nlohmann::json refine_cost(const Mesh& input, const Mesh& refined, const PhysicsProfile& profile);
+
+}  // namespace atlas

@@ -1,0 +1,104 @@
+// The one stepping loop: every simulation of the harness (the TRD run, each perturbation trial,
+// the DSO protocol, L_stand's recorded forward run) steps through step_loop, and the hull-band
+// fallback lives here too. What a caller keeps is up to its observer.
+#pragma once
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "sim/contact_forces.h"
+#include "sim/sim_model.h"
+#include "sim/sim_state.h"
+#include "sim/simulate.h"
+#include "sim/step.h"
+
+namespace atlas {
+
+/// The run's length in steps: `stride` steps per sample, `samples` samples.
+struct LoopShape {
+  long stride = 0;
+  long samples = 0;
+};
+
+/// The shape of a run of `settings`. Throws std::invalid_argument when dt does not divide
+/// sample_dt or sample_dt does not divide T.
+LoopShape loop_shape(const SimSettings& settings);
+
+/// How a stepping run ended, whatever its observer kept.
+struct LoopEnd {
+  SimState<double> state;  ///< the last state reached
+  long steps = 0;
+  long samples = 0;        ///< samples reached (the last one may be non-finite when `diverged`)
+  double t = 0;            ///< simulated time reached, s
+  double max_depth = 0;    ///< deepest penetration seen, m
+  int max_active = 0;      ///< most candidates touching in one step
+  bool diverged = false;   ///< the state stopped being finite; the run stopped at that sample
+  bool stopped = false;    ///< the observer stopped the run before T
+};
+
+/// An observer that keeps nothing; observers derive from it and hide what they need.
+struct StepObserver {
+  static constexpr bool kRecordTouches = false;  ///< ask contact_forces for the touching columns
+  /// The run starts over (the hull set was abandoned): forget what was kept.
+  void restart() {}
+  /// After step k (0-based): the wrench applied and the state it led to.
+  void on_step(long /*k*/, const ContactWrench<double>& /*wrench*/, const SimState<double>& /*after*/,
+               const ContactScratch& /*scratch*/) {}
+  /// At sample k (1-based, time t) with a finite state; false stops the run.
+  bool on_sample(long /*k*/, double /*t*/, const SimState<double>& /*s*/) { return true; }
+};
+
+/// Steps `s0` on model `m` for settings.T seconds (forces from the start-of-step state, SPEC §2),
+/// calling the observer after every step and at every sample.
+template <class Observer>
+LoopEnd step_loop(const SimModel<double>& m, const SimState<double>& s0, const SimSettings& settings, Observer& obs) {
+  const LoopShape shape = loop_shape(settings);
+  LoopEnd end;
+  end.state = s0;
+  SimState<double>& s = end.state;
+  ContactScratch scratch;
+  scratch.record_touches = Observer::kRecordTouches;
+  for (long k = 1; k <= shape.samples; ++k) {
+    for (long j = 0; j < shape.stride; ++j) {
+      const ContactWrench<double> c = contact_forces(m, s, &scratch);
+      end.max_depth = std::max(end.max_depth, c.max_depth);
+      end.max_active = std::max(end.max_active, c.active);
+      s = integrate(m, s, c, settings.dt);
+      obs.on_step(end.steps, c, s, scratch);
+      ++end.steps;
+    }
+    end.samples = k;
+    end.t = static_cast<double>(k) * settings.sample_dt;
+    if (!s.x_com.allFinite() || !s.q.coeffs().allFinite() || !s.v.allFinite() || !s.w.allFinite()) {
+      end.diverged = true;
+      return end;
+    }
+    if (!obs.on_sample(k, end.t, s)) {
+      end.stopped = k < shape.samples;
+      return end;
+    }
+  }
+  return end;
+}
+
+/// step_loop on `first`; when `first` uses the hull-band candidates and the body sank as deep as
+/// `band` (so a vertex left out might have touched), the run is repeated from `s0` on the model
+/// `all_vertices()` returns, after obs.restart(). `*fell_back` says whether that happened. The
+/// result is then always that of the all-vertex set.
+template <class Observer, class AllVertices>
+LoopEnd step_loop_with_fallback(const SimModel<double>& first, AllVertices&& all_vertices, double band,
+                                const SimState<double>& s0, const SimSettings& settings, Observer& obs,
+                                bool* fell_back) {
+  *fell_back = false;
+  LoopEnd end = step_loop(first, s0, settings, obs);
+  if (first.contacts == "hull" && end.max_depth >= band) {
+    obs.restart();
+    *fell_back = true;
+    const SimModel<double>& all = all_vertices();
+    end = step_loop(all, s0, settings, obs);
+  }
+  return end;
+}
+
+}  // namespace atlas

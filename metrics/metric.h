@@ -1,0 +1,46 @@
+// The seam every metric of the benchmark plugs into: a metric declares its parameters and the
+// keys of its part of an item's record, and computes that part for one placed mesh.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "mesh/mass_properties.h"
+#include "mesh/mesh.h"
+#include "sim/build_sim_model.h"
+#include "sim/physics_profile.h"
+#include "sim/platform.h"
+
+namespace atlas {
+
+/// What a metric reads: one mesh in its upright placement (z up, lowest vertex on z = 0, centre
+/// of mass over the origin) and the physics it is judged under.
+struct MetricInput {
+  std::string id;                ///< the item's id (perturbation draws are keyed by it)
+  const Mesh& upright;
+  const MassProperties& mass;    ///< of `upright`, under `profile`
+  const PhysicsProfile& profile;
+  const Platform& platform;      ///< what the simulated metrics stand the body on
+  ContactSet contacts;           ///< contact candidates of the simulated metrics
+};
+
+/// One metric of the benchmark (static, trd, dso, perturbation, ...).
+class Metric {
+ public:
+  virtual ~Metric() = default;
+
+  /// The name make_metric knows it by.
+  virtual std::string name() const = 0;
+
+  /// Every parameter value it uses, defaults filled in (recorded in run.json and in item keys).
+  virtual nlohmann::json parameters() const = 0;
+
+  /// The keys of its part of the record (each is null in the record of an item that failed).
+  virtual std::vector<std::string> keys() const = 0;
+
+  /// Its part of the record for one mesh: an object whose keys are keys(), perhaps more.
+  virtual nlohmann::json evaluate(const MetricInput& in) const = 0;
+};
+
+}  // namespace atlas

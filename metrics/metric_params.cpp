@@ -1,0 +1,60 @@
+#include "metrics/metric_params.h"
+
+#include <cmath>
+
+namespace atlas {
+
+MetricParams::MetricParams(const nlohmann::json& params, std::string where)
+    : params_(params), where_(std::move(where)) {
+  if (!params_.is_object()) throw std::invalid_argument(where_ + ": expected a JSON object of parameters");
+}
+
+const nlohmann::json* MetricParams::find(const std::string& key) {
+  asked_.insert(key);
+  const auto it = params_.find(key);
+  return it == params_.end() ? nullptr : &*it;
+}
+
+void MetricParams::bad(const std::string& key, const std::string& what) const {
+  throw std::invalid_argument(where_ + "." + key + ": " + what);
+}
+
+double MetricParams::number(const std::string& key, double fallback) {
+  const nlohmann::json* v = find(key);
+  if (v == nullptr) return fallback;
+  if (!v->is_number() || !std::isfinite(v->get<double>())) bad(key, "expected a finite number, got " + v->dump());
+  return v->get<double>();
+}
+
+long MetricParams::whole(const std::string& key, long fallback) {
+  const nlohmann::json* v = find(key);
+  if (v == nullptr) return fallback;
+  if (!v->is_number_integer() || v->get<long>() < 0) bad(key, "expected a non-negative whole number, got " + v->dump());
+  return v->get<long>();
+}
+
+bool MetricParams::flag(const std::string& key, bool fallback) {
+  const nlohmann::json* v = find(key);
+  if (v == nullptr) return fallback;
+  if (!v->is_boolean()) bad(key, "expected true or false, got " + v->dump());
+  return v->get<bool>();
+}
+
+std::vector<double> MetricParams::numbers(const std::string& key, const std::vector<double>& fallback) {
+  const nlohmann::json* v = find(key);
+  if (v == nullptr) return fallback;
+  if (!v->is_array() || v->empty()) bad(key, "expected a non-empty array of numbers, got " + v->dump());
+  std::vector<double> out;
+  for (const auto& x : *v) {
+    if (!x.is_number()) bad(key, "expected numbers only, got " + x.dump());
+    out.push_back(x.get<double>());
+  }
+  return out;
+}
+
+void MetricParams::reject_unknown() const {
+  for (const auto& [key, value] : params_.items())
+    if (!asked_.count(key)) bad(key, "unknown parameter");
+}
+
+}  // namespace atlas

@@ -1,0 +1,111 @@
+#include "metrics/standard_metrics.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "metrics/static_stability.h"
+#include "metrics/tilt.h"
+#include "metrics/trd.h"
+#include "sim/place_on_platform.h"
+#include "sim/simulate_body.h"
+
+namespace atlas {
+namespace {
+
+nlohmann::json vec_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+std::string trd_rule(const SimSettings& s) {
+  char text[120];
+  std::snprintf(text, sizeof text, "right-endpoint rule, samples t_k = %g k s, k = 1..%ld", s.sample_dt,
+                std::lround(s.T / s.sample_dt));
+  return text;
+}
+
+}  // namespace
+
+nlohmann::json StaticMetric::parameters() const { return {{"support_tolerance_fraction_of_height", tolerance_}}; }
+
+std::vector<std::string> StaticMetric::keys() const { return {"standable_static", "stability_margin_rad"}; }
+
+nlohmann::json StaticMetric::evaluate(const MetricInput& in) const {
+  const Eigen::MatrixX3d& V = in.upright.V;
+  const double height = V.col(2).maxCoeff() - V.col(2).minCoeff();
+  const StaticStability st = static_stability(V, in.mass.com, tolerance_ * height);
+  nlohmann::json poly = nlohmann::json::array();
+  for (const Eigen::Vector2d& p : st.support_polygon) poly.push_back({p.x(), p.y()});
+  return {{"standable_static", st.standable}, {"stability_margin_rad", st.margin_rad},
+          {"com_height", st.com_height}, {"support_polygon", poly}};
+}
+
+nlohmann::json TrdMetric::parameters() const {
+  return {{"dt", sim_.dt}, {"T", sim_.T}, {"trd_rule", trd_rule(sim_)}, {"trd_sample_dt", sim_.sample_dt}};
+}
+
+std::vector<std::string> TrdMetric::keys() const { return {"trd", "final_up", "final_tilt_deg"}; }
+
+nlohmann::json TrdMetric::evaluate(const MetricInput& in) const {
+  // Static stability is the flat-ground view; the simulated metrics run on the chosen platform.
+  const Mesh on_platform = place_on_platform(in.upright, in.mass.com, in.platform);
+  const MassProperties mp_on = mass_properties(on_platform, in.profile.mass, in.profile.density);
+  const BodyRun run = simulate_body(on_platform, mp_on, in.profile, in.platform, in.contacts, sim_);
+  const Trajectory& tr = run.trajectory;
+  nlohmann::json r = {{"platform", in.platform.name},
+                      {"start_com", vec_json(mp_on.com)},  // where the platform run starts (equals "com" on the plane)
+                      {"contacts", run.model.contacts},
+                      {"contact_candidates", run.model.contact_points.cols()},
+                      {"hull_fallback", run.hull_fallback},
+                      {"max_penetration", tr.max_depth},
+                      {"trd", trd(tr)},
+                      {"final_up", vec_json(tr.states.back().q * Eigen::Vector3d::UnitZ())},
+                      {"final_tilt_deg", tilt_deg(tr.states.front().q, tr.states.back().q)},
+                      {"final_com", vec_json(tr.states.back().x_com)}};
+  if (!in.platform.hull_contacts_suffice())
+    r["contacts_note"] = "contacts from every vertex: on a sphere concave parts can touch, so the hull shortcut is not used";
+  return r;
+}
+
+nlohmann::json DsoMetric::parameters() const {
+  return {{"T", settings_.T}, {"dt", settings_.dt}, {"threshold_deg", settings_.threshold_deg}};
+}
+
+std::vector<std::string> DsoMetric::keys() const { return {"dso_angle_deg", "dso_tilt_deg", "dso_unstable"}; }
+
+nlohmann::json DsoMetric::evaluate(const MetricInput& in) const {
+  // The 10 s protocol can blow up where the 2 s run did not (explicit penalty contact on a light
+  // body); that is recorded as the protocol's own failure, not the mesh's.
+  nlohmann::json r = {{"dso_error", nullptr}, {"dso_angle_deg", nullptr}, {"dso_tilt_deg", nullptr},
+                      {"dso_unstable", nullptr}};
+  try {
+    const DsoResult d = dso_protocol(in.upright, in.profile, settings_);
+    r["dso_angle_deg"] = d.angle_deg;
+    r["dso_tilt_deg"] = d.tilt_deg;
+    r["dso_unstable"] = d.unstable;
+  } catch (const std::runtime_error& e) {
+    r["dso_error"] = std::string("DSO protocol run: ") + e.what();
+  }
+  return r;
+}
+
+nlohmann::json PerturbationMetric::parameters() const {
+  const PerturbationSettings& p = settings_;
+  return {{"phi_max", p.phi_max},
+          {"trials", p.trials},
+          {"seed", p.seed},
+          {"T", p.sim.T},
+          {"height_tolerance", p.height_tolerance},
+          {"rotation", "R_y(phi_y) R_x(phi_x), phi uniform in (-phi_max, phi_max)"},
+          {"success_rule", "top height within the tolerance of its initial value at every 0.02 s sample"},
+          {"early_exit", p.early_exit}};
+}
+
+std::vector<std::string> PerturbationMetric::keys() const { return {"perturbation"}; }
+
+nlohmann::json PerturbationMetric::evaluate(const MetricInput& in) const {
+  const PerturbationBody body(in.upright, in.mass, in.profile, in.platform);
+  const PerturbationResult pr = perturbation_sweep(body, in.id, settings_);
+  return {{"perturbation",
+           {{"phi_max", pr.phi_max}, {"success_rate", pr.success_rate}, {"trials", pr.trials}, {"seed", pr.seed}}}};
+}
+
+}  // namespace atlas
