@@ -94,8 +94,18 @@ target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_parallel)
 add_subdirectory(methods)
 
 # Report writers: they read result documents only, and link nothing of the engine.
-atlas_floor(atlas_reports reports/evaluate_table.cpp)
-target_link_libraries(atlas_reports PUBLIC nlohmann_json::nlohmann_json)
+atlas_floor(atlas_reports
+  reports/evaluate_table.cpp
+  reports/store_rows.cpp
+  reports/bootstrap.cpp
+  reports/report_data.cpp
+  reports/report_tables.cpp
+  reports/report_html.cpp
+  reports/write_report.cpp
+  reports/compare_runs.cpp
+)
+target_link_libraries(atlas_reports PUBLIC atlas_io nlohmann_json::nlohmann_json)
+target_compile_definitions(atlas_reports PRIVATE ATLAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The benchmark run: work items, suites, the results store, provenance, sharding.
 add_subdirectory(harness/run)
@@ -109,6 +119,8 @@ add_executable(atlas-bench
   harness/cli/run_command.cpp
   harness/cli/ingest_command.cpp
   harness/cli/prompts_command.cpp
+  harness/cli/report_command.cpp
+  harness/cli/compare_command.cpp
 )
 target_link_libraries(atlas-bench PRIVATE atlas_run atlas_reports CLI11::CLI11)
 target_compile_options(atlas-bench PRIVATE -Wall -Wextra)

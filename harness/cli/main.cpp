@@ -2,12 +2,14 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli/compare_command.h"
 #include "cli/evaluate_command.h"
 #include "cli/ingest_command.h"
 #include "cli/place_command.h"
 #include "cli/prompts_command.h"
 #include "cli/refine_command.h"
 #include "cli/replay_command.h"
+#include "cli/report_command.h"
 #include "cli/run_command.h"
 #include "run/provenance.h"
 
@@ -18,7 +20,8 @@ int main(int argc, char** argv) {
   std::vector<std::function<int()>> commands = {atlas::add_evaluate_command(app), atlas::add_place_command(app),
                                                 atlas::add_replay_command(app), atlas::add_refine_command(app),
                                                 atlas::add_run_command(app), atlas::add_ingest_command(app),
-                                                atlas::add_prompts_command(app)};
+                                                atlas::add_prompts_command(app), atlas::add_report_command(app),
+                                                atlas::add_compare_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,196 @@
+#include "reports/compare_runs.h"
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+namespace atlas {
+namespace {
+
+struct Aggregate {
+  size_t rows = 0, failed = 0;
+  std::optional<double> trd, standing, success;
+};
+
+std::optional<double> mean(const std::vector<double>& v) {
+  if (v.empty()) return std::nullopt;
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+std::map<std::string, Aggregate> aggregates(const StoreView& view) {
+  std::map<std::string, std::vector<const ReportRow*>> groups;
+  for (const ReportRow& r : view.rows) groups[row_label(r)].push_back(&r);
+  std::map<std::string, Aggregate> out;
+  for (const auto& [label, rows] : groups) {
+    Aggregate a;
+    std::vector<double> trd, standing, success;
+    for (const ReportRow* r : rows) {
+      ++a.rows;
+      if (!r->error.empty()) {
+        ++a.failed;
+        continue;
+      }
+      if (r->trd) trd.push_back(*r->trd);
+      if (const auto s = stands(*r)) standing.push_back(*s ? 1 : 0);
+      if (const auto s = success_at(*r, 0.02)) success.push_back(*s);
+    }
+    a.trd = mean(trd);
+    a.standing = mean(standing);
+    a.success = mean(success);
+    out[label] = a;
+  }
+  return out;
+}
+
+std::string num(const std::optional<double>& v, int digits) {
+  if (!v) return "-";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", digits, *v);
+  return b;
+}
+
+std::string delta(const std::optional<double>& a, const std::optional<double>& b, int digits) {
+  if (!a || !b) return "-";
+  char s[48];
+  std::snprintf(s, sizeof s, "%+.*f", digits, *b - *a);
+  return s;
+}
+
+}  // namespace
+
+Gate load_gate(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot open gate file");
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(path + ": not valid JSON: " + e.what());
+  }
+  if (!doc.is_object()) throw std::invalid_argument(path + ": a gate must be a JSON object");
+  Gate g;
+  const std::map<std::string, double*> numbers = {{"mean_trd_increase", &g.mean_trd_increase},
+                                                  {"standing_share_decrease", &g.standing_share_decrease},
+                                                  {"success_decrease", &g.success_decrease}};
+  for (const auto& [key, value] : doc.items()) {
+    if (key == "description" || key.rfind("_", 0) == 0) continue;  // documentation fields
+    if (numbers.count(key)) {
+      if (!value.is_number() || value.get<double>() < 0)
+        throw std::invalid_argument(path + ": " + key + " must be a non-negative number");
+      *numbers.at(key) = value.get<double>();
+    } else if (key == "verdict_flips" || key == "new_failures") {
+      if (!value.is_number_integer() || value.get<int>() < 0)
+        throw std::invalid_argument(path + ": " + key + " must be a non-negative whole number");
+      (key == "verdict_flips" ? g.verdict_flips : g.new_failures) = value.get<int>();
+    } else {
+      throw std::invalid_argument(path + ": unknown key '" + key + "'");
+    }
+  }
+  return g;
+}
+
+RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const Gate& gate) {
+  RunComparison c;
+  auto field = [](const StoreView& v, const char* a, const char* b = nullptr) {
+    nlohmann::json j = v.run.value(a, nlohmann::json());
+    if (b != nullptr) j = j.is_object() ? j.value(b, nlohmann::json()) : nlohmann::json();
+    return j;
+  };
+  if (field(base, "suite", "sha256") != field(fresh, "suite", "sha256"))
+    c.not_comparable.push_back("suite: sha256 " + field(base, "suite", "sha256").dump() + " vs " +
+                               field(fresh, "suite", "sha256").dump() + " (different suite files)");
+  for (const char* key : {"metric_parameters", "physics", "metrics"}) {
+    const nlohmann::json a = field(base, key), b = field(fresh, key);
+    if (a == b) continue;
+    std::string what = std::string(key) + " differ";
+    if (a.is_object() && b.is_object()) {
+      std::set<std::string> keys;
+      for (const auto& [k, v] : a.items()) keys.insert(k);
+      for (const auto& [k, v] : b.items()) keys.insert(k);
+      for (const std::string& k : keys)
+        if (a.value(k, nlohmann::json()) != b.value(k, nlohmann::json()))
+          what += "; " + k + ": " + a.value(k, nlohmann::json()).dump() + " vs " + b.value(k, nlohmann::json()).dump();
+    } else {
+      what += ": " + a.dump() + " vs " + b.dump();
+    }
+    c.not_comparable.push_back(what);
+  }
+  if (!c.not_comparable.empty()) return c;
+
+  const std::map<std::string, Aggregate> A = aggregates(base), B = aggregates(fresh);
+  std::string t = "| source/method | rows | failed | mean TRD | delta | share standing | delta | success at 0.02 | delta |\n"
+                  "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& [label, b] : B) {
+    const auto it = A.find(label);
+    if (it == A.end()) {
+      t += "| " + label + " | " + std::to_string(b.rows) + " | " + std::to_string(b.failed) + " | " + num(b.trd, 4) +
+           " | new | " + num(b.standing, 3) + " | new | " + num(b.success, 3) + " | new |\n";
+      continue;
+    }
+    const Aggregate& a = it->second;
+    t += "| " + label + " | " + std::to_string(a.rows) + " -> " + std::to_string(b.rows) + " | " +
+         std::to_string(a.failed) + " -> " + std::to_string(b.failed) + " | " + num(a.trd, 4) + " -> " + num(b.trd, 4) +
+         " | " + delta(a.trd, b.trd, 4) + " | " + num(a.standing, 3) + " -> " + num(b.standing, 3) + " | " +
+         delta(a.standing, b.standing, 3) + " | " + num(a.success, 3) + " -> " + num(b.success, 3) + " | " +
+         delta(a.success, b.success, 3) + " |\n";
+    char why[256];
+    if (a.trd && b.trd && *b.trd - *a.trd > gate.mean_trd_increase) {
+      std::snprintf(why, sizeof why, "%s: mean TRD rose by %.4f (gate %.4f)", label.c_str(), *b.trd - *a.trd,
+                    gate.mean_trd_increase);
+      c.regressions.push_back(why);
+    }
+    if (a.standing && b.standing && *a.standing - *b.standing > gate.standing_share_decrease + 1e-12) {
+      std::snprintf(why, sizeof why, "%s: share standing fell by %.3f (gate %.3f)", label.c_str(),
+                    *a.standing - *b.standing, gate.standing_share_decrease);
+      c.regressions.push_back(why);
+    }
+    if (a.success && b.success && *a.success - *b.success > gate.success_decrease + 1e-12) {
+      std::snprintf(why, sizeof why, "%s: mean success at 0.02 fell by %.3f (gate %.3f)", label.c_str(),
+                    *a.success - *b.success, gate.success_decrease);
+      c.regressions.push_back(why);
+    }
+  }
+  for (const auto& [label, a] : A)
+    if (!B.count(label)) c.regressions.push_back(label + ": present in the base run, missing from the new one");
+  c.table = t;
+
+  std::map<std::string, const ReportRow*> old_rows;
+  for (const ReportRow& r : base.rows) old_rows[row_label(r) + "/" + r.id] = &r;
+  int new_failures = 0;
+  for (const ReportRow& r : fresh.rows) {
+    const auto it = old_rows.find(row_label(r) + "/" + r.id);
+    if (it == old_rows.end()) continue;
+    const ReportRow& o = *it->second;
+    if (!r.error.empty() && o.error.empty()) {
+      ++new_failures;
+      c.flips.push_back({row_label(r), r.id, "evaluated -> failed: " + r.error});
+      continue;
+    }
+    if (stands(o).value_or(false) && !stands(r).value_or(false))
+      c.flips.push_back({row_label(r), r.id, "stands -> falls (TRD " + num(o.trd, 4) + " -> " + num(r.trd, 4) + ")"});
+    const std::optional<double> so = success_at(o, 0.02), sn = success_at(r, 0.02);
+    if (so && sn && *so >= 0.95 && *sn < 0.95)
+      c.flips.push_back({row_label(r), r.id, "success at 0.02 >= 0.95 -> below (" + num(so, 2) + " -> " + num(sn, 2) + ")"});
+  }
+  const int flips = static_cast<int>(c.flips.size()) - new_failures;
+  if (flips > gate.verdict_flips)
+    c.regressions.push_back(std::to_string(flips) + " verdicts flipped for the worse (gate " +
+                            std::to_string(gate.verdict_flips) + ")");
+  if (new_failures > gate.new_failures)
+    c.regressions.push_back(std::to_string(new_failures) + " rows newly failed (gate " + std::to_string(gate.new_failures) + ")");
+  return c;
+}
+
+nlohmann::json store_summary(const StoreView& view) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const ReportRow& r : view.rows) rows.push_back(row_record(r));
+  return {{"summary_of", "an atlas-bench results store: run.json and each row's numbers, for `atlas-bench compare`"},
+          {"run", view.run},
+          {"rows", rows}};
+}
+
+}  // namespace atlas

@@ -1,0 +1,107 @@
+#include "reports/report_data.h"
+
+#include <algorithm>
+#include <map>
+
+namespace atlas {
+namespace {
+
+// The values of `get` over rows, skipping rows without one.
+template <class Get>
+std::vector<double> values(const std::vector<const ReportRow*>& rows, Get get) {
+  std::vector<double> out;
+  for (const ReportRow* r : rows)
+    if (const std::optional<double> v = get(*r)) out.push_back(*v);
+  return out;
+}
+
+std::optional<double> standing_value(const ReportRow& r) {
+  const std::optional<bool> s = stands(r);
+  return s ? std::optional<double>(*s ? 1.0 : 0.0) : std::nullopt;
+}
+
+int method_rank(const nlohmann::json& run, const std::string& method) {
+  if (run.contains("method_order") && run["method_order"].is_array())
+    for (size_t k = 0; k < run["method_order"].size(); ++k)
+      if (run["method_order"][k] == method) return static_cast<int>(k);
+  return 1000;
+}
+
+}  // namespace
+
+ReportData report_data(StoreView store, const BootstrapSettings& boot) {
+  ReportData d;
+  d.bootstrap = boot;
+  std::map<std::pair<std::string, std::string>, std::vector<const ReportRow*>> groups;
+  for (const ReportRow& r : store.rows) groups[{r.source, r.method}].push_back(&r);
+  std::vector<std::pair<std::string, std::string>> order;
+  for (const auto& [key, rows] : groups) order.push_back(key);
+  std::stable_sort(order.begin(), order.end(), [&](const auto& a, const auto& b) {
+    if (a.first != b.first) return a.first < b.first;
+    return method_rank(store.run, a.second) < method_rank(store.run, b.second);
+  });
+  for (const auto& key : order) {
+    const std::vector<const ReportRow*>& all = groups[key];
+    std::vector<const ReportRow*> ok;
+    for (const ReportRow* r : all)
+      if (r->error.empty()) ok.push_back(r);
+    GroupSummary g;
+    g.source = key.first;
+    g.method = key.second;
+    g.label = key.first + "/" + key.second;
+    g.rows = all.size();
+    g.failed = all.size() - ok.size();
+    g.trd = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.trd; }), g.label + "/trd", boot);
+    g.standing = bootstrap_mean(values(ok, standing_value), g.label + "/standing", boot);
+    g.success = bootstrap_mean(values(ok, [&](const ReportRow& r) { return success_at(r, d.phi_table1); }),
+                               g.label + "/success", boot);
+    g.clip = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.clip; }), g.label + "/clip", boot);
+    g.elo = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.elo; }), g.label + "/elo", boot);
+    for (const ReportRow* r : ok)
+      if (!r->phi_max.empty()) {
+        g.phi_max = r->phi_max;
+        break;
+      }
+    for (double phi : g.phi_max)
+      if (auto e = bootstrap_mean(values(ok, [&](const ReportRow& r) { return success_at(r, phi); }),
+                                  g.label + "/curve/" + std::to_string(phi), boot))
+        g.success_curve.push_back(*e);
+    g.chamfer_pct = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.chamfer_pct; }), g.label + "/chamfer", boot);
+    g.hausdorff_pct = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.hausdorff_pct; }), g.label + "/hausdorff", boot);
+    g.volume_change_pct = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.volume_change_pct; }), g.label + "/volume", boot);
+    g.iterations = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.iterations; }), g.label + "/iterations", boot);
+    g.seconds = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.refine_seconds; }), g.label + "/seconds", boot);
+    d.groups.push_back(std::move(g));
+  }
+  // Paired differences: each non-baseline method against the baseline of its source.
+  for (const auto& key : order) {
+    if (key.second == "baseline" || !groups.count({key.first, "baseline"})) continue;
+    std::map<std::string, const ReportRow*> base;
+    for (const ReportRow* r : groups[{key.first, "baseline"}])
+      if (r->error.empty()) base[r->id] = r;
+    BaselineDifference c;
+    c.label = key.first + "/" + key.second;
+    c.baseline = key.first + "/baseline";
+    auto paired = [&](auto get, const char* what) {
+      std::vector<double> a, b;
+      for (const ReportRow* r : groups[key]) {
+        if (!r->error.empty() || !base.count(r->id)) continue;
+        const std::optional<double> x = get(*base[r->id]), y = get(*r);
+        if (x && y) {
+          a.push_back(*x);
+          b.push_back(*y);
+        }
+      }
+      c.pairs = std::max(c.pairs, a.size());
+      return bootstrap_mean_difference(a, b, c.label + "/diff/" + what, boot);
+    };
+    c.trd = paired([](const ReportRow& r) { return r.trd; }, "trd");
+    c.standing = paired(standing_value, "standing");
+    c.success = paired([&](const ReportRow& r) { return success_at(r, d.phi_table1); }, "success");
+    d.comparisons.push_back(std::move(c));
+  }
+  d.store = std::move(store);
+  return d;
+}
+
+}  // namespace atlas

@@ -1,0 +1,101 @@
+#include "reports/report_html.h"
+
+#include <sstream>
+
+#include "reports/report_tables.h"
+
+namespace atlas {
+namespace {
+
+std::string text_of(const nlohmann::json& j) { return j.is_string() ? j.get<std::string>() : j.dump(); }
+
+const char kStyle[] = R"(body{font-family:sans-serif;margin:2em;max-width:1200px;color:#222}
+table{border-collapse:collapse;margin:0.5em 0 1.5em}caption{text-align:left;font-weight:bold;padding:0.3em 0}
+th,td{border-bottom:1px solid #ccc;padding:0.25em 0.6em;text-align:right;font-size:0.9em}
+th:first-child,td:first-child{text-align:left}th{background:#f3f3f3}
+.figures img{max-width:48%;margin:0.5em 1%;border:1px solid #ddd}.note{color:#555;font-size:0.85em}
+.provenance td{text-align:left})";
+
+}  // namespace
+
+std::string html_escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string report_html(const ReportData& d, const std::vector<std::string>& figures) {
+  const nlohmann::json& run = d.store.run;
+  const nlohmann::json suite = run.value("suite", nlohmann::json::object());
+  std::ostringstream o;
+  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>atlas-bench report: "
+    << html_escape(text_of(suite.value("name", nlohmann::json("run")))) << "</title>\n<style>" << kStyle
+    << "</style></head>\n<body>\n<h1>atlas-bench report: " << html_escape(text_of(suite.value("name", nlohmann::json("run"))))
+    << "</h1>\n";
+  o << "<table class=\"provenance\" id=\"provenance\"><caption>Provenance</caption>\n";
+  const std::vector<std::pair<std::string, std::string>> facts = {
+      {"tool", text_of(run.value("tool", nlohmann::json("")))},
+      {"version", text_of(run.value("version", nlohmann::json("")))},
+      {"git commit", text_of(run.value("git_commit", nlohmann::json("")))},
+      {"suite", text_of(suite.value("path", nlohmann::json("")))},
+      {"suite sha256", text_of(suite.value("sha256", nlohmann::json("")))},
+      {"rows", text_of(run.value("rows", nlohmann::json(0)))},
+      {"methods", text_of(run.value("method_order", nlohmann::json::array()))},
+      {"metrics", text_of(run.value("metrics", nlohmann::json::array()))},
+      {"physics", text_of(run.value("physics", nlohmann::json::object()))},
+      {"metric parameters", text_of(run.value("metric_parameters", nlohmann::json::object()))},
+      {"run.json", "../run.json"}};
+  for (const auto& [k, v] : facts) {
+    o << "<tr><th>" << html_escape(k) << "</th><td>";
+    if (k == "run.json") o << "<a href=\"../run.json\">run.json</a>";
+    else o << html_escape(v);
+    o << "</td></tr>\n";
+  }
+  o << "</table>\n";
+  if (!d.store.bad_files.empty()) {
+    o << "<p class=\"note\">Unreadable records:</p><ul>";
+    for (const std::string& b : d.store.bad_files) o << "<li>" << html_escape(b) << "</li>";
+    o << "</ul>\n";
+  }
+  if (!figures.empty()) {
+    o << "<div class=\"figures\" id=\"figures\">\n";
+    for (const std::string& f : figures)
+      o << "<a href=\"" << html_escape(f) << "\"><img src=\"" << html_escape(f) << "\" alt=\"" << html_escape(f)
+        << "\"></a>\n";
+    o << "</div>\n";
+  }
+  for (const ReportTable& t : report_tables(d)) {
+    o << "<table class=\"report\"><caption>" << html_escape(t.title) << "</caption>\n<tr>";
+    for (const std::string& h : t.header) o << "<th>" << html_escape(h) << "</th>";
+    o << "</tr>\n";
+    for (size_t r = 0; r < t.rows.size(); ++r) {
+      o << "<tr>";
+      for (size_t c = 0; c < t.rows[r].size(); ++c) {
+        o << "<td>";
+        if (c == 0 && r < t.links.size() && !t.links[r].empty())
+          o << "<a href=\"../" << html_escape(t.links[r]) << "\">" << html_escape(t.rows[r][c]) << "</a>";
+        else
+          o << html_escape(t.rows[r][c]);
+        o << "</td>";
+      }
+      o << "</tr>\n";
+    }
+    o << "</table>\n";
+    if (!t.note.empty()) o << "<p class=\"note\">" << html_escape(t.note) << "</p>\n";
+  }
+  o << "<script>window.addEventListener('load',()=>{for(const i of document.images)i.dataset.naturalWidth=i.naturalWidth;})"
+       "</script>\n</body></html>\n";
+  return o.str();
+}
+
+}  // namespace atlas

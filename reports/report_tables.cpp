@@ -1,0 +1,315 @@
+#include "reports/report_tables.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace atlas {
+namespace {
+
+std::string fmt(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+std::string fmt(const std::optional<double>& v, int digits) { return v ? fmt(*v, digits) : "-"; }
+
+std::string with_ci(const std::optional<Estimate>& e, int digits) {
+  if (!e) return "-";
+  return fmt(e->mean, digits) + " [" + fmt(e->low, digits) + ", " + fmt(e->high, digits) + "]";
+}
+
+std::string marked(const std::optional<Estimate>& e, int digits) {
+  if (!e) return "-";
+  std::string s = (e->mean >= 0 ? "+" : "") + fmt(e->mean, digits) + " [" + fmt(e->low, digits) + ", " +
+                  fmt(e->high, digits) + "]";
+  return excludes_zero(*e) ? s + " *" : s;
+}
+
+bool any_clip(const ReportData& d) {
+  for (const GroupSummary& g : d.groups)
+    if (g.clip) return true;
+  return false;
+}
+
+bool any_elo(const ReportData& d) {
+  for (const GroupSummary& g : d.groups)
+    if (g.elo) return true;
+  return false;
+}
+
+// The union of phi_max values over groups, in increasing order.
+std::vector<double> all_phi(const ReportData& d) {
+  std::set<double> s;
+  for (const GroupSummary& g : d.groups) s.insert(g.phi_max.begin(), g.phi_max.end());
+  return {s.begin(), s.end()};
+}
+
+std::optional<Estimate> curve_at(const GroupSummary& g, double phi) {
+  for (size_t k = 0; k < g.phi_max.size() && k < g.success_curve.size(); ++k)
+    if (g.phi_max[k] == phi) return g.success_curve[k];
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::vector<ReportTable> report_tables(const ReportData& d) {
+  using Table = ReportTable;
+  std::vector<Table> out;
+  const char phi_text[] = "0.02";
+  Table t1{"Table 1: stability per source and method (95 % bootstrap intervals over prompts, " +
+               std::to_string(d.bootstrap.resamples) + " resamples, seed " + std::to_string(d.bootstrap.seed) + ")",
+           {"source/method", "rows", "failed", "mean TRD", "share standing (TRD <= 0.1)",
+            std::string("mean success at phi_max = ") + phi_text},
+           {},
+           "TRD: Atlas3D eq. (8), lower is better; success: the paper's 3 % top-height rule."};
+  const bool clip = any_clip(d), elo = any_elo(d);
+  if (clip) t1.header.push_back("CLIP");
+  if (elo) t1.header.push_back("Elo");
+  for (const GroupSummary& g : d.groups) {
+    std::vector<std::string> row = {g.label, std::to_string(g.rows), std::to_string(g.failed), with_ci(g.trd, 3),
+                                    with_ci(g.standing, 2), with_ci(g.success, 2)};
+    if (clip) row.push_back(with_ci(g.clip, 3));
+    if (elo) row.push_back(with_ci(g.elo, 1));
+    t1.rows.push_back(row);
+  }
+  out.push_back(t1);
+  if (!d.comparisons.empty()) {
+    Table tc{"Differences against the baseline (paired over prompts; * marks an interval that excludes 0)",
+             {"source/method", "against", "prompts", "delta mean TRD", "delta share standing",
+              std::string("delta success at ") + phi_text},
+             {},
+             ""};
+    for (const BaselineDifference& c : d.comparisons)
+      tc.rows.push_back({c.label, c.baseline, std::to_string(c.pairs), marked(c.trd, 3), marked(c.standing, 2),
+                         marked(c.success, 2)});
+    out.push_back(tc);
+  }
+  const std::vector<double> phis = all_phi(d);
+  if (!phis.empty()) {
+    Table t2{"Table 2: success rate per phi_max (rad), mean over prompts", {"source/method"}, {}, ""};
+    for (double phi : phis) t2.header.push_back(fmt(phi, 2));
+    for (const GroupSummary& g : d.groups) {
+      if (g.phi_max.empty()) continue;
+      std::vector<std::string> row = {g.label};
+      for (double phi : phis) {
+        const std::optional<Estimate> e = curve_at(g, phi);
+        row.push_back(e ? fmt(e->mean, 2) : "-");
+      }
+      t2.rows.push_back(row);
+    }
+    out.push_back(t2);
+  }
+  Table cost{"Refinement cost (means over refined rows)",
+             {"source/method", "Chamfer % of diagonal", "Hausdorff % of diagonal", "volume change %", "iterations",
+              "seconds"},
+             {},
+             ""};
+  for (const GroupSummary& g : d.groups) {
+    if (!g.chamfer_pct) continue;
+    auto m = [](const std::optional<Estimate>& e, int digits) { return e ? fmt(e->mean, digits) : std::string("-"); };
+    cost.rows.push_back({g.label, with_ci(g.chamfer_pct, 2), with_ci(g.hausdorff_pct, 2), m(g.volume_change_pct, 2),
+                         m(g.iterations, 0), m(g.seconds, 1)});
+  }
+  if (!cost.rows.empty()) out.push_back(cost);
+  // Per prompt: the baseline against each refined method of the same source.
+  std::map<std::string, std::map<std::string, const ReportRow*>> by_prompt;  // "source/id" -> method -> row
+  std::vector<std::string> refined_methods;
+  for (const GroupSummary& g : d.groups)
+    if (g.method != "baseline" &&
+        std::find(refined_methods.begin(), refined_methods.end(), g.method) == refined_methods.end())
+      refined_methods.push_back(g.method);
+  for (const ReportRow& r : d.store.rows) by_prompt[r.source + "/" + r.id][r.method] = &r;
+  Table per{"Per prompt: baseline -> refined (TRD; success at phi_max = 0.02; Chamfer % of diagonal)",
+            {"source/prompt id", "prompt"},
+            {},
+            ""};
+  for (const std::string& m : refined_methods) {
+    per.header.push_back("TRD " + m);
+    per.header.push_back("success " + m);
+    per.header.push_back("Chamfer % " + m);
+  }
+  if (refined_methods.empty()) per.header.push_back("TRD");
+  for (const auto& [key, methods] : by_prompt) {
+    std::vector<std::string> row = {key};
+    const ReportRow* base = methods.count("baseline") ? methods.at("baseline") : nullptr;
+    per.links.push_back(base != nullptr ? base->record : methods.begin()->second->record);
+    row.push_back(methods.begin()->second->prompt);
+    auto cell = [](const ReportRow* r, const std::function<std::optional<double>(const ReportRow&)>& get, int digits) {
+      if (r == nullptr) return std::string("-");
+      if (!r->error.empty()) return std::string("error");
+      return fmt(get(*r), digits);
+    };
+    const auto trd_of = [](const ReportRow& r) { return r.trd; };
+    const auto success_of = [&](const ReportRow& r) { return success_at(r, d.phi_table1); };
+    if (refined_methods.empty()) row.push_back(cell(base, trd_of, 3));
+    for (const std::string& m : refined_methods) {
+      const ReportRow* after = methods.count(m) ? methods.at(m) : nullptr;
+      row.push_back(cell(base, trd_of, 3) + " -> " + cell(after, trd_of, 3));
+      row.push_back(cell(base, success_of, 2) + " -> " + cell(after, success_of, 2));
+      row.push_back(cell(after, [](const ReportRow& r) { return r.chamfer_pct; }, 2));
+    }
+    per.rows.push_back(row);
+  }
+  out.push_back(per);
+  return out;
+}
+
+namespace {
+
+std::string latex_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '_': out += "\\_"; break;
+      case '%': out += "\\%"; break;
+      case '&': out += "\\&"; break;
+      case '#': out += "\\#"; break;
+      case '$': out += "\\$"; break;
+      case '{': out += "\\{"; break;
+      case '}': out += "\\}"; break;
+      case '~': out += "\\textasciitilde{}"; break;
+      case '^': out += "\\textasciicircum{}"; break;
+      case '\\': out += "\\textbackslash{}"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string markdown_cell(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string tables_markdown(const ReportData& d) {
+  std::ostringstream out;
+  out << "# " << d.store.run.value("suite", nlohmann::json::object()).value("name", std::string("run")) << "\n\n";
+  for (const ReportTable& t : report_tables(d)) {
+    out << "## " << t.title << "\n\n|";
+    for (const std::string& h : t.header) out << " " << markdown_cell(h) << " |";
+    out << "\n|";
+    for (size_t k = 0; k < t.header.size(); ++k) out << (k == 0 ? "---|" : "---:|");
+    out << "\n";
+    for (const auto& row : t.rows) {
+      out << "|";
+      for (const std::string& c : row) out << " " << markdown_cell(c) << " |";
+      out << "\n";
+    }
+    if (!t.note.empty()) out << "\n" << t.note << "\n";
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string tables_latex(const ReportData& d) {
+  std::ostringstream out;
+  out << "% atlas-bench report tables; needs \\usepackage{booktabs}\n";
+  for (const ReportTable& t : report_tables(d)) {
+    out << "\\begin{table}[t]\n\\centering\n\\caption{" << latex_escape(t.title) << "}\n\\begin{tabular}{l";
+    for (size_t k = 1; k < t.header.size(); ++k) out << "r";
+    out << "}\n\\toprule\n";
+    for (size_t k = 0; k < t.header.size(); ++k) out << (k ? " & " : "") << latex_escape(t.header[k]);
+    out << " \\\\\n\\midrule\n";
+    for (const auto& row : t.rows) {
+      for (size_t k = 0; k < row.size(); ++k) out << (k ? " & " : "") << latex_escape(row[k]);
+      out << " \\\\\n";
+    }
+    out << "\\bottomrule\n\\end{tabular}\n\\end{table}\n\n";
+  }
+  return out.str();
+}
+
+std::string tables_csv(const ReportData& d) {
+  std::ostringstream out;
+  out << "table,group,prompt,column,value,ci_low,ci_high,n\n";
+  auto put = [&](const std::string& table, const std::string& group, const std::string& prompt, const std::string& column,
+                 const std::optional<Estimate>& e) {
+    if (!e) return;
+    out << table << "," << csv_cell(group) << "," << csv_cell(prompt) << "," << column << "," << fmt(e->mean, 6) << ","
+        << fmt(e->low, 6) << "," << fmt(e->high, 6) << "," << e->n << "\n";
+  };
+  for (const GroupSummary& g : d.groups) {
+    put("table1", g.label, "", "mean_trd", g.trd);
+    put("table1", g.label, "", "share_standing", g.standing);
+    put("table1", g.label, "", "mean_success_0.02", g.success);
+    put("table1", g.label, "", "clip", g.clip);
+    put("table1", g.label, "", "elo", g.elo);
+    for (size_t k = 0; k < g.phi_max.size() && k < g.success_curve.size(); ++k)
+      put("table2", g.label, "", "success_" + fmt(g.phi_max[k], 3), g.success_curve[k]);
+    put("cost", g.label, "", "chamfer_pct", g.chamfer_pct);
+    put("cost", g.label, "", "hausdorff_pct", g.hausdorff_pct);
+    put("cost", g.label, "", "volume_change_pct", g.volume_change_pct);
+    put("cost", g.label, "", "iterations", g.iterations);
+    put("cost", g.label, "", "seconds", g.seconds);
+  }
+  for (const BaselineDifference& c : d.comparisons) {
+    put("difference", c.label + " - " + c.baseline, "", "delta_mean_trd", c.trd);
+    put("difference", c.label + " - " + c.baseline, "", "delta_share_standing", c.standing);
+    put("difference", c.label + " - " + c.baseline, "", "delta_success_0.02", c.success);
+  }
+  for (const ReportRow& r : d.store.rows) {
+    auto one = [](const std::optional<double>& v) {
+      return v ? std::optional<Estimate>(Estimate{*v, *v, *v, 1}) : std::nullopt;
+    };
+    put("per_prompt", row_label(r), r.id, "trd", one(r.trd));
+    put("per_prompt", row_label(r), r.id, "success_0.02", one(success_at(r, d.phi_table1)));
+    put("per_prompt", row_label(r), r.id, "chamfer_pct", one(r.chamfer_pct));
+  }
+  return out.str();
+}
+
+nlohmann::json figure_summary(const ReportData& d) {
+  nlohmann::json curves = nlohmann::json::array(), pairs = nlohmann::json::array(), trds = nlohmann::json::array();
+  for (const GroupSummary& g : d.groups) {
+    if (!g.phi_max.empty() && g.success_curve.size() == g.phi_max.size()) {
+      nlohmann::json c = {{"label", g.label}, {"phi_max", g.phi_max}, {"n", g.success ? g.success->n : 0}};
+      for (const Estimate& e : g.success_curve) {
+        c["success_rate"].push_back(e.mean);
+        c["ci_low"].push_back(e.low);
+        c["ci_high"].push_back(e.high);
+      }
+      curves.push_back(c);
+    }
+    nlohmann::json values = nlohmann::json::array();
+    for (const ReportRow& r : d.store.rows)
+      if (row_label(r) == g.label && r.error.empty() && r.trd) values.push_back(*r.trd);
+    trds.push_back({{"label", g.label}, {"trd", values}});
+  }
+  for (const BaselineDifference& c : d.comparisons) {
+    std::map<std::string, double> base;
+    for (const ReportRow& r : d.store.rows)
+      if (row_label(r) == c.baseline && r.error.empty() && r.trd) base[r.id] = *r.trd;
+    nlohmann::json p = {{"label", c.label}, {"before", nlohmann::json::array()}, {"after", nlohmann::json::array()},
+                        {"ids", nlohmann::json::array()}};
+    for (const ReportRow& r : d.store.rows)
+      if (row_label(r) == c.label && r.error.empty() && r.trd && base.count(r.id)) {
+        p["before"].push_back(base[r.id]);
+        p["after"].push_back(*r.trd);
+        p["ids"].push_back(r.id);
+      }
+    pairs.push_back(p);
+  }
+  const nlohmann::json& run = d.store.run;
+  return {{"run", {{"suite", run.value("suite", nlohmann::json::object()).value("name", std::string())},
+                   {"git_commit", run.value("git_commit", std::string())}, {"version", run.value("version", std::string())}}},
+          {"success_curves", curves},
+          {"trd_pairs", pairs},
+          {"trd_values", trds}};
+}
+
+}  // namespace atlas

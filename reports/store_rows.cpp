@@ -1,0 +1,155 @@
+#include "reports/store_rows.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace atlas {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::optional<double> number(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+std::string text(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : "";
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  const nlohmann::json doc = nlohmann::json::parse(bytes.str(), nullptr, false);
+  if (doc.is_discarded() || !doc.is_object()) throw std::runtime_error("not a JSON object");
+  return doc;
+}
+
+ReportRow row_of(const nlohmann::json& j) {
+  ReportRow r;
+  r.id = text(j, "id");
+  r.prompt = text(j, "prompt");
+  r.source = text(j, "source");
+  r.method = text(j, "method");
+  r.error = j.contains("error") && j["error"].is_string() ? j["error"].get<std::string>() : "";
+  r.trd = number(j, "trd");
+  if (j.contains("standable_static") && j["standable_static"].is_boolean()) r.standable_static = j["standable_static"].get<bool>();
+  r.margin_rad = number(j, "stability_margin_rad");
+  if (j.contains("perturbation") && j["perturbation"].is_object()) {
+    const nlohmann::json& p = j["perturbation"];
+    if (p.contains("phi_max") && p.contains("success_rate") && p["phi_max"].size() == p["success_rate"].size()) {
+      r.phi_max = p["phi_max"].get<std::vector<double>>();
+      r.success_rate = p["success_rate"].get<std::vector<double>>();
+    }
+  }
+  r.dso_angle_deg = number(j, "dso_angle_deg");
+  r.clip = number(j, "clip_score");
+  r.elo = number(j, "elo");
+  if (j.contains("refine_cost") && j["refine_cost"].is_object()) {
+    const nlohmann::json& c = j["refine_cost"];
+    r.refined = true;
+    if (auto v = number(c, "chamfer_fraction_of_diagonal")) r.chamfer_pct = 100 * *v;
+    if (auto v = number(c, "hausdorff_fraction_of_diagonal")) r.hausdorff_pct = 100 * *v;
+    r.volume_change_pct = number(c, "volume_change_percent");
+  }
+  if (j.contains("refine") && j["refine"].is_object()) {
+    r.iterations = number(j["refine"], "iterations");
+    r.refine_seconds = number(j["refine"], "seconds");
+    r.stop_reason = text(j["refine"], "stop_reason");
+  }
+  return r;
+}
+
+}  // namespace
+
+nlohmann::json row_record(const ReportRow& r) {
+  auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  nlohmann::json j = {{"id", r.id},       {"prompt", r.prompt}, {"source", r.source},
+                      {"method", r.method}, {"trd", opt(r.trd)}, {"stability_margin_rad", opt(r.margin_rad)},
+                      {"dso_angle_deg", opt(r.dso_angle_deg)}};
+  j["error"] = r.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.error);
+  j["standable_static"] = r.standable_static ? nlohmann::json(*r.standable_static) : nlohmann::json(nullptr);
+  if (!r.phi_max.empty()) j["perturbation"] = {{"phi_max", r.phi_max}, {"success_rate", r.success_rate}};
+  if (r.clip) j["clip_score"] = *r.clip;
+  if (r.elo) j["elo"] = *r.elo;
+  if (r.refined)
+    j["refine_cost"] = {{"chamfer_fraction_of_diagonal", r.chamfer_pct ? nlohmann::json(*r.chamfer_pct / 100) : nlohmann::json(nullptr)},
+                        {"hausdorff_fraction_of_diagonal", r.hausdorff_pct ? nlohmann::json(*r.hausdorff_pct / 100) : nlohmann::json(nullptr)},
+                        {"volume_change_percent", opt(r.volume_change_pct)}};
+  if (r.iterations || !r.stop_reason.empty())
+    j["refine"] = {{"iterations", opt(r.iterations)}, {"seconds", opt(r.refine_seconds)}, {"stop_reason", r.stop_reason}};
+  return j;
+}
+
+StoreView read_store(const std::string& root) {
+  StoreView view;
+  view.root = root;
+  std::error_code file_ec;
+  if (fs::is_regular_file(root, file_ec)) {
+    nlohmann::json doc;
+    try {
+      doc = read_json(root);
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(root + ": " + e.what());
+    }
+    if (!doc.contains("run") || !doc["run"].is_object() || !doc.contains("rows") || !doc["rows"].is_array())
+      throw std::invalid_argument(root + ": not a store summary (expected \"run\" and \"rows\")");
+    view.run = doc["run"];
+    for (const auto& j : doc["rows"]) view.rows.push_back(row_of(j));
+    std::sort(view.rows.begin(), view.rows.end(), [](const ReportRow& a, const ReportRow& b) {
+      return std::tie(a.source, a.method, a.id) < std::tie(b.source, b.method, b.id);
+    });
+    return view;
+  }
+  const fs::path run = fs::path(root) / "run.json";
+  try {
+    view.run = read_json(run);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(run.string() + ": " + e.what() + " (is " + root + " a results store of `atlas-bench run`?)");
+  }
+  const fs::path items = fs::path(root) / "items";
+  std::error_code ec;
+  if (fs::is_directory(items, ec)) {
+    for (auto it = fs::recursive_directory_iterator(items, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec)) {
+      const fs::path& p = it->path();
+      if (!it->is_regular_file() || p.extension() != ".json" || p.filename().string().find(".tmp.") != std::string::npos)
+        continue;
+      try {
+        ReportRow r = row_of(read_json(p));
+        r.record = fs::relative(p, root).string();
+        view.rows.push_back(std::move(r));
+      } catch (const std::exception& e) {
+        view.bad_files.push_back(p.string() + ": " + e.what());
+      }
+    }
+  }
+  std::sort(view.rows.begin(), view.rows.end(), [](const ReportRow& a, const ReportRow& b) {
+    return std::tie(a.source, a.method, a.id) < std::tie(b.source, b.method, b.id);
+  });
+  std::sort(view.bad_files.begin(), view.bad_files.end());
+  return view;
+}
+
+std::string row_label(const ReportRow& r) { return r.source + "/" + r.method; }
+
+std::optional<double> success_at(const ReportRow& r, double phi) {
+  for (size_t k = 0; k < r.phi_max.size(); ++k)
+    if (std::abs(r.phi_max[k] - phi) < 1e-9) return r.success_rate[k];
+  return std::nullopt;
+}
+
+std::optional<bool> stands(const ReportRow& r, double threshold) {
+  if (!r.trd) return std::nullopt;
+  return *r.trd <= threshold;
+}
+
+}  // namespace atlas

@@ -1,0 +1,54 @@
+// A results store read back for reporting: run.json and every item record, nothing else. The
+// report writers and `compare` see the benchmark only through this.
+#pragma once
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace atlas {
+
+/// One item record, reduced to what the tables need (a missing number is nullopt).
+struct ReportRow {
+  std::string id, prompt, source, method;
+  std::string error;                       ///< empty when the row was evaluated
+  std::optional<double> trd;
+  std::optional<bool> standable_static;
+  std::optional<double> margin_rad;
+  std::vector<double> phi_max, success_rate;  ///< empty without the perturbation metric
+  std::optional<double> dso_angle_deg;
+  std::optional<double> clip, elo;            ///< when those metrics exist
+  bool refined = false;                       ///< a method other than the baseline ran
+  std::optional<double> chamfer_pct, hausdorff_pct, volume_change_pct, iterations, refine_seconds;
+  std::string stop_reason;
+  std::string record;                         ///< path of the record, relative to the store
+};
+
+/// The store as the reports see it.
+struct StoreView {
+  std::string root;
+  nlohmann::json run;                 ///< run.json
+  std::vector<ReportRow> rows;        ///< sorted by (source, method, id)
+  std::vector<std::string> bad_files; ///< records that could not be read, with the reason
+};
+
+/// Reads the store at `root`, or a store summary file (see store_summary) when `root` is a file.
+/// Throws std::invalid_argument naming the file when run.json or the summary is missing or
+/// unreadable; an unreadable item is listed in bad_files.
+StoreView read_store(const std::string& root);
+
+/// `r` as the fields of an item record that read_store reads back.
+nlohmann::json row_record(const ReportRow& r);
+
+/// "source/method", the label of a column group in the tables.
+std::string row_label(const ReportRow& r);
+
+/// The success rate of `r` at `phi` (within 1e-9), if the sweep has it.
+std::optional<double> success_at(const ReportRow& r, double phi);
+
+/// Whether `r` stands in the TRD sense the tables use: TRD <= `threshold` (0.1, as the parity tests).
+std::optional<bool> stands(const ReportRow& r, double threshold = 0.1);
+
+}  // namespace atlas

@@ -1,0 +1,105 @@
+"""`atlas-bench report` and `compare` end to end on a small run: the tables in three forms, the
+figures, an HTML page that a real browser renders (tables in the DOM, images loaded), escaping of
+prompt text; compare passing a run against itself, catching a refinement switched off
+(iterations 0) as a regression, and refusing runs of another profile as not comparable."""
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "run"))
+from store_fixture import write_suite  # noqa: E402
+
+PARAMS = {"perturbation": {"trials": 8, "phi_max": [0, 0.01, 0.02, 0.04]}}
+CONFIG = {"iterations": 300, "restarts": []}
+
+
+def run(*cmd, timeout=900):
+    return subprocess.run(list(cmd), capture_output=True, text=True, timeout=timeout)
+
+
+def main():
+    binary = sys.argv[1]
+    failures, passed = [], []
+
+    def check(cond, what, detail=""):
+        print(("ok   " if cond else "FAIL ") + what + ("" if cond else "\n     " + str(detail)[:3000]))
+        (passed if cond else failures).append(what)
+
+    with tempfile.TemporaryDirectory() as tmp:
+        extra = [{"id": "odd", "prompt": "a <b>bold</b> & \"quoted\" prompt", "path": "pillar.obj"}]
+        suite = write_suite(os.path.join(tmp, "suite"), extra_entries=extra, methods=["baseline", "atlas3d"],
+                            metrics=["static", "trd", "perturbation"], metric_params=PARAMS)
+        cfg = os.path.join(tmp, "a.json")
+        json.dump(CONFIG, open(cfg, "w"))
+        off = os.path.join(tmp, "off.json")
+        json.dump({"iterations": 0}, open(off, "w"))
+        A, B, C = (os.path.join(tmp, x) for x in "ABC")
+        r = run(binary, "run", suite, "--out", A, "--config", "atlas3d=" + cfg, "-q")
+        check(r.returncode == 0, "the run succeeds", r.stderr)
+
+        r = run(binary, "report", A)
+        rep = os.path.join(A, "report")
+        check(r.returncode == 0 and "index.html" in r.stderr, "report succeeds and says where index.html is", r.stderr)
+        for f in ["tables.md", "tables.tex", "tables.csv", "summary.json", "index.html", "fig_success.svg",
+                  "fig_success.pdf", "fig_trd_scatter.svg", "fig_trd_hist.pdf"]:
+            check(os.path.isfile(os.path.join(rep, f)), "report wrote " + f)
+        md = open(os.path.join(rep, "tables.md")).read()
+        check("Table 1" in md and "given/baseline" in md and "given/atlas3d" in md and "[" in md,
+              "Table 1 has both methods with intervals", md[:1500])
+        check("Table 2" in md and "0.04" in md, "Table 2 has the sweep's phi_max columns")
+        check("Refinement cost" in md and "Per prompt" in md and "->" in md, "cost and per-prompt tables")
+        tex = open(os.path.join(rep, "tables.tex")).read()
+        check("\\toprule" in tex and "\\midrule" in tex and "\\bottomrule" in tex and "\\%" in tex, "LaTeX uses booktabs and escapes")
+        rows = list(csv.DictReader(open(os.path.join(rep, "tables.csv"))))
+        t1 = {(x["group"], x["column"]): x for x in rows if x["table"] == "table1"}
+        base_trd = t1[("given/baseline", "mean_trd")]
+        check(float(base_trd["ci_low"]) <= float(base_trd["value"]) <= float(base_trd["ci_high"]),
+              "CSV carries the mean inside its interval")
+        records = [json.load(open(os.path.join(A, "items/given/baseline", f)))
+                   for f in os.listdir(os.path.join(A, "items/given/baseline"))]
+        mean_trd = sum(x["trd"] for x in records) / len(records)
+        check(abs(float(base_trd["value"]) - mean_trd) < 1e-6, "Table 1's mean TRD is the mean of the records")
+        html = open(os.path.join(rep, "index.html")).read()
+        check("<b>bold</b>" not in html and "&lt;b&gt;bold&lt;/b&gt; &amp; &quot;quoted&quot;" in html,
+              "prompt text is escaped in the page")
+        r2 = run(binary, "report", A, "--out", os.path.join(tmp, "again"))
+        same = all(open(os.path.join(rep, f), "rb").read() == open(os.path.join(tmp, "again", f), "rb").read()
+                   for f in ["tables.md", "tables.tex", "tables.csv", "fig_success.svg"])
+        check(r2.returncode == 0 and same, "the same store and seed give byte-identical tables and figures")
+        shot = os.path.join(tmp, "shot.png")
+        r = run(sys.executable, os.path.join(HERE, "check_html.py"), os.path.join(rep, "index.html"), shot,
+                "--expect-table-rows", "3", "--expect-images", "3")
+        check(r.returncode == 0, "headless Chromium renders the tables and loads the figures", r.stdout + r.stderr)
+
+        # compare: the same run passes; a refinement switched off is a regression; another profile is refused.
+        r = run(binary, "compare", A, A)
+        check(r.returncode == 0 and "no regression" in r.stdout, "a run compared with itself passes", r.stdout + r.stderr)
+        summary = os.path.join(tmp, "summary.json")
+        r = run(binary, "report", A, "--no-figures", "--summary-out", summary)
+        r = run(binary, "compare", summary, A)
+        check(r.returncode == 0, "a store summary compares like its store", r.stdout + r.stderr)
+        r = run(binary, "run", suite, "--out", B, "--config", "atlas3d=" + off, "-q")
+        r = run(binary, "compare", A, B, "--gate", os.path.join(HERE, "..", "..", "reports", "gate.json"))
+        check(r.returncode == 1 and "REGRESSION" in r.stdout and "given/atlas3d" in r.stdout,
+              "atlas3d with iterations 0 is caught as a regression", r.stdout + r.stderr)
+        r = run(binary, "run", suite, "--out", C, "--profile", "exact", "-q", "--methods", "baseline")
+        r = run(binary, "compare", A, C)
+        check(r.returncode == 2 and "not comparable" in r.stderr and "profile" in r.stderr,
+              "a run with another profile is refused, naming what differs", r.stderr)
+        r = run(binary, "compare", A, os.path.join(tmp, "nothing"))
+        check(r.returncode == 2 and "nothing" in r.stderr, "a missing store exits 2 naming it", r.stderr)
+        bad_gate = os.path.join(tmp, "gate.json")
+        json.dump({"mean_trd_rise": 1}, open(bad_gate, "w"))
+        r = run(binary, "compare", A, A, "--gate", bad_gate)
+        check(r.returncode == 2 and "mean_trd_rise" in r.stderr, "an unknown gate key exits 2 naming it", r.stderr)
+
+    print("%d passed, %d failed" % (len(passed), len(failures)))
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
