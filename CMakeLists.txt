@@ -38,7 +38,8 @@ function(atlas_floor name)
 endfunction()
 
 # Files: written whole (temporary name, then rename), and content hashes.
-atlas_floor(atlas_io harness/io/write_atomic.cpp harness/io/sha256.cpp)
+atlas_floor(atlas_io harness/io/write_atomic.cpp harness/io/sha256.cpp harness/io/read_json.cpp)
+target_link_libraries(atlas_io PUBLIC nlohmann_json::nlohmann_json)
 target_link_libraries(atlas_io PRIVATE OpenSSL::Crypto)
 
 # The process's one scheduler.

@@ -1,6 +1,8 @@
 #include "reports/compare_runs.h"
 
 #include <cstdio>
+
+#include "io/read_json.h"
 #include <fstream>
 #include <map>
 #include <set>
@@ -63,15 +65,7 @@ std::string delta(const std::optional<double>& a, const std::optional<double>& b
 }  // namespace
 
 Gate load_gate(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open gate file");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(path + ": not valid JSON: " + e.what());
-  }
-  if (!doc.is_object()) throw std::invalid_argument(path + ": a gate must be a JSON object");
+  const nlohmann::json doc = read_json_object(path, "gate file");
   Gate g;
   const std::map<std::string, double*> numbers = {{"mean_trd_increase", &g.mean_trd_increase},
                                                   {"standing_share_decrease", &g.standing_share_decrease},

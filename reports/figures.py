@@ -290,14 +290,16 @@ def draw_trd_scatter(plt, pairs):
         ax.scatter(xs, ys, color=color, marker=marker, s=14, alpha=0.85, linewidths=0.4,
                    edgecolors="white", label=_with_n(p["label"], len(xs)), zorder=3)
     lim = max(0.5, top * 1.05)
-    ax.plot([0.0, lim], [0.0, lim], color="#555555", linestyle="--", linewidth=0.8,
-            label="y = x (unchanged)", zorder=2)
+    # The diagonal gets many vertices so that the legend's "best" placement, which looks at
+    # vertices only, keeps off it.
+    diag = [lim * k / 64 for k in range(65)]
+    ax.plot(diag, diag, color="#555555", linestyle="--", linewidth=0.8, label="y = x (unchanged)", zorder=2)
     ax.set_xlim(0.0, lim)
     ax.set_ylim(0.0, lim)
     ax.set_aspect("equal", adjustable="box")
     ax.set_xlabel("TRD before refinement")
     ax.set_ylabel("TRD after refinement")
-    _legend(ax, wide, loc="upper left")
+    _legend(ax, wide)
     return fig
 
 
@@ -318,7 +320,7 @@ def draw_trd_hist(plt, values):
     ax.grid(axis="x", visible=False)
     ax.set_xlabel("TRD (time-averaged rotation deviation)")
     ax.set_ylabel("meshes")
-    _legend(ax, wide, loc="upper right")
+    _legend(ax, wide)
     return fig
 
 

@@ -1,5 +1,6 @@
 #include "reports/report_html.h"
 
+#include <cctype>
 #include <sstream>
 
 #include "reports/report_tables.h"
@@ -14,7 +15,7 @@ table{border-collapse:collapse;margin:0.5em 0 1.5em}caption{text-align:left;font
 th,td{border-bottom:1px solid #ccc;padding:0.25em 0.6em;text-align:right;font-size:0.9em}
 th:first-child,td:first-child{text-align:left}th{background:#f3f3f3}
 .figures img{max-width:48%;margin:0.5em 1%;border:1px solid #ddd}.note{color:#555;font-size:0.85em}
-.provenance td{text-align:left})";
+.provenance td,td.text{text-align:left})";
 
 }  // namespace
 
@@ -81,7 +82,9 @@ std::string report_html(const ReportData& d, const std::vector<std::string>& fig
     for (size_t r = 0; r < t.rows.size(); ++r) {
       o << "<tr>";
       for (size_t c = 0; c < t.rows[r].size(); ++c) {
-        o << "<td>";
+        const std::string& cell = t.rows[r][c];
+        const bool text = c > 0 && !cell.empty() && std::isalpha(static_cast<unsigned char>(cell[0])) && cell != "error";
+        o << (text ? "<td class=\"text\">" : "<td>");
         if (c == 0 && r < t.links.size() && !t.links[r].empty())
           o << "<a href=\"../" << html_escape(t.links[r]) << "\">" << html_escape(t.rows[r][c]) << "</a>";
         else

@@ -66,7 +66,8 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
            {"source/method", "rows", "failed", "mean TRD", "share standing (TRD <= 0.1)",
             std::string("mean success at phi_max = ") + phi_text},
            {},
-           "TRD: Atlas3D eq. (8), lower is better; success: the paper's 3 % top-height rule."};
+           "TRD: Atlas3D eq. (8), lower is better; success: the paper's 3 % top-height rule.",
+           {}};
   const bool clip = any_clip(d), elo = any_elo(d);
   if (clip) t1.header.push_back("CLIP");
   if (elo) t1.header.push_back("Elo");
@@ -83,7 +84,8 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
              {"source/method", "against", "prompts", "delta mean TRD", "delta share standing",
               std::string("delta success at ") + phi_text},
              {},
-             ""};
+             "",
+             {}};
     for (const BaselineDifference& c : d.comparisons)
       tc.rows.push_back({c.label, c.baseline, std::to_string(c.pairs), marked(c.trd, 3), marked(c.standing, 2),
                          marked(c.success, 2)});
@@ -91,7 +93,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
   }
   const std::vector<double> phis = all_phi(d);
   if (!phis.empty()) {
-    Table t2{"Table 2: success rate per phi_max (rad), mean over prompts", {"source/method"}, {}, ""};
+    Table t2{"Table 2: success rate per phi_max (rad), mean over prompts", {"source/method"}, {}, "", {}};
     for (double phi : phis) t2.header.push_back(fmt(phi, 2));
     for (const GroupSummary& g : d.groups) {
       if (g.phi_max.empty()) continue;
@@ -108,7 +110,8 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
              {"source/method", "Chamfer % of diagonal", "Hausdorff % of diagonal", "volume change %", "iterations",
               "seconds"},
              {},
-             ""};
+             "",
+             {}};
   for (const GroupSummary& g : d.groups) {
     if (!g.chamfer_pct) continue;
     auto m = [](const std::optional<Estimate>& e, int digits) { return e ? fmt(e->mean, digits) : std::string("-"); };
@@ -127,7 +130,8 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
   Table per{"Per prompt: baseline -> refined (TRD; success at phi_max = 0.02; Chamfer % of diagonal)",
             {"source/prompt id", "prompt"},
             {},
-            ""};
+            "",
+            {}};
   for (const std::string& m : refined_methods) {
     per.header.push_back("TRD " + m);
     per.header.push_back("success " + m);

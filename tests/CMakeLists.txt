@@ -72,6 +72,14 @@ add_test(NAME slurm_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run/test_slu
                                    ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(slurm_shards PROPERTIES TIMEOUT 300 LABELS slurm SKIP_RETURN_CODE 77)
 
+# Reports: matplotlib figures (valid, labelled, reproducible), the browser check itself, and
+# `report` + `compare` end to end (tables, figures, the page rendered in headless Chromium, the gate).
+add_test(NAME report_figures COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_figures.py)
+add_test(NAME report_browser_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_check_html.py)
+add_test(NAME report_compare COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_report_compare.py
+                                     $<TARGET_FILE:atlas-bench>)
+set_tests_properties(report_figures report_browser_check report_compare PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+
 # DSO's stability protocol (MuJoCo, 10 s at 1 ms, unstable above 20 degrees) against our `dso`
 # numbers on the analytic shapes and every corpus mesh: the same verdict on at least 90 % of them.
 add_test(NAME mujoco_dso_parity

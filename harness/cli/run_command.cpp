@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cli/exit_status.h"
+#include "io/read_json.h"
 #include "parallel/task_pool.h"
 #include "run/benchmark_run.h"
 #include "run/manifest.h"
@@ -23,19 +24,6 @@ struct RunArgs {
   int jobs = 0;
   bool force = false, quiet = false;
 };
-
-nlohmann::json read_json_object(const std::string& path, const char* what) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open " + what);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(path + ": not valid JSON: " + e.what());
-  }
-  if (!doc.is_object()) throw std::invalid_argument(path + ": " + what + " must be a JSON object");
-  return doc;
-}
 
 std::string duration_text(double s) {
   char b[32];

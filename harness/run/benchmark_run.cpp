@@ -1,6 +1,7 @@
 #include "run/benchmark_run.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <chrono>
 #include <exception>
 #include <memory>
@@ -21,6 +22,7 @@
 namespace atlas {
 namespace {
 
+namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -81,9 +83,12 @@ nlohmann::json run_document(const Suite& suite, size_t rows, const RunOptions& o
               {"metric_parameters", plan.metric_parameters},
               {"physics", to_json(o.physics)},
               {"reference_engines",
-               {{"atlas3d_profile", "reproduces NVIDIA Warp 1.0.2 warp.sim (semi-implicit Euler), as the Atlas3D authors ran it; "
-                                    "cross-checked by the warp_parity test"},
-                {"dso", "native approximation of DSO's MuJoCo protocol; agreement measured by the mujoco_dso_parity test"}}},
+               {{"warp", {{"version", "1.0.2"},
+                          {"role", "the atlas3d profile reproduces warp.sim's semi-implicit Euler as the Atlas3D authors ran "
+                                   "it; the warp_parity test checks it against Warp 1.0.2 itself"}}},
+                {"mujoco", {{"version", "as installed by scripts/setup_reference.sh (the mujoco_dso_parity report names it)"},
+                            {"role", "the dso metric is a native approximation of DSO's MuJoCo protocol; its agreement is "
+                                     "measured by the mujoco_dso_parity test"}}}}},
               {"layout", {{"items", "items/<source>/<method>/<id>.json"},
                           {"refined_meshes", "meshes/<source>/<method>/<id>.obj and <id>.log.json"}}}});
   return doc;
@@ -193,8 +198,21 @@ RunSummary run_benchmark(const Suite& suite, const std::string& store_dir, const
     if (kind == RowEvent::Kind::kFailed) ++summary.failed;
     if (on_row) on_row(RowEvent{&row, kind, finished, rows.size(), seconds, error});
   };
-  parallel_for(rows.size(), [&](size_t i) {
-    const BenchmarkRow& row = rows[i];
+  // Likely-long rows start first (refinements before the baseline, larger files first), so the
+  // longest ones do not begin last and leave the other threads idle. Order changes no result.
+  std::vector<size_t> order(rows.size());
+  std::vector<std::pair<int, uintmax_t>> cost(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    order[i] = i;
+    std::error_code ec;
+    const uintmax_t bytes = rows[i].source != nullptr ? fs::file_size(rows[i].source->path, ec) : 0;
+    cost[i] = {rows[i].method == "baseline" ? 1 : 0, ec ? 0 : bytes};
+  }
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return cost[a].first != cost[b].first ? cost[a].first < cost[b].first : cost[a].second > cost[b].second;
+  });
+  parallel_for(rows.size(), [&](size_t k) {
+    const BenchmarkRow& row = rows[order[k]];
     const std::string name = ResultsStore::item_name(row.source_label, row.method, row.entry->id);
     std::string key;
     if (row.source != nullptr) {

@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "io/read_json.h"
 #include "io/write_atomic.h"
 #include "random/counter_rng.h"
 #include "run/prompt_exclusions.h"
@@ -52,14 +53,7 @@ std::vector<size_t> draw_prompt_indices(size_t library_size, size_t count, uint6
 }
 
 std::vector<std::string> load_prompt_library(const std::string& path, const std::string& key) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open prompt library");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(path + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json doc = read_json_file(path, "prompt library");
   if (!doc.is_object()) throw std::runtime_error(path + ": expected an object of prompt lists (key -> array)");
   if (!doc.contains(key)) {
     std::string keys;

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "io/read_json.h"
+
 namespace atlas {
 namespace {
 
@@ -30,14 +32,7 @@ std::string normalized_prompt(const std::string& text) {
 }
 
 PromptSet load_prompt_set(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open prompt set");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(path + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json doc = read_json_file(path, "prompt set");
   if (!doc.is_object() || !doc.contains("prompts") || !doc["prompts"].is_array())
     throw std::runtime_error(path + ": expected a prompt set, an object with a \"prompts\" array");
   PromptSet set;

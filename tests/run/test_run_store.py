@@ -15,7 +15,7 @@ from store_fixture import write_suite  # noqa: E402
 COMPARE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "compare_stores.py")
 # A short refinement and a small sweep keep the test to seconds while every stage runs.
 CONFIG = {"iterations": 40, "restarts": []}
-LONG_CONFIG = {"iterations": 400, "restarts": []}  # for the kill test: rows long enough to be caught mid-way
+LONG_CONFIG = {"iterations": 1000, "restarts": []}  # for the kill test: rows long enough to be caught mid-way
 PARAMS = {"perturbation": {"trials": 6, "phi_max": [0, 0.02, 0.05]}}
 
 
@@ -123,17 +123,18 @@ def main():
         killed = os.path.join(tmp, "K")
         p = subprocess.Popen([binary, *long_args, "--out", killed, "-q"], stdout=subprocess.DEVNULL,
                              stderr=subprocess.DEVNULL)
-        # Rows run in order on one thread: after 3 records the leaning pillar's refinement is under way.
+        # Refinements run first, larger files first, on one thread: once the first record is written
+        # (the squat cylinder, returned unchanged) the leaning pillar's 1000 iterations are under way.
         deadline = time.time() + 300
-        while time.time() < deadline and p.poll() is None and len(items(killed)) < 3:
+        while time.time() < deadline and p.poll() is None and len(items(killed)) < 1:
             time.sleep(0.005)
-        time.sleep(0.05)
         was_running = p.poll() is None
         if was_running:
             os.kill(p.pid, signal.SIGKILL)
         p.wait()
         partial = len(items(killed))
-        check(was_running and 0 < partial < 12, "the run was killed part-way (%d of 12 records)" % partial)
+        check(was_running and 0 < partial < 12, "the run was killed part-way (%d of 12 records)" % partial,
+              "still running when killed: %s" % was_running)
         r = run(binary, *long_args, "--out", killed)
         check(r.returncode == 1 and " cached" in r.stderr and "0 cached" not in r.stderr,
               "the same command resumes from the records already written", r.stderr)
