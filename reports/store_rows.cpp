@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
+
+#include "io/read_json.h"
 
 namespace atlas {
 namespace {
@@ -21,16 +21,6 @@ std::optional<double> number(const nlohmann::json& j, const char* key) {
 std::string text(const nlohmann::json& j, const char* key) {
   const auto it = j.find(key);
   return it != j.end() && it->is_string() ? it->get<std::string>() : "";
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  const nlohmann::json doc = nlohmann::json::parse(bytes.str(), nullptr, false);
-  if (doc.is_discarded() || !doc.is_object()) throw std::runtime_error("not a JSON object");
-  return doc;
 }
 
 ReportRow row_of(const nlohmann::json& j) {
@@ -94,12 +84,7 @@ StoreView read_store(const std::string& root) {
   view.root = root;
   std::error_code file_ec;
   if (fs::is_regular_file(root, file_ec)) {
-    nlohmann::json doc;
-    try {
-      doc = read_json(root);
-    } catch (const std::runtime_error& e) {
-      throw std::invalid_argument(root + ": " + e.what());
-    }
+    const nlohmann::json doc = read_json_object(root, "store summary");
     if (!doc.contains("run") || !doc["run"].is_object() || !doc.contains("rows") || !doc["rows"].is_array())
       throw std::invalid_argument(root + ": not a store summary (expected \"run\" and \"rows\")");
     view.run = doc["run"];
@@ -110,11 +95,9 @@ StoreView read_store(const std::string& root) {
     return view;
   }
   const fs::path run = fs::path(root) / "run.json";
-  try {
-    view.run = read_json(run);
-  } catch (const std::runtime_error& e) {
-    throw std::invalid_argument(run.string() + ": " + e.what() + " (is " + root + " a results store of `atlas-bench run`?)");
-  }
+  if (!fs::is_regular_file(run, file_ec))
+    throw std::invalid_argument(run.string() + ": cannot open (is " + root + " a results store of `atlas-bench run`?)");
+  view.run = read_json_object(run.string(), "run.json");
   const fs::path items = fs::path(root) / "items";
   std::error_code ec;
   if (fs::is_directory(items, ec)) {
@@ -124,7 +107,7 @@ StoreView read_store(const std::string& root) {
       if (!it->is_regular_file() || p.extension() != ".json" || p.filename().string().find(".tmp.") != std::string::npos)
         continue;
       try {
-        ReportRow r = row_of(read_json(p));
+        ReportRow r = row_of(read_json_object(p.string(), "item record"));
         r.record = fs::relative(p, root).string();
         view.rows.push_back(std::move(r));
       } catch (const std::exception& e) {

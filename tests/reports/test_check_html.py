@@ -9,18 +9,16 @@ gives 77. The PNG decoder is checked on PNGs built here with every row filter.
 Standard library only. Without Chromium the browser checks are skipped and the exit status is 77
 when nothing failed. Ends with 'N passed, M failed[, K skipped]'; exit status 1 when a check failed."""
 import os
-import shutil
 import struct
 import subprocess
 import sys
-import tempfile
-import traceback
 import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CHECK = os.path.join(HERE, "check_html.py")
 sys.path.insert(0, HERE)
 import check_html  # noqa: E402  (the PNG decoder, for the unit checks)
+from test_runner import Skip, run_tests  # noqa: E402
 
 LOADER = "<script>window.addEventListener('load',()=>{for(const i of document.images)i.dataset.naturalWidth=i.naturalWidth;})</script>"
 
@@ -49,10 +47,6 @@ def page(body, loader=True):
 
 TWO_TABLES = (table("TRD per method", [("given/baseline", 0.412, 0.25), ("given/atlas3d", 0.018, 0.958)])
               + table("success at phi_max = 0.02", [("given/baseline", 0.02, 0.2), ("given/atlas3d", 0.02, 0.875)]))
-
-
-class Skip(Exception):
-    pass
 
 
 def expect(cond, msg):
@@ -262,33 +256,7 @@ TESTS = [
 
 
 def main():
-    passed = failed = skipped = 0
-    tmp = tempfile.mkdtemp(prefix="atlas-check-html-")
-    env = Env(tmp)
-    try:
-        for test in TESTS:
-            try:
-                test(env)
-            except Skip as why:
-                skipped += 1
-                print(f"SKIP {test.__name__}: {why}")
-            except Exception as err:
-                failed += 1
-                print(f"FAIL {test.__name__}: {err}")
-                if not isinstance(err, AssertionError):
-                    traceback.print_exc()
-            else:
-                passed += 1
-                print(f"PASS {test.__name__}")
-    finally:
-        if failed == 0:
-            shutil.rmtree(tmp, ignore_errors=True)
-        else:
-            print(f"(pages and screenshots kept in {tmp})")
-    print(f"{passed} passed, {failed} failed" + (f", {skipped} skipped" if skipped else ""))
-    if failed:
-        return 1
-    return 77 if skipped else 0
+    return run_tests(TESTS, Env, "atlas-check-html-", "pages and screenshots")
 
 
 if __name__ == "__main__":

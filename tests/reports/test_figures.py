@@ -13,12 +13,12 @@ import math
 import os
 import random
 import re
-import shutil
 import subprocess
 import sys
-import tempfile
-import traceback
 import xml.etree.ElementTree as ET
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from test_runner import Skip, run_tests  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -81,10 +81,6 @@ EXPECTED_TEXT = {
                         "y = x (unchanged)"],
     "fig_trd_hist": [X_HIST, Y_HIST, "given/baseline (n=24)", "given/atlas3d (n=24)", "given/stand-only (n=22)"],
 }
-
-
-class Skip(Exception):
-    pass
 
 
 def have_matplotlib():
@@ -365,34 +361,7 @@ TESTS = [
 
 
 def main():
-    passed = failed = skipped = 0
-    tmp = tempfile.mkdtemp(prefix="atlas-figures-")
-    try:
-        fx = Fixture(tmp)
-        for test in TESTS:
-            try:
-                test(fx)
-            except Skip as why:
-                skipped += 1
-                print(f"SKIP {test.__name__}: {why}")
-            except Exception as err:
-                failed += 1
-                print(f"FAIL {test.__name__}: {err}")
-                if not isinstance(err, AssertionError):
-                    traceback.print_exc()
-            else:
-                passed += 1
-                print(f"PASS {test.__name__}")
-    finally:
-        if failed == 0:
-            shutil.rmtree(tmp, ignore_errors=True)
-        else:
-            print(f"(outputs kept in {tmp})")
-    line = f"{passed} passed, {failed} failed"
-    print(line + (f", {skipped} skipped" if skipped else ""))
-    if failed:
-        return 1
-    return 77 if skipped else 0
+    return run_tests(TESTS, Fixture, "atlas-figures-", "outputs")
 
 
 if __name__ == "__main__":
