@@ -19,6 +19,7 @@ find_package(Qhull REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(yaml-cpp REQUIRED)
+find_package(embree 3.13 REQUIRED)
 
 # The version header, rewritten at every build when the commit changes (cmake/write_version.cmake).
 set(ATLAS_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/run/version.h)
@@ -52,6 +53,7 @@ atlas_floor(atlas_mesh
   harness/mesh/load_obj.cpp
   harness/mesh/load_upright.cpp
   harness/mesh/edge_graph.cpp
+  harness/mesh/boundary_loops.cpp
   harness/mesh/up_axis.cpp
   harness/mesh/validate_mesh.cpp
   harness/mesh/mass_properties.cpp
@@ -72,7 +74,7 @@ atlas_floor(atlas_sim
   harness/sim/physics_profile.cpp
   harness/sim/build_sim_model.cpp
   harness/sim/simulate.cpp
-  harness/sim/simulate_body.cpp
+  harness/sim/placed_body.cpp
   harness/sim/platform.cpp
   harness/sim/place_on_platform.cpp
 )
@@ -85,12 +87,13 @@ atlas_floor(atlas_metrics
   metrics/static_stability.cpp
   metrics/dso_protocol.cpp
   metrics/perturbation_success.cpp
+  metrics/embree_scene.cpp
   metrics/surface_distance.cpp
   metrics/metric_params.cpp
   metrics/standard_metrics.cpp
   metrics/make_metric.cpp
 )
-target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_parallel)
+target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_parallel PRIVATE embree)
 
 add_subdirectory(methods)
 

@@ -4,16 +4,23 @@
 #include <cmath>
 
 #include "metrics/tilt.h"
-#include "sim/simulate_body.h"
+#include "sim/placed_body.h"
 
 namespace atlas {
 
 DsoResult dso_protocol(const Mesh& mesh, const PhysicsProfile& profile, const DsoSettings& settings) {
   Mesh m = mesh;
-  m.V.rowwise() -= m.V.colwise().mean();
+  const Eigen::RowVector3d mean = m.V.colwise().mean();
+  m.V.rowwise() -= mean;
+  m.centroid_origin -= mean.transpose();
   const double extent = m.V.cwiseAbs().maxCoeff();
-  if (extent > 0) m.V *= 0.5 / extent;
-  m.V.col(2).array() -= m.V.col(2).minCoeff();
+  if (extent > 0) {
+    m.V *= 0.5 / extent;
+    m.centroid_origin *= 0.5 / extent;
+  }
+  const double lowest = m.V.col(2).minCoeff();
+  m.V.col(2).array() -= lowest;
+  m.centroid_origin.z() -= lowest;
   const MassProperties mp = mass_properties(m, profile.mass, profile.density);
   SimSettings sim;
   sim.dt = settings.dt;

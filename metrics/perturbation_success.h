@@ -10,6 +10,7 @@
 #include "mesh/mass_properties.h"
 #include "mesh/mesh.h"
 #include "sim/physics_profile.h"
+#include "sim/placed_body.h"
 #include "sim/platform.h"
 #include "sim/simulate.h"
 
@@ -57,33 +58,13 @@ struct PerturbationResult {
   uint64_t seed = 0;
 };
 
-/// A prepared body: the models of the upright mesh, built once and shared by every trial.
-class PerturbationBody {
- public:
-  /// `upright` is the mesh in its upright placement (z up), `mp` its mass properties; each trial
-  /// stands it on `platform` (turned with it, see platform_alignment) before tilting it.
-  PerturbationBody(const Mesh& upright, const MassProperties& mp, const PhysicsProfile& profile,
-                   const Platform& platform = ground_plane());
-  ~PerturbationBody();
-  PerturbationBody(const PerturbationBody&) = delete;
-  PerturbationBody& operator=(const PerturbationBody&) = delete;
-
-  /// Rotates the upright model by A R_y(phi_y) R_x(phi_x) (A: the platform's alignment), puts its
-  /// lowest point on the platform, releases it at rest and simulates it. Heights are measured
-  /// above the platform (signed distance).
-  TrialResult run_trial(double phi_x, double phi_y, const PerturbationSettings& settings) const;
-
-  /// "hull" when trials use the hull-band candidates (planes), "all" on a sphere.
-  const char* contacts() const;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
+/// One trial: the body started at body.start(phi_x, phi_y), released at rest and simulated; heights
+/// are measured above the platform (signed distance).
+TrialResult run_trial(const PlacedBody& body, double phi_x, double phi_y, const PerturbationSettings& settings);
 
 /// Runs the whole sweep over `settings.phi_max` x `settings.trials` on the process's task pool;
 /// identical for any thread count.
-PerturbationResult perturbation_sweep(const PerturbationBody& body, const std::string& mesh_id,
+PerturbationResult perturbation_sweep(const PlacedBody& body, const std::string& mesh_id,
                                       const PerturbationSettings& settings);
 
 }  // namespace atlas

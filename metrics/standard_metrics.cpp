@@ -7,8 +7,7 @@
 #include "metrics/static_stability.h"
 #include "metrics/tilt.h"
 #include "metrics/trd.h"
-#include "sim/place_on_platform.h"
-#include "sim/simulate_body.h"
+#include "sim/placed_body.h"
 
 namespace atlas {
 namespace {
@@ -45,13 +44,12 @@ nlohmann::json TrdMetric::parameters() const {
 std::vector<std::string> TrdMetric::keys() const { return {"trd", "final_up", "final_tilt_deg"}; }
 
 nlohmann::json TrdMetric::evaluate(const MetricInput& in) const {
-  // Static stability is the flat-ground view; the simulated metrics run on the chosen platform.
-  const Mesh on_platform = place_on_platform(in.upright, in.mass.com, in.platform);
-  const MassProperties mp_on = mass_properties(on_platform, in.profile.mass, in.profile.density);
-  const BodyRun run = simulate_body(on_platform, mp_on, in.profile, in.platform, in.contacts, sim_);
+  // Static stability is the flat-ground view; the simulated metrics run on the chosen platform,
+  // from the pose of a trial at φ = (0, 0) (the same body, the same start, the same steps).
+  const BodyRun run = PlacedBody(in.upright, in.mass, in.profile, in.platform, in.contacts).record(0, 0, sim_);
   const Trajectory& tr = run.trajectory;
   nlohmann::json r = {{"platform", in.platform.name},
-                      {"start_com", vec_json(mp_on.com)},  // where the platform run starts (equals "com" on the plane)
+                      {"start_com", vec_json(tr.states.front().x_com)},  // where the platform run starts
                       {"contacts", run.model.contacts},
                       {"contact_candidates", run.model.contact_points.cols()},
                       {"hull_fallback", run.hull_fallback},
@@ -102,7 +100,7 @@ nlohmann::json PerturbationMetric::parameters() const {
 std::vector<std::string> PerturbationMetric::keys() const { return {"perturbation"}; }
 
 nlohmann::json PerturbationMetric::evaluate(const MetricInput& in) const {
-  const PerturbationBody body(in.upright, in.mass, in.profile, in.platform);
+  const PlacedBody body(in.upright, in.mass, in.profile, in.platform, in.contacts);
   const PerturbationResult pr = perturbation_sweep(body, in.id, settings_);
   return {{"perturbation",
            {{"phi_max", pr.phi_max}, {"success_rate", pr.success_rate}, {"trials", pr.trials}, {"seed", pr.seed}}}};

@@ -1,9 +1,8 @@
 #include "metrics/surface_distance.h"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
+#include "metrics/embree_scene.h"
+
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -14,52 +13,49 @@
 namespace atlas {
 namespace {
 
-using K = CGAL::Simple_cartesian<double>;
-using Triangles = std::vector<K::Triangle_3>;
-using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
-
-K::Point_3 point(const Mesh& m, int i) { return {m.V(i, 0), m.V(i, 1), m.V(i, 2)}; }
-
-/// The triangles of m with positive area (CGAL's distance queries need non-degenerate ones).
-Triangles triangles(const Mesh& m) {
-  Triangles t;
-  t.reserve(m.F.rows());
+/// The triangles of m with positive area, as rows of indices (zero-area ones are no targets).
+Eigen::MatrixX3i triangles(const Mesh& m) {
+  Eigen::MatrixX3i t(m.F.rows(), 3);
+  Eigen::Index n = 0;
   for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    K::Triangle_3 tri(point(m, m.F(f, 0)), point(m, m.F(f, 1)), point(m, m.F(f, 2)));
-    if (!tri.is_degenerate() && tri.squared_area() > 0) t.push_back(tri);
+    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    if ((b - a).cross(c - a).squaredNorm() > 0) t.row(n++) = m.F.row(f);
   }
-  if (t.empty()) throw std::invalid_argument(m.source + ": no triangle of positive area to measure distances to");
+  if (n == 0) throw std::invalid_argument(m.source + ": no triangle of positive area to measure distances to");
+  t.conservativeResize(n, 3);
   return t;
 }
 
-/// The vertices of m and `n` area-weighted uniform points on its triangles.
-std::vector<K::Point_3> samples(const Mesh& m, const Triangles& tris, int n, std::uint64_t seed) {
-  std::vector<K::Point_3> out;
+/// The vertices of m and `n` area-weighted uniform points on its triangles `tris`.
+std::vector<Eigen::Vector3d> samples(const Mesh& m, const Eigen::MatrixX3i& tris, int n, std::uint64_t seed) {
+  std::vector<Eigen::Vector3d> out;
   out.reserve(m.V.rows() + n);
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i) out.push_back(point(m, static_cast<int>(i)));
-  std::vector<double> cumulative(tris.size());
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) out.push_back(m.V.row(i).transpose());
+  std::vector<double> cumulative(tris.rows());
   double total = 0;
-  for (size_t f = 0; f < tris.size(); ++f) cumulative[f] = total += std::sqrt(tris[f].squared_area());
+  for (Eigen::Index f = 0; f < tris.rows(); ++f) {
+    const Eigen::Vector3d a = m.V.row(tris(f, 0)), b = m.V.row(tris(f, 1)), c = m.V.row(tris(f, 2));
+    cumulative[f] = total += 0.5 * (b - a).cross(c - a).norm();
+  }
   std::mt19937_64 rng(seed);
   auto uniform = [&] { return double(rng() >> 11) * 0x1.0p-53; };  // own mapping: same on every platform
   for (int k = 0; k < n; ++k) {
     const double pick = uniform() * total;
     const size_t f = std::min(size_t(std::lower_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin()),
-                              tris.size() - 1);
+                              size_t(tris.rows()) - 1);
     double u = uniform(), v = uniform();
     if (u + v > 1) u = 1 - u, v = 1 - v;
-    const K::Triangle_3& t = tris[f];
-    out.push_back(t[0] + u * (t[1] - t[0]) + v * (t[2] - t[0]));
+    const Eigen::Vector3d a = m.V.row(tris(f, 0)), b = m.V.row(tris(f, 1)), c = m.V.row(tris(f, 2));
+    out.push_back(a + u * (b - a) + v * (c - a));
   }
   return out;
 }
 
-/// Mean and max distance from points p to the surface of `tree`.
-std::pair<double, double> one_way(const std::vector<K::Point_3>& p, const Tree& tree) {
+/// Mean and max distance from points p to the surface of `scene`.
+std::pair<double, double> one_way(const std::vector<Eigen::Vector3d>& p, const EmbreeScene& scene) {
   double sum = 0, mx = 0;
-  for (const K::Point_3& q : p) {
-    const double d = std::sqrt(tree.squared_distance(q));
+  for (const Eigen::Vector3d& q : p) {
+    const double d = scene.closest(q).distance;
     sum += d;
     mx = std::max(mx, d);
   }
@@ -70,31 +66,27 @@ std::pair<double, double> one_way(const std::vector<K::Point_3>& p, const Tree& 
 
 struct SurfaceReference::Impl {
   SurfaceDistanceSettings settings;
-  Triangles triangles;
-  Tree tree;
-  std::vector<K::Point_3> samples;
+  std::unique_ptr<EmbreeScene> scene;
+  std::vector<Eigen::Vector3d> samples;
   double diagonal = 0;
 };
 
 SurfaceReference::SurfaceReference(const Mesh& a, const SurfaceDistanceSettings& s) : impl_(std::make_unique<Impl>()) {
   impl_->settings = s;
-  impl_->triangles = triangles(a);
-  impl_->tree.insert(impl_->triangles.begin(), impl_->triangles.end());
-  impl_->tree.build();
-  impl_->tree.accelerate_distance_queries();
-  impl_->samples = samples(a, impl_->triangles, s.samples, s.seed);
+  const Eigen::MatrixX3i tris = triangles(a);
+  impl_->scene = std::make_unique<EmbreeScene>(a.V, tris);
+  impl_->samples = samples(a, tris, s.samples, s.seed);
   impl_->diagonal = (a.V.colwise().maxCoeff() - a.V.colwise().minCoeff()).norm();
 }
 
 SurfaceReference::~SurfaceReference() = default;
 
 SurfaceDistance SurfaceReference::distance_to(const Mesh& b) const {
-  const Triangles tb = triangles(b);
-  Tree tree_b(tb.begin(), tb.end());
-  tree_b.accelerate_distance_queries();
+  const Eigen::MatrixX3i tb = triangles(b);
+  const EmbreeScene scene_b(b.V, tb);
   SurfaceDistance out;
-  std::tie(out.a_to_b_mean, out.a_to_b_max) = one_way(impl_->samples, tree_b);
-  std::tie(out.b_to_a_mean, out.b_to_a_max) = one_way(samples(b, tb, impl_->settings.samples, impl_->settings.seed + 1), impl_->tree);
+  std::tie(out.a_to_b_mean, out.a_to_b_max) = one_way(impl_->samples, scene_b);
+  std::tie(out.b_to_a_mean, out.b_to_a_max) = one_way(samples(b, tb, impl_->settings.samples, impl_->settings.seed + 1), *impl_->scene);
   out.chamfer = 0.5 * (out.a_to_b_mean + out.b_to_a_mean);
   out.hausdorff = std::max(out.a_to_b_max, out.b_to_a_max);
   out.diagonal = impl_->diagonal;

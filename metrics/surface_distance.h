@@ -44,7 +44,7 @@ class SurfaceReference {
 };
 
 /// The distances between the surfaces of `a` and `b` (#F by 3 triangles each; zero-area triangles
-/// are ignored as targets). Distances are to the nearest point of the other surface (CGAL AABB tree).
+/// are ignored as targets). Distances are to the nearest point of the other surface (Embree BVH).
 /// Throws std::invalid_argument when either mesh has no triangle of positive area.
 SurfaceDistance surface_distance(const Mesh& a, const Mesh& b, const SurfaceDistanceSettings& settings = {});
 

@@ -12,6 +12,7 @@ add_executable(atlas_tests
   sim/test_platforms.cpp
   metrics/test_box_stability.cpp
   metrics/test_perturbation.cpp
+  metrics/test_open_meshes.cpp
 )
 target_include_directories(atlas_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atlas_tests PRIVATE atlas_metrics GTest::gtest GTest::gtest_main)
@@ -38,7 +39,9 @@ target_compile_options(atlas_method_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(atlas_method_tests DISCOVERY_TIMEOUT 60)
 
 # The run floor: the process's task pool, suites, rows and shards.
-add_executable(atlas_run_tests run/test_task_pool.cpp run/test_suite.cpp run/test_ingest.cpp run/test_prompt_selection.cpp)
+add_executable(atlas_run_tests run/test_task_pool.cpp run/test_suite.cpp run/test_ingest.cpp run/test_prompt_selection.cpp
+               run/test_shared_measures.cpp mesh/shapes.cpp)
+target_include_directories(atlas_run_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atlas_run_tests PRIVATE atlas_run GTest::gtest GTest::gtest_main)
 target_compile_options(atlas_run_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(atlas_run_tests DISCOVERY_TIMEOUT 60)

@@ -33,19 +33,19 @@ std::function<int()> add_replay_command(CLI::App& app) {
       const PhysicsProfile profile = physics_profile(a->profile);
       const Mesh mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
       const Platform platform = parse_platform(a->platform);
-      const PerturbationBody body(mesh, mass_properties(mesh, profile.mass, profile.density), profile, platform);
+      const PlacedBody body(mesh, mass_properties(mesh, profile.mass, profile.density), profile, platform);
       PerturbationSettings st;
       st.sim.T = a->T;
       st.early_exit = false;
       st.record_samples = true;
-      const TrialResult r = body.run_trial(a->phi_x, a->phi_y, st);
+      const TrialResult r = run_trial(body, a->phi_x, a->phi_y, st);
       std::printf("%8s %12s %10s\n", "t_s", "top_m", "tilt_deg");
       for (size_t k = 0; k < r.samples.size(); ++k)
         if ((k + 1) % 5 == 0) std::printf("%8.2f %12.6f %10.4f\n", r.samples[k].t, r.samples[k].height, r.samples[k].tilt_deg);
       std::printf("platform %s\n", platform.name.c_str());
       std::printf("initial top %.6f m, worst deviation %.4f %%, final tilt %.4f deg, contacts %s: %s\n",
                   r.initial_height, 100 * r.worst_deviation, r.final_tilt_deg,
-                  r.hull_fallback ? "all (hull band exceeded)" : body.contacts(), r.success ? "SUCCESS" : "FAILURE");
+                  r.hull_fallback ? "all (hull band exceeded)" : body.first().contacts.c_str(), r.success ? "SUCCESS" : "FAILURE");
     });
   };
 }

@@ -1,10 +1,18 @@
 #include "mesh/convention_mass_properties.h"
 
+#include "mesh/boundary_loops.h"
+
 namespace atlas {
 
 MassProperties mass_properties(const Mesh& mesh, MassConvention convention, double density) {
-  return convention == MassConvention::kExact ? exact_mass_properties(mesh.V, mesh.F, density)
-                                              : atlas3d_mass_properties(mesh.V, mesh.F, density);
+  if (convention == MassConvention::kAtlas3d)
+    return atlas3d_mass_properties(mesh.V, mesh.F, density, mesh.centroid_origin);
+  if (boundary_loops(mesh.F).empty()) return exact_mass_properties(mesh.V, mesh.F, density);
+  int capped = 0;
+  const Mesh solid = cap_boundary_loops(mesh, &capped);
+  MassProperties mp = exact_mass_properties(solid.V, solid.F, density);
+  mp.capped_loops = capped;
+  return mp;
 }
 
 }  // namespace atlas

@@ -1,5 +1,6 @@
 #include "mesh/load_upright.h"
 
+#include "mesh/boundary_loops.h"
 #include "mesh/load_mesh.h"
 #include "mesh/mesh_error.h"
 #include "mesh/place_upright.h"
@@ -15,11 +16,16 @@ Mesh load_upright(const std::string& path, const std::string& up, MassConvention
     if (!(side > 0)) throw MeshError(path, "has zero size, cannot be scaled");
     const Eigen::RowVector3d mean = mesh.V.colwise().mean();
     mesh.V = ((mesh.V.rowwise() - mean) * (extent / side)).rowwise() + mean;
+    mesh.centroid_origin = (mesh.centroid_origin - mean.transpose()) * (extent / side) + mean.transpose();
   }
-  // Centre on the vertex mean first, so the Atlas3D centroid (taken about the origin) is computed
-  // in the same frame however far from the origin the file put the mesh.
-  const Eigen::Vector3d mean = mesh.V.colwise().mean().transpose();
-  place_upright(mesh, mean);
+  // The atlas3d centroid's point (SPEC §2): Atlas3D's code turns the generated vertices upright and
+  // lifts them so the lowest is at z = 0, then takes the centroid about the origin; on an exported
+  // mesh that is the ground point under the file's origin. A closed surface's centroid does not
+  // depend on the point, so there the vertex mean's ground point is taken, which keeps precision
+  // for files far from their origin.
+  const Eigen::Vector3d about = boundary_loops(mesh.F).empty() ? Eigen::Vector3d(mesh.V.colwise().mean().transpose())
+                                                                : mesh.centroid_origin;
+  mesh.centroid_origin = {about.x(), about.y(), mesh.V.col(2).minCoeff()};
   place_upright(mesh, mass_properties(mesh, convention, 1.0).com);
   return mesh;
 }

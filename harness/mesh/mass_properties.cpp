@@ -38,23 +38,24 @@ MassProperties exact_mass_properties(const Eigen::MatrixX3d& V, const Eigen::Mat
   return mp;
 }
 
-Eigen::Vector3d signed_volume_centroid(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
+Eigen::Vector3d signed_volume_centroid(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                                       const Eigen::Vector3d& about) {
   double vol = 0;
   Eigen::Vector3d first = Eigen::Vector3d::Zero();
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = V.row(F(f, 0)).transpose();
-    const Eigen::Vector3d b = V.row(F(f, 1)).transpose();
-    const Eigen::Vector3d c = V.row(F(f, 2)).transpose();
+    const Eigen::Vector3d a = V.row(F(f, 0)).transpose() - about;
+    const Eigen::Vector3d b = V.row(F(f, 1)).transpose() - about;
+    const Eigen::Vector3d c = V.row(F(f, 2)).transpose() - about;
     const double s = a.cross(b).dot(c) / 6.0;
     vol += s;
     first += s * (a + b + c) / 4.0;
   }
   if (vol == 0) return V.colwise().mean().transpose();
-  return first / vol;
+  return about + first / vol;
 }
 
 MassProperties atlas3d_mass_properties(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                       double density) {
+                                       double density, const Eigen::Vector3d& about) {
   const Eigen::Vector3d mean = V.colwise().mean().transpose();
   const double alpha = std::sqrt(5.0) / 5.0;  // quadrature points at m_T + (v_k - m_T)/sqrt(5)
   double vol = 0;
@@ -78,7 +79,7 @@ MassProperties atlas3d_mass_properties(const Eigen::MatrixX3d& V, const Eigen::M
   MassProperties mp;
   mp.volume = vol;
   mp.mass = density * vol;
-  mp.com = signed_volume_centroid(V, F);
+  mp.com = signed_volume_centroid(V, F, about);
   mp.inertia = inertia;
   return mp;
 }

@@ -10,11 +10,15 @@ namespace atlas {
 ///   V   #V by 3  vertex positions (metres once scaled; z is up after orientation)
 ///   F   #F by 3  vertex indices of each triangle, counter-clockwise seen from outside
 ///   UV  #V by 2  texture coordinates, or 0 rows when the file has none
+///   centroid_origin  the point the atlas3d convention's signed-volume centroid is taken about
+///       (SPEC §2; it matters only for open surfaces). load_upright sets it; every placement moves
+///       it with the vertices, so the body is the same whatever path placed the mesh.
 struct Mesh {
   Eigen::MatrixX3d V;
   Eigen::MatrixX3i F;
   Eigen::MatrixX2d UV;
   std::string source;  ///< the file it came from, for error messages
+  Eigen::Vector3d centroid_origin = Eigen::Vector3d::Zero();
 };
 
 }  // namespace atlas

@@ -8,7 +8,7 @@
 namespace atlas {
 
 /// Translates `mesh` (already z-up) so its lowest vertex is at z = 0 and the point `com` is above
-/// the origin in x and y. Returns the translation applied.
+/// the origin in x and y (centroid_origin moves with it). Returns the translation applied.
 Eigen::Vector3d place_upright(Mesh& mesh, const Eigen::Vector3d& com);
 
 }  // namespace atlas

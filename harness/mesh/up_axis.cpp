@@ -50,6 +50,7 @@ void orient_z_up(Mesh& mesh, const std::string& up) {
   const Eigen::Matrix3d R = rotation_to_z_up(parse_up_axis(up));
   if (R.isIdentity(0.0)) return;
   mesh.V = (mesh.V * R.transpose()).eval();
+  mesh.centroid_origin = R * mesh.centroid_origin;
 }
 
 }  // namespace atlas

@@ -3,6 +3,7 @@
 atlas_floor(atlas_run
   manifest.cpp
   record.cpp
+  shared_measures.cpp
   provenance.cpp
   refine_measures.cpp
   suite.cpp

@@ -18,6 +18,7 @@
 #include "run/provenance.h"
 #include "run/refine_measures.h"
 #include "run/results_store.h"
+#include "run/shared_measures.h"
 
 namespace atlas {
 namespace {
@@ -110,7 +111,7 @@ std::string row_key(const BenchmarkRow& row, const RunOptions& o, const RunPlan&
 
 // The record of one row, computed. Never throws: a failure is the record's "error".
 nlohmann::json compute_row(const BenchmarkRow& row, const std::string& key, const RunOptions& o, const RunPlan& plan,
-                           const ResultsStore& store) {
+                           const ResultsStore& store, SharedMeasures& shared) {
   const auto t0 = Clock::now();
   nlohmann::json r = provenance("run");
   r.update({{"id", row.entry->id}, {"prompt", row.entry->prompt}, {"source", row.source_label}, {"method", row.method},
@@ -161,7 +162,7 @@ nlohmann::json compute_row(const BenchmarkRow& row, const std::string& key, cons
           place_upright(refined, mass_properties(refined, o.physics.profile.mass, o.physics.profile.density).com);
         placed = std::move(refined);
       }
-      fill_record(row.entry->id, placed, o.physics, plan.metrics, r, &stages);
+      shared.fill(row.entry->id, placed, o.physics, plan.metrics, r, &stages);
     } catch (const std::exception& e) {
       std::string message = e.what();
       if (message.find(path) == std::string::npos) message = path + ": " + message;
@@ -190,6 +191,7 @@ RunSummary run_benchmark(const Suite& suite, const std::string& store_dir, const
 
   std::mutex lock;
   size_t finished = 0;
+  SharedMeasures shared;
   auto report = [&](const BenchmarkRow& row, RowEvent::Kind kind, double seconds, const std::string& error) {
     std::lock_guard<std::mutex> guard(lock);
     if (kind != RowEvent::Kind::kStarted) ++finished;
@@ -230,7 +232,7 @@ RunSummary run_benchmark(const Suite& suite, const std::string& store_dir, const
       }
     }
     report(row, RowEvent::Kind::kStarted, 0, "");
-    nlohmann::json record = compute_row(row, key, o, plan, store);
+    nlohmann::json record = compute_row(row, key, o, plan, store, shared);
     std::string error = record["error"].is_null() ? "" : record["error"].get<std::string>();
     try {
       store.write(name, record);

@@ -30,7 +30,7 @@ std::string platform_placement(const Platform& p) {
 }  // namespace
 
 void null_record_keys(const MetricList& metrics, nlohmann::json& record) {
-  for (const char* key : {"mass", "volume", "com", "inertia", "validation"}) record[key] = nullptr;
+  for (const char* key : {"mass", "volume", "com", "inertia", "capped_loops", "validation"}) record[key] = nullptr;
   for (const auto& m : metrics)
     for (const std::string& key : m->keys()) record[key] = nullptr;
 }
@@ -43,6 +43,7 @@ void fill_record(const std::string& id, const Mesh& upright, const Physics& phys
   record["volume"] = mp.volume;
   record["com"] = vec_json(mp.com);
   record["inertia"] = mat_json(mp.inertia);
+  record["capped_loops"] = mp.capped_loops;
   const MetricInput in{id, upright, mp, physics.profile, physics.platform, physics.contacts};
   for (const auto& m : metrics) {
     const auto t0 = std::chrono::steady_clock::now();

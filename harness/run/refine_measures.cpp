@@ -7,7 +7,7 @@
 #include "metrics/static_stability.h"
 #include "metrics/surface_distance.h"
 #include "metrics/trd.h"
-#include "sim/simulate_body.h"
+#include "sim/placed_body.h"
 
 namespace atlas {
 namespace {

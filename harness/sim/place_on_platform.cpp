@@ -36,6 +36,7 @@ Mesh place_on_platform(const Mesh& upright, const Eigen::Vector3d& com, const Pl
   const Eigen::Vector3d c = resting_com(platform, rel);
   Mesh placed = upright;
   placed.V = (rel.colwise() + c).transpose();
+  placed.centroid_origin = R * (upright.centroid_origin - com) + c;
   return placed;
 }
 

@@ -33,7 +33,8 @@ void check_inputs(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const St
 
 }  // namespace
 
-LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const StableSettings& settings) {
+LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const StableSettings& settings,
+                   const Eigen::Vector3d& about) {
   check_inputs(V, F, settings);
   const Eigen::Index n = V.rows();
   LossValue out;
@@ -41,7 +42,7 @@ LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const S
   if (n == 0) return out;
 
   // Centre of mass (its gradient is signed_volume_centroid_vjp's below).
-  const Eigen::Vector3d c = signed_volume_centroid(V, F);
+  const Eigen::Vector3d c = signed_volume_centroid(V, F, about);
 
   // Ties: heights within a rounding-sized fraction of the mesh extent count as the same minimum.
   const double extent = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
@@ -96,7 +97,7 @@ LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const S
     out.gradient(i, 2) -= active * weight / double(low0.size());
 
   // Through the centre of mass.
-  signed_volume_centroid_vjp(V, F, grad_c, out.gradient);
+  signed_volume_centroid_vjp(V, F, grad_c, out.gradient, about);
   return out;
 }
 

@@ -31,7 +31,8 @@ struct StableSettings {
 /// The gradient flows through c into every vertex of every face. A mesh of zero signed volume
 /// falls back to the vertex mean for c, as signed_volume_centroid does, with its gradient.
 /// Vertices not referenced by F still take part in the minima (as in the authors' code).
+/// `about` is the point the centroid is taken about (the mesh's centroid_origin).
 LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                   const StableSettings& settings = {});
+                   const StableSettings& settings = {}, const Eigen::Vector3d& about = Eigen::Vector3d::Zero());
 
 }  // namespace atlas

@@ -12,7 +12,8 @@
 #include "methods/atlas3d/mass_properties_vjp.h"
 #include "sim/build_sim_model.h"
 #include "sim/simulate.h"
-#include "sim/simulate_body.h"
+#include "mesh/boundary_loops.h"
+#include "sim/placed_body.h"
 #include "sim/step_loop.h"
 
 namespace atlas {
@@ -271,10 +272,22 @@ LossValue L_stand(const Mesh& placed, const StandSettings& st) {
     g_com -= g_points.row(col).transpose();
   }
   if (exact) {
-    exact_mass_properties_vjp(placed.V, placed.F, st.profile.density, through_inertia ? g_mass : 0.0, g_com,
-                              through_inertia ? g_inertia : Eigen::Matrix3d::Zero(), out.gradient);
+    // An open surface is weighed capped (mass_properties): each cap's centre is the mean of its
+    // loop, so its gradient is shared out over the loop's vertices.
+    const Mesh solid = cap_boundary_loops(placed);
+    Eigen::MatrixX3d g = Eigen::MatrixX3d::Zero(solid.V.rows(), 3);
+    exact_mass_properties_vjp(solid.V, solid.F, st.profile.density, through_inertia ? g_mass : 0.0, g_com,
+                              through_inertia ? g_inertia : Eigen::Matrix3d::Zero(), g);
+    const Eigen::Index n = placed.V.rows();
+    out.gradient += g.topRows(n);
+    Eigen::Index cap = n;
+    for (const std::vector<int>& loop : boundary_loops(placed.F)) {
+      if (loop.size() < 3) continue;
+      for (int v : loop) out.gradient.row(v) += g.row(cap) / double(loop.size());
+      ++cap;
+    }
   } else {
-    signed_volume_centroid_vjp(placed.V, placed.F, g_com, out.gradient);
+    signed_volume_centroid_vjp(placed.V, placed.F, g_com, out.gradient, placed.centroid_origin);
   }
   return out;
 }

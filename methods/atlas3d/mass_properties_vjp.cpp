@@ -49,14 +49,14 @@ void seed_face(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, Eigen::Inde
 }  // namespace
 
 void signed_volume_centroid_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::Vector3d& g_com,
-                                Eigen::MatrixX3d& grad) {
+                                Eigen::MatrixX3d& grad, const Eigen::Vector3d& about) {
   double S = 0;
   Eigen::Vector3d M = Eigen::Vector3d::Zero();
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     double s;
     Eigen::Vector3d m;
-    signed_volume_moment<double>(V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(), V.row(F(f, 2)).transpose(),
-                                 s, m);
+    signed_volume_moment<double>(V.row(F(f, 0)).transpose() - about, V.row(F(f, 1)).transpose() - about,
+                                 V.row(F(f, 2)).transpose() - about, s, m);
     S += s;
     M += m;
   }
@@ -69,7 +69,7 @@ void signed_volume_centroid_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
   const double gc = g_com.dot(c);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     Vec3<ceres::Jet<double, 9>> corner[3];
-    seed_face(V, F, f, Eigen::Vector3d::Zero(), corner);
+    seed_face(V, F, f, about, corner);
     ceres::Jet<double, 9> s;
     Vec3<ceres::Jet<double, 9>> m;
     signed_volume_moment(corner[0], corner[1], corner[2], s, m);

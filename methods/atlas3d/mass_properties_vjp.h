@@ -6,11 +6,11 @@
 
 namespace atlas {
 
-/// Adds (dc/dV)^T g_com to `grad` for c = signed_volume_centroid(V, F) (Atlas3D's centre of mass,
-/// about the mesh origin; the vertex mean when the signed volume is zero).
+/// Adds (dc/dV)^T g_com to `grad` for c = signed_volume_centroid(V, F, about) (Atlas3D's centre
+/// of mass about the fixed point `about`; the vertex mean when the signed volume is zero).
 ///   V  #V by 3, F  #F by 3, g_com  dL/dc, grad  #V by 3 (accumulated into)
 void signed_volume_centroid_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::Vector3d& g_com,
-                                Eigen::MatrixX3d& grad);
+                                Eigen::MatrixX3d& grad, const Eigen::Vector3d& about = Eigen::Vector3d::Zero());
 
 /// Adds the vertex gradient of g_mass dm + g_com . dc + <g_inertia, dI> to `grad`, for the mass,
 /// centre of mass and inertia (about the centre of mass) of exact_mass_properties(V, F, density).

@@ -79,7 +79,9 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
   auto stand_of = [&](const Eigen::MatrixX3d& X, double T) {
     Mesh placed = cur;
     placed.V = X;
-    placed.V.col(2).array() -= X.col(2).minCoeff();
+    const double lowest = X.col(2).minCoeff();
+    placed.V.col(2).array() -= lowest;
+    placed.centroid_origin.z() -= lowest;
     stand.T = std::max(1.0, std::round(T / c.dt)) * c.dt;
     return L_stand(placed, stand);
   };
@@ -102,7 +104,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     const bool standable =
         static_stability(V, mass_properties(upright, stand.profile.mass, stand.profile.density).com, 0.005 * height).standable;
     if (s.value < c.skip_stand_below && standable) {
-      const LossValue st = timed(times, "stable", [&] { return L_stable(V, F, c.stable); });
+      const LossValue st = timed(times, "stable", [&] { return L_stable(V, F, c.stable, upright.centroid_origin); });
       char why[200];
       std::snprintf(why, sizeof why, "already stands: L_stand(T_max = %g s) = %.3g < %g, statically standable (L_stable = %.3g); returned unchanged",
                     c.T_max, s.value, c.skip_stand_below, st.value);
@@ -195,7 +197,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     parallel_for(2, [&](size_t half) {
       if (half == 0) {
         if (budget_due) budget_d = timed(&times_a, "budget", [&] { return budget_reference->distance_to(cur).chamfer; }) / ref.diagonal;
-        stable = timed(&times_a, "stable", [&] { return L_stable(V, F, c.stable); });
+        stable = timed(&times_a, "stable", [&] { return L_stable(V, F, c.stable, upright.centroid_origin); });
         return;
       }
       normal = timed(times, "normal", [&] { return L_normal(V, adjacency); });

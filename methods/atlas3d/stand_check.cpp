@@ -5,7 +5,7 @@
 #include "metrics/perturbation_success.h"
 #include "metrics/trd.h"
 #include "sim/build_sim_model.h"
-#include "sim/simulate_body.h"
+#include "sim/placed_body.h"
 
 namespace atlas {
 
@@ -14,8 +14,8 @@ StandCheck check_standing(const Mesh& upright, const PhysicsProfile& profile, co
   place_upright(m, mass_properties(m, profile.mass, profile.density).com);
   const MassProperties mp = mass_properties(m, profile.mass, profile.density);
   StandCheck out;
-  out.trd = trd(simulate_body(m, mp, profile, ground_plane(), ContactSet::kAuto, SimSettings{}).trajectory);
-  const PerturbationBody body(m, mp, profile);
+  const PlacedBody body(m, mp, profile, ground_plane());
+  out.trd = trd(body.record(0, 0, SimSettings{}).trajectory);
   PerturbationSettings ps;
   ps.phi_max = {settings.phi_max};
   ps.trials = settings.trials;

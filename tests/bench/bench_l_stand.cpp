@@ -13,7 +13,7 @@
 #include "mesh/load_mesh.h"
 #include "methods/atlas3d/l_stand.h"
 #include "sim/build_sim_model.h"
-#include "sim/simulate_body.h"
+#include "sim/placed_body.h"
 
 namespace atlas {
 namespace {

@@ -16,7 +16,7 @@
 #include "mesh/shapes.h"
 #include "parallel/task_pool.h"
 #include "sim/build_sim_model.h"
-#include "sim/simulate_body.h"
+#include "sim/placed_body.h"
 #include "sim/step.h"
 
 namespace atlas {
@@ -68,7 +68,7 @@ void BM_BuildModel(benchmark::State& state, const Mesh* mesh, ContactSet contact
 // by the tests, here only the wall time matters.
 void BM_PerturbationSweep(benchmark::State& state, const Mesh* mesh, const std::string& id) {
   const PhysicsProfile p = physics_profile("atlas3d");
-  const PerturbationBody body(*mesh, mass_properties(*mesh, p.mass, p.density), p);
+  const PlacedBody body(*mesh, mass_properties(*mesh, p.mass, p.density), p, ground_plane());
   PerturbationSettings st;
   set_worker_threads(static_cast<int>(state.range(0)));
   double mean_rate = 0;

@@ -217,7 +217,7 @@ Mesh overhanging_box() {
 /// Perturbation success of the upright mesh `m` over 20 trials at `phi_max`.
 double success_at(const Mesh& m, double phi_max) {
   const PhysicsProfile p = physics_profile("atlas3d");
-  const PerturbationBody body(m, atlas3d_mass_properties(m.V, m.F, p.density), p);
+  const PlacedBody body(m, atlas3d_mass_properties(m.V, m.F, p.density), p, ground_plane());
   PerturbationSettings st;
   st.phi_max = {phi_max};
   st.trials = 20;

@@ -1,8 +1,13 @@
 // Chamfer and Hausdorff distances between surfaces (metrics/surface_distance): identical meshes
-// give 0, concentric spheres give the difference of their radii.
+// give 0, concentric spheres give the difference of their radii; the Embree closest-point search
+// finds the same minimum as a search over every triangle.
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <random>
+
 #include "mesh/shapes.h"
+#include "metrics/embree_scene.h"
 #include "metrics/surface_distance.h"
 
 namespace atlas {
@@ -34,6 +39,43 @@ TEST(SurfaceDistance, ALocalBumpMovesHausdorffMoreThanChamfer) {
   const SurfaceDistance d = surface_distance(a, b);
   EXPECT_NEAR(d.hausdorff, 0.3, 1e-9);
   EXPECT_LT(d.chamfer, 0.01);
+}
+
+TEST(ClosestOnTriangle, EachRegionGivesItsNearestPoint) {
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  EXPECT_TRUE(closest_on_triangle({0.2, 0.3, 0.7}, a, b, c).isApprox(Eigen::Vector3d(0.2, 0.3, 0)));  // face
+  EXPECT_TRUE(closest_on_triangle({-1, -1, 0.5}, a, b, c).isApprox(a));                             // vertex a
+  EXPECT_TRUE(closest_on_triangle({2, -0.5, 0}, a, b, c).isApprox(b));                               // vertex b
+  EXPECT_TRUE(closest_on_triangle({-0.5, 3, 1}, a, b, c).isApprox(c));                               // vertex c
+  EXPECT_TRUE(closest_on_triangle({0.5, -2, 0}, a, b, c).isApprox(Eigen::Vector3d(0.5, 0, 0)));       // edge ab
+  EXPECT_TRUE(closest_on_triangle({-2, 0.5, 0}, a, b, c).isApprox(Eigen::Vector3d(0, 0.5, 0)));       // edge ac
+  EXPECT_TRUE(closest_on_triangle({1, 1, 0}, a, b, c).isApprox(Eigen::Vector3d(0.5, 0.5, 0)));        // edge bc
+}
+
+TEST(EmbreeScene, FindsTheMinimumOverEveryTriangle) {
+  Mesh m = test::sphere(1.0, 3);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) m.V.row(i) *= 1 + 0.2 * u(rng);  // a bumpy, non-convex surface
+  const EmbreeScene scene(m.V, m.F);
+  for (int k = 0; k < 500; ++k) {
+    const Eigen::Vector3d q(u(rng), u(rng), u(rng));
+    double best = std::numeric_limits<double>::infinity();
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+      best = std::min(best, (closest_on_triangle(q, m.V.row(m.F(f, 0)), m.V.row(m.F(f, 1)), m.V.row(m.F(f, 2))) - q).norm());
+    const ClosestPoint c = scene.closest(q);
+    ASSERT_EQ(c.distance, best) << "query " << k;
+    EXPECT_NEAR((c.point - q).norm(), best, 1e-15);
+  }
+}
+
+TEST(EmbreeScene, RefusesTrianglesOutsideTheVertices) {
+  Eigen::MatrixX3d V(3, 3);
+  V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  Eigen::MatrixX3i T(1, 3);
+  T << 0, 1, 3;
+  EXPECT_THROW(EmbreeScene(V, T), std::invalid_argument);
+  EXPECT_THROW(EmbreeScene(V, Eigen::MatrixX3i(0, 3)), std::invalid_argument);
 }
 
 }  // namespace

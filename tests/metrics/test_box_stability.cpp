@@ -9,7 +9,7 @@
 #include "metrics/tilt.h"
 #include "metrics/trd.h"
 #include "sim/sim_fixture.h"
-#include "sim/simulate_body.h"
+#include "sim/placed_body.h"
 
 namespace atlas {
 namespace {

@@ -13,9 +13,9 @@
 namespace atlas {
 namespace {
 
-PerturbationBody body_of(const Mesh& upright, const std::string& profile = "atlas3d") {
+PlacedBody body_of(const Mesh& upright, const std::string& profile = "atlas3d") {
   const PhysicsProfile p = physics_profile(profile);
-  return PerturbationBody(upright, mass_properties(upright, p.mass, p.density), p);
+  return PlacedBody(upright, mass_properties(upright, p.mass, p.density), p, ground_plane());
 }
 
 // Quasi-static prediction: the tilted box returns to its base iff its centre of mass projects
@@ -36,7 +36,7 @@ TEST(Perturbation, BoxCurvesMatchQuasiStaticPrediction) {
   for (const double w : {0.06, 0.09, 0.12}) {
     const double h = 1.0;
     const Mesh box = test::placed(test::box(w, w, h));
-    const PerturbationBody body = body_of(box);
+    const PlacedBody body = body_of(box);
     const std::string id = "box-" + std::to_string(w);
     const PerturbationResult r = perturbation_sweep(body, id, st);
     for (size_t p = 0; p < st.phi_max.size(); ++p) {
@@ -56,7 +56,7 @@ TEST(Perturbation, BoxCurvesMatchQuasiStaticPrediction) {
 
 TEST(Perturbation, ResultsAreIdenticalForAnyThreadCount) {
   const Mesh box = test::placed(test::box(0.09, 0.09, 1.0));
-  const PerturbationBody body = body_of(box);
+  const PlacedBody body = body_of(box);
   PerturbationSettings st;
   st.trials = 20;
   set_worker_threads(1);
@@ -67,7 +67,7 @@ TEST(Perturbation, ResultsAreIdenticalForAnyThreadCount) {
   EXPECT_EQ(one.success_rate, two.success_rate);
   // Any trial can be replayed alone: the same draw gives the same outcome.
   const TrialTilt t = trial_tilt("b", 0.1, 7, 0);
-  EXPECT_EQ(body.run_trial(t.phi_x, t.phi_y, st).worst_deviation, body.run_trial(t.phi_x, t.phi_y, st).worst_deviation);
+  EXPECT_EQ(run_trial(body, t.phi_x, t.phi_y, st).worst_deviation, run_trial(body, t.phi_x, t.phi_y, st).worst_deviation);
   EXPECT_NE(trial_tilt("b", 0.1, 7, 0).phi_x, trial_tilt("b", 0.1, 8, 0).phi_x);
   EXPECT_NE(trial_tilt("b", 0.1, 7, 0).phi_x, trial_tilt("c", 0.1, 7, 0).phi_x);
 }
@@ -81,12 +81,12 @@ TEST(Perturbation, EarlyExitNeverChangesAVerdict) {
   full.early_exit = false;
   int stopped = 0, compared = 0;
   for (size_t s = 0; s < shapes.size(); ++s) {
-    const PerturbationBody body = body_of(shapes[s]);
+    const PlacedBody body = body_of(shapes[s]);
     for (const double phi : {0.0, 0.04, 0.08, 0.12}) {
       for (int t = 0; t < 12; ++t) {
         const TrialTilt tilt = trial_tilt("shape" + std::to_string(s), phi, t, 0);
-        const TrialResult a = body.run_trial(tilt.phi_x, tilt.phi_y, fast);
-        const TrialResult b = body.run_trial(tilt.phi_x, tilt.phi_y, full);
+        const TrialResult a = run_trial(body, tilt.phi_x, tilt.phi_y, fast);
+        const TrialResult b = run_trial(body, tilt.phi_x, tilt.phi_y, full);
         EXPECT_EQ(a.success, b.success) << "shape " << s << " phi " << phi << " trial " << t;
         stopped += a.stopped_early;
         ++compared;

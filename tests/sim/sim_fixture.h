@@ -5,7 +5,7 @@
 #include "mesh/shapes.h"
 #include "sim/build_sim_model.h"
 #include "sim/simulate.h"
-#include "sim/simulate_body.h"
+#include "sim/placed_body.h"
 
 namespace atlas::test {
 

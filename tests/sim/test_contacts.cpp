@@ -7,7 +7,7 @@
 
 #include "sim/sim_fixture.h"
 #include "sim/platform.h"
-#include "sim/simulate_body.h"
+#include "sim/placed_body.h"
 #include "sim/step.h"
 
 namespace atlas {

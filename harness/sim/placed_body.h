@@ -1,0 +1,78 @@
+// The one body model of an upright mesh on a platform: its contact models (hull band and every
+// vertex), its points, and its start pose for a tilt. The TRD run, every perturbation trial,
+// replay, the stand check and the DSO protocol simulate through it, so a φ = (0, 0) trial is the
+// TRD run, step for step.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "mesh/mass_properties.h"
+#include "mesh/mesh.h"
+#include "sim/build_sim_model.h"
+#include "sim/physics_profile.h"
+#include "sim/platform.h"
+#include "sim/sim_model.h"
+#include "sim/sim_state.h"
+#include "sim/simulate.h"
+#include "sim/step_loop.h"
+
+namespace atlas {
+
+/// A finished recorded run and the contact set it used.
+struct BodyRun {
+  SimModel<double> model;
+  Trajectory trajectory;
+  bool hull_fallback = false;  ///< the hull set was abandoned because the body sank deeper than its band
+};
+
+/// The default hull band for a mesh: 1 % of its bounding-box diagonal.
+double default_hull_band(const Mesh& mesh);
+
+/// An upright mesh (z up, lowest vertex on z = 0) with mass properties `mp` (of
+/// mass_properties(upright, ...)), prepared once for any number of runs on `platform`.
+class PlacedBody {
+ public:
+  /// `contacts`: kAuto takes the hull band where the platform allows it (planes), every vertex
+  /// elsewhere. Throws MeshError for a body with no mass.
+  PlacedBody(const Mesh& upright, const MassProperties& mp, const PhysicsProfile& profile, const Platform& platform,
+             ContactSet contacts = ContactSet::kAuto);
+
+  /// At rest, the upright body turned by A R_y(phi_y) R_x(phi_x) about its centre of mass (A:
+  /// platform_alignment) and moved onto the platform, lowest point touching.
+  SimState<double> start(double phi_x, double phi_y) const;
+
+  /// The top's height above the platform (signed distance) in state s.
+  double top_height(const SimState<double>& s) const;
+
+  /// Steps s0 with the observer on the first model; falls back to every vertex as
+  /// step_loop_with_fallback does (*fell_back says whether it did).
+  template <class Observer>
+  LoopEnd run(const SimState<double>& s0, const SimSettings& settings, Observer& obs, bool* fell_back) const {
+    return step_loop_with_fallback(
+        first(), [this]() -> const SimModel<double>& { return all_; }, band_, s0, settings, obs, fell_back);
+  }
+
+  /// The whole trajectory from start(phi_x, phi_y). Throws std::runtime_error if it diverges.
+  BodyRun record(double phi_x, double phi_y, const SimSettings& settings) const;
+
+  /// The model runs start on ("hull" or "all" in its `contacts`).
+  const SimModel<double>& first() const { return use_hull_ ? hull_ : all_; }
+  const Platform& platform() const { return platform_; }
+  double band() const { return band_; }
+
+ private:
+  Platform platform_;
+  bool use_hull_ = true;
+  double band_ = 0;
+  SimModel<double> hull_;       // candidates near the hull (the plane's shortcut); empty when unused
+  SimModel<double> all_;        // every vertex
+  Eigen::Matrix3Xd top_points_; // hull vertices relative to the COM: the top is always one of them
+  Eigen::Matrix3Xd all_points_; // every vertex relative to the COM
+};
+
+/// PlacedBody(mesh, mp, profile, platform, contacts).record(0, 0, settings): the TRD run.
+BodyRun simulate_body(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
+                      const Platform& platform, ContactSet contacts, const SimSettings& settings);
+
+}  // namespace atlas

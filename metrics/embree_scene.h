@@ -1,0 +1,43 @@
+// A triangle surface in an Embree BVH: exact closest-point queries in double precision (the BVH
+// only culls), the search behind surface distances; one process-wide Embree device.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+
+namespace atlas {
+
+/// The nearest point of a surface to a query point.
+struct ClosestPoint {
+  double distance = 0;          ///< Euclidean distance in the surface's units
+  Eigen::Vector3d point;        ///< the nearest point on the surface
+  int triangle = -1;            ///< index of its triangle in the rows given to the scene
+};
+
+/// The triangles T (#T by 3 indices into V) of V, prepared for queries. V and T are copied.
+class EmbreeScene {
+ public:
+  /// Builds the BVH; throws std::invalid_argument when T is empty or indexes outside V.
+  EmbreeScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& T);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  /// The point of the surface nearest to q; the same minimum a search over every triangle finds.
+  /// Safe to call from several threads at once.
+  ClosestPoint closest(const Eigen::Vector3d& q) const;
+
+  /// The same, given that some point of the surface lies within `bound` of q (a tighter bound
+  /// only makes the search faster; the answer is the same).
+  ClosestPoint closest(const Eigen::Vector3d& q, double bound) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The point of triangle (a, b, c) nearest to p (Voronoi regions of vertices, edges and face).
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c);
+
+}  // namespace atlas
