@@ -21,6 +21,33 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(yaml-cpp REQUIRED)
 find_package(embree 3.13 REQUIRED)
 
+# MuJoCo's C API for the DSO protocol, from the pinned PyPI wheel that scripts/setup.sh installs
+# into the reference venv (the wheel ships include/mujoco/*.h and libmujoco.so.<version>).
+set(ATLAS_MUJOCO_VERSION 4.1.0)
+if(NOT ATLAS_MUJOCO_ROOT)
+  if(DEFINED ENV{ATLAS_BENCH_CACHE})
+    set(_atlas_cache $ENV{ATLAS_BENCH_CACHE})
+  else()
+    set(_atlas_cache $ENV{HOME}/.cache/atlas-bench)
+  endif()
+  file(GLOB _atlas_mujoco_dirs ${_atlas_cache}/venv-ref/lib/python3*/site-packages/mujoco)
+  list(SORT _atlas_mujoco_dirs)
+  if(_atlas_mujoco_dirs)
+    list(GET _atlas_mujoco_dirs -1 _atlas_mujoco_dir)
+  endif()
+  set(ATLAS_MUJOCO_ROOT "${_atlas_mujoco_dir}" CACHE PATH "the mujoco wheel's package directory (include/, libmujoco.so.*)")
+endif()
+set(ATLAS_MUJOCO_LIBRARY ${ATLAS_MUJOCO_ROOT}/libmujoco.so.${ATLAS_MUJOCO_VERSION})
+if(ATLAS_MUJOCO_ROOT AND EXISTS ${ATLAS_MUJOCO_LIBRARY} AND EXISTS ${ATLAS_MUJOCO_ROOT}/include/mujoco/mujoco.h)
+  add_library(atlas_mujoco SHARED IMPORTED)
+  set_target_properties(atlas_mujoco PROPERTIES IMPORTED_LOCATION ${ATLAS_MUJOCO_LIBRARY}
+                        INTERFACE_INCLUDE_DIRECTORIES ${ATLAS_MUJOCO_ROOT}/include)
+  message(STATUS "MuJoCo ${ATLAS_MUJOCO_VERSION}: ${ATLAS_MUJOCO_LIBRARY}")
+else()
+  message(WARNING "MuJoCo ${ATLAS_MUJOCO_VERSION} not found under '${ATLAS_MUJOCO_ROOT}' (run scripts/setup.sh): "
+                  "building without it; the DSO protocol then needs --dso-engine native")
+endif()
+
 # The version header, rewritten at every build when the commit changes (cmake/write_version.cmake).
 set(ATLAS_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/run/version.h)
 add_custom_target(atlas_version_header
@@ -88,12 +115,17 @@ atlas_floor(atlas_metrics
   metrics/dso_protocol.cpp
   metrics/perturbation_success.cpp
   metrics/embree_scene.cpp
+  metrics/mujoco_dso.cpp
   metrics/surface_distance.cpp
   metrics/metric_params.cpp
   metrics/standard_metrics.cpp
   metrics/make_metric.cpp
 )
 target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_parallel PRIVATE embree)
+if(TARGET atlas_mujoco)
+  target_link_libraries(atlas_metrics PRIVATE atlas_mujoco)
+  target_compile_definitions(atlas_metrics PRIVATE ATLAS_WITH_MUJOCO)
+endif()
 
 add_subdirectory(methods)
 

@@ -2,11 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "metrics/tilt.h"
 #include "sim/placed_body.h"
 
 namespace atlas {
+
+DsoEngine parse_dso_engine(const std::string& text) {
+  if (text == "mujoco") return DsoEngine::kMujoco;
+  if (text == "native") return DsoEngine::kNative;
+  throw std::invalid_argument("unknown DSO engine '" + text + "' (known: mujoco, native)");
+}
 
 DsoResult dso_protocol(const Mesh& mesh, const PhysicsProfile& profile, const DsoSettings& settings) {
   Mesh m = mesh;

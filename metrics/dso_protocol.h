@@ -1,16 +1,28 @@
 // DSO's stability check (RuiningLi/dso evaluate_stability.py, SPEC §3) run with our simulator.
 #pragma once
 
+#include <string>
+
 #include "mesh/mesh.h"
 #include "sim/physics_profile.h"
 
 namespace atlas {
+
+/// Which simulator runs the protocol.
+enum class DsoEngine {
+  kMujoco,  ///< MuJoCo itself, as DSO runs it (metrics/mujoco_dso)
+  kNative,  ///< our penalty-contact simulator, an approximation of MuJoCo's soft contacts
+};
+
+/// Parses "mujoco" or "native"; throws std::invalid_argument naming both.
+DsoEngine parse_dso_engine(const std::string& text);
 
 /// The protocol's fixed settings: 10 s at 1 ms, unstable above 20 degrees.
 struct DsoSettings {
   double T = 10.0;
   double dt = 1e-3;
   double threshold_deg = 20.0;
+  DsoEngine engine = DsoEngine::kMujoco;
 };
 
 /// DSO's score and our folded companion to it.
@@ -22,7 +34,7 @@ struct DsoResult {
 
 /// Normalises a copy of `mesh` (z up) as DSO does (centred on the vertex mean, scaled so the
 /// largest absolute coordinate is 0.5, lowest vertex at z = 0), collides it through its convex
-/// hull on the ground plane and reports the final rotation.
+/// hull on the ground plane and reports the final rotation (our simulator: the native engine).
 DsoResult dso_protocol(const Mesh& mesh, const PhysicsProfile& profile, const DsoSettings& settings);
 
 }  // namespace atlas

@@ -40,6 +40,21 @@ bool MetricParams::flag(const std::string& key, bool fallback) {
   return v->get<bool>();
 }
 
+double MetricParams::step(const std::string& key, double fallback) {
+  const nlohmann::json* v = find(key);
+  if (v == nullptr) return fallback;
+  if (v->is_string() && v->get<std::string>() == "auto") return 0;
+  if (!v->is_number() || !(v->get<double>() > 0)) bad(key, "expected a positive number of seconds or \"auto\", got " + v->dump());
+  return v->get<double>();
+}
+
+std::string MetricParams::text(const std::string& key, const std::string& fallback) {
+  const nlohmann::json* v = find(key);
+  if (v == nullptr) return fallback;
+  if (!v->is_string()) bad(key, "expected a string, got " + v->dump());
+  return v->get<std::string>();
+}
+
 std::vector<double> MetricParams::numbers(const std::string& key, const std::vector<double>& fallback) {
   const nlohmann::json* v = find(key);
   if (v == nullptr) return fallback;

@@ -20,6 +20,10 @@ class MetricParams {
   long whole(const std::string& key, long fallback);
   /// The boolean at `key`, or `fallback`.
   bool flag(const std::string& key, bool fallback);
+  /// A time step at `key`: a positive number, or "auto" (returned as 0); `fallback` when absent.
+  double step(const std::string& key, double fallback);
+  /// The string at `key`, or `fallback`.
+  std::string text(const std::string& key, const std::string& fallback);
   /// The array of numbers at `key`, or `fallback`.
   std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback);
   /// Throws std::invalid_argument for any key not asked for.

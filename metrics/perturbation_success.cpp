@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <stdexcept>
 
 #include "mesh/convex_hull.h"
 #include "parallel/task_pool.h"
@@ -35,46 +36,95 @@ TrialTilt trial_tilt(const std::string& mesh_id, double phi_max, int trial, uint
   return TrialTilt{phi_max * (2.0 * unit_interval(a) - 1.0), phi_max * (2.0 * unit_interval(b) - 1.0)};
 }
 
+SuccessRule parse_success_rule(const std::string& text) {
+  if (text == "tilted-all") return SuccessRule::kTiltedAll;
+  if (text == "tilted-end") return SuccessRule::kTiltedEnd;
+  if (text == "upright-end") return SuccessRule::kUprightEnd;
+  throw std::invalid_argument("unknown success rule '" + text + "' (known: tilted-all, tilted-end, upright-end)");
+}
+
+const char* success_rule_name(SuccessRule rule) {
+  switch (rule) {
+    case SuccessRule::kTiltedAll: return "tilted-all";
+    case SuccessRule::kTiltedEnd: return "tilted-end";
+    case SuccessRule::kUprightEnd: return "upright-end";
+  }
+  return "?";
+}
+
 TrialResult run_trial(const PlacedBody& body, double phi_x, double phi_y, const PerturbationSettings& st) {
   const SimState<double> s0 = body.start(phi_x, phi_y);
   const Eigen::Quaterniond q0 = s0.q;
   auto top = [&](const SimState<double>& s) { return body.top_height(s); };
-  // The trial's observer: the top's deviation at every sample, the verdict, and the early exit.
+  // The trial's observer: the top's deviation at every judged sample, the verdict, the early exit.
   struct TrialObserver : StepObserver {
     const PerturbationSettings& st;
     const decltype(top)& top_of;
     const Eigen::Quaterniond& q0;
-    double h0 = 0;  // the top's height at the tilted start
+    double h0 = 0, h_ref = 0;  // the top at the tilted start; the rule's settled reference
+    double window_start = 0;   // first judged time
     TrialResult r;
     int resting = 0;
+    const SimModel<double>* model = nullptr;
+    double lowest_com = 0;     // the lowest centre-of-mass height at which a judged top can still be in the band
     TrialObserver(const PerturbationSettings& settings, const decltype(top)& t, const Eigen::Quaterniond& q)
         : st(settings), top_of(t), q0(q) {}
+    // True when the body can no longer reach the band: its kinetic energy cannot lift its centre of
+    // mass to lowest_com (a top within the band is at most `reach` above the centre of mass, and a
+    // body started at rest never gains energy).
+    bool out_of_reach(const SimState<double>& s) const {
+      const Eigen::Vector3d w_body = s.q.conjugate() * s.w;
+      const double kinetic = 0.5 * model->mass * s.v.squaredNorm() + 0.5 * w_body.dot(model->inertia_body * w_body);
+      const double height = model->platform.signed_distance(s.x_com);
+      return kinetic < model->mass * model->gravity.norm() * (lowest_com - height);
+    }
     void restart() {
       r = TrialResult{};
       r.initial_height = h0;
+      r.reference_height = h_ref;
       r.success = true;
       resting = 0;
     }
     bool on_sample(long /*k*/, double t, const SimState<double>& s) {
       r.t_end = t;
       const double h = top_of(s);
-      const double dev = std::abs(h - r.initial_height) / r.initial_height;
-      r.worst_deviation = std::max(r.worst_deviation, dev);
+      const double dev = std::abs(h - h_ref) / h_ref;
       if (st.record_samples) r.samples.push_back({t, h, tilt_deg(q0, s.q)});
-      if (!std::isfinite(dev) || dev > st.height_tolerance) {
-        r.success = false;  // the verdict is decided: the top has left the band
-        if (st.early_exit) return false;
-      }
       resting = (s.v.norm() < kRestSpeed && s.w.norm() < kRestSpeed) ? resting + 1 : 0;
-      return !(st.early_exit && r.success && resting >= kRestSamples && t >= kEarliestRest);
+      const bool at_rest = resting >= kRestSamples && t >= kEarliestRest;
+      // At rest the body stays where it is: every later sample, the judged window included, is this one.
+      if (st.early_exit && t < window_start - 1e-9 && out_of_reach(s)) {
+        r.success = false;  // decided before the window: it cannot get back up
+        return false;
+      }
+      if (t >= window_start - 1e-9 || (st.early_exit && at_rest)) {
+        r.worst_deviation = std::max(r.worst_deviation, std::isfinite(dev) ? dev : HUGE_VAL);
+        if (!std::isfinite(dev) || dev > st.height_tolerance) {
+          r.success = false;  // the verdict is decided: a judged top has left the band
+          if (st.early_exit) return false;
+        }
+      }
+      return !(st.early_exit && at_rest);
     }
   };
   TrialObserver obs(st, top, q0);
   obs.h0 = top(s0);
+  const double sink = body.settled_sink();
+  obs.h_ref = (st.rule == SuccessRule::kUprightEnd ? top(body.start(0, 0)) : obs.h0) - sink;
+  obs.window_start = st.rule == SuccessRule::kTiltedAll ? 0.0 : st.sim.T - st.end_window;
+  obs.model = &body.first();
+  obs.lowest_com = (1 - st.height_tolerance) * obs.h_ref - body.first().reach;
   obs.restart();
   bool fell_back = false;
   const LoopEnd end = body.run(s0, st.sim, obs, &fell_back);
   TrialResult r = std::move(obs.r);
+  if (end.unstable) {
+    if (!(top(end.state) < (1 - st.height_tolerance) * obs.h_ref))
+      throw IntegrationUnstable(integration_unstable_message(body.first().mass, body.first().height, st.sim.dt, end));
+    r.success = false;
+    r.fell_then_unstable = true;
+    r.t_end = end.t;
+  }
   if (end.diverged) {
     r.success = false;  // a state that stops being finite has left every band
     r.t_end = end.t;
@@ -99,20 +149,29 @@ PerturbationResult perturbation_sweep(const PlacedBody& body, const std::string&
     if (fresh) tilts.push_back(t);
     tilt_of[i] = it->second;
   }
-  std::vector<char> tilt_success(tilts.size(), 0);
+  std::vector<char> tilt_success(tilts.size(), 0), tilt_guarded(tilts.size(), 0);
   parallel_for(tilts.size(), [&](size_t i) {
-    tilt_success[i] = run_trial(body, tilts[i].phi_x, tilts[i].phi_y, st).success ? 1 : 0;
+    const TrialResult r = run_trial(body, tilts[i].phi_x, tilts[i].phi_y, st);
+    tilt_success[i] = r.success ? 1 : 0;
+    tilt_guarded[i] = r.fell_then_unstable ? 1 : 0;
   });
-  std::vector<char> success(n, 0);
-  for (size_t i = 0; i < n; ++i) success[i] = tilt_success[tilt_of[i]];
+  std::vector<char> success(n, 0), guarded(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    success[i] = tilt_success[tilt_of[i]];
+    guarded[i] = tilt_guarded[tilt_of[i]];
+  }
   PerturbationResult out;
   out.phi_max = st.phi_max;
   out.trials = st.trials;
   out.seed = st.seed;
   for (size_t p = 0; p < n_phi; ++p) {
-    int ok = 0;
-    for (int t = 0; t < st.trials; ++t) ok += success[p * static_cast<size_t>(st.trials) + static_cast<size_t>(t)];
+    int ok = 0, fell = 0;
+    for (int t = 0; t < st.trials; ++t) {
+      ok += success[p * static_cast<size_t>(st.trials) + static_cast<size_t>(t)];
+      fell += guarded[p * static_cast<size_t>(st.trials) + static_cast<size_t>(t)];
+    }
     out.success_rate.push_back(static_cast<double>(ok) / st.trials);
+    out.fell_then_unstable.push_back(fell);
   }
   return out;
 }

@@ -16,13 +16,31 @@
 
 namespace atlas {
 
+/// Which heights a trial is judged on, and against what (the paper: "after a sufficiently long
+/// time period, the maximum height of the model stays within 3 % of the initial maximum height").
+/// Every reference height is taken on the settled body (PlacedBody::settled_sink), so contact sink
+/// is not counted as falling.
+enum class SuccessRule {
+  kTiltedAll,   ///< every sample, against the tilted start's top
+  kTiltedEnd,   ///< the samples of the last `end_window` seconds, against the tilted start's top (the paper's words)
+  kUprightEnd,  ///< the same window, against the upright body's top: the body ends standing as placed
+};
+
+/// Parses "tilted-all", "tilted-end" or "upright-end"; throws std::invalid_argument naming them.
+SuccessRule parse_success_rule(const std::string& text);
+
+/// The rule's name as parse_success_rule reads it.
+const char* success_rule_name(SuccessRule rule);
+
 /// The sweep's settings; defaults are the paper's (13 values of phi_max to 0.12 rad, 100 trials).
 struct PerturbationSettings {
   std::vector<double> phi_max = {0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.09, 0.10, 0.11, 0.12};
   int trials = 100;
   uint64_t seed = 0;
   SimSettings sim;                 ///< dt 1 ms, T 2 s; heights checked at every sample (0.02 s)
-  double height_tolerance = 0.03;  ///< success: |h(t) - h(0)| <= 3 % of h(0) at every sample
+  double height_tolerance = 0.03;  ///< success: |h(t) - h_ref| <= 3 % of h_ref on the judged samples
+  SuccessRule rule = SuccessRule::kUprightEnd;
+  double end_window = 0.5;         ///< s: the judged end of the run for the *-end rules
   bool early_exit = true;          ///< stop a trial once its verdict can no longer change
   bool record_samples = false;     ///< keep (t, top height, tilt) at every sample, for replay
 };
@@ -39,10 +57,15 @@ TrialTilt trial_tilt(const std::string& mesh_id, double phi_max, int trial, uint
 struct TrialResult {
   bool success = false;
   double initial_height = 0;   ///< top of the model above the ground after placement, m
-  double worst_deviation = 0;  ///< largest |h(t) - h(0)| / h(0) seen
+  double reference_height = 0; ///< h_ref: the rule's reference top height, settled, m
+  double worst_deviation = 0;  ///< largest |h(t) - h_ref| / h_ref over the judged samples
   double final_tilt_deg = 0;   ///< how far the up axis turned from its tilted start
   double t_end = 0;            ///< simulated time when the trial stopped, s
   bool stopped_early = false;
+  /// The integration guard stopped the run (PlacedBody's step loop) while the top was below the
+  /// band: the body had fallen, then the penalty contact went unstable on the ground. Counted as a
+  /// failure; a guard stop with the top still in the band throws IntegrationUnstable instead.
+  bool fell_then_unstable = false;
   bool hull_fallback = false;
   struct Sample {
     double t, height, tilt_deg;
@@ -54,6 +77,7 @@ struct TrialResult {
 struct PerturbationResult {
   std::vector<double> phi_max;
   std::vector<double> success_rate;
+  std::vector<int> fell_then_unstable;  ///< per phi_max: failures whose run the guard stopped after the fall
   int trials = 0;
   uint64_t seed = 0;
 };

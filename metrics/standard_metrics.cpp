@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
+
+#include "metrics/mujoco_dso.h"
 
 #include "metrics/static_stability.h"
 #include "metrics/tilt.h"
@@ -21,6 +24,9 @@ std::string trd_rule(const SimSettings& s) {
   return text;
 }
 
+/// A step as parameters record it: 0 is "auto" (PlacedBody::stable_dt).
+nlohmann::json step_json(double dt) { return dt == 0 ? nlohmann::json("auto") : nlohmann::json(dt); }
+
 }  // namespace
 
 nlohmann::json StaticMetric::parameters() const { return {{"support_tolerance_fraction_of_height", tolerance_}}; }
@@ -38,7 +44,7 @@ nlohmann::json StaticMetric::evaluate(const MetricInput& in) const {
 }
 
 nlohmann::json TrdMetric::parameters() const {
-  return {{"dt", sim_.dt}, {"T", sim_.T}, {"trd_rule", trd_rule(sim_)}, {"trd_sample_dt", sim_.sample_dt}};
+  return {{"dt", step_json(sim_.dt)}, {"T", sim_.T}, {"trd_rule", trd_rule(sim_)}, {"trd_sample_dt", sim_.sample_dt}};
 }
 
 std::vector<std::string> TrdMetric::keys() const { return {"trd", "final_up", "final_tilt_deg"}; }
@@ -46,7 +52,9 @@ std::vector<std::string> TrdMetric::keys() const { return {"trd", "final_up", "f
 nlohmann::json TrdMetric::evaluate(const MetricInput& in) const {
   // Static stability is the flat-ground view; the simulated metrics run on the chosen platform,
   // from the pose of a trial at φ = (0, 0) (the same body, the same start, the same steps).
-  const BodyRun run = PlacedBody(in.upright, in.mass, in.profile, in.platform, in.contacts).record(0, 0, sim_);
+  const PlacedBody body(in.upright, in.mass, in.profile, in.platform, in.contacts);
+  const SimSettings sim = body.resolved(sim_);
+  const BodyRun run = body.record(0, 0, sim);
   const Trajectory& tr = run.trajectory;
   nlohmann::json r = {{"platform", in.platform.name},
                       {"start_com", vec_json(tr.states.front().x_com)},  // where the platform run starts
@@ -57,14 +65,31 @@ nlohmann::json TrdMetric::evaluate(const MetricInput& in) const {
                       {"trd", trd(tr)},
                       {"final_up", vec_json(tr.states.back().q * Eigen::Vector3d::UnitZ())},
                       {"final_tilt_deg", tilt_deg(tr.states.front().q, tr.states.back().q)},
-                      {"final_com", vec_json(tr.states.back().x_com)}};
+                      {"final_com", vec_json(tr.states.back().x_com)},
+                      {"dt", sim.dt},
+                      {"settled_sink", body.settled_sink()},
+                      {"settled_contacts", body.settled_contacts()},
+                      {"warnings", nlohmann::json::array()}};
+  const double height = in.upright.V.col(2).maxCoeff() - in.upright.V.col(2).minCoeff();
+  if (body.settled_sink() > kSinkWarningFraction * height) {
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "contact sink: the contact springs carry this %.4g kg body %.3g m deep on %d vertices, %.2g %% of its "
+                  "%.3g m height (the authors' ke is absolute, set for about 1 m objects); success is judged against "
+                  "the settled top, but the body is heavy for the constants: --extent 1 scales it to their size",
+                  in.mass.mass, body.settled_sink(), body.settled_contacts(), 100 * body.settled_sink() / height, height);
+    r["warnings"].push_back(text);
+  }
   if (!in.platform.hull_contacts_suffice())
     r["contacts_note"] = "contacts from every vertex: on a sphere concave parts can touch, so the hull shortcut is not used";
   return r;
 }
 
 nlohmann::json DsoMetric::parameters() const {
-  return {{"T", settings_.T}, {"dt", settings_.dt}, {"threshold_deg", settings_.threshold_deg}};
+  nlohmann::json p = {{"T", settings_.T}, {"dt", settings_.dt}, {"threshold_deg", settings_.threshold_deg},
+                      {"engine", settings_.engine == DsoEngine::kMujoco ? "mujoco" : "native"}};
+  if (settings_.engine == DsoEngine::kMujoco) p["mujoco_version"] = mujoco_version();
+  return p;
 }
 
 std::vector<std::string> DsoMetric::keys() const { return {"dso_angle_deg", "dso_tilt_deg", "dso_unstable"}; }
@@ -72,15 +97,29 @@ std::vector<std::string> DsoMetric::keys() const { return {"dso_angle_deg", "dso
 nlohmann::json DsoMetric::evaluate(const MetricInput& in) const {
   // The 10 s protocol can blow up where the 2 s run did not (explicit penalty contact on a light
   // body); that is recorded as the protocol's own failure, not the mesh's.
+  const bool mujoco = settings_.engine == DsoEngine::kMujoco;
   nlohmann::json r = {{"dso_error", nullptr}, {"dso_angle_deg", nullptr}, {"dso_tilt_deg", nullptr},
-                      {"dso_unstable", nullptr}};
+                      {"dso_unstable", nullptr}, {"dso_engine", mujoco ? "mujoco" : "native"},
+                      {"dso_native_angle_deg", nullptr}, {"dso_native_unstable", nullptr},
+                      {"dso_engines_agree", nullptr}};
+  std::optional<DsoResult> native;
   try {
-    const DsoResult d = dso_protocol(in.upright, in.profile, settings_);
+    native = dso_protocol(in.upright, in.profile, settings_);
+    r["dso_native_angle_deg"] = native->angle_deg;
+    r["dso_native_unstable"] = native->unstable;
+  } catch (const std::runtime_error& e) {
+    r["dso_native_error"] = std::string("native DSO protocol run: ") + e.what();
+  }
+  try {
+    const DsoResult d = mujoco ? dso_protocol_mujoco(in.upright, settings_) : native.value();
     r["dso_angle_deg"] = d.angle_deg;
     r["dso_tilt_deg"] = d.tilt_deg;
     r["dso_unstable"] = d.unstable;
+    if (mujoco && native) r["dso_engines_agree"] = native->unstable == d.unstable;
   } catch (const std::runtime_error& e) {
     r["dso_error"] = std::string("DSO protocol run: ") + e.what();
+  } catch (const std::bad_optional_access&) {
+    r["dso_error"] = r["dso_native_error"];
   }
   return r;
 }
@@ -91,9 +130,13 @@ nlohmann::json PerturbationMetric::parameters() const {
           {"trials", p.trials},
           {"seed", p.seed},
           {"T", p.sim.T},
+          {"dt", step_json(p.sim.dt)},
           {"height_tolerance", p.height_tolerance},
           {"rotation", "R_y(phi_y) R_x(phi_x), phi uniform in (-phi_max, phi_max)"},
-          {"success_rule", "top height within the tolerance of its initial value at every 0.02 s sample"},
+          {"success_rule", success_rule_name(p.rule)},
+          {"end_window", p.end_window},
+          {"reference_height", "top height of the settled body: the tilted start's (tilted-*) or the upright one's "
+                               "(upright-end), less the static contact sink"},
           {"early_exit", p.early_exit}};
 }
 
@@ -101,9 +144,13 @@ std::vector<std::string> PerturbationMetric::keys() const { return {"perturbatio
 
 nlohmann::json PerturbationMetric::evaluate(const MetricInput& in) const {
   const PlacedBody body(in.upright, in.mass, in.profile, in.platform, in.contacts);
-  const PerturbationResult pr = perturbation_sweep(body, in.id, settings_);
+  PerturbationSettings st = settings_;
+  st.sim = body.resolved(st.sim);
+  const PerturbationResult pr = perturbation_sweep(body, in.id, st);
   return {{"perturbation",
-           {{"phi_max", pr.phi_max}, {"success_rate", pr.success_rate}, {"trials", pr.trials}, {"seed", pr.seed}}}};
+           {{"phi_max", pr.phi_max}, {"success_rate", pr.success_rate}, {"trials", pr.trials}, {"seed", pr.seed},
+            {"success_rule", success_rule_name(st.rule)}, {"dt", st.sim.dt},
+            {"fell_then_unstable", pr.fell_then_unstable}}}};
 }
 
 }  // namespace atlas

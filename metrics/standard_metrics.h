@@ -23,7 +23,11 @@ class StaticMetric : public Metric {
   double tolerance_;
 };
 
-/// TRD (Atlas3D eq. 8), final up axis and tilt of the run from rest on the platform.
+/// The contact-sink warning's threshold: a settled sink above 0.5 % of the body's height.
+constexpr double kSinkWarningFraction = 0.005;
+
+/// TRD (Atlas3D eq. 8), final up axis and tilt of the run from rest on the platform (the φ = (0, 0)
+/// trial's start). A dt of 0 is "auto": the body's stable step (PlacedBody::stable_dt), recorded as "dt".
 class TrdMetric : public Metric {
  public:
   /// `sim`: dt, T and TRD's quadrature step.

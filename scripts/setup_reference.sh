@@ -13,17 +13,19 @@ venv="${ATLAS_BENCH_VENV:-$cache/venv-ref}"
 python="${PYTHON:-python3}"
 
 warp_version="1.0.2"
-requirements=("warp-lang==${warp_version}" "numpy<2" "mujoco")
+mujoco_version="4.1.0"  # also ATLAS_MUJOCO_VERSION in CMakeLists.txt: the harness links this wheel's library
+numpy_version="1.26.4"
+requirements=("warp-lang==${warp_version}" "numpy==${numpy_version}" "mujoco==${mujoco_version}")
 
 # Exits 0 when the venv imports the pinned Warp, a numpy below 2 and MuJoCo.
 venv_satisfied() {
   [ -x "$venv/bin/python" ] || return 1
-  "$venv/bin/python" - "$warp_version" <<'EOF' >/dev/null 2>&1
+  "$venv/bin/python" - "$warp_version" "$numpy_version" "$mujoco_version" <<'EOF' >/dev/null 2>&1
 import sys
 import numpy
 import warp
 import mujoco
-ok = warp.config.version == sys.argv[1] and int(numpy.__version__.split(".")[0]) < 2
+ok = (warp.config.version, numpy.__version__, mujoco.__version__) == tuple(sys.argv[1:4])
 sys.exit(0 if ok else 1)
 EOF
 }

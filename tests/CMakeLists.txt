@@ -13,6 +13,9 @@ add_executable(atlas_tests
   metrics/test_box_stability.cpp
   metrics/test_perturbation.cpp
   metrics/test_open_meshes.cpp
+  metrics/test_success_rules.cpp
+  metrics/test_scale_guard.cpp
+  metrics/test_mujoco_dso.cpp
 )
 target_include_directories(atlas_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atlas_tests PRIVATE atlas_metrics GTest::gtest GTest::gtest_main)

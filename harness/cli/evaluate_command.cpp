@@ -1,5 +1,7 @@
 #include "cli/evaluate_command.h"
 
+#include "metrics/mujoco_dso.h"
+
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -26,7 +28,7 @@ struct EvaluateArgs {
   std::string corpus_dir;
   std::string contacts = "auto";
   std::string platform = "plane";
-  double dt = 1e-3;
+  std::string dt;  // empty: the profile's (exact: auto, else 1 ms)
   double T = 2.0;
   double density = 0;
   double ke = -1, kd = -1, kf = -1, mu = -1;
@@ -37,6 +39,8 @@ struct EvaluateArgs {
   int trials = 100;
   uint64_t seed = 0;
   std::vector<double> phi_max;
+  std::string success_rule = "upright-end";
+  std::string dso_engine = "mujoco";
   int jobs = 0;
   bool quiet = false;
 };
@@ -59,7 +63,19 @@ int run_evaluate(const EvaluateArgs& a) {
   if (a.kd >= 0) o.profile.material.kd = a.kd;
   if (a.kf >= 0) o.profile.material.kf = a.kf;
   if (a.mu >= 0) o.profile.material.mu = a.mu;
-  o.sim.dt = a.dt;
+  try {
+    if (a.dt == "auto" || (a.dt.empty() && o.profile.mass == MassConvention::kExact)) {
+      o.sim.dt = 0;
+    } else if (!a.dt.empty()) {
+      size_t used = 0;
+      o.sim.dt = std::stod(a.dt, &used);
+      if (used != a.dt.size() || !(o.sim.dt > 0)) throw std::invalid_argument("bad");
+    }
+  } catch (const std::exception&) {
+    std::cerr << "atlas-bench evaluate: --dt: expected a positive number of seconds or auto, got '" << a.dt << "'\n";
+    return 2;
+  }
+  o.perturbation_settings.sim.dt = o.sim.dt;
   o.sim.T = a.T;
   o.support_tolerance = a.support_tol;
   o.dso = !a.no_dso;
@@ -70,6 +86,21 @@ int run_evaluate(const EvaluateArgs& a) {
       std::cerr << "atlas-bench evaluate: unknown metric '" << m << "' (known: perturbation)\n";
       return 2;
     }
+  }
+  try {
+    o.dso_settings.engine = parse_dso_engine(a.dso_engine);
+    if (o.dso && o.dso_settings.engine == DsoEngine::kMujoco && !mujoco_available())
+      throw std::invalid_argument("this build has no MuJoCo (run scripts/setup.sh, then scripts/build.sh), or pass "
+                                  "native or --no-dso");
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "atlas-bench evaluate: --dso-engine: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    o.perturbation_settings.rule = parse_success_rule(a.success_rule);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "atlas-bench evaluate: --success-rule: " << e.what() << "\n";
+    return 2;
   }
   o.perturbation_settings.trials = a.trials;
   o.perturbation_settings.seed = a.seed;
@@ -151,7 +182,9 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
                   "what the body stands on for TRD and perturbation: plane, incline:DEG (tilted about y, body turned "
                   "with it), sphere:RADIUS (body on its top; all-vertex contacts)")
       ->capture_default_str();
-  cmd->add_option("--dt", args->dt, "integration step, s")->capture_default_str();
+  cmd->add_option("--dt", args->dt,
+                  "integration step of TRD and perturbation runs, s, or auto: the largest step stable for each body's "
+                  "mass and contacts (default: auto for profile exact, the authors' 0.001 for atlas3d)");
   cmd->add_option("--T", args->T, "simulated time for TRD, s")->capture_default_str();
   cmd->add_option("--density", args->density, "density, kg/m^3 (default: the profile's, 1000)");
   cmd->add_option("--ke", args->ke, "contact normal stiffness, N/m (default: the profile's)");
@@ -172,6 +205,15 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
   cmd->add_option("--phi-max", args->phi_max, "perturbation phi_max values, rad (default 0,0.01,...,0.12)")
       ->delimiter(',');
   cmd->add_flag("--no-dso", args->no_dso, "skip the 10 s DSO protocol run");
+  cmd->add_option("--dso-engine", args->dso_engine,
+                  "what runs the DSO protocol: mujoco (MuJoCo itself, as DSO runs it; the native angle is recorded "
+                  "beside it) or native (our simulator only)")
+      ->capture_default_str();
+  cmd->add_option("--success-rule", args->success_rule,
+                  "how a perturbation trial is judged: upright-end (top over the last 0.5 s within 3 % of the settled "
+                  "upright top), tilted-end (the same window against the tilted start: the paper's words), tilted-all "
+                  "(every sample against the tilted start)")
+      ->capture_default_str();
   cmd->add_option("-j,--jobs", args->jobs, "threads shared by meshes and their perturbation trials (default: all cores)");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   return [cmd, args] { return cmd->parsed() ? run_evaluate(*args) : -1; };

@@ -11,7 +11,7 @@ namespace atlas {
 
 std::function<int()> add_place_command(CLI::App& app) {
   struct Args {
-    std::string mesh, up = "+z", profile = "atlas3d", out;
+    std::string mesh, up = "+z", profile = "atlas3d", out, frame = "upright";
     double extent = 0;
   };
   auto a = std::make_shared<Args>();
@@ -24,10 +24,22 @@ std::function<int()> add_place_command(CLI::App& app) {
   cmd->add_option("--out", a->out, "OBJ file to write")->required();
   cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units)")
       ->capture_default_str();
+  cmd->add_option("--frame", a->frame,
+                  "upright: centre of mass over the origin; atlas3d: moved sideways so the point the atlas3d "
+                  "centroid is taken about is the origin (lowest vertex still on z = 0): the frame Atlas3D's own "
+                  "code computes in, which keeps an open surface the same body when the file is evaluated again")
+      ->check(CLI::IsMember({"upright", "atlas3d"}))
+      ->capture_default_str();
   return [cmd, a]() -> int {
     if (!cmd->parsed()) return -1;
     return exit_status_of("place", [&] {
-      save_obj(load_upright(a->mesh, a->up, physics_profile(a->profile).mass, a->extent), a->out);
+      Mesh m = load_upright(a->mesh, a->up, physics_profile(a->profile).mass, a->extent);
+      if (a->frame == "atlas3d") {
+        const Eigen::RowVector3d shift(m.centroid_origin.x(), m.centroid_origin.y(), 0.0);
+        m.V.rowwise() -= shift;
+        m.centroid_origin -= shift.transpose();
+      }
+      save_obj(m, a->out);
     });
   };
 }

@@ -1,5 +1,6 @@
 #include "cli/replay_command.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -12,13 +13,13 @@ namespace atlas {
 
 std::function<int()> add_replay_command(CLI::App& app) {
   struct Args {
-    std::string mesh, up = "+z", profile = "atlas3d", platform = "plane";
+    std::string mesh, up = "+z", profile = "atlas3d", platform = "plane", success_rule = "upright-end";
     double phi_x = 0, phi_y = 0, extent = 0, T = 2.0;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "replay", "Replay one perturbation trial: tilt MESH by R_y(phi_y) R_x(phi_x), drop it, and print its top "
-                "height and tilt every 0.1 s and the verdict (success: top within 3 % of its start throughout).");
+                "height and tilt every 0.1 s and the verdict under --success-rule.");
   cmd->add_option("mesh", a->mesh, "mesh file")->required();
   cmd->add_option("--phi-x", a->phi_x, "tilt about x, rad")->required();
   cmd->add_option("--phi-y", a->phi_y, "tilt about y, rad")->required();
@@ -27,6 +28,7 @@ std::function<int()> add_replay_command(CLI::App& app) {
   cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units)");
   cmd->add_option("--T", a->T, "simulated time, s")->capture_default_str();
   cmd->add_option("--platform", a->platform, "plane, incline:DEG or sphere:RADIUS")->capture_default_str();
+  cmd->add_option("--success-rule", a->success_rule, "upright-end, tilted-end or tilted-all")->capture_default_str();
   return [cmd, a]() -> int {
     if (!cmd->parsed()) return -1;
     return exit_status_of("replay", [&] {
@@ -36,6 +38,8 @@ std::function<int()> add_replay_command(CLI::App& app) {
       const PlacedBody body(mesh, mass_properties(mesh, profile.mass, profile.density), profile, platform);
       PerturbationSettings st;
       st.sim.T = a->T;
+      st.rule = parse_success_rule(a->success_rule);
+      st.end_window = std::min(st.end_window, st.sim.T);
       st.early_exit = false;
       st.record_samples = true;
       const TrialResult r = run_trial(body, a->phi_x, a->phi_y, st);
@@ -43,8 +47,8 @@ std::function<int()> add_replay_command(CLI::App& app) {
       for (size_t k = 0; k < r.samples.size(); ++k)
         if ((k + 1) % 5 == 0) std::printf("%8.2f %12.6f %10.4f\n", r.samples[k].t, r.samples[k].height, r.samples[k].tilt_deg);
       std::printf("platform %s\n", platform.name.c_str());
-      std::printf("initial top %.6f m, worst deviation %.4f %%, final tilt %.4f deg, contacts %s: %s\n",
-                  r.initial_height, 100 * r.worst_deviation, r.final_tilt_deg,
+      std::printf("initial top %.6f m, reference top %.6f m (%s, settled), worst judged deviation %.4f %%, final tilt %.4f deg, contacts %s: %s\n",
+                  r.initial_height, r.reference_height, success_rule_name(st.rule), 100 * r.worst_deviation, r.final_tilt_deg,
                   r.hull_fallback ? "all (hull band exceeded)" : body.first().contacts.c_str(), r.success ? "SUCCESS" : "FAILURE");
     });
   };

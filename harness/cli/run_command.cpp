@@ -19,7 +19,7 @@ namespace {
 
 struct RunArgs {
   std::string suite, out, metric_params, corpus_dir, shard = "1/1";
-  std::string profile = "atlas3d", platform = "plane", contacts = "auto";
+  std::string profile = "atlas3d", platform = "plane", contacts = "auto", success_rule, dso_engine;
   std::vector<std::string> methods, metrics, configs;
   int jobs = 0;
   bool force = false, quiet = false;
@@ -85,6 +85,16 @@ int run_run(const RunArgs& a) {
       const nlohmann::json file = read_json_object(a.metric_params, "metric parameters");
       for (const auto& [name, params] : file.items()) o.metric_params[name] = params;
       o.params_source = a.metric_params;
+    }
+    if (!a.dso_engine.empty()) {
+      if (!o.metric_params.contains("dso") || !o.metric_params["dso"].is_object())
+        o.metric_params["dso"] = nlohmann::json::object();
+      o.metric_params["dso"]["engine"] = a.dso_engine;
+    }
+    if (!a.success_rule.empty()) {
+      if (!o.metric_params.contains("perturbation") || !o.metric_params["perturbation"].is_object())
+        o.metric_params["perturbation"] = nlohmann::json::object();
+      o.metric_params["perturbation"]["success_rule"] = a.success_rule;
     }
     for (const std::string& c : a.configs) {
       const size_t eq = c.find('=');
@@ -153,6 +163,12 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("--contacts", a->contacts, "contact candidates: auto, all or hull")->capture_default_str();
   cmd->add_option("--corpus-dir", a->corpus_dir, "where a suite's corpus paths resolve (default: the setup cache)");
   cmd->add_option("--shard", a->shard, "take rows k-1, k-1+n, ... of the run (K/N, 1 <= K <= N)")->capture_default_str();
+  cmd->add_option("--dso-engine", a->dso_engine,
+                  "mujoco (default: DSO's protocol in MuJoCo itself, the native angle beside it) or native; sets "
+                  "dso.engine over the suite's parameters");
+  cmd->add_option("--success-rule", a->success_rule,
+                  "how perturbation trials are judged: upright-end (default), tilted-end or tilted-all (see README); "
+                  "sets perturbation.success_rule over the suite's parameters");
   cmd->add_option("-j,--jobs", a->jobs, "threads shared by rows, trials and the refinement (default: all cores)");
   cmd->add_flag("--force", a->force, "recompute every row, even those the store already holds");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");

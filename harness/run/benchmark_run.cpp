@@ -19,6 +19,7 @@
 #include "run/refine_measures.h"
 #include "run/results_store.h"
 #include "run/shared_measures.h"
+#include "sim/step_loop.h"
 
 namespace atlas {
 namespace {
@@ -61,7 +62,12 @@ RunPlan plan_of(const RunOptions& o) {
     if (std::find(known.begin(), known.end(), name) == known.end()) make_metric(name);  // throws, listing the known
   for (const std::string& name : known) {
     if (std::find(o.metrics.begin(), o.metrics.end(), name) == o.metrics.end()) continue;
-    const nlohmann::json params = o.metric_params.contains(name) ? o.metric_params[name] : nlohmann::json::object();
+    nlohmann::json params = o.metric_params.contains(name) ? o.metric_params[name] : nlohmann::json::object();
+    // Profile exact takes each body's stable step unless told otherwise; atlas3d keeps the
+    // authors' 1 ms, which is what reproduces their run.
+    if (o.physics.profile.mass == MassConvention::kExact && (name == "trd" || name == "perturbation") &&
+        params.is_object() && !params.contains("dt"))
+      params["dt"] = "auto";
     plan.metrics.push_back(make_metric(name, params, o.params_source));
     plan.metric_parameters[name] = plan.metrics.back()->parameters();
   }
@@ -123,9 +129,11 @@ nlohmann::json compute_row(const BenchmarkRow& row, const std::string& key, cons
       row.source != nullptr && row.source->extent > 0 ? nlohmann::json(row.source->extent) : nlohmann::json(nullptr);
   null_record_keys(plan.metrics, r);
   r["error"] = nullptr;
+  r["error_kind"] = nullptr;
   std::map<std::string, double> stages;
   if (row.source == nullptr) {
     r["error"] = row.entry->error;
+    r["error_kind"] = "error";
   } else {
     const std::string& path = row.source->path;
     try {
@@ -167,6 +175,7 @@ nlohmann::json compute_row(const BenchmarkRow& row, const std::string& key, cons
       std::string message = e.what();
       if (message.find(path) == std::string::npos) message = path + ": " + message;
       r["error"] = message;
+      r["error_kind"] = dynamic_cast<const IntegrationUnstable*>(&e) != nullptr ? "integration_unstable" : "error";
     }
   }
   r["stage_seconds"] = stages;

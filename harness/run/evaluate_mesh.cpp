@@ -4,6 +4,7 @@
 
 #include "mesh/load_upright.h"
 #include "metrics/standard_metrics.h"
+#include "sim/step_loop.h"
 
 namespace atlas {
 namespace {
@@ -40,8 +41,10 @@ nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& o) {
   if (!o.dso)
     for (const std::string& key : DsoMetric().keys()) r[key] = nullptr;
   r["error"] = nullptr;
+  r["error_kind"] = nullptr;
   if (!item.error.empty()) {
     r["error"] = item.error;
+    r["error_kind"] = "error";
     return r;
   }
   try {
@@ -51,6 +54,7 @@ nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& o) {
     std::string message = e.what();
     if (message.find(item.path) == std::string::npos) message = item.path + ": " + message;
     r["error"] = message;
+    r["error_kind"] = dynamic_cast<const IntegrationUnstable*>(&e) != nullptr ? "integration_unstable" : "error";
   }
   return r;
 }

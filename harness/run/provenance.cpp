@@ -1,11 +1,13 @@
 #include "run/provenance.h"
 
+#include "metrics/mujoco_dso.h"
 #include "run/version.h"
 
 namespace atlas {
 
 nlohmann::json provenance(const std::string& command) {
-  return {{"tool", "atlas-bench"}, {"version", kVersion}, {"git_commit", kGitCommit}, {"command", command}};
+  return {{"tool", "atlas-bench"}, {"version", kVersion}, {"git_commit", kGitCommit}, {"command", command},
+          {"mujoco_version", mujoco_version()}};
 }
 
 std::string version_line() { return std::string("atlas-bench ") + kVersion + " (" + kGitCommit + ")"; }

@@ -5,6 +5,7 @@
 
 #include "mesh/convention_mass_properties.h"
 #include "mesh/validate_mesh.h"
+#include "sim/step_loop.h"
 
 namespace atlas {
 namespace {
@@ -47,7 +48,17 @@ void fill_record(const std::string& id, const Mesh& upright, const Physics& phys
   const MetricInput in{id, upright, mp, physics.profile, physics.platform, physics.contacts};
   for (const auto& m : metrics) {
     const auto t0 = std::chrono::steady_clock::now();
-    record.update(m->evaluate(in));
+    try {
+      record.update(m->evaluate(in));
+    } catch (const IntegrationUnstable& e) {
+      // No verdict from this metric; the others still report (the DSO protocol runs its own frame).
+      for (const std::string& key : m->keys()) record[key] = nullptr;
+      if (!record.contains("error") || record["error"].is_null()) {
+        const std::string what = e.what();
+        record["error"] = what.find(upright.source) == std::string::npos ? upright.source + ": " + what : what;
+        record["error_kind"] = "integration_unstable";
+      }
+    }
     if (seconds != nullptr)
       (*seconds)[m->name()] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }

@@ -86,6 +86,7 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
   for (size_t i = 0; i < ids.size(); ++i) m.contact_points.col(static_cast<Eigen::Index>(i)) = rel.row(ids[i]).transpose();
   m.contact_xyz = m.contact_points.transpose();
   m.reach = m.contact_points.colwise().norm().maxCoeff();
+  m.height = mesh.V.col(2).maxCoeff() - mesh.V.col(2).minCoeff();
   // Gravity is along -z at rest, so the body rocks about the bottom point below its centre of mass.
   m.pivot = Eigen::Vector3d(0, 0, m.contact_points.row(2).minCoeff());
   m.pivot_reach.resize(ids.size());

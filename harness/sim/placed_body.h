@@ -39,11 +39,30 @@ class PlacedBody {
              ContactSet contacts = ContactSet::kAuto);
 
   /// At rest, the upright body turned by A R_y(phi_y) R_x(phi_x) about its centre of mass (A:
-  /// platform_alignment) and moved onto the platform, lowest point touching.
+  /// platform_alignment) and moved onto the platform, lowest point touching the contact shell
+  /// (a thickness above the surface: no spring pressed).
   SimState<double> start(double phi_x, double phi_y) const;
 
   /// The top's height above the platform (signed distance) in state s.
   double top_height(const SimState<double>& s) const;
+
+  /// How deep the upright body settles into the platform at rest: the static equilibrium depth δ
+  /// at which the contact springs of the vertices it presses in carry its weight,
+  /// ke Σ_i max(δ + thickness - z_i, 0) = m |g·n| (z_i: heights above the platform at start(0, 0),
+  /// n: the platform's normal under the body). Contact sink, not falling.
+  double settled_sink() const;
+
+  /// How many vertices carry the settled upright body (those pressed in at settled_sink).
+  int settled_contacts() const;
+
+  /// The largest step at which the explicit penalty contact stays stable for the settled body,
+  /// half of each bound: min(m / (k n), 1 / sqrt(ke n / m)) for n = settled_contacts(),
+  /// k = max(kd, kf) and m the lighter of the mass and I_min / reach^2 (a contact turning the body),
+  /// shortened so that it divides `sample_dt`, and never above `cap`.
+  double stable_dt(double sample_dt, double cap) const;
+
+  /// `settings` with a dt of 0 ("auto") replaced by stable_dt(settings.sample_dt, 1e-3).
+  SimSettings resolved(SimSettings settings) const;
 
   /// Steps s0 with the observer on the first model; falls back to every vertex as
   /// step_loop_with_fallback does (*fell_back says whether it did).
@@ -69,6 +88,12 @@ class PlacedBody {
   SimModel<double> all_;        // every vertex
   Eigen::Matrix3Xd top_points_; // hull vertices relative to the COM: the top is always one of them
   Eigen::Matrix3Xd all_points_; // every vertex relative to the COM
+
+  double sink_ = 0;   // settled_sink(), computed once
+  int contacts_ = 1;  // settled_contacts()
+
+  // The static equilibrium of the upright body: (depth δ, vertices pressed in).
+  std::pair<double, int> settling() const;
 };
 
 /// PlacedBody(mesh, mp, profile, platform, contacts).record(0, 0, settings): the TRD run.

@@ -45,6 +45,7 @@ struct SimModel {
   /// heights of a cluster are computed together.
   Eigen::Matrix<double, Eigen::Dynamic, 3> contact_xyz;
   double reach = 0;                      ///< largest |contact point|: scale of the rounding slack
+  double height = 0;                     ///< the body's extent along its z axis (upright: its height), m
   /// The point under the centre of mass at the level of the lowest candidate (body frame, about
   /// the centre of mass): where a standing body rocks. Candidates near it barely move when the
   /// body rocks, which is what lets the culling bound their travel tightly.

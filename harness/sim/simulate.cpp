@@ -1,6 +1,7 @@
 #include "sim/simulate.h"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -53,9 +54,31 @@ bool TrajectoryRecorder::on_sample(long /*k*/, double t, const SimState<double>&
   return true;
 }
 
+double energy_gain(const SimModel<double>& m, const SimState<double>& s0, const SimState<double>& s) {
+  auto kinetic = [&](const SimState<double>& x) {
+    const Eigen::Vector3d w_body = x.q.conjugate() * x.w;
+    return 0.5 * m.mass * x.v.squaredNorm() + 0.5 * w_body.dot(m.inertia_body * w_body);
+  };
+  return kinetic(s) - kinetic(s0) - m.mass * m.gravity.dot(s.x_com - s0.x_com);
+}
+
+std::string integration_unstable_message(double mass, double height, double dt, const LoopEnd& end) {
+  char text[480];
+  std::snprintf(text, sizeof text,
+                "integration_unstable at t = %g s: a body of %.4g kg and %.4g m height rose %.3g m above its start "
+                "and gained %.3g J that no force supplies, at dt = %g s: the explicit penalty contact is unstable "
+                "for so light a body (kd n dt / m > 2); scale it with --extent 1 or take --dt auto",
+                end.t, mass, height, end.rise, end.energy_gain, dt);
+  return text;
+}
+
 void TrajectoryRecorder::finish(const LoopEnd& end) {
   if (end.diverged)
     throw std::runtime_error("simulation diverged (non-finite state) at t = " + std::to_string(end.t) + " s");
+  if (end.unstable)
+    throw IntegrationUnstable("integration_unstable at t = " + std::to_string(end.t) + " s: the body rose " +
+                              std::to_string(end.rise) + " m and gained " + std::to_string(end.energy_gain) +
+                              " J that no force supplies");
   trajectory.steps = static_cast<int>(end.steps);
   trajectory.max_depth = end.max_depth;
   trajectory.max_active = end.max_active;

@@ -34,8 +34,34 @@ struct LoopEnd {
   double max_depth = 0;    ///< deepest penetration seen, m
   int max_active = 0;      ///< most candidates touching in one step
   bool diverged = false;   ///< the state stopped being finite; the run stopped at that sample
+  bool unstable = false;   ///< integration_unstable: the run stopped at the sample where the guard tripped
+  double energy_gain = 0;  ///< the largest mechanical energy gained over the start, J (kinetic + gravity's)
+  double rise = 0;         ///< the centre of mass's largest rise against gravity over its start, m
   bool stopped = false;    ///< the observer stopped the run before T
 };
+
+/// The guard every run passes through. Started from rest on the platform, a body can only lose
+/// mechanical energy (damping and friction dissipate; the springs store what they take), so
+///   - its centre of mass never rises above its start: a rise of more than 1 % of the body's height
+///     (kRiseGuardFraction) means the contact launched it;
+///   - its kinetic energy plus the work done against gravity never exceeds the start's, and no fall
+///     can release more than m g c0 (c0: the centre of mass's height above the platform at the
+///     start): a run that gained more than that has energy no force supplied.
+/// Either flags the run integration_unstable: the explicit penalty contact is unstable for the body
+/// (roughly kd n dt / m > 2). Smaller energy errors, such as an explicit impact near that limit,
+/// are left alone: they do not change what the body does.
+constexpr double kRiseGuardFraction = 0.01;
+
+/// E_kin + (work done against gravity) of state s relative to s0, in J.
+double energy_gain(const SimModel<double>& m, const SimState<double>& s0, const SimState<double>& s);
+
+/// Thrown by a metric when its run was flagged integration_unstable: the result has no verdict.
+struct IntegrationUnstable : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The message of an integration_unstable run of a body of `mass` kg and `height` m at step dt.
+std::string integration_unstable_message(double mass, double height, double dt, const LoopEnd& end);
 
 /// An observer that keeps nothing; observers derive from it and hide what they need.
 struct StepObserver {
@@ -72,6 +98,13 @@ LoopEnd step_loop(const SimModel<double>& m, const SimState<double>& s0, const S
     end.t = static_cast<double>(k) * settings.sample_dt;
     if (!s.x_com.allFinite() || !s.q.coeffs().allFinite() || !s.v.allFinite() || !s.w.allFinite()) {
       end.diverged = true;
+      return end;
+    }
+    end.energy_gain = std::max(end.energy_gain, energy_gain(m, s0, s));
+    end.rise = std::max(end.rise, -m.gravity.dot(s.x_com - s0.x_com) / m.gravity.norm());
+    if (end.rise > kRiseGuardFraction * m.height ||
+        end.energy_gain > m.mass * m.gravity.norm() * std::max(m.platform.signed_distance(s0.x_com), 0.0)) {
+      end.unstable = true;
       return end;
     }
     if (!obs.on_sample(k, end.t, s)) {

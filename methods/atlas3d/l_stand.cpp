@@ -59,6 +59,9 @@ Recording forward(const Mesh& placed, const MassProperties& mp, const StandSetti
   r.wrenches.reserve(static_cast<size_t>(steps));
   r.states.reserve(static_cast<size_t>(steps) + 1);
   r.offsets.reserve(static_cast<size_t>(steps) + 1);
+  // From the mesh's pose, its lowest vertex a thickness inside the contact shell: the lifted start
+  // of PlacedBody::start would put that vertex on the contact law's kink (d = 0), where L_stand
+  // has no derivative. The two starts differ by 1e-5 m.
   r.states.push_back(rest_state(r.model));
   SimSettings sim;
   sim.dt = st.dt;
@@ -76,6 +79,9 @@ Recording forward(const Mesh& placed, const MassProperties& mp, const StandSetti
       band, r.states.front(), sim, recorder, &fell_back);
   if (end.diverged)
     throw std::runtime_error(placed.source + ": L_stand simulation diverged at t = " + std::to_string(end.t) + " s");
+  if (end.unstable)
+    throw IntegrationUnstable(placed.source + ": L_stand: " +
+                              integration_unstable_message(mp.mass, r.model.height, st.dt, end));
   if (fell_back) r.model = std::move(*all);
   r.max_depth = end.max_depth;
   return r;

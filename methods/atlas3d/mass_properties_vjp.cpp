@@ -64,17 +64,20 @@ void signed_volume_centroid_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
     grad.rowwise() += (g_com / static_cast<double>(V.rows())).transpose();
     return;
   }
-  // c = M / S: dc = (dM - c dS) / S, from each face's 9-variable Jacobian.
+  // c = M / S: dc = (dM - c dS) / S. Per face, s = det[a, b, c] / 6 has ds/da = (b x c) / 6 (and
+  // cyclically), and g . m = (s / 4) g . (a + b + c), so d(g . m)/da = (g . sigma / 4) ds/da + s g / 4.
   const Eigen::Vector3d c = M / S;
   const double gc = g_com.dot(c);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    Vec3<ceres::Jet<double, 9>> corner[3];
-    seed_face(V, F, f, about, corner);
-    ceres::Jet<double, 9> s;
-    Vec3<ceres::Jet<double, 9>> m;
-    signed_volume_moment(corner[0], corner[1], corner[2], s, m);
-    const Eigen::Matrix<double, 9, 1> local = (g_com.x() * m.x().v + g_com.y() * m.y().v + g_com.z() * m.z().v - gc * s.v) / S;
-    for (int a = 0; a < 3; ++a) grad.row(F(f, a)) += local.segment<3>(3 * a).transpose();
+    const Eigen::Vector3d a = V.row(F(f, 0)).transpose() - about;
+    const Eigen::Vector3d b = V.row(F(f, 1)).transpose() - about;
+    const Eigen::Vector3d d = V.row(F(f, 2)).transpose() - about;
+    const double s = a.cross(b).dot(d) / 6.0;
+    const double k = (g_com.dot(a + b + d) / 4.0 - gc) / (6.0 * S);  // weight of each corner's cofactor
+    const Eigen::Vector3d shared = (s / (4.0 * S)) * g_com;
+    grad.row(F(f, 0)) += (k * b.cross(d) + shared).transpose();
+    grad.row(F(f, 1)) += (k * d.cross(a) + shared).transpose();
+    grad.row(F(f, 2)) += (k * a.cross(b) + shared).transpose();
   }
 }
 

@@ -35,6 +35,9 @@ PointGrid::PointGrid(const Eigen::MatrixX3d& P, double per_cell) : P_(P) {
   order_.resize(P.rows());
   std::vector<int> fill(start_.begin(), start_.end() - 1);
   for (Eigen::Index i = 0; i < P.rows(); ++i) order_[fill[cell_index[i]]++] = static_cast<int>(i);
+  sorted_.resize(3 * order_.size());
+  for (size_t k = 0; k < order_.size(); ++k)
+    for (int d = 0; d < 3; ++d) sorted_[3 * k + d] = P(order_[k], d);
 }
 
 Eigen::Vector3i PointGrid::cell_of(const Eigen::Vector3d& p) const {
@@ -55,7 +58,9 @@ Eigen::Index PointGrid::nearest(const Eigen::Vector3d& q) const {
       const size_t cell = (size_t(z) * dims_[1] + y) * dims_[0] + x;
       for (int k = start_[cell]; k < start_[cell + 1]; ++k) {
         const int i = order_[k];
-        const double d = (P_.row(i).transpose() - q).squaredNorm();
+        const double* p = &sorted_[3 * size_t(k)];
+        const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+        const double d = dx * dx + dy * dy + dz * dz;
         if (d < best || (d == best && i < best_i)) {
           best = d;
           best_i = i;

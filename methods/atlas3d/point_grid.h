@@ -27,6 +27,7 @@ class PointGrid {
   Eigen::Vector3i dims_ = Eigen::Vector3i::Ones();
   std::vector<int> start_;   ///< cell c holds order_[start_[c] .. start_[c + 1])
   std::vector<int> order_;   ///< point indices sorted by cell
+  std::vector<double> sorted_;  ///< the points' coordinates in order_'s order, x y z together
 
   Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const;
 };

@@ -32,7 +32,11 @@ bool predicted_to_stand(double w, double h, const TrialTilt& t) {
 }
 
 TEST(Perturbation, BoxCurvesMatchQuasiStaticPrediction) {
+  // The tilt margin is the subject, so trials stop when the top leaves the band (tilted-all): a
+  // 3.6 kg, 1 m box lying on the ground is past the authors' constants' stable step at 1 ms, and
+  // the end rules, which follow a fallen body longer, would rightly flag that run.
   PerturbationSettings st;
+  st.rule = SuccessRule::kTiltedAll;
   for (const double w : {0.06, 0.09, 0.12}) {
     const double h = 1.0;
     const Mesh box = test::placed(test::box(w, w, h));

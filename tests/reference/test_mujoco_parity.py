@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
-"""Parity test: our `dso` numbers against DSO's stability protocol run in MuJoCo (`mujoco_dso.py`).
+"""Parity test: our `dso` numbers (MuJoCo's C API, linked) against DSO's protocol in MuJoCo's Python
+bindings (`mujoco_dso.py`), the same pinned MuJoCo version.
 
 For the analytic shapes of test_warp_parity.py and every corpus mesh of the manifest it runs
     atlas-bench place MESH --up AXIS --out placed/<id>.obj [--extent E]
     atlas-bench evaluate placed/<id>.obj --up +z --profile atlas3d --json ours/<id>.json
-then `mujoco_dso.py` on all placed OBJs (which applies DSO's normalisation to each, as our
-`dso_protocol` does), prints a markdown table and fails unless the "unstable" verdicts
-(2·acos(w) > 20°) agree on at least 90 % of the compared meshes and at least 10 corpus meshes
-were compared. A mesh whose DSO run diverged in our simulator (`dso_error`) is reported as its
-own "ours diverged" row and left out of the fraction.
+then `mujoco_dso.py` on all placed OBJs, prints a markdown table (with our native simulator's
+angle beside MuJoCo's, and whether its verdict agrees) and fails unless, on every compared mesh,
+the angles agree within 0.1° and the "unstable" verdicts (2·acos(w) > 20°) are the same, and at
+least 10 corpus meshes were compared. A record whose TRD run was flagged integration_unstable
+still carries its DSO numbers and is compared.
 Diagnosis only (not gated): MuJoCo is run a second time with mesh inertia "exact" (the
 signed-volume mass properties our profile uses); a row's note says when that flips MuJoCo's
 verdict, and a disagreement's note gives the horizontal offset between MuJoCo's default ("legacy")
@@ -36,7 +37,8 @@ sys.path.insert(0, HERE)
 from test_warp_parity import collect_cases, file_stem, fmt, run_ours_all, write_report  # noqa: E402
 
 MUJOCO_SCRIPT = os.path.join(HERE, "mujoco_dso.py")
-MIN_AGREEMENT = 0.90
+MIN_AGREEMENT = 1.0
+MAX_ANGLE_DIFF_DEG = 0.1
 MIN_CORPUS = 10
 EXIT_SKIP = 77
 
@@ -67,7 +69,7 @@ def run_mujoco(cases, work, python, timeout, mesh_inertia=None):
 
 def verdict_ours(entry):
     """'unstable' / 'stable' from our record, 'diverged' on dso_error, 'error' when evaluation failed."""
-    if entry is None or entry.get("error"):
+    if entry is None or (entry.get("error") and entry.get("error_kind") != "integration_unstable"):
         return "error"
     if entry.get("dso_error"):
         return "diverged"
@@ -108,7 +110,10 @@ def compare(case, ours, mj, mj_exact):
             if v == "error":
                 notes.append(f"{side}: {(entry or {}).get('error') or 'no result'}")
     else:
-        status = "agree" if vo == vm else "disagree"
+        diff = abs(float(ours["dso_angle_deg"]) - float(mj["angle_deg"]))
+        status = "agree" if vo == vm and diff <= MAX_ANGLE_DIFF_DEG else "disagree"
+        if diff > MAX_ANGLE_DIFF_DEG:
+            notes.append(f"angles {diff:.3f} deg apart")
     if status == "disagree":
         offset = com_offset_mm(ours, mj)
         if offset is not None:
@@ -132,10 +137,19 @@ def n_vertices(ours, mj):
     return ((ours or {}).get("validation") or {}).get("welded_vertices")
 
 
+def native_cell(o):
+    """Our native simulator's DSO angle and whether its verdict matches MuJoCo's, for the table."""
+    if o.get("dso_native_angle_deg") is None:
+        return "-"
+    agree = o.get("dso_engines_agree")
+    return f"{o['dso_native_angle_deg']:.2f}, {'same verdict' if agree else 'OTHER verdict' if agree is not None else '-'}"
+
+
 def table(rows):
     """Renders the comparison rows as a markdown table."""
-    lines = ["| id | #verts | DSO angle ours / MuJoCo (deg) | tilt ours / MuJoCo (deg) | verdict ours / MuJoCo | agree |",
-             "|---|---:|---|---|---|---|"]
+    lines = ["| id | #verts | DSO angle ours / MuJoCo (deg) | tilt ours / MuJoCo (deg) | verdict ours / MuJoCo "
+             "| native angle (deg), verdict | agree |",
+             "|---|---:|---|---|---|---|---|"]
     label = {"agree": "yes", "disagree": "NO", "diverged": "ours diverged", "excluded": "excluded"}
     for r in rows:
         o, m = r["ours"] or {}, r["mujoco"] or {}
@@ -146,6 +160,7 @@ def table(rows):
             f"| {fmt(o.get('dso_angle_deg'), '.2f')} / {fmt(m.get('angle_deg'), '.2f')} "
             f"| {fmt(o.get('dso_tilt_deg'), '.2f')} / {fmt(m.get('tilt_deg'), '.2f')} "
             f"| {verdict_ours(r['ours'])} / {verdict_mujoco(r['mujoco'])} "
+            f"| {native_cell(o)} "
             f"| {label[r['status']]}{note} |")
     return "\n".join(lines)
 
@@ -190,7 +205,10 @@ def main(argv=None):
         corpus_compared = sum(1 for r in compared if r["kind"] == "corpus")
         fraction = len(agreed) / len(compared) if compared else 0.0
         text = table(rows)
+        native_agree = sum(1 for r in compared if (r["ours"] or {}).get("dso_engines_agree"))
         summary = (f"agreement {len(agreed)}/{len(compared)} = {100.0 * fraction:.1f} % "
+                   f"(angles within {MAX_ANGLE_DIFF_DEG} deg and the same verdict); native engine's verdict "
+                   f"matches MuJoCo's on {native_agree}/{len(compared)}; "
                    f"(required {100.0 * MIN_AGREEMENT:.0f} %); {corpus_compared} corpus meshes compared; "
                    f"ours diverged (not counted): {', '.join(diverged) if diverged else 'none'}; "
                    f"wall time {time.perf_counter() - started:.1f} s")

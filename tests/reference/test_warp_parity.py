@@ -2,8 +2,9 @@
 """Parity test: our `atlas3d` profile against Atlas3D's setup run in NVIDIA Warp 1.0.2 (CPU).
 
 For analytic shapes (an upright box, a box tilted past its toppling angle, a cone on its apex,
-a squat cylinder) and the first corpus meshes of the manifest, it runs
-    atlas-bench place MESH --up AXIS --out placed/<id>.obj
+a squat cylinder, an open-topped box off the file's origin) and the first corpus meshes of the
+manifest, it runs
+    atlas-bench place MESH --up AXIS --frame atlas3d --out placed/<id>.obj
     atlas-bench evaluate placed/<id>.obj --up +z --profile atlas3d --json ours/<id>.json
 then `warp_atlas3d.py` on all placed OBJs, prints a markdown table and fails unless
   * both sides give the same verdict ("stands": TRD <= 0.1, else "falls") on every mesh, and
@@ -124,9 +125,13 @@ def analytic_cases(folder):
     shapes.append(("cone-on-apex-tilted-2deg", apply(rot_x(2.0), V), F))
     V, F = cylinder(0.3, 0.2, 64)
     shapes.append(("cylinder-squat", V, F))
+    # An open surface: a box without its top, off the file's origin, so the atlas3d centroid's point
+    # (the ground point under the origin) decides its centre of mass. Warp gets it in that frame.
+    V, F = box(0.4, 0.3, 0.6)
+    shapes.append(("open-box-off-origin", [[x + 0.12, y - 0.05, z] for x, y, z in V], F[:2] + F[4:]))
     cases = []
     for mesh_id, V, F in shapes:
-        if signed_volume(V, F) <= 0.0:
+        if not mesh_id.startswith("open-") and signed_volume(V, F) <= 0.0:
             raise AssertionError(f"{mesh_id}: analytic mesh is not wound outwards")
         path = os.path.join(folder, mesh_id + ".obj")
         write_obj(path, V, F)
@@ -204,12 +209,15 @@ def run_ours(binary, case, work, timeout, place_args=()):
     stem = file_stem(case["id"])
     placed = os.path.join(work, "placed", stem + ".obj")
     ours_json = os.path.join(work, "ours", stem + ".json")
-    err = run([binary, "place", case["source"], f"--up={case['up']}", "--out", placed] + list(place_args), timeout)
+    # The atlas3d frame: the centroid's point at the origin, as Warp (Atlas3D's code) takes it.
+    err = run([binary, "place", case["source"], f"--up={case['up']}", "--frame=atlas3d", "--out", placed]
+              + list(place_args), timeout)
     if err:
         return {"error": f"place: {err}"}
     case["placed"] = placed
     err = run([binary, "evaluate", placed, "--up=+z", "--profile", "atlas3d", "--json", ours_json], timeout)
-    if err:
+    # Exit 1 is "evaluated, and the record says what failed" (e.g. integration_unstable): read it.
+    if err and not (err.startswith("exit 1") and os.path.exists(ours_json)):
         return {"error": f"evaluate: {err}"}
     try:
         with open(ours_json, "r", encoding="utf-8") as fh:
@@ -280,6 +288,8 @@ def compare(case, ours, warp):
 def compare_results(case, ours, warp):
     """Applies the verdict, final-up and TRD criteria to one mesh; returns (ok, note)."""
     vo, vw = verdict(ours), verdict(warp)
+    if ours and ours.get("error_kind") == "integration_unstable" and warp and warp.get("diverged"):
+        return True, "both unstable: ours flags integration_unstable, Warp's state diverged"
     if vo == "error" or vw == "error":
         if vo == vw == "error" and case["kind"] == "corpus":
             return True, "both reject the mesh"
