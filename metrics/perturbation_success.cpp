@@ -119,11 +119,12 @@ TrialResult run_trial(const PlacedBody& body, double phi_x, double phi_y, const 
   const LoopEnd end = body.run(s0, st.sim, obs, &fell_back);
   TrialResult r = std::move(obs.r);
   if (end.unstable) {
-    if (!(top(end.state) < (1 - st.height_tolerance) * obs.h_ref))
-      throw IntegrationUnstable(integration_unstable_message(body.first().mass, body.first().height, st.sim.dt, end));
     r.success = false;
-    r.fell_then_unstable = true;
     r.t_end = end.t;
+    if (top(end.state) < (1 - st.height_tolerance) * obs.h_ref)
+      r.fell_then_unstable = true;
+    else
+      r.unstable = true;
   }
   if (end.diverged) {
     r.success = false;  // a state that stops being finite has left every band
@@ -149,29 +150,35 @@ PerturbationResult perturbation_sweep(const PlacedBody& body, const std::string&
     if (fresh) tilts.push_back(t);
     tilt_of[i] = it->second;
   }
-  std::vector<char> tilt_success(tilts.size(), 0), tilt_guarded(tilts.size(), 0);
+  std::vector<char> tilt_success(tilts.size(), 0), tilt_guarded(tilts.size(), 0), tilt_unstable(tilts.size(), 0);
   parallel_for(tilts.size(), [&](size_t i) {
     const TrialResult r = run_trial(body, tilts[i].phi_x, tilts[i].phi_y, st);
     tilt_success[i] = r.success ? 1 : 0;
     tilt_guarded[i] = r.fell_then_unstable ? 1 : 0;
+    tilt_unstable[i] = r.unstable ? 1 : 0;
   });
-  std::vector<char> success(n, 0), guarded(n, 0);
+  std::vector<char> success(n, 0), guarded(n, 0), unstable(n, 0);
   for (size_t i = 0; i < n; ++i) {
     success[i] = tilt_success[tilt_of[i]];
     guarded[i] = tilt_guarded[tilt_of[i]];
+    unstable[i] = tilt_unstable[tilt_of[i]];
   }
   PerturbationResult out;
   out.phi_max = st.phi_max;
   out.trials = st.trials;
   out.seed = st.seed;
   for (size_t p = 0; p < n_phi; ++p) {
-    int ok = 0, fell = 0;
+    int ok = 0, fell = 0, no_verdict = 0;
     for (int t = 0; t < st.trials; ++t) {
-      ok += success[p * static_cast<size_t>(st.trials) + static_cast<size_t>(t)];
-      fell += guarded[p * static_cast<size_t>(st.trials) + static_cast<size_t>(t)];
+      const size_t i = p * static_cast<size_t>(st.trials) + static_cast<size_t>(t);
+      ok += success[i];
+      fell += guarded[i];
+      no_verdict += unstable[i];
     }
-    out.success_rate.push_back(static_cast<double>(ok) / st.trials);
+    const int judged = st.trials - no_verdict;
+    out.success_rate.push_back(judged > 0 ? static_cast<double>(ok) / judged : std::nan(""));
     out.fell_then_unstable.push_back(fell);
+    out.unstable_trials.push_back(no_verdict);
   }
   return out;
 }

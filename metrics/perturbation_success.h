@@ -64,8 +64,11 @@ struct TrialResult {
   bool stopped_early = false;
   /// The integration guard stopped the run (PlacedBody's step loop) while the top was below the
   /// band: the body had fallen, then the penalty contact went unstable on the ground. Counted as a
-  /// failure; a guard stop with the top still in the band throws IntegrationUnstable instead.
+  /// failure.
   bool fell_then_unstable = false;
+  /// The guard stopped the run with the top still in the band: no verdict (`success` is false
+  /// but means nothing); the sweep leaves the trial out of its rate and counts it.
+  bool unstable = false;
   bool hull_fallback = false;
   struct Sample {
     double t, height, tilt_deg;
@@ -78,6 +81,7 @@ struct PerturbationResult {
   std::vector<double> phi_max;
   std::vector<double> success_rate;
   std::vector<int> fell_then_unstable;  ///< per phi_max: failures whose run the guard stopped after the fall
+  std::vector<int> unstable_trials;     ///< per phi_max: trials without a verdict, left out of the rate (NaN if all)
   int trials = 0;
   uint64_t seed = 0;
 };

@@ -150,7 +150,7 @@ nlohmann::json PerturbationMetric::evaluate(const MetricInput& in) const {
   return {{"perturbation",
            {{"phi_max", pr.phi_max}, {"success_rate", pr.success_rate}, {"trials", pr.trials}, {"seed", pr.seed},
             {"success_rule", success_rule_name(st.rule)}, {"dt", st.sim.dt},
-            {"fell_then_unstable", pr.fell_then_unstable}}}};
+            {"fell_then_unstable", pr.fell_then_unstable}, {"unstable_trials", pr.unstable_trials}}}};
 }
 
 }  // namespace atlas
