@@ -55,6 +55,18 @@ std::optional<Estimate> curve_at(const GroupSummary& g, double phi) {
   return std::nullopt;
 }
 
+/// How the run judged a perturbation trial, from run.json's metric parameters.
+std::string success_rule_text(const ReportData& d) {
+  const nlohmann::json& run = d.store.run;
+  const nlohmann::json* p = nullptr;
+  if (run.contains("metric_parameters") && run["metric_parameters"].contains("perturbation"))
+    p = &run["metric_parameters"]["perturbation"];
+  const std::string rule = p != nullptr && p->contains("success_rule") && (*p)["success_rule"].is_string()
+                               ? (*p)["success_rule"].get<std::string>()
+                               : "tilted-all";
+  return "the top within 3 % of its reference height, rule " + rule + " (README: the success rule)";
+}
+
 }  // namespace
 
 std::vector<ReportTable> report_tables(const ReportData& d) {
@@ -66,7 +78,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
            {"source/method", "rows", "failed", "mean TRD", "share standing (TRD <= 0.1)",
             std::string("mean success at phi_max = ") + phi_text},
            {},
-           "TRD: Atlas3D eq. (8), lower is better; success: the paper's 3 % top-height rule.",
+           "TRD: Atlas3D eq. (8), lower is better; success: " + success_rule_text(d) + ".",
            {}};
   const bool clip = any_clip(d), elo = any_elo(d);
   if (clip) t1.header.push_back("CLIP");
