@@ -72,12 +72,17 @@ nlohmann::json TrdMetric::evaluate(const MetricInput& in) const {
                       {"warnings", nlohmann::json::array()}};
   const double height = in.upright.V.col(2).maxCoeff() - in.upright.V.col(2).minCoeff();
   if (body.settled_sink() > kSinkWarningFraction * height) {
-    char text[400];
+    // The constants were set for objects about 1 m tall: away from that, scaling is the remedy;
+    // at that size the body simply rests on few vertices.
+    const bool off_scale = height > 1.5 || height < 0.5;
+    char text[480];
     std::snprintf(text, sizeof text,
                   "contact sink: the contact springs carry this %.4g kg body %.3g m deep on %d vertices, %.2g %% of its "
                   "%.3g m height (the authors' ke is absolute, set for about 1 m objects); success is judged against "
-                  "the settled top, but the body is heavy for the constants: --extent 1 scales it to their size",
-                  in.mass.mass, body.settled_sink(), body.settled_contacts(), 100 * body.settled_sink() / height, height);
+                  "the settled top%s",
+                  in.mass.mass, body.settled_sink(), body.settled_contacts(), 100 * body.settled_sink() / height, height,
+                  off_scale ? ", but the body is off the constants' scale: --extent 1 scales it to their size"
+                            : "; it rests on few vertices, so a tilt that moves its weight onto fewer sinks it deeper");
     r["warnings"].push_back(text);
   }
   if (!in.platform.hull_contacts_suffice())

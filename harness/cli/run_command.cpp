@@ -86,6 +86,9 @@ int run_run(const RunArgs& a) {
       for (const auto& [name, params] : file.items()) o.metric_params[name] = params;
       o.params_source = a.metric_params;
     }
+    if (!a.dso_engine.empty() || !a.success_rule.empty())
+      o.params_source += std::string(" with") + (a.dso_engine.empty() ? "" : " --dso-engine " + a.dso_engine) +
+                         (a.success_rule.empty() ? "" : " --success-rule " + a.success_rule);
     if (!a.dso_engine.empty()) {
       if (!o.metric_params.contains("dso") || !o.metric_params["dso"].is_object())
         o.metric_params["dso"] = nlohmann::json::object();
