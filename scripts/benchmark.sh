@@ -16,7 +16,9 @@ bash tests/reference/run_reference.sh ../bench/warp_timing.py --benchmark-binary
   --meshes "$work"/*.obj --json results/benchmark-warp-ratio.json
 # The full perturbation sweep (13 x 100 trials) on a 26k-vertex mesh, 1 and 2 threads, with the
 # 2 s TRD run of the same mesh as the anchor in the same run; and one L_stand gradient against one
-# forward evaluation of the loss (model built, 2 s simulated) and the bare simulation, per mesh.
+# forward evaluation of the loss (model built, 2 s simulated) and the bare simulation, per mesh;
+# and the refinement's heavy terms (centroid gradient, Chamfer pairs, fidelity budget) against the
+# forward centroid of the same mesh.
 ATLAS_BENCH_MESHES="$(ls "$work"/*.obj | paste -sd, -)" ./build/tests/atlas_benchmarks \
-  --benchmark_filter='BM_PerturbationSweep/armadillo|BM_Trd/hull/armadillo|BM_Stand' \
+  --benchmark_filter='BM_PerturbationSweep/armadillo|BM_Trd/hull/armadillo|BM_Stand|BM_Centroid|BM_ChamferPairs|BM_FidelityBudget' \
   --benchmark_out=results/benchmark-sweep.json --benchmark_out_format=json

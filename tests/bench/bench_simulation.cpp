@@ -20,7 +20,8 @@
 #include "sim/step.h"
 
 namespace atlas {
-void register_stand_benchmarks(const std::string& id, const Mesh* mesh);  // bench_l_stand.cpp
+void register_stand_benchmarks(const std::string& id, const Mesh* mesh);        // bench_l_stand.cpp
+void register_refine_term_benchmarks(const std::string& id, const Mesh* mesh);  // bench_refine_terms.cpp
 namespace {
 
 // A 53,772-vertex figure-like solid: a bumpy body (40,962 vertices), a head and four feet
@@ -114,6 +115,7 @@ int main(int argc, char** argv) {
       const std::string id = std::filesystem::path(path).stem().string();
       atlas::register_mesh(id, std::move(m));
       atlas::register_stand_benchmarks(id, atlas::meshes().back().get());
+      atlas::register_refine_term_benchmarks(id, atlas::meshes().back().get());
       benchmark::RegisterBenchmark(("BM_PerturbationSweep/" + id).c_str(), atlas::BM_PerturbationSweep,
                                    atlas::meshes().back().get(), id)
           ->Arg(1)->Arg(2)->ArgName("threads")->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();

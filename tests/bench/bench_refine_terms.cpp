@@ -1,0 +1,60 @@
+// Google Benchmark: the refinement's per-iteration terms that dominate on large meshes, against
+// the forward signed-volume centroid of the same mesh as the anchor in the same run:
+//   BM_Centroid       signed_volume_centroid (one pass over the faces)   -- the anchor
+//   BM_CentroidVjp    its vertex gradient (the analytic cofactor form L_stable uses)
+//   BM_ChamferPairs   nearest-vertex pairs both ways (the Chamfer term, every 10 iterations)
+//   BM_FidelityBudget the symmetric surface distance of the budget check (Embree closest points,
+//                     4000 samples besides the vertices; every 20 iterations)
+// Registered for every placed OBJ in $ATLAS_BENCH_MESHES as BM_<name>/<file stem>.
+#include <benchmark/benchmark.h>
+
+#include "methods/atlas3d/l_fidelity.h"
+#include "methods/atlas3d/mass_properties_vjp.h"
+#include "mesh/mass_properties.h"
+#include "mesh/mesh.h"
+#include "metrics/surface_distance.h"
+
+namespace atlas {
+namespace {
+
+/// The mesh moved a little, as an iterate of the refinement is.
+Eigen::MatrixX3d iterate_of(const Mesh& m) { return m.V * 1.001; }
+
+void BM_Centroid(benchmark::State& state, const Mesh* mesh) {
+  for (auto _ : state) benchmark::DoNotOptimize(signed_volume_centroid(mesh->V, mesh->F, mesh->centroid_origin).x());
+}
+
+void BM_CentroidVjp(benchmark::State& state, const Mesh* mesh) {
+  Eigen::MatrixX3d grad = Eigen::MatrixX3d::Zero(mesh->V.rows(), 3);
+  for (auto _ : state) {
+    signed_volume_centroid_vjp(mesh->V, mesh->F, Eigen::Vector3d(0.3, -0.2, 1.0), grad, mesh->centroid_origin);
+    benchmark::DoNotOptimize(grad.data());
+  }
+}
+
+void BM_ChamferPairs(benchmark::State& state, const Mesh* mesh) {
+  const FidelityReference ref = fidelity_reference(mesh->V, mesh->F);
+  const Eigen::MatrixX3d V = iterate_of(*mesh);
+  for (auto _ : state) benchmark::DoNotOptimize(chamfer_pairs(V, ref).to_input.data());
+}
+
+void BM_FidelityBudget(benchmark::State& state, const Mesh* mesh) {
+  SurfaceDistanceSettings s;
+  s.samples = 4000;
+  const SurfaceReference ref(*mesh, s);
+  Mesh moved = *mesh;
+  moved.V = iterate_of(*mesh);
+  for (auto _ : state) benchmark::DoNotOptimize(ref.distance_to(moved).chamfer);
+}
+
+}  // namespace
+
+/// Registers the refinement-term benchmarks for `mesh` (kept alive by the caller).
+void register_refine_term_benchmarks(const std::string& id, const Mesh* mesh) {
+  benchmark::RegisterBenchmark(("BM_Centroid/" + id).c_str(), BM_Centroid, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_CentroidVjp/" + id).c_str(), BM_CentroidVjp, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_ChamferPairs/" + id).c_str(), BM_ChamferPairs, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_FidelityBudget/" + id).c_str(), BM_FidelityBudget, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+}  // namespace atlas
