@@ -62,10 +62,11 @@ ChamferPairs chamfer_pairs(const Eigen::MatrixX3d& V, const FidelityReference& r
   const Eigen::MatrixX3d& Y = ref.grid0.points();
   ChamferPairs p;
   p.to_input.resize(V.rows());
-  for (Eigen::Index i = 0; i < V.rows(); ++i) p.to_input[i] = ref.grid0.nearest(V.row(i).transpose());
+  // Vertex i moved from input vertex i, so each search starts from its own index.
+  for (Eigen::Index i = 0; i < V.rows(); ++i) p.to_input[i] = ref.grid0.nearest(V.row(i).transpose(), i);
   const PointGrid grid(V);
   p.to_moved.resize(Y.rows());
-  for (Eigen::Index j = 0; j < Y.rows(); ++j) p.to_moved[j] = grid.nearest(Y.row(j).transpose());
+  for (Eigen::Index j = 0; j < Y.rows(); ++j) p.to_moved[j] = grid.nearest(Y.row(j).transpose(), j);
   return p;
 }
 

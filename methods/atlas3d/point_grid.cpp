@@ -47,14 +47,30 @@ Eigen::Vector3i PointGrid::cell_of(const Eigen::Vector3d& p) const {
   return c;
 }
 
-Eigen::Index PointGrid::nearest(const Eigen::Vector3d& q) const {
+Eigen::Index PointGrid::nearest(const Eigen::Vector3d& q, Eigen::Index hint) const {
   const Eigen::Vector3i c = cell_of(q);
   double best = std::numeric_limits<double>::infinity();
   Eigen::Index best_i = -1;
+  if (hint >= 0 && hint < P_.rows()) {
+    best = (P_.row(hint).transpose() - q).squaredNorm();
+    best_i = hint;
+  }
+  // Squared distance from q to cell index k's slab along axis a, widened by a rounding margin (a
+  // point's cell comes from a rounded division); the last slab is open above (points past the
+  // 1024-cell cap are clamped into it), the first holds nothing below lo_.
+  const double slack = 1e-9 * cell_ + 1e-12 * lo_.cwiseAbs().maxCoeff();
+  auto gap = [&](int a, int k) {
+    const double low = lo_[a] + k * cell_ - slack;
+    const double high = k + 1 == dims_[a] ? std::numeric_limits<double>::infinity() : low + cell_ + 2 * slack;
+    const double d = q[a] < low ? low - q[a] : q[a] > high ? q[a] - high : 0.0;
+    return d * d;
+  };
   const int max_r = dims_.maxCoeff();
   for (int r = 0; r <= max_r; ++r) {
-    // Every cell at Chebyshev index distance r from c (the shell), clipped to the grid.
+    // Every cell at Chebyshev index distance r from c (the shell), clipped to the grid; a cell
+    // farther from q than the best point so far cannot hold a nearer one (an equal one still counts).
     auto visit = [&](int x, int y, int z) {
+      if (gap(0, x) + gap(1, y) + gap(2, z) > best) return;
       const size_t cell = (size_t(z) * dims_[1] + y) * dims_[0] + x;
       for (int k = start_[cell]; k < start_[cell + 1]; ++k) {
         const int i = order_[k];

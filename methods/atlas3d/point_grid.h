@@ -15,7 +15,12 @@ class PointGrid {
   explicit PointGrid(const Eigen::MatrixX3d& P, double per_cell = 2.0);
 
   /// Index of the point of P nearest to q (ties: the lower index), exact.
-  Eigen::Index nearest(const Eigen::Vector3d& q) const;
+  Eigen::Index nearest(const Eigen::Vector3d& q) const { return nearest(q, -1); }
+
+  /// The same answer, searched from point `hint` (an index of P, or -1): a hint near the answer
+  /// lets the search skip every cell farther from q than it. The refinement's vertices start at
+  /// their input positions, so vertex i's own index is such a hint.
+  Eigen::Index nearest(const Eigen::Vector3d& q, Eigen::Index hint) const;
 
   /// The points the grid was built on.
   const Eigen::MatrixX3d& points() const { return P_; }

@@ -72,7 +72,20 @@ TEST(PointGrid, NearestMatchesBruteForce) {
     Eigen::Index best = 0;
     (s.V.rowwise() - q.transpose()).rowwise().squaredNorm().minCoeff(&best);
     ASSERT_EQ(grid.nearest(q), best) << "query " << q.transpose();
+    for (const Eigen::Index hint : {Eigen::Index(0), best, Eigen::Index(k % s.V.rows())})
+      ASSERT_EQ(grid.nearest(q, hint), best) << "query " << q.transpose() << ", hint " << hint;
   }
+}
+
+TEST(PointGrid, AHintKeepsTheLowerIndexOnTies) {
+  // Duplicated points (a UV seam): the lower index wins whichever copy the search starts from.
+  Eigen::MatrixX3d P(4, 3);
+  P << 0, 0, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0;
+  const PointGrid grid(P);
+  const Eigen::Vector3d q(0.9, 0.05, 0);
+  EXPECT_EQ(grid.nearest(q), 1);
+  EXPECT_EQ(grid.nearest(q, 2), 1);
+  EXPECT_EQ(grid.nearest(q, 3), 1);
 }
 
 }  // namespace
