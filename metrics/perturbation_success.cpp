@@ -73,10 +73,8 @@ TrialResult run_trial(const PlacedBody& body, double phi_x, double phi_y, const 
     // mass to lowest_com (a top within the band is at most `reach` above the centre of mass, and a
     // body started at rest never gains energy).
     bool out_of_reach(const SimState<double>& s) const {
-      const Eigen::Vector3d w_body = s.q.conjugate() * s.w;
-      const double kinetic = 0.5 * model->mass * s.v.squaredNorm() + 0.5 * w_body.dot(model->inertia_body * w_body);
       const double height = model->platform.signed_distance(s.x_com);
-      return kinetic < model->mass * model->gravity.norm() * (lowest_com - height);
+      return kinetic_energy(*model, s) < model->mass * model->gravity.norm() * (lowest_com - height);
     }
     void restart() {
       r = TrialResult{};

@@ -54,12 +54,13 @@ bool TrajectoryRecorder::on_sample(long /*k*/, double t, const SimState<double>&
   return true;
 }
 
+double kinetic_energy(const SimModel<double>& m, const SimState<double>& s) {
+  const Eigen::Vector3d w_body = s.q.conjugate() * s.w;
+  return 0.5 * m.mass * s.v.squaredNorm() + 0.5 * w_body.dot(m.inertia_body * w_body);
+}
+
 double energy_gain(const SimModel<double>& m, const SimState<double>& s0, const SimState<double>& s) {
-  auto kinetic = [&](const SimState<double>& x) {
-    const Eigen::Vector3d w_body = x.q.conjugate() * x.w;
-    return 0.5 * m.mass * x.v.squaredNorm() + 0.5 * w_body.dot(m.inertia_body * w_body);
-  };
-  return kinetic(s) - kinetic(s0) - m.mass * m.gravity.dot(s.x_com - s0.x_com);
+  return kinetic_energy(m, s) - kinetic_energy(m, s0) - m.mass * m.gravity.dot(s.x_com - s0.x_com);
 }
 
 std::string integration_unstable_message(double mass, double height, double dt, const LoopEnd& end) {

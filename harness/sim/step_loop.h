@@ -52,6 +52,9 @@ struct LoopEnd {
 /// are left alone: they do not change what the body does.
 constexpr double kRiseGuardFraction = 0.01;
 
+/// The body's kinetic energy in state s (translation and rotation), J.
+double kinetic_energy(const SimModel<double>& m, const SimState<double>& s);
+
 /// E_kin + (work done against gravity) of state s relative to s0, in J.
 double energy_gain(const SimModel<double>& m, const SimState<double>& s0, const SimState<double>& s);
 
