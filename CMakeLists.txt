@@ -20,6 +20,10 @@ find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(yaml-cpp REQUIRED)
 find_package(embree 3.13 REQUIRED)
+# OpenImageIO through pkg-config: Debian's CMake config of 2.4 names /usr/include/opencv4 in its
+# include path, which does not exist unless OpenCV's headers are installed.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 
 # MuJoCo's C API for the DSO protocol, from the pinned PyPI wheel that scripts/setup.sh installs
 # into the reference venv (the wheel ships include/mujoco/*.h and libmujoco.so.<version>).
@@ -57,7 +61,7 @@ add_custom_target(atlas_version_header
   COMMENT "version header")
 
 # The floors, each a library that links only the floors below it, so the linker keeps the layering:
-#   atlas_io, atlas_parallel  <-  atlas_mesh  <-  atlas_sim  <-  atlas_metrics  <-  atlas_methods
+#   atlas_io, atlas_parallel  <-  atlas_mesh  <-  atlas_sim  <-  atlas_render  <-  atlas_metrics  <-  atlas_methods
 #   <-  atlas_run  <-  atlas-bench (cli);  atlas_reports reads only result documents (JSON).
 function(atlas_floor name)
   add_library(${name} ${ARGN})
@@ -107,6 +111,20 @@ atlas_floor(atlas_sim
 )
 target_link_libraries(atlas_sim PUBLIC atlas_mesh)
 
+# The renderer: Embree (every call in render/embree_scene.cpp) and OpenImageIO; the test cameras,
+# the passes, contact sheets and the fall filmstrip (which reads the simulator's poses).
+atlas_floor(atlas_render
+  harness/render/embree_scene.cpp
+  harness/render/orbit_cameras.cpp
+  harness/render/surface_look.cpp
+  harness/render/render_view.cpp
+  harness/render/write_image.cpp
+  harness/render/contact_sheet.cpp
+  harness/render/render_views.cpp
+  harness/render/fall_strip.cpp
+)
+target_link_libraries(atlas_render PUBLIC atlas_sim atlas_parallel PRIVATE embree PkgConfig::OpenImageIO)
+
 # Metrics: each a function of (mesh, physics profile, settings), and the metric registry.
 atlas_floor(atlas_metrics
   metrics/trd.cpp
@@ -114,14 +132,13 @@ atlas_floor(atlas_metrics
   metrics/static_stability.cpp
   metrics/dso_protocol.cpp
   metrics/perturbation_success.cpp
-  metrics/embree_scene.cpp
   metrics/mujoco_dso.cpp
   metrics/surface_distance.cpp
   metrics/metric_params.cpp
   metrics/standard_metrics.cpp
   metrics/make_metric.cpp
 )
-target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_parallel PRIVATE embree)
+target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_render atlas_parallel)
 if(TARGET atlas_mujoco)
   target_link_libraries(atlas_metrics PRIVATE atlas_mujoco)
   target_compile_definitions(atlas_metrics PRIVATE ATLAS_WITH_MUJOCO)
@@ -157,6 +174,7 @@ add_executable(atlas-bench
   harness/cli/prompts_command.cpp
   harness/cli/report_command.cpp
   harness/cli/compare_command.cpp
+  harness/cli/render_command.cpp
 )
 target_link_libraries(atlas-bench PRIVATE atlas_run atlas_reports CLI11::CLI11)
 target_compile_options(atlas-bench PRIVATE -Wall -Wextra)

@@ -1,6 +1,6 @@
 #include "metrics/surface_distance.h"
 
-#include "metrics/embree_scene.h"
+#include "render/embree_scene.h"
 
 #include <Eigen/Geometry>
 

@@ -10,6 +10,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcli11-dev libqhull-dev
   libgtest-dev libbenchmark-dev libceres-dev libssl-dev libyaml-cpp-dev libembree-dev
+  libopenimageio-dev openimageio-tools
   slurm-wlm munge python3-matplotlib chromium
   libcgal-demo assimp-testmodels
   python3 python3-venv

@@ -41,6 +41,13 @@ target_link_libraries(atlas_method_tests PRIVATE atlas_methods atlas_run GTest::
 target_compile_options(atlas_method_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(atlas_method_tests DISCOVERY_TIMEOUT 60)
 
+# The renderer against geometric truth (silhouettes, normals, depths, texels, camera frames).
+add_executable(atlas_render_tests render/test_render.cpp mesh/shapes.cpp)
+target_include_directories(atlas_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(atlas_render_tests PRIVATE atlas_render GTest::gtest GTest::gtest_main PkgConfig::OpenImageIO)
+target_compile_options(atlas_render_tests PRIVATE -Wall -Wextra)
+gtest_discover_tests(atlas_render_tests DISCOVERY_TIMEOUT 60)
+
 # The run floor: the process's task pool, suites, rows and shards.
 add_executable(atlas_run_tests run/test_task_pool.cpp run/test_suite.cpp run/test_ingest.cpp run/test_prompt_selection.cpp
                run/test_shared_measures.cpp mesh/shapes.cpp)

@@ -8,6 +8,7 @@
 #include "cli/place_command.h"
 #include "cli/prompts_command.h"
 #include "cli/refine_command.h"
+#include "cli/render_command.h"
 #include "cli/replay_command.h"
 #include "cli/report_command.h"
 #include "cli/run_command.h"
@@ -21,7 +22,8 @@ int main(int argc, char** argv) {
                                                 atlas::add_replay_command(app), atlas::add_refine_command(app),
                                                 atlas::add_run_command(app), atlas::add_ingest_command(app),
                                                 atlas::add_prompts_command(app), atlas::add_report_command(app),
-                                                atlas::add_compare_command(app)};
+                                                atlas::add_compare_command(app),
+                                                atlas::add_render_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

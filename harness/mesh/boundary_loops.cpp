@@ -54,6 +54,12 @@ Mesh cap_boundary_loops(const Mesh& mesh, int* capped) {
       out.UV.conservativeResize(rows + 1, 2);
       out.UV.row(rows).setZero();
     }
+    if (out.C.rows() > 0) {
+      Eigen::Vector3d colour = Eigen::Vector3d::Zero();
+      for (int v : loop) colour += mesh.C.row(v).transpose();
+      out.C.conservativeResize(rows + 1, 3);
+      out.C.row(rows) = (colour / double(loop.size())).transpose();
+    }
     out.F.conservativeResize(faces + Eigen::Index(loop.size()), 3);
     for (size_t i = 0; i < loop.size(); ++i) {
       const int a = loop[i], b = loop[(i + 1) % loop.size()];

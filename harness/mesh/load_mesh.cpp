@@ -84,13 +84,14 @@ Mesh load_mesh(const std::string& path) {
     throw MeshError(path, "incomplete scene with no meshes");
 
   size_t nv = 0, nf = 0;
-  bool any_uv = false;
+  bool any_uv = false, any_colour = false;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
     if ((mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) continue;
     nv += mesh->mNumVertices;
     nf += mesh->mNumFaces;
     any_uv = any_uv || mesh->HasTextureCoords(0);
+    any_colour = any_colour || mesh->HasVertexColors(0);
   }
   if (nf == 0) throw MeshError(path, "contains no triangles");
 
@@ -99,6 +100,7 @@ Mesh load_mesh(const std::string& path) {
   out.V.resize(static_cast<Eigen::Index>(nv), 3);
   out.F.resize(static_cast<Eigen::Index>(nf), 3);
   if (any_uv) out.UV = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(nv), 2);
+  if (any_colour) out.C = Eigen::MatrixX3d::Constant(static_cast<Eigen::Index>(nv), 3, 0.5);
   Eigen::Index vbase = 0, fcount = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
@@ -108,6 +110,10 @@ Mesh load_mesh(const std::string& path) {
       out.V.row(vbase + i) << p.x, p.y, p.z;
       if (any_uv && mesh->HasTextureCoords(0))
         out.UV.row(vbase + i) << mesh->mTextureCoords[0][i].x, mesh->mTextureCoords[0][i].y;
+      if (any_colour && mesh->HasVertexColors(0)) {
+        const aiColor4D& c = mesh->mColors[0][i];
+        out.C.row(vbase + i) = Eigen::Vector3d(c.r, c.g, c.b).cwiseMax(0.0).cwiseMin(1.0).transpose();
+      }
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];

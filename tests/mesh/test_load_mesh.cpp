@@ -60,6 +60,24 @@ TEST_F(LoadMesh, ObjWithMtlAndUvs) {
   }
 }
 
+TEST_F(LoadMesh, ObjMaterialTextureAndVertexColours) {
+  // The texture of the material the faces use, next to the MTL file; the first map otherwise.
+  write("tetra.mtl", "newmtl other\nmap_Kd other.png\nnewmtl skin\nKd 0.8 0.6 0.4\nmap_Kd -s 1 1 1 texture_kd.jpg\n");
+  const Mesh textured = load_mesh(write("tetra.obj", kTetraObj));
+  EXPECT_EQ(textured.texture, (dir_ / "texture_kd.jpg").string());
+  EXPECT_EQ(textured.C.rows(), 0);
+  // `v x y z r g b` gives vertex colours, kept through a UV seam's copies.
+  const Mesh coloured = load_mesh(write("coloured.obj",
+                                        "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 0 0 1 1 1 1\n"
+                                        "vt 0 0\nvt 1 0\nvt 0 1\nvt 0.5 0.5\nvt 0.9 0.9\n"
+                                        "f 1/1 3/3 2/2\nf 1/5 2/2 4/4\nf 1/1 4/4 3/3\nf 2/2 3/3 4/4\n"));
+  ASSERT_EQ(coloured.C.rows(), coloured.V.rows());
+  EXPECT_EQ(coloured.V.rows(), 5);  // vertex 1 is split at the seam
+  EXPECT_TRUE(coloured.texture.empty());
+  for (Eigen::Index i = 0; i < coloured.V.rows(); ++i)
+    if (coloured.V.row(i).isZero()) EXPECT_TRUE(coloured.C.row(i).isApprox(Eigen::RowVector3d(1, 0, 0)));
+}
+
 TEST_F(LoadMesh, ObjKeepsTheFilesVertexOrderAndSplitsUvSeams) {
   // Faces use the vertices out of order, with a relative index and v/vt/vn corners; vertex 2
   // (0-based) is used with two texture coordinates, so it is split and the copy appended.

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "mesh/shapes.h"
-#include "metrics/embree_scene.h"
+#include "render/embree_scene.h"
 #include "metrics/surface_distance.h"
 
 namespace atlas {

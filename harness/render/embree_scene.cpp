@@ -1,7 +1,9 @@
-#include "metrics/embree_scene.h"
+#include "render/embree_scene.h"
 
+#include <Eigen/Geometry>
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -56,7 +58,7 @@ struct EmbreeScene::Impl {
   double margin = 0;
 };
 
-EmbreeScene::EmbreeScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& T) : impl_(std::make_unique<Impl>()) {
+EmbreeScene::EmbreeScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& T, BvhBuild build) : impl_(std::make_unique<Impl>()) {
   if (T.rows() == 0) throw std::invalid_argument("EmbreeScene: no triangles");
   if (T.minCoeff() < 0 || T.maxCoeff() >= V.rows()) throw std::invalid_argument("EmbreeScene: a triangle indexes outside V");
   impl_->V = V;
@@ -78,7 +80,7 @@ EmbreeScene::EmbreeScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& T) :
   impl_->scene = rtcNewScene(device());
   rtcAttachGeometry(impl_->scene, g);
   rtcReleaseGeometry(g);
-  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_LOW);
+  rtcSetSceneBuildQuality(impl_->scene, build == BvhBuild::kForRays ? RTC_BUILD_QUALITY_MEDIUM : RTC_BUILD_QUALITY_LOW);
   rtcCommitScene(impl_->scene);
   // float rounding of the vertices moves a triangle's bounds by about 2^-24 of the coordinates'
   // size; a margin well above that keeps every triangle nearer than the best one in the search.
@@ -105,6 +107,62 @@ ClosestPoint EmbreeScene::closest(const Eigen::Vector3d& q, double bound) const 
   rtcInitPointQueryContext(&context);
   rtcPointQuery(impl_->scene, &query, &context, visit, &s);
   return s.best;
+}
+
+void EmbreeScene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d* directions, int n,
+                            RayHit* hits) const {
+  constexpr int kBatch = 256;
+  RTCRayHit rays[kBatch];
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  const Eigen::MatrixX3d& V = impl_->V;
+  for (int start = 0; start < n; start += kBatch) {
+    const int m = std::min(kBatch, n - start);
+    for (int i = 0; i < m; ++i) {
+      const Eigen::Vector3d& d = directions[start + i];
+      RTCRayHit& r = rays[i];
+      r.ray.org_x = float(origin.x());
+      r.ray.org_y = float(origin.y());
+      r.ray.org_z = float(origin.z());
+      r.ray.dir_x = float(d.x());
+      r.ray.dir_y = float(d.y());
+      r.ray.dir_z = float(d.z());
+      r.ray.tnear = 0;
+      r.ray.tfar = std::numeric_limits<float>::infinity();
+      r.ray.time = 0;
+      r.ray.mask = 0xFFFFFFFFu;
+      r.ray.id = unsigned(i);
+      r.ray.flags = 0;
+      r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      r.hit.primID = RTC_INVALID_GEOMETRY_ID;
+      r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect1M(impl_->scene, &context, rays, unsigned(m), sizeof(RTCRayHit));
+    for (int i = 0; i < m; ++i) {
+      RayHit& h = hits[start + i];
+      h = RayHit{};
+      if (rays[i].hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+      const int f = int(rays[i].hit.primID);
+      const Eigen::Vector3i t = impl_->T.row(f);
+      // The same hit in double precision (Moller-Trumbore on the triangle Embree found).
+      const Eigen::Vector3d a = V.row(t(0)), e1 = V.row(t(1)) - V.row(t(0)), e2 = V.row(t(2)) - V.row(t(0));
+      const Eigen::Vector3d& d = directions[start + i];
+      const Eigen::Vector3d p = d.cross(e2);
+      const double det = e1.dot(p);
+      h.triangle = f;
+      if (det == 0) {  // grazing: keep Embree's float answer
+        h.t = rays[i].ray.tfar;
+        h.u = rays[i].hit.u;
+        h.v = rays[i].hit.v;
+        continue;
+      }
+      const Eigen::Vector3d s = origin - a, q = s.cross(e1);
+      h.u = s.dot(p) / det;
+      h.v = d.dot(q) / det;
+      h.t = e2.dot(q) / det;
+    }
+  }
 }
 
 Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,

@@ -1,5 +1,7 @@
-// A triangle surface in an Embree BVH: exact closest-point queries in double precision (the BVH
-// only culls), the search behind surface distances; one process-wide Embree device.
+// A triangle surface in an Embree BVH: exact closest-point queries (surface distances) and ray
+// casts (the renderer), answered in double precision (the float BVH only culls); one process-wide
+// Embree device. Every Embree call of the project is in this file's .cpp, so a move to Embree 4
+// (whose rtcIntersect1 takes other arguments) is one edit.
 #pragma once
 
 #include <Eigen/Core>
@@ -14,11 +16,22 @@ struct ClosestPoint {
   int triangle = -1;            ///< index of its triangle in the rows given to the scene
 };
 
+/// Where a ray first meets a surface.
+struct RayHit {
+  double t = 0;       ///< distance along the unit direction
+  int triangle = -1;  ///< the row of T it hit; -1: it missed
+  double u = 0, v = 0;  ///< barycentric weights of the triangle's second and third corners
+};
+
+/// What the BVH is built for: a quick build (a few thousand point queries) or quick traversal
+/// (millions of rays).
+enum class BvhBuild { kQuick, kForRays };
+
 /// The triangles T (#T by 3 indices into V) of V, prepared for queries. V and T are copied.
 class EmbreeScene {
  public:
   /// Builds the BVH; throws std::invalid_argument when T is empty or indexes outside V.
-  EmbreeScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& T);
+  EmbreeScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& T, BvhBuild build = BvhBuild::kQuick);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -30,6 +43,11 @@ class EmbreeScene {
   /// The same, given that some point of the surface lies within `bound` of q (a tighter bound
   /// only makes the search faster; the answer is the same).
   ClosestPoint closest(const Eigen::Vector3d& q, double bound) const;
+
+  /// The first hits of rays from `origin` along the unit `directions` (n of them): Embree's
+  /// stream traversal for coherent rays, then t, u and v recomputed in double precision on the
+  /// triangle it found. Safe to call from several threads at once.
+  void intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d* directions, int n, RayHit* hits) const;
 
  private:
   struct Impl;

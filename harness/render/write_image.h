@@ -1,0 +1,22 @@
+// Image files through OpenImageIO, each written whole (temporary name, then rename).
+#pragma once
+
+#include <string>
+
+#include "render/image.h"
+
+namespace atlas {
+
+/// How the floats of an image are stored.
+enum class PixelFormat {
+  kUint8,   ///< PNG: values in [0, 1] rounded to 0..255
+  kUint16,  ///< PNG: values in [0, 1] rounded to 0..65535
+  kFloat    ///< EXR: values as they are (depth in metres, inf for background)
+};
+
+/// Writes `image` to `path`; the file format follows the extension (.png, .exr, ...). Creates the
+/// folder. The same image gives the same bytes. Throws std::runtime_error naming the file when
+/// it cannot be written; nothing is left at `path` or beside it then.
+void write_image(const std::string& path, const Image& image, PixelFormat format = PixelFormat::kUint8);
+
+}  // namespace atlas
