@@ -137,6 +137,7 @@ atlas_floor(atlas_metrics
   metrics/metric_params.cpp
   metrics/standard_metrics.cpp
   metrics/make_metric.cpp
+  metrics/render_metric.cpp
 )
 target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_render atlas_parallel)
 if(TARGET atlas_mujoco)

@@ -5,12 +5,13 @@
 #include <stdexcept>
 
 #include "metrics/metric_params.h"
+#include "metrics/render_metric.h"
 #include "metrics/standard_metrics.h"
 #include "sim/step_loop.h"
 
 namespace atlas {
 
-std::vector<std::string> metric_names() { return {"static", "trd", "perturbation", "dso"}; }
+std::vector<std::string> metric_names() { return {"static", "trd", "perturbation", "dso", "render"}; }
 
 std::unique_ptr<Metric> make_metric(const std::string& name, const nlohmann::json& params, const std::string& source) {
   MetricParams p(params, source + ": " + name);
@@ -58,6 +59,27 @@ std::unique_ptr<Metric> make_metric(const std::string& name, const nlohmann::jso
     if (!(s.end_window > 0) || s.end_window > s.sim.T)
       throw std::invalid_argument(source + ": perturbation.end_window must be in (0, T]");
     metric = std::make_unique<PerturbationMetric>(s);
+  } else if (name == "render") {
+    ViewSettings v = RenderMetric::gallery_views();
+    v.rig.views = static_cast<int>(p.whole("views", v.rig.views));
+    v.size = static_cast<int>(p.whole("size", v.size));
+    v.rig.elevation_deg = p.number("elevation", v.rig.elevation_deg);
+    v.rig.distance = p.number("distance", v.rig.distance);
+    v.rig.fovy_deg = p.number("fovy", v.rig.fovy_deg);
+    v.shade.spp = static_cast<int>(p.whole("spp", v.shade.spp));
+    if (v.rig.views < 1 || v.size < 1 || v.shade.spp < 1)
+      throw std::invalid_argument(source + ": render.views, render.size and render.spp must be at least 1");
+    try {
+      v.passes = parse_passes(p.text("passes", "rgb,normal"));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(source + ": render.passes: " + e.what());
+    }
+    const bool fall = p.flag("fall", true);
+    // Recorded for the reader; the gallery always looks at the bounding-box centre and the
+    // filmstrip runs at the body's stable step.
+    if (p.text("center", "bbox") != "bbox") throw std::invalid_argument(source + ": render.center: only bbox in a run");
+    if (p.text("fall_dt", "auto") != "auto") throw std::invalid_argument(source + ": render.fall_dt: only auto");
+    metric = std::make_unique<RenderMetric>(v, fall);
   } else {
     std::string known;
     for (const std::string& n : metric_names()) known += (known.empty() ? "" : ", ") + n;

@@ -23,6 +23,7 @@ struct MetricInput {
   const PhysicsProfile& profile;
   const Platform& platform;      ///< what the simulated metrics stand the body on
   ContactSet contacts;           ///< contact candidates of the simulated metrics
+  std::string files_root;        ///< the results store's folder, where a metric may write files (render); empty: none
 };
 
 /// One metric of the benchmark (static, trd, dso, perturbation, ...).

@@ -1,6 +1,8 @@
 #include "reports/report_html.h"
 
+#include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <sstream>
 
 #include "reports/report_tables.h"
@@ -15,7 +17,59 @@ table{border-collapse:collapse;margin:0.5em 0 1.5em}caption{text-align:left;font
 th,td{border-bottom:1px solid #ccc;padding:0.25em 0.6em;text-align:right;font-size:0.9em}
 th:first-child,td:first-child{text-align:left}th{background:#f3f3f3}
 .figures img{max-width:48%;margin:0.5em 1%;border:1px solid #ddd}.note{color:#555;font-size:0.85em}
-.provenance td,td.text{text-align:left})";
+.provenance td,td.text{text-align:left}
+.gallery{display:flex;flex-wrap:wrap;gap:1em}.card{border:1px solid #ccc;border-radius:6px;padding:0.6em;width:100%}
+.card h3{margin:0 0 0.3em;font-size:1em}.card .rows{display:flex;flex-wrap:wrap;gap:0.8em}
+.card .row{flex:1 1 45%;min-width:420px}.card img{width:100%;display:block;margin:0.2em 0;border:1px solid #eee}
+.verdict{font-size:0.85em;color:#444})";
+
+/// The report's gallery: one card per prompt, each of its rows (source/method) with the rgb and
+/// normal contact sheets and the fall filmstrip the render metric wrote (paths relative to the
+/// store; the page sits in <store>/report/).
+void write_gallery(std::ostringstream& o, const ReportData& d) {
+  std::vector<std::string> ids;
+  for (const ReportRow& r : d.store.rows)
+    if ((!r.render_sheets.empty() || !r.render_fall.empty()) && std::find(ids.begin(), ids.end(), r.id) == ids.end())
+      ids.push_back(r.id);
+  if (ids.empty()) return;
+  std::sort(ids.begin(), ids.end());
+  o << "<h2>Gallery</h2>\n<p class=\"note\">Each row's views (rgb, then normals) and its 2 s TRD run at t = 0, 0.25, "
+       "0.5, 1 and 2 s, as the render metric drew them.</p>\n<div class=\"gallery\" id=\"gallery\">\n";
+  auto img = [&](const std::string& file, const std::string& alt) {
+    o << "<a href=\"../" << html_escape(file) << "\"><img src=\"../" << html_escape(file) << "\" alt=\"" << html_escape(alt)
+      << "\" loading=\"eager\"></a>\n";
+  };
+  for (const std::string& id : ids) {
+    std::string prompt;
+    for (const ReportRow& r : d.store.rows)
+      if (r.id == id && !r.prompt.empty()) prompt = r.prompt;
+    o << "<div class=\"card\" id=\"card-" << html_escape(id) << "\"><h3>" << html_escape(id) << ": " << html_escape(prompt)
+      << "</h3>\n<div class=\"rows\">\n";
+    for (const ReportRow& r : d.store.rows) {
+      if (r.id != id) continue;
+      char trd[64] = "TRD n/a";
+      if (r.trd) std::snprintf(trd, sizeof trd, "TRD %.4f", *r.trd);
+      const std::optional<bool> up = stands(r);
+      const std::optional<double> success = success_at(r, d.phi_table1);
+      char succ[64] = "";
+      if (success) std::snprintf(succ, sizeof succ, ", success %.2f at phi_max %.2g", *success, d.phi_table1);
+      o << "<div class=\"row\"><b>" << html_escape(row_label(r)) << "</b> <span class=\"verdict\">" << trd << " ("
+        << (up ? (*up ? "stands" : "falls") : "no verdict") << ")" << succ
+        ;
+      if (!r.error.empty()) o << ", error: " << html_escape(r.error);
+      o << " <a href=\"../" << html_escape(r.record)
+        << "\">record</a></span>\n";
+      for (const char* pass : {"rgb", "normal"}) {
+        const auto it = r.render_sheets.find(pass);
+        if (it != r.render_sheets.end()) img(it->second, row_label(r) + " " + pass + " views");
+      }
+      if (!r.render_fall.empty()) img(r.render_fall, row_label(r) + " fall filmstrip");
+      o << "</div>\n";
+    }
+    o << "</div></div>\n";
+  }
+  o << "</div>\n";
+}
 
 }  // namespace
 
@@ -96,6 +150,7 @@ std::string report_html(const ReportData& d, const std::vector<std::string>& fig
     o << "</table>\n";
     if (!t.note.empty()) o << "<p class=\"note\">" << html_escape(t.note) << "</p>\n";
   }
+  write_gallery(o, d);
   o << "<script>window.addEventListener('load',()=>{for(const i of document.images)i.dataset.naturalWidth=i.naturalWidth;})"
        "</script>\n</body></html>\n";
   return o.str();

@@ -50,6 +50,10 @@ ReportRow row_of(const nlohmann::json& j) {
     if (auto v = number(c, "hausdorff_fraction_of_diagonal")) r.hausdorff_pct = 100 * *v;
     r.volume_change_pct = number(c, "volume_change_percent");
   }
+  if (j.contains("render_sheets") && j["render_sheets"].is_object())
+    for (const auto& [pass, file] : j["render_sheets"].items())
+      if (file.is_string()) r.render_sheets[pass] = file.get<std::string>();
+  r.render_fall = text(j, "render_fall");
   if (j.contains("refine") && j["refine"].is_object()) {
     r.iterations = number(j["refine"], "iterations");
     r.refine_seconds = number(j["refine"], "seconds");
@@ -74,6 +78,8 @@ nlohmann::json row_record(const ReportRow& r) {
     j["refine_cost"] = {{"chamfer_fraction_of_diagonal", r.chamfer_pct ? nlohmann::json(*r.chamfer_pct / 100) : nlohmann::json(nullptr)},
                         {"hausdorff_fraction_of_diagonal", r.hausdorff_pct ? nlohmann::json(*r.hausdorff_pct / 100) : nlohmann::json(nullptr)},
                         {"volume_change_percent", opt(r.volume_change_pct)}};
+  if (!r.render_sheets.empty()) j["render_sheets"] = r.render_sheets;
+  if (!r.render_fall.empty()) j["render_fall"] = r.render_fall;
   if (r.iterations || !r.stop_reason.empty())
     j["refine"] = {{"iterations", opt(r.iterations)}, {"seconds", opt(r.refine_seconds)}, {"stop_reason", r.stop_reason}};
   return j;

@@ -24,6 +24,8 @@ struct ReportRow {
   std::optional<double> chamfer_pct, hausdorff_pct, volume_change_pct, iterations, refine_seconds;
   std::string stop_reason;
   std::string record;                         ///< path of the record, relative to the store
+  std::map<std::string, std::string> render_sheets;  ///< render metric: pass -> contact sheet, relative to the store
+  std::string render_fall;                    ///< render metric: the TRD run's filmstrip, relative to the store
 };
 
 /// The store as the reports see it.

@@ -58,7 +58,7 @@ gtest_discover_tests(atlas_run_tests DISCOVERY_TIMEOUT 60)
 
 if(ATLAS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  add_executable(atlas_benchmarks bench/bench_simulation.cpp bench/bench_l_stand.cpp bench/bench_refine_terms.cpp
+  add_executable(atlas_benchmarks bench/bench_simulation.cpp bench/bench_l_stand.cpp bench/bench_refine_terms.cpp bench/bench_render.cpp
                  mesh/shapes.cpp)
   target_include_directories(atlas_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(atlas_benchmarks PRIVATE atlas_methods benchmark::benchmark)

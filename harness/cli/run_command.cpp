@@ -156,7 +156,7 @@ std::function<int()> add_run_command(CLI::App& app) {
       ->required();
   cmd->add_option("--out", a->out, "results store folder (default results/<suite name>)");
   cmd->add_option("--methods", a->methods, "methods to run (default: the suite's, else baseline,atlas3d)")->delimiter(',');
-  cmd->add_option("--metrics", a->metrics, "metrics: static, trd, perturbation, dso (default: the suite's, else all four)")
+  cmd->add_option("--metrics", a->metrics, "metrics: static, trd, perturbation, dso, render (default: the suite's, else the first four)")
       ->delimiter(',');
   cmd->add_option("--config", a->configs, "METHOD=FILE: a method's JSON config (repeatable)");
   cmd->add_option("--metric-params", a->metric_params,

@@ -57,7 +57,11 @@ RenderScene::RenderScene(const Mesh& mesh, std::vector<std::string>* warnings, s
            }(),
            mesh.F, BvhBuild::kForRays),
       look_(mesh, warnings),
-      ground_(ground) {}
+      ground_(ground) {
+  const Eigen::Vector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
+  bound_centre_ = 0.5 * (lo + hi);
+  bound_radius_ = 0.5 * (hi - lo).norm() * (1 + 1e-9) + 1e-12;  // every vertex is inside
+}
 
 Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSettings& settings) {
   if (settings.spp < 1) throw std::invalid_argument("render: spp must be at least 1");
@@ -77,19 +81,44 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
   const Eigen::Vector3d origin = camera.position();
   const Eigen::Vector3d bg = settings.background;
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
+  const Eigen::Vector3d right = camera.c2w.block<3, 1>(0, 0), up = camera.c2w.block<3, 1>(0, 1),
+                        back = camera.c2w.block<3, 1>(0, 2);
+  const double half_w = 0.5 * W, half_h = 0.5 * H, inv_f = 1.0 / camera.focal;
   parallel_for(size_t(tiles_x) * tiles_y, [&](size_t tile) {
     const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
     const int x1 = std::min(W, x0 + kTile), y1 = std::min(H, y0 + kTile);
-    std::vector<Eigen::Vector3d> dirs;
-    dirs.reserve(size_t(kTile) * kTile * per_pixel);
+    // Camera::ray unrolled: d = normalize(right x' + up y' - back) with x', y' on the image plane.
+    thread_local std::vector<Eigen::Vector3d> dirs;
+    thread_local std::vector<RayHit> hits;
+    dirs.clear();
+    auto ray = [&](double x, double y) {
+      dirs.push_back((right * ((x - half_w) * inv_f) + up * (-(y - half_h) * inv_f) - back).normalized());
+    };
     for (int j = y0; j < y1; ++j)
       for (int i = x0; i < x1; ++i) {
         for (int q = 0; q < rows; ++q)
-          for (int p = 0; p < cols; ++p) dirs.push_back(camera.ray(i + (p + 0.5) / cols, j + (q + 0.5) / rows));
-        if (extra_centre) dirs.push_back(camera.ray(i + 0.5, j + 0.5));
+          for (int p = 0; p < cols; ++p) ray(i + (p + 0.5) / cols, j + (q + 0.5) / rows);
+        if (extra_centre) ray(i + 0.5, j + 0.5);
       }
-    std::vector<RayHit> hits(dirs.size());
-    scene.bvh().intersect(origin, dirs.data(), int(dirs.size()), hits.data());
+    // Rays that miss the mesh's bounding sphere are background without a traversal; the rest go
+    // to Embree as one coherent stream.
+    thread_local std::vector<Eigen::Vector3d> traced;
+    thread_local std::vector<RayHit> traced_hits;
+    thread_local std::vector<int> traced_index;
+    traced.clear();
+    traced_index.clear();
+    hits.assign(dirs.size(), RayHit{});
+    const Eigen::Vector3d oc = origin - scene.bound_centre();
+    const double c = oc.squaredNorm() - scene.bound_radius() * scene.bound_radius();
+    for (size_t k = 0; k < dirs.size(); ++k) {
+      const double b = oc.dot(dirs[k]);
+      if (c > 0 && (b > 0 || b * b < c)) continue;  // outside the sphere and not heading into it
+      traced.push_back(dirs[k]);
+      traced_index.push_back(int(k));
+    }
+    traced_hits.resize(traced.size());
+    scene.bvh().intersect(origin, traced.data(), int(traced.size()), traced_hits.data());
+    for (size_t k = 0; k < traced.size(); ++k) hits[size_t(traced_index[k])] = traced_hits[k];
     size_t r = 0;
     for (int j = y0; j < y1; ++j)
       for (int i = x0; i < x1; ++i) {
@@ -97,6 +126,13 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
         int covered = 0;
         double centre_t = std::numeric_limits<double>::infinity();
         for (int k = 0; k < per_pixel; ++k, ++r) {
+          if (hits[r].triangle < 0 && !scene.ground()) {  // background: the common case, kept cheap
+            if (k < settings.spp) {
+              rgb += bg;
+              nrm += bg;
+            }
+            continue;  // a missed centre ray leaves depth at inf
+          }
           const Eigen::Vector3d& d = dirs[r];
           double t = hits[r].triangle >= 0 ? hits[r].t : std::numeric_limits<double>::infinity();
           Eigen::Vector3d n, albedo;

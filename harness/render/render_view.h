@@ -36,8 +36,13 @@ class RenderScene {
   const EmbreeScene& bvh() const { return bvh_; }
   const SurfaceLook& look() const { return look_; }
   const std::optional<Ground>& ground() const { return ground_; }
+  /// A sphere holding every vertex: rays that miss it need no traversal.
+  const Eigen::Vector3d& bound_centre() const { return bound_centre_; }
+  double bound_radius() const { return bound_radius_; }
 
  private:
+  Eigen::Vector3d bound_centre_;
+  double bound_radius_ = 0;
   EmbreeScene bvh_;
   SurfaceLook look_;
   std::optional<Ground> ground_;

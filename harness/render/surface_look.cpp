@@ -12,7 +12,7 @@ namespace atlas {
 
 struct SurfaceLook::Impl {
   Eigen::MatrixX3d V, C;
-  Eigen::MatrixX3d N;  // 3 rows per face: its corners' normals
+  std::vector<Eigen::Vector3d> N;  // 3 per face: its corners' normals
   Eigen::MatrixX3i F;
   Eigen::MatrixX2d UV;
   std::optional<OIIO::ImageBuf> texture;  // read whole into memory, so lookups are const and thread-safe
@@ -27,7 +27,7 @@ constexpr double kCreaseCos = 0.5;  // 60 degrees
 /// Per-corner normals (3 rows per face): at each corner, the area-weighted normals of the faces
 /// around that position (every copy of it, so UV seams do not show) that turn less than the
 /// crease angle from this face. Smooth surfaces shade smooth; a box keeps flat faces.
-Eigen::MatrixX3d corner_normals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
+std::vector<Eigen::Vector3d> corner_normals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   std::map<std::array<double, 3>, int> position_of;
   std::vector<int> group(size_t(V.rows()));
   for (Eigen::Index i = 0; i < V.rows(); ++i)
@@ -39,7 +39,7 @@ Eigen::MatrixX3d corner_normals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
     face_n.row(f) = (b - a).cross(c - a).transpose();
     for (int k = 0; k < 3; ++k) faces_at[size_t(group[size_t(F(f, k))])].push_back(int(f));
   }
-  Eigen::MatrixX3d N = Eigen::MatrixX3d::Zero(3 * F.rows(), 3);
+  std::vector<Eigen::Vector3d> N(size_t(3 * F.rows()), Eigen::Vector3d::Zero());
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::RowVector3d own = face_n.row(f);
     const double own_len = own.norm();
@@ -50,7 +50,7 @@ Eigen::MatrixX3d corner_normals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
         const double len = n.norm();
         if (len > 0 && own_len > 0 && n.dot(own) > kCreaseCos * len * own_len) sum += n;
       }
-      if (sum.norm() > 0) N.row(3 * f + k) = sum.normalized();
+      if (sum.norm() > 0) N[size_t(3 * f + k)] = sum.normalized().transpose();
     }
   }
   return N;
@@ -110,9 +110,10 @@ Eigen::Vector3d SurfaceLook::albedo(int face, double u, double v) const {
 
 Eigen::Vector3d SurfaceLook::normal(int face, double u, double v) const {
   const Impl& m = *impl_;
+  const Eigen::Vector3d* corner = &m.N[size_t(3 * face)];
+  const Eigen::Vector3d n = (1 - u - v) * corner[0] + u * corner[1] + v * corner[2];
+  if (n.squaredNorm() > 1e-24) return n.normalized();
   const Eigen::Vector3i t = m.F.row(face);
-  const Eigen::Vector3d n = (1 - u - v) * m.N.row(3 * face) + u * m.N.row(3 * face + 1) + v * m.N.row(3 * face + 2);
-  if (n.norm() > 1e-12) return n.normalized();
   const Eigen::Vector3d a = m.V.row(t(0)), b = m.V.row(t(1)), c = m.V.row(t(2));
   const Eigen::Vector3d g = (b - a).cross(c - a);
   return g.norm() > 0 ? Eigen::Vector3d(g.normalized()) : Eigen::Vector3d::UnitZ();

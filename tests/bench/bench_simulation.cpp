@@ -22,6 +22,7 @@
 namespace atlas {
 void register_stand_benchmarks(const std::string& id, const Mesh* mesh);        // bench_l_stand.cpp
 void register_refine_term_benchmarks(const std::string& id, const Mesh* mesh);  // bench_refine_terms.cpp
+void register_render_benchmarks(const std::string& id, const Mesh* mesh);       // bench_render.cpp
 namespace {
 
 // A 53,772-vertex figure-like solid: a bumpy body (40,962 vertices), a head and four feet
@@ -107,6 +108,7 @@ void register_mesh(const std::string& name, Mesh mesh) {
 
 int main(int argc, char** argv) {
   atlas::register_mesh("figure-54k", atlas::figure_54k());
+  atlas::register_render_benchmarks("figure-54k", atlas::meshes().back().get());
   if (const char* list = std::getenv("ATLAS_BENCH_MESHES"); list != nullptr) {
     std::stringstream ss(list);
     for (std::string path; std::getline(ss, path, ',');) {

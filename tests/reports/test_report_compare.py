@@ -13,7 +13,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "run"))
 from store_fixture import write_suite  # noqa: E402
 
-PARAMS = {"perturbation": {"trials": 8, "phi_max": [0, 0.01, 0.02, 0.04]}}
+PARAMS = {"perturbation": {"trials": 8, "phi_max": [0, 0.01, 0.02, 0.04]}, "render": {"size": 64, "spp": 1, "views": 2}}
 CONFIG = {"iterations": 300, "restarts": []}
 
 
@@ -32,7 +32,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         extra = [{"id": "odd", "prompt": "a <b>bold</b> & \"quoted\" prompt", "path": "pillar.obj"}]
         suite = write_suite(os.path.join(tmp, "suite"), extra_entries=extra, methods=["baseline", "atlas3d"],
-                            metrics=["static", "trd", "perturbation"], metric_params=PARAMS)
+                            metrics=["static", "trd", "perturbation", "render"], metric_params=PARAMS)
         cfg = os.path.join(tmp, "a.json")
         json.dump(CONFIG, open(cfg, "w"))
         off = os.path.join(tmp, "off.json")
@@ -70,10 +70,18 @@ def main():
         same = all(open(os.path.join(rep, f), "rb").read() == open(os.path.join(tmp, "again", f), "rb").read()
                    for f in ["tables.md", "tables.tex", "tables.csv", "fig_success.svg"])
         check(r2.returncode == 0 and same, "the same store and seed give byte-identical tables and figures")
+        # The gallery: each rendered row's two contact sheets and filmstrip, in the store.
+        rendered = [x for x in records if x.get("render_dir")]
+        check(len(rendered) == len(records) and all(os.path.isfile(os.path.join(A, x["render_sheets"]["rgb"]))
+                                                    and os.path.isfile(os.path.join(A, x["render_fall"])) for x in rendered),
+              "the render metric wrote every baseline row's sheets and filmstrip into the store", rendered[:1])
+        check('id="gallery"' in html and html.count('class="card"') == len(records),
+              "the page has a gallery card per prompt", html.count('class="card"'))
         shot = os.path.join(tmp, "shot.png")
         r = run(sys.executable, os.path.join(HERE, "check_html.py"), os.path.join(rep, "index.html"), shot,
-                "--expect-table-rows", "3", "--expect-images", "3")
-        check(r.returncode == 0, "headless Chromium renders the tables and loads the figures", r.stdout + r.stderr)
+                "--expect-table-rows", "3", "--expect-images", str(3 + 3 * len(records)))
+        check(r.returncode == 0, "headless Chromium renders the tables and loads the figures and the gallery",
+              r.stdout + r.stderr)
 
         # compare: the same run passes; a refinement switched off is a regression; another profile is refused.
         r = run(binary, "compare", A, A)
