@@ -18,7 +18,8 @@ bash tests/reference/run_reference.sh ../bench/warp_timing.py --benchmark-binary
 # 2 s TRD run of the same mesh as the anchor in the same run; and one L_stand gradient against one
 # forward evaluation of the loss (model built, 2 s simulated) and the bare simulation, per mesh;
 # and the refinement's heavy terms (centroid gradient, Chamfer pairs, fidelity budget) against the
-# forward centroid of the same mesh.
+# forward centroid of the same mesh; and the renderer (120 views at 512² of the 54k figure) next to
+# its BM_Trd.
 ATLAS_BENCH_MESHES="$(ls "$work"/*.obj | paste -sd, -)" ./build/tests/atlas_benchmarks \
-  --benchmark_filter='BM_PerturbationSweep/armadillo|BM_Trd/hull/armadillo|BM_Stand|BM_Centroid|BM_ChamferPairs|BM_FidelityBudget' \
+  --benchmark_filter='BM_PerturbationSweep/armadillo|BM_Trd/hull/armadillo|BM_Trd/hull/figure-54k|BM_Stand|BM_Centroid|BM_ChamferPairs|BM_FidelityBudget|BM_Render' \
   --benchmark_out=results/benchmark-sweep.json --benchmark_out_format=json
