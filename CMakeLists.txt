@@ -119,11 +119,19 @@ atlas_floor(atlas_render
   harness/render/surface_look.cpp
   harness/render/render_view.cpp
   harness/render/write_image.cpp
+  harness/render/oiio_library.cpp
   harness/render/contact_sheet.cpp
   harness/render/render_views.cpp
   harness/render/fall_strip.cpp
 )
-target_link_libraries(atlas_render PUBLIC atlas_sim atlas_parallel PRIVATE embree PkgConfig::OpenImageIO)
+target_link_libraries(atlas_render PUBLIC atlas_sim atlas_parallel PRIVATE embree ${CMAKE_DL_LIBS})
+# OpenImageIO in a module loaded on first use (render/oiio_module.cpp says why).
+add_library(atlas_oiio MODULE harness/render/oiio_module.cpp)
+target_include_directories(atlas_oiio PRIVATE ${CMAKE_SOURCE_DIR}/harness)
+target_link_libraries(atlas_oiio PRIVATE PkgConfig::OpenImageIO)
+target_compile_options(atlas_oiio PRIVATE -Wall -Wextra)
+add_dependencies(atlas_render atlas_oiio)
+target_compile_definitions(atlas_render PRIVATE ATLAS_OIIO_MODULE_PATH="$<TARGET_FILE:atlas_oiio>")
 
 # Metrics: each a function of (mesh, physics profile, settings), and the metric registry.
 atlas_floor(atlas_metrics

@@ -18,7 +18,7 @@ struct ClosestPoint {
 
 /// Where a ray first meets a surface.
 struct RayHit {
-  double t = 0;       ///< distance along the unit direction
+  double t = 0;       ///< distance from the origin to the hit (whatever the direction's length)
   int triangle = -1;  ///< the row of T it hit; -1: it missed
   double u = 0, v = 0;  ///< barycentric weights of the triangle's second and third corners
 };
@@ -44,9 +44,10 @@ class EmbreeScene {
   /// only makes the search faster; the answer is the same).
   ClosestPoint closest(const Eigen::Vector3d& q, double bound) const;
 
-  /// The first hits of rays from `origin` along the unit `directions` (n of them): Embree's
-  /// stream traversal for coherent rays, then t, u and v recomputed in double precision on the
-  /// triangle it found. Safe to call from several threads at once.
+  /// The first hits of rays from `origin` along `directions` (n of them, any length): Embree's
+  /// 8-ray packets for coherent rays (neighbours in the array should be neighbours in the image),
+  /// then t, u and v recomputed in double precision on the triangle it found. Safe to call from
+  /// several threads at once.
   void intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d* directions, int n, RayHit* hits) const;
 
  private:

@@ -56,7 +56,7 @@ Image fall_strip(const Mesh& mesh, const MassProperties& mp, const PhysicsProfil
     Mesh posed = mesh;
     const Eigen::Matrix3d R = state.q.toRotationMatrix();
     posed.V = ((mesh.V.rowwise() - mp.com.transpose()) * R.transpose()).rowwise() + state.x_com.transpose();
-    const RenderScene scene(posed, frames.empty() ? warnings : nullptr, ground);
+    const RenderScene scene(posed, frames.empty() ? warnings : nullptr, ground, BvhBuild::kQuick);
     const Frame f = render_view(scene, camera, shade);
     frames.push_back({f.width, f.height, 3, f.rgb});
   }

@@ -49,13 +49,14 @@ double ground_albedo(const Ground& g, const Eigen::Vector3d& p) {
 
 }  // namespace
 
-RenderScene::RenderScene(const Mesh& mesh, std::vector<std::string>* warnings, std::optional<Ground> ground)
+RenderScene::RenderScene(const Mesh& mesh, std::vector<std::string>* warnings, std::optional<Ground> ground,
+                         BvhBuild build)
     : bvh_([&]() -> const Eigen::MatrixX3d& {
              if (mesh.F.rows() == 0 || mesh.V.rows() == 0)
                throw std::invalid_argument(mesh.source + ": the mesh has no triangles to render");
              return mesh.V;
            }(),
-           mesh.F, BvhBuild::kForRays),
+           mesh.F, build),
       look_(mesh, warnings),
       ground_(ground) {
   const Eigen::Vector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
@@ -84,27 +85,61 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
   const Eigen::Vector3d right = camera.c2w.block<3, 1>(0, 0), up = camera.c2w.block<3, 1>(0, 1),
                         back = camera.c2w.block<3, 1>(0, 2);
   const double half_w = 0.5 * W, half_h = 0.5 * H, inv_f = 1.0 / camera.focal;
+  // The bounding sphere as the camera sees it: direction to its centre and angular radius.
+  const Eigen::Vector3d to_bound_vec = scene.bound_centre() - origin;
+  const double to_bound = to_bound_vec.norm();
+  const Eigen::Vector3d to_centre = to_bound > 0 ? Eigen::Vector3d(to_bound_vec / to_bound) : Eigen::Vector3d::UnitZ();
+  const double alpha = to_bound > scene.bound_radius() ? std::asin(scene.bound_radius() / to_bound) : 0.0;
+  std::vector<long long> traced_in_tile(size_t(tiles_x) * tiles_y, 0);
+  // Each pixel's sample points (offsets from its corner): the stratified grid, then the centre
+  // when the depth pass needs it and the grid has none.
+  std::vector<std::pair<double, double>> offsets;
+  for (int q = 0; q < rows; ++q)
+    for (int p = 0; p < cols; ++p) offsets.emplace_back((p + 0.5) / cols, (q + 0.5) / rows);
+  if (extra_centre) offsets.emplace_back(0.5, 0.5);
   parallel_for(size_t(tiles_x) * tiles_y, [&](size_t tile) {
     const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
     const int x1 = std::min(W, x0 + kTile), y1 = std::min(H, y0 + kTile);
-    // Camera::ray unrolled: d = normalize(right x' + up y' - back) with x', y' on the image plane.
-    thread_local std::vector<Eigen::Vector3d> dirs;
-    thread_local std::vector<RayHit> hits;
-    dirs.clear();
-    auto ray = [&](double x, double y) {
-      dirs.push_back((right * ((x - half_w) * inv_f) + up * (-(y - half_h) * inv_f) - back).normalized());
-    };
-    for (int j = y0; j < y1; ++j)
-      for (int i = x0; i < x1; ++i) {
-        for (int q = 0; q < rows; ++q)
-          for (int p = 0; p < cols; ++p) ray(i + (p + 0.5) / cols, j + (q + 0.5) / rows);
-        if (extra_centre) ray(i + 0.5, j + 0.5);
+    // A tile whose rays all pass outside the mesh's bounding sphere is background: no ray is
+    // generated. Its rays lie within angle beta of its centre ray; the sphere is seen within
+    // alpha of the direction to its centre.
+    if (!scene.ground() && to_bound > scene.bound_radius()) {
+      auto dir = [&](double x, double y) {
+        return Eigen::Vector3d(right * ((x - half_w) * inv_f) + up * ((half_h - y) * inv_f) - back).normalized();
+      };
+      const Eigen::Vector3d mid = dir(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+      double beta = 0;
+      for (const Eigen::Vector3d& corner : {dir(x0, y0), dir(x1, y0), dir(x0, y1), dir(x1, y1)})
+        beta = std::max(beta, std::acos(std::clamp(corner.dot(mid), -1.0, 1.0)));
+      const double theta = std::acos(std::clamp(mid.dot(to_centre), -1.0, 1.0));
+      if (theta > alpha + beta + 1e-9) {
+        for (int j = y0; j < y1; ++j)
+          for (int i = x0; i < x1; ++i) {
+            const size_t px = size_t(j) * W + i;
+            for (int c = 0; c < 3; ++c) out.rgb[3 * px + c] = out.normal[3 * px + c] = float(bg(c));
+          }
+        return;
       }
+    }
+    // Camera::ray unrolled, without the normalisation Embree does not need: d = right x' + up y'
+    // - back with (x', y') on the image plane at distance 1.
+    struct Buffers {
+      std::vector<Eigen::Vector3d> dirs, traced;
+      std::vector<RayHit> hits, traced_hits;
+      std::vector<int> traced_index;
+    };
+    thread_local Buffers buffers;
+    std::vector<Eigen::Vector3d>& dirs = buffers.dirs;
+    std::vector<RayHit>& hits = buffers.hits;
+    dirs.clear();
+    for (int j = y0; j < y1; ++j)
+      for (int i = x0; i < x1; ++i)
+        for (const auto& [ox, oy] : offsets) dirs.push_back(right * ((i + ox - half_w) * inv_f) + up * ((half_h - j - oy) * inv_f) - back);
     // Rays that miss the mesh's bounding sphere are background without a traversal; the rest go
-    // to Embree as one coherent stream.
-    thread_local std::vector<Eigen::Vector3d> traced;
-    thread_local std::vector<RayHit> traced_hits;
-    thread_local std::vector<int> traced_index;
+    // to Embree in image order (neighbours are coherent).
+    std::vector<Eigen::Vector3d>& traced = buffers.traced;
+    std::vector<RayHit>& traced_hits = buffers.traced_hits;
+    std::vector<int>& traced_index = buffers.traced_index;
     traced.clear();
     traced_index.clear();
     hits.assign(dirs.size(), RayHit{});
@@ -112,11 +147,12 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
     const double c = oc.squaredNorm() - scene.bound_radius() * scene.bound_radius();
     for (size_t k = 0; k < dirs.size(); ++k) {
       const double b = oc.dot(dirs[k]);
-      if (c > 0 && (b > 0 || b * b < c)) continue;  // outside the sphere and not heading into it
+      if (c > 0 && (b > 0 || b * b < c * dirs[k].squaredNorm())) continue;  // outside the sphere, not heading into it
       traced.push_back(dirs[k]);
       traced_index.push_back(int(k));
     }
     traced_hits.resize(traced.size());
+    traced_in_tile[tile] = (long long)traced.size();
     scene.bvh().intersect(origin, traced.data(), int(traced.size()), traced_hits.data());
     for (size_t k = 0; k < traced.size(); ++k) hits[size_t(traced_index[k])] = traced_hits[k];
     size_t r = 0;
@@ -133,7 +169,7 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
             }
             continue;  // a missed centre ray leaves depth at inf
           }
-          const Eigen::Vector3d& d = dirs[r];
+          const Eigen::Vector3d d = dirs[r].normalized();
           double t = hits[r].triangle >= 0 ? hits[r].t : std::numeric_limits<double>::infinity();
           Eigen::Vector3d n, albedo;
           bool on_ground = false;
@@ -175,6 +211,7 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
         if (settings.depth) out.depth[px] = float(centre_t);
       }
   });
+  for (long long n : traced_in_tile) out.traced += n;
   return out;
 }
 

@@ -31,7 +31,9 @@ class RenderScene {
  public:
   /// Builds the BVH of `mesh` (throws std::invalid_argument for a mesh with no triangle) and its
   /// look (a texture it cannot read is a warning in *warnings).
-  RenderScene(const Mesh& mesh, std::vector<std::string>* warnings, std::optional<Ground> ground = std::nullopt);
+  /// `build`: kForRays for many views, kQuick for a frame or two (the filmstrip's poses).
+  RenderScene(const Mesh& mesh, std::vector<std::string>* warnings, std::optional<Ground> ground = std::nullopt,
+              BvhBuild build = BvhBuild::kForRays);
 
   const EmbreeScene& bvh() const { return bvh_; }
   const SurfaceLook& look() const { return look_; }
@@ -63,7 +65,8 @@ struct Frame {
   std::vector<float> normal;  ///< 3 per pixel: (n + 1) / 2 of the world normal facing the camera, over the background
   std::vector<float> mask;    ///< 1 per pixel: the share of the pixel's samples that hit the surface
   std::vector<float> depth;   ///< 1 per pixel: distance along the pixel-centre ray, metres; inf for background
-  long long rays = 0;         ///< primary rays cast
+  long long rays = 0;         ///< primary rays resolved: W * H * (samples per pixel, and the depth pass's centre ray)
+  long long traced = 0;       ///< of those, the rays given to Embree (the rest miss the bounding sphere: background)
 };
 
 /// Traces `camera`'s view of `scene`. Pixels are independent and split over the process's task

@@ -1,12 +1,13 @@
 #include "render/surface_look.h"
 
 #include <Eigen/Geometry>
-#include <OpenImageIO/imagebuf.h>
 
 #include <array>
 #include <filesystem>
 #include <map>
 #include <optional>
+
+#include "render/oiio_library.h"
 
 namespace atlas {
 
@@ -15,8 +16,7 @@ struct SurfaceLook::Impl {
   std::vector<Eigen::Vector3d> N;  // 3 per face: its corners' normals
   Eigen::MatrixX3i F;
   Eigen::MatrixX2d UV;
-  std::optional<OIIO::ImageBuf> texture;  // read whole into memory, so lookups are const and thread-safe
-  int texture_channels = 0;
+  std::unique_ptr<OiioTexture> texture;  // read whole into memory, so lookups are const and thread-safe
 };
 
 namespace {
@@ -72,12 +72,12 @@ SurfaceLook::SurfaceLook(const Mesh& mesh, std::vector<std::string>* warnings) :
     } else if (!std::filesystem::is_regular_file(mesh.texture)) {
       warn("no such file");
     } else {
-      OIIO::ImageBuf buf(mesh.texture);
-      if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT) || buf.spec().width < 1 || buf.spec().height < 1) {
-        warn("cannot be read (" + buf.geterror() + ")");
-      } else {
-        impl_->texture_channels = buf.spec().nchannels;
-        impl_->texture.emplace(std::move(buf));
+      try {
+        impl_->texture = std::make_unique<OiioTexture>(mesh.texture);
+      } catch (const std::runtime_error& e) {
+        warn(std::string("cannot be read (") + e.what() + ")");
+      }
+      if (impl_->texture) {
         impl_->UV = mesh.UV;
       }
     }
@@ -100,8 +100,8 @@ Eigen::Vector3d SurfaceLook::albedo(int face, double u, double v) const {
     const Eigen::Vector2d uv = w * m.UV.row(t(0)) + u * m.UV.row(t(1)) + v * m.UV.row(t(2));
     float px[4] = {0, 0, 0, 0};
     // OBJ's v runs up from the image's bottom row; NDC t runs down from its top.
-    m.texture->interppixel_NDC(float(uv.x()), float(1 - uv.y()), px, OIIO::ImageBuf::WrapPeriodic);
-    if (m.texture_channels < 3) return Eigen::Vector3d::Constant(px[0]);
+    m.texture->sample(float(uv.x()), float(1 - uv.y()), px);
+    if (m.texture->channels() < 3) return Eigen::Vector3d::Constant(px[0]);
     return Eigen::Vector3d(px[0], px[1], px[2]).cwiseMax(0.0).cwiseMin(1.0);
   }
   if (m.C.rows() > 0) return w * m.C.row(t(0)) + u * m.C.row(t(1)) + v * m.C.row(t(2));

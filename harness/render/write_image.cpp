@@ -1,7 +1,5 @@
 #include "render/write_image.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -34,33 +32,20 @@ void write_image(const std::string& path, const Image& image, PixelFormat format
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   std::error_code ec;
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-  auto out = OIIO::ImageOutput::create(path);  // the writer for the final name's extension
-  if (!out) throw std::runtime_error(path + ": not written: no image writer for this extension (" + OIIO::geterror() + ")");
-  const OIIO::TypeDesc type = format == PixelFormat::kUint8    ? OIIO::TypeDesc::UINT8
-                              : format == PixelFormat::kUint16 ? OIIO::TypeDesc::UINT16
-                                                               : OIIO::TypeDesc::FLOAT;
-  OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
-  if (image.channels == 4) spec.alpha_channel = 3;
-  // Renders are many and their flat backgrounds compress well even at a light zlib level.
-  spec.attribute("png:compressionLevel", 3);
   const std::string tmp = temporary_name_for(path);
-  bool ok = out->open(tmp, spec);
-  if (ok) {
+  try {
     if (format == PixelFormat::kUint8) {
       const auto q = quantised<std::uint8_t>(image, 255);
-      ok = out->write_image(OIIO::TypeDesc::UINT8, q.data());
+      oiio_write(path, tmp, image.width, image.height, image.channels, format, q.data());
     } else if (format == PixelFormat::kUint16) {
       const auto q = quantised<std::uint16_t>(image, 65535);
-      ok = out->write_image(OIIO::TypeDesc::UINT16, q.data());
+      oiio_write(path, tmp, image.width, image.height, image.channels, format, q.data());
     } else {
-      ok = out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data());
+      oiio_write(path, tmp, image.width, image.height, image.channels, format, image.pixels.data());
     }
-    ok = out->close() && ok;
-  }
-  if (!ok) {
-    const std::string why = out->geterror();
+  } catch (...) {
     std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(path + ": not written: " + why);
+    throw;
   }
   std::filesystem::rename(tmp, path, ec);
   if (ec) {

@@ -4,15 +4,9 @@
 #include <string>
 
 #include "render/image.h"
+#include "render/oiio_library.h"
 
 namespace atlas {
-
-/// How the floats of an image are stored.
-enum class PixelFormat {
-  kUint8,   ///< PNG: values in [0, 1] rounded to 0..255
-  kUint16,  ///< PNG: values in [0, 1] rounded to 0..65535
-  kFloat    ///< EXR: values as they are (depth in metres, inf for background)
-};
 
 /// Writes `image` to `path`; the file format follows the extension (.png, .exr, ...). Creates the
 /// folder. The same image gives the same bytes. Throws std::runtime_error naming the file when

@@ -2,7 +2,8 @@
 // cameras), against BM_Trd of the same mesh in the same run:
 //   BM_RenderBvh    the BVH build (Embree, built for rays)
 //   BM_RenderTrace  tracing plus shading at 1 spp over the 120 views (rays cast by the
-//                   renderer's own loop; counter Mrays_per_s), every pool thread
+//                   renderer's own loop; counter Mrays_per_s; Mtraced_per_s counts only the rays
+//                   inside the bounding sphere's view, given to Embree), every pool thread
 //   BM_RenderViews  the whole `atlas-bench render` job at 1 spp, four passes, written to a
 //                   temporary folder; counters split it into bvh_s, trace_s and encode_s (the
 //                   latter two summed over views, which run two at a time)
@@ -34,14 +35,20 @@ void BM_RenderTrace(benchmark::State& state, const Mesh* mesh) {
   ShadeSettings shade;
   shade.spp = 1;
   shade.depth = false;
-  long long rays = 0;
+  long long rays = 0, traced = 0;
+  double covered = 0;
   for (auto _ : state)
     for (const Camera& c : cams) {
       const Frame f = render_view(scene, c, shade);
       rays += f.rays;
+      traced += f.traced;
+      for (float m : f.mask) covered += m;
       benchmark::DoNotOptimize(f.rgb.data());
     }
+  state.counters["coverage"] = covered / double(rays);  // the share of rays that hit the figure
   state.counters["Mrays_per_s"] = benchmark::Counter(1e-6 * double(rays), benchmark::Counter::kIsRate);
+  state.counters["Mtraced_per_s"] = benchmark::Counter(1e-6 * double(traced), benchmark::Counter::kIsRate);
+  state.counters["traced_share"] = double(traced) / double(rays);
   state.counters["threads"] = worker_threads();
 }
 

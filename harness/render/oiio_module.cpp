@@ -1,0 +1,64 @@
+// The OpenImageIO side of the renderer, built as a module that oiio_library.cpp loads on first
+// use: OpenImageIO pulls in some 250 shared libraries (codecs, OpenCV, ...) whose loading would
+// otherwise cost every atlas-bench process half a second, rendering or not. C linkage only.
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "render/oiio_module_abi.h"
+
+namespace {
+
+void set_error(char* error, int size, const std::string& what) {
+  if (error != nullptr && size > 0) std::snprintf(error, size_t(size), "%s", what.c_str());
+}
+
+}  // namespace
+
+extern "C" {
+
+int atlas_oiio_abi_version() { return ATLAS_OIIO_ABI_VERSION; }
+
+int atlas_oiio_write(const char* path, const char* tmp, int width, int height, int channels, int type,
+                     const void* pixels, char* error, int error_size) {
+  auto out = OIIO::ImageOutput::create(path);  // the writer for the final name's extension
+  if (!out) {
+    set_error(error, error_size, "no image writer for this extension (" + OIIO::geterror() + ")");
+    return 0;
+  }
+  const OIIO::TypeDesc t = type == ATLAS_OIIO_UINT8 ? OIIO::TypeDesc::UINT8 : type == ATLAS_OIIO_UINT16 ? OIIO::TypeDesc::UINT16
+                                                                                                    : OIIO::TypeDesc::FLOAT;
+  OIIO::ImageSpec spec(width, height, channels, t);
+  if (channels == 4) spec.alpha_channel = 3;
+  // Renders are many and their flat backgrounds compress well even at a light zlib level.
+  spec.attribute("png:compressionLevel", 3);
+  bool ok = out->open(tmp, spec);
+  if (ok) {
+    ok = out->write_image(t, pixels);
+    ok = out->close() && ok;
+  }
+  if (!ok) set_error(error, error_size, out->geterror());
+  return ok ? 1 : 0;
+}
+
+void* atlas_oiio_texture_open(const char* path, int* channels, char* error, int error_size) {
+  auto* buf = new OIIO::ImageBuf(path);
+  if (!buf->read(0, 0, true, OIIO::TypeDesc::FLOAT) || buf->spec().width < 1 || buf->spec().height < 1) {
+    set_error(error, error_size, buf->geterror());
+    delete buf;
+    return nullptr;
+  }
+  *channels = buf->spec().nchannels;
+  return buf;
+}
+
+void atlas_oiio_texture_sample(const void* texture, float s, float t, float* rgba) {
+  static_cast<const OIIO::ImageBuf*>(texture)->interppixel_NDC(s, t, rgba, OIIO::ImageBuf::WrapPeriodic);
+}
+
+void atlas_oiio_texture_close(void* texture) { delete static_cast<OIIO::ImageBuf*>(texture); }
+
+}  // extern "C"
