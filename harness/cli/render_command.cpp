@@ -89,7 +89,9 @@ std::function<int()> add_render_command(CLI::App& app) {
         std::vector<std::string> warnings;
         FallStripSettings fs;
         fs.spp = a->spp;
-        const Image strip = fall_strip(mesh, mp, profile, platform, ContactSet::kAuto, SimSettings{}, fs, &warnings);
+        SimSettings sim;
+        sim.dt = 0;  // the body's stable step, as the render metric's filmstrip
+        const Image strip = fall_strip(mesh, mp, profile, platform, ContactSet::kAuto, sim, fs, &warnings);
         for (const std::string& w : warnings) std::fprintf(stderr, "atlas-bench render: warning: %s\n", w.c_str());
         write_image(a->out + "/fall.png", strip);
         std::printf("wrote %s/fall.png (t = 0, 0.25, 0.5, 1, 2 s; %s on %s)\n", a->out.c_str(), profile.name.c_str(),
