@@ -9,11 +9,6 @@
 
 namespace atlas {
 
-Eigen::Vector3d Camera::ray(double x, double y) const {
-  const Eigen::Vector3d local((x - 0.5 * width) / focal, -(y - 0.5 * height) / focal, -1.0);
-  return (c2w.block<3, 3>(0, 0) * local).normalized();
-}
-
 Camera orbit_camera(double azimuth_deg, double elevation_deg, double distance, double fovy_deg,
                     const Eigen::Vector3d& centre, int width, int height) {
   if (width < 1 || height < 1) throw std::invalid_argument("camera: the image needs at least one pixel");

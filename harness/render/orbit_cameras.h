@@ -27,9 +27,16 @@ struct Camera {
   /// The camera's position in the world.
   Eigen::Vector3d position() const { return c2w.block<3, 1>(0, 3); }
 
-  /// The unit world direction through image point (x, y) in pixels from the top-left corner
-  /// (a pixel centre is (i + 0.5, j + 0.5)).
-  Eigen::Vector3d ray(double x, double y) const;
+  /// The world direction through image point (x, y) in pixels from the top-left corner (a pixel
+  /// centre is (i + 0.5, j + 0.5)), not normalised: right x' + up y' - back with (x', y') on the
+  /// image plane at distance 1.
+  Eigen::Vector3d direction(double x, double y) const {
+    return c2w.block<3, 1>(0, 0) * ((x - 0.5 * width) / focal) + c2w.block<3, 1>(0, 1) * ((0.5 * height - y) / focal) -
+           c2w.block<3, 1>(0, 2);
+  }
+
+  /// The same direction as a unit vector.
+  Eigen::Vector3d ray(double x, double y) const { return direction(x, y).normalized(); }
 };
 
 /// The camera at `azimuth_deg`, `elevation_deg`, `distance` from `centre`: position

@@ -82,9 +82,6 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
   const Eigen::Vector3d origin = camera.position();
   const Eigen::Vector3d bg = settings.background;
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
-  const Eigen::Vector3d right = camera.c2w.block<3, 1>(0, 0), up = camera.c2w.block<3, 1>(0, 1),
-                        back = camera.c2w.block<3, 1>(0, 2);
-  const double half_w = 0.5 * W, half_h = 0.5 * H, inv_f = 1.0 / camera.focal;
   // The bounding sphere as the camera sees it: direction to its centre and angular radius.
   const Eigen::Vector3d to_bound_vec = scene.bound_centre() - origin;
   const double to_bound = to_bound_vec.norm();
@@ -104,12 +101,9 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
     // generated. Its rays lie within angle beta of its centre ray; the sphere is seen within
     // alpha of the direction to its centre.
     if (!scene.ground() && to_bound > scene.bound_radius()) {
-      auto dir = [&](double x, double y) {
-        return Eigen::Vector3d(right * ((x - half_w) * inv_f) + up * ((half_h - y) * inv_f) - back).normalized();
-      };
-      const Eigen::Vector3d mid = dir(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+      const Eigen::Vector3d mid = camera.ray(0.5 * (x0 + x1), 0.5 * (y0 + y1));
       double beta = 0;
-      for (const Eigen::Vector3d& corner : {dir(x0, y0), dir(x1, y0), dir(x0, y1), dir(x1, y1)})
+      for (const Eigen::Vector3d& corner : {camera.ray(x0, y0), camera.ray(x1, y0), camera.ray(x0, y1), camera.ray(x1, y1)})
         beta = std::max(beta, std::acos(std::clamp(corner.dot(mid), -1.0, 1.0)));
       const double theta = std::acos(std::clamp(mid.dot(to_centre), -1.0, 1.0));
       if (theta > alpha + beta + 1e-9) {
@@ -121,8 +115,7 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
         return;
       }
     }
-    // Camera::ray unrolled, without the normalisation Embree does not need: d = right x' + up y'
-    // - back with (x', y') on the image plane at distance 1.
+    // Directions without the normalisation Embree does not need.
     struct Buffers {
       std::vector<Eigen::Vector3d> dirs, traced;
       std::vector<RayHit> hits, traced_hits;
@@ -134,7 +127,7 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
     dirs.clear();
     for (int j = y0; j < y1; ++j)
       for (int i = x0; i < x1; ++i)
-        for (const auto& [ox, oy] : offsets) dirs.push_back(right * ((i + ox - half_w) * inv_f) + up * ((half_h - j - oy) * inv_f) - back);
+        for (const auto& [ox, oy] : offsets) dirs.push_back(camera.direction(i + ox, j + oy));
     // Rays that miss the mesh's bounding sphere are background without a traversal; the rest go
     // to Embree in image order (neighbours are coherent).
     std::vector<Eigen::Vector3d>& traced = buffers.traced;

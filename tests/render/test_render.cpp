@@ -43,7 +43,7 @@ std::string bytes_of(const std::string& path) {
   return s.str();
 }
 
-/// The quad x = 0, |y|, |z| <= h facing +x, with UVs (u along +y... ) (0,0) at (y=-h, z=-h).
+/// The quad x = 0, |y|, |z| <= h facing +x; u runs along +y and v along +z, (0, 0) at (y, z) = (-h, -h).
 Mesh quad_facing_x(double h) {
   Mesh m;
   m.V.resize(4, 3);
