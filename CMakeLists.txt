@@ -25,6 +25,35 @@ find_package(embree 3.13 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 
+# Unicode (CLIP's text cleaning and pre-tokenisation) and zlib (its gzip-compressed vocabulary).
+find_package(ICU REQUIRED COMPONENTS uc)
+find_package(ZLIB REQUIRED)
+
+# ONNX Runtime's C++ API for the CLIP metric: the library of the pinned PyPI wheel and the headers
+# of Debian trixie's libonnxruntime-dev of the same version, both put into the cache by
+# scripts/setup_onnxruntime.sh. Without it the build goes on and the CLIP metric says "not built".
+set(ATLAS_ORT_VERSION 1.21.0)
+if(NOT ATLAS_ORT_ROOT)
+  if(DEFINED ENV{ATLAS_BENCH_CACHE})
+    set(_atlas_ort_cache $ENV{ATLAS_BENCH_CACHE})
+  else()
+    set(_atlas_ort_cache $ENV{HOME}/.cache/atlas-bench)
+  endif()
+  set(ATLAS_ORT_ROOT "${_atlas_ort_cache}/onnxruntime-${ATLAS_ORT_VERSION}" CACHE PATH "ONNX Runtime (lib/, include/)")
+endif()
+set(ATLAS_ORT_LIBRARY ${ATLAS_ORT_ROOT}/lib/libonnxruntime.so.${ATLAS_ORT_VERSION})
+if(EXISTS ${ATLAS_ORT_LIBRARY} AND EXISTS ${ATLAS_ORT_ROOT}/lib/libonnxruntime.so.1
+   AND EXISTS ${ATLAS_ORT_ROOT}/include/onnxruntime_cxx_api.h)
+  add_library(atlas_onnxruntime SHARED IMPORTED)
+  set_target_properties(atlas_onnxruntime PROPERTIES IMPORTED_LOCATION ${ATLAS_ORT_LIBRARY}
+                        IMPORTED_SONAME libonnxruntime.so.1
+                        INTERFACE_INCLUDE_DIRECTORIES ${ATLAS_ORT_ROOT}/include)
+  message(STATUS "ONNX Runtime ${ATLAS_ORT_VERSION}: ${ATLAS_ORT_LIBRARY}")
+else()
+  message(WARNING "ONNX Runtime ${ATLAS_ORT_VERSION} not found under '${ATLAS_ORT_ROOT}' (run scripts/setup.sh): "
+                  "building without the CLIP metric")
+endif()
+
 # MuJoCo's C API for the DSO protocol, from the pinned PyPI wheel that scripts/setup.sh installs
 # into the reference venv (the wheel ships include/mujoco/*.h and libmujoco.so.<version>).
 set(ATLAS_MUJOCO_VERSION 4.1.0)
@@ -61,7 +90,7 @@ add_custom_target(atlas_version_header
   COMMENT "version header")
 
 # The floors, each a library that links only the floors below it, so the linker keeps the layering:
-#   atlas_io, atlas_parallel  <-  atlas_mesh  <-  atlas_sim  <-  atlas_render  <-  atlas_metrics  <-  atlas_methods
+#   atlas_io, atlas_parallel  <-  atlas_mesh  <-  atlas_sim  <-  atlas_render  <-  atlas_clip  <-  atlas_metrics  <-  atlas_methods
 #   <-  atlas_run  <-  atlas-bench (cli);  atlas_reports reads only result documents (JSON).
 function(atlas_floor name)
   add_library(${name} ${ARGN})
@@ -133,6 +162,22 @@ target_compile_options(atlas_oiio PRIVATE -Wall -Wextra)
 add_dependencies(atlas_render atlas_oiio)
 target_compile_definitions(atlas_render PRIVATE ATLAS_OIIO_MODULE_PATH="$<TARGET_FILE:atlas_oiio>")
 
+# CLIP: tokenizer, preprocessing, a user's ONNX export through ONNX Runtime, scores over views.
+atlas_floor(atlas_clip
+  harness/clip/clip_vocabulary.cpp
+  harness/clip/clip_text.cpp
+  harness/clip/clip_tokenizer.cpp
+  harness/clip/clip_preprocess.cpp
+  harness/clip/clip_score.cpp
+)
+target_link_libraries(atlas_clip PUBLIC atlas_render atlas_parallel PRIVATE ICU::uc ZLIB::ZLIB)
+if(TARGET atlas_onnxruntime)
+  target_sources(atlas_clip PRIVATE harness/clip/clip_model_ort.cpp)
+  target_link_libraries(atlas_clip PRIVATE atlas_onnxruntime)
+else()
+  target_sources(atlas_clip PRIVATE harness/clip/clip_model_none.cpp)
+endif()
+
 # Metrics: each a function of (mesh, physics profile, settings), and the metric registry.
 atlas_floor(atlas_metrics
   metrics/trd.cpp
@@ -147,7 +192,7 @@ atlas_floor(atlas_metrics
   metrics/make_metric.cpp
   metrics/render_metric.cpp
 )
-target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_render atlas_parallel)
+target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_render atlas_clip atlas_parallel)
 if(TARGET atlas_mujoco)
   target_link_libraries(atlas_metrics PRIVATE atlas_mujoco)
   target_compile_definitions(atlas_metrics PRIVATE ATLAS_WITH_MUJOCO)
@@ -184,6 +229,7 @@ add_executable(atlas-bench
   harness/cli/report_command.cpp
   harness/cli/compare_command.cpp
   harness/cli/render_command.cpp
+  harness/cli/clip_command.cpp
 )
 target_link_libraries(atlas-bench PRIVATE atlas_run atlas_reports CLI11::CLI11)
 target_compile_options(atlas-bench PRIVATE -Wall -Wextra)

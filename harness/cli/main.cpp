@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli/clip_command.h"
 #include "cli/compare_command.h"
 #include "cli/evaluate_command.h"
 #include "cli/ingest_command.h"
@@ -23,7 +24,8 @@ int main(int argc, char** argv) {
                                                 atlas::add_run_command(app), atlas::add_ingest_command(app),
                                                 atlas::add_prompts_command(app), atlas::add_report_command(app),
                                                 atlas::add_compare_command(app),
-                                                atlas::add_render_command(app)};
+                                                atlas::add_render_command(app), atlas::add_clip_score_command(app),
+                                                atlas::add_clip_tokenize_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

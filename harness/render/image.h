@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace atlas {
@@ -18,6 +19,12 @@ struct Image {
   /// The value of channel c at pixel (x, y).
   float& at(int x, int y, int c) { return pixels[(std::size_t(y) * width + x) * channels + c]; }
   float at(int x, int y, int c) const { return pixels[(std::size_t(y) * width + x) * channels + c]; }
+};
+
+/// W by H pixels of 8-bit RGB, as an image file stores them (what CLIP's preprocessing reads).
+struct Image8 {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;  ///< 3 per pixel
 };
 
 }  // namespace atlas

@@ -17,6 +17,8 @@ struct Module {
   decltype(&atlas_oiio_texture_open) open = nullptr;
   decltype(&atlas_oiio_texture_sample) sample = nullptr;
   decltype(&atlas_oiio_texture_close) close = nullptr;
+  decltype(&atlas_oiio_read_rgb8) read_rgb8 = nullptr;
+  decltype(&atlas_oiio_free) free = nullptr;
   std::string error;  ///< why it could not be loaded
 };
 
@@ -36,7 +38,10 @@ const Module& module() {
     out.open = reinterpret_cast<decltype(out.open)>(dlsym(lib, "atlas_oiio_texture_open"));
     out.sample = reinterpret_cast<decltype(out.sample)>(dlsym(lib, "atlas_oiio_texture_sample"));
     out.close = reinterpret_cast<decltype(out.close)>(dlsym(lib, "atlas_oiio_texture_close"));
-    if (version == nullptr || version() != ATLAS_OIIO_ABI_VERSION || !out.write || !out.open || !out.sample || !out.close) {
+    out.read_rgb8 = reinterpret_cast<decltype(out.read_rgb8)>(dlsym(lib, "atlas_oiio_read_rgb8"));
+    out.free = reinterpret_cast<decltype(out.free)>(dlsym(lib, "atlas_oiio_free"));
+    if (version == nullptr || version() != ATLAS_OIIO_ABI_VERSION || !out.write || !out.open || !out.sample || !out.close ||
+        !out.read_rgb8 || !out.free) {
       out = Module{};
       out.error = "the OpenImageIO module " + path + " is from another build (rebuild)";
     }
@@ -55,6 +60,17 @@ void oiio_write(const std::string& path, const std::string& tmp, int width, int 
   char error[512] = "";
   if (!m.write(path.c_str(), tmp.c_str(), width, height, channels, type, pixels, error, int(sizeof error)))
     throw std::runtime_error(path + ": not written: " + error);
+}
+
+Image8 oiio_read_rgb8(const std::string& path) {
+  const Module& m = module();
+  char error[512] = "";
+  Image8 out;
+  unsigned char* pixels = m.read_rgb8(path.c_str(), &out.width, &out.height, error, int(sizeof error));
+  if (pixels == nullptr) throw std::runtime_error(path + ": cannot read the image: " + error);
+  out.rgb.assign(pixels, pixels + size_t(out.width) * out.height * 3);
+  m.free(pixels);
+  return out;
 }
 
 OiioTexture::OiioTexture(const std::string& path) {

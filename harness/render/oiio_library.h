@@ -1,9 +1,11 @@
 // OpenImageIO for the renderer, through a module loaded on first use (see oiio_module.cpp):
-// image files written whole and textures sampled bilinearly.
+// image files written whole, read as 8-bit RGB, and textures sampled bilinearly.
 #pragma once
 
 #include <memory>
 #include <string>
+
+#include "render/image.h"
 
 namespace atlas {
 
@@ -19,6 +21,11 @@ enum class PixelFormat {
 /// be loaded or the file cannot be written.
 void oiio_write(const std::string& path, const std::string& tmp, int width, int height, int channels,
                 PixelFormat format, const void* pixels);
+
+/// The colour of an image file as 8-bit RGB, as stored: grey repeated, alpha dropped (not
+/// applied), 16-bit values converted to 8. Throws std::runtime_error naming `path` when it
+/// cannot be read.
+Image8 oiio_read_rgb8(const std::string& path);
 
 /// An image read whole into memory, for bilinear lookups.
 class OiioTexture {

@@ -5,8 +5,10 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "render/oiio_module_abi.h"
 
@@ -33,6 +35,9 @@ int atlas_oiio_write(const char* path, const char* tmp, int width, int height, i
                                                                                                     : OIIO::TypeDesc::FLOAT;
   OIIO::ImageSpec spec(width, height, channels, t);
   if (channels == 4) spec.alpha_channel = 3;
+  // Our colour is already over its background and the alpha is the coverage mask: the values
+  // are stored as they are (without this, the PNG writer divides colour by alpha).
+  spec.attribute("oiio:UnassociatedAlpha", 1);
   // Renders are many and their flat backgrounds compress well even at a light zlib level.
   spec.attribute("png:compressionLevel", 3);
   bool ok = out->open(tmp, spec);
@@ -60,5 +65,39 @@ void atlas_oiio_texture_sample(const void* texture, float s, float t, float* rgb
 }
 
 void atlas_oiio_texture_close(void* texture) { delete static_cast<OIIO::ImageBuf*>(texture); }
+
+unsigned char* atlas_oiio_read_rgb8(const char* path, int* width, int* height, char* error, int error_size) {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // the stored colour, not colour times alpha
+  auto in = OIIO::ImageInput::open(path, &config);
+  if (!in) {
+    set_error(error, error_size, OIIO::geterror());
+    return nullptr;
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  const int w = spec.width, h = spec.height, n = spec.nchannels;
+  if (w < 1 || h < 1 || n < 1 || spec.depth > 1) {
+    set_error(error, error_size, "not a 2-D image with at least one channel");
+    return nullptr;
+  }
+  std::vector<unsigned char> all(size_t(w) * h * n);
+  if (!in->read_image(0, 0, 0, n, OIIO::TypeDesc::UINT8, all.data())) {
+    set_error(error, error_size, in->geterror());
+    return nullptr;
+  }
+  in->close();
+  auto* out = static_cast<unsigned char*>(std::malloc(size_t(w) * h * 3));
+  if (!out) {
+    set_error(error, error_size, "out of memory");
+    return nullptr;
+  }
+  const bool grey = n < 3;
+  for (size_t p = 0; p < size_t(w) * h; ++p)
+    for (int c = 0; c < 3; ++c) out[3 * p + c] = all[p * n + (grey ? 0 : c)];
+  *width = w, *height = h;
+  return out;
+}
+
+void atlas_oiio_free(void* buffer) { std::free(buffer); }
 
 }  // extern "C"

@@ -1,7 +1,7 @@
 // The C functions the OpenImageIO module (oiio_module.cpp) exports; oiio_library.cpp resolves them.
 #pragma once
 
-#define ATLAS_OIIO_ABI_VERSION 1
+#define ATLAS_OIIO_ABI_VERSION 2
 #define ATLAS_OIIO_UINT8 0
 #define ATLAS_OIIO_UINT16 1
 #define ATLAS_OIIO_FLOAT 2
@@ -20,4 +20,10 @@ void* atlas_oiio_texture_open(const char* path, int* channels, char* error, int 
 void atlas_oiio_texture_sample(const void* texture, float s, float t, float* rgba);
 /// Frees a texture.
 void atlas_oiio_texture_close(void* texture);
+/// Reads an image's colour as 8-bit RGB exactly as stored (grey repeated; alpha dropped, never
+/// applied): a buffer of width * height * 3 bytes to free with atlas_oiio_free, or null with the
+/// reason in `error`.
+unsigned char* atlas_oiio_read_rgb8(const char* path, int* width, int* height, char* error, int error_size);
+/// Frees what atlas_oiio_read_rgb8 returned.
+void atlas_oiio_free(void* buffer);
 }

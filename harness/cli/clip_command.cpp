@@ -1,0 +1,124 @@
+#include "cli/clip_command.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/exit_status.h"
+#include "clip/clip_model.h"
+#include "clip/clip_score.h"
+#include "clip/clip_tokenizer.h"
+#include "render/oiio_library.h"
+
+namespace atlas {
+namespace {
+
+/// The image files of a folder: the render command's rgb_*.png when there are any, else every
+/// .png, .jpg and .jpeg, in name order.
+std::vector<std::string> views_in(const std::string& dir) {
+  if (!std::filesystem::is_directory(dir)) throw std::invalid_argument("--views " + dir + ": not a folder");
+  std::vector<std::string> rgb, any;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const std::string name = e.path().filename().string();
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") continue;
+    any.push_back(e.path().string());
+    if (name.rfind("rgb_", 0) == 0 && ext == ".png") rgb.push_back(e.path().string());
+  }
+  std::vector<std::string>& out = rgb.empty() ? any : rgb;
+  std::sort(out.begin(), out.end());
+  if (out.empty()) throw std::invalid_argument("--views " + dir + ": no .png or .jpg file in it");
+  return out;
+}
+
+}  // namespace
+
+std::function<int()> add_clip_score_command(CLI::App& app) {
+  struct Args {
+    std::string prompt, dir, model, image_model, text_model, vocab;
+    std::vector<std::string> files;
+    int threads = 1, batch = 8;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "clip-score",
+      "Print, as JSON, the CLIP score of PROMPT over images: 100 * cos(image embedding, text embedding) per image "
+      "and the mean (the paper's appendix definition). The model is your ONNX export of CLIP (scripts/export_clip.md): "
+      "--clip-model for one combined model (inputs input_ids, attention_mask, pixel_values; outputs text_embeds, "
+      "image_embeds), or --clip-image-model with --clip-text-model for separate encoders. Images are resized as "
+      "the reference does (Pillow bicubic, shorter side to the model's S, centre crop).");
+  cmd->add_option("--prompt", a->prompt, "the text prompt")->required();
+  cmd->add_option("images", a->files, "image files (PNG, JPEG; alpha is dropped)");
+  cmd->add_option("--views", a->dir, "a folder of images instead: its rgb_*.png (what `render` writes), else every .png/.jpg");
+  cmd->add_option("--clip-model", a->model, "combined CLIP model (.onnx)");
+  cmd->add_option("--clip-image-model", a->image_model, "CLIP image encoder (.onnx): float [N,3,S,S] -> [N,D]");
+  cmd->add_option("--clip-text-model", a->text_model, "CLIP text encoder (.onnx): int [N,77] -> [N,D]");
+  cmd->add_option("--clip-threads", a->threads, "ONNX Runtime intra-op threads")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--clip-batch", a->batch, "images per model call")->check(CLI::Range(1, 4096))->capture_default_str();
+  cmd->add_option("--clip-vocab", a->vocab, "CLIP's BPE vocabulary (default: where scripts/setup.sh put it, or $ATLAS_CLIP_VOCAB)");
+  return [cmd, a]() {
+    if (!cmd->parsed()) return -1;
+    return exit_status_of("clip-score", [&] {
+      if (a->dir.empty() == a->files.empty()) throw std::invalid_argument("give image files or --views DIR (one of them)");
+      const std::vector<std::string> files = a->dir.empty() ? a->files : views_in(a->dir);
+      if (!clip_runtime_built()) throw std::runtime_error("this build has no ONNX Runtime, so no CLIP: run scripts/setup.sh, then rebuild");
+      const ClipTokenizer tokenizer(a->vocab);
+      const ClipModel model({a->model, a->image_model, a->text_model}, {a->threads});
+      std::vector<Image8> views;
+      for (const auto& f : files) views.push_back(oiio_read_rgb8(f));
+      const std::vector<int64_t> tokens = tokenizer.tokenize(a->prompt);
+      const ClipScores s = clip_scores(model, tokens, views, a->batch);
+      nlohmann::json out = {{"prompt", a->prompt}, {"layout", model.layout()}, {"image_size", model.image_size()},
+                            {"onnxruntime", clip_runtime_version()}, {"tokens", tokens}, {"mean", s.mean}};
+      for (size_t i = 0; i < files.size(); ++i) out["views"].push_back({{"file", files[i]}, {"score", s.per_view[i]}});
+      std::cout << out.dump(2) << "\n";
+    });
+  };
+}
+
+std::function<int()> add_clip_tokenize_command(CLI::App& app) {
+  struct Args {
+    std::string text, vocab, lines;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "clip-tokenize", "Print the 77 CLIP token ids of TEXT on one line, space-separated: start token 49406, the "
+                       "byte-level BPE ids, end token 49407, zeros (a longer text is cut, keeping the end token).");
+  cmd->add_option("text", a->text, "the text (UTF-8)");
+  cmd->add_option("--lines", a->lines, "a UTF-8 file instead: each line is a text, and gets its line of ids");
+  cmd->add_option("--clip-vocab", a->vocab, "CLIP's BPE vocabulary (default: where scripts/setup.sh put it, or $ATLAS_CLIP_VOCAB)");
+  return [cmd, a]() {
+    if (!cmd->parsed()) return -1;
+    return exit_status_of("clip-tokenize", [&] {
+      const bool has_text = cmd->count("text") > 0;
+      if (has_text == !a->lines.empty())
+        throw std::invalid_argument("give TEXT or --lines FILE (one of them)");
+      const ClipTokenizer tokenizer(a->vocab);
+      auto print = [&](const std::string& text) {
+        const std::vector<int64_t> ids = tokenizer.tokenize(text);
+        for (size_t i = 0; i < ids.size(); ++i) std::cout << (i ? " " : "") << ids[i];
+        std::cout << "\n";
+      };
+      if (a->lines.empty()) return print(a->text);
+      std::ifstream in(a->lines, std::ios::binary);
+      if (!in) throw std::invalid_argument("--lines " + a->lines + ": cannot be read");
+      size_t number = 0;
+      for (std::string line; std::getline(in, line);) {
+        ++number;
+        try {
+          print(line);
+        } catch (const std::invalid_argument& e) {
+          throw std::invalid_argument(a->lines + ":" + std::to_string(number) + ": " + e.what());
+        }
+      }
+    });
+  };
+}
+
+}  // namespace atlas
