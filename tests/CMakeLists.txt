@@ -73,7 +73,12 @@ add_test(NAME clip_preprocess_parity
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/run_reference.sh ../clip/test_preprocess_parity.py
                  --atlas-bench $<TARGET_FILE:atlas-bench> --dump $<TARGET_FILE:atlas_clip_dump_preprocessed>
                  --corpus ${CMAKE_SOURCE_DIR}/prompts/figurines.json --report ${CMAKE_BINARY_DIR}/clip_preprocess_parity.md)
-set_tests_properties(clip_tokenizer_parity clip_preprocess_parity PROPERTIES TIMEOUT 300 LABELS clip)
+# Scores through ONNX Runtime on renders, both layouts, against a numpy forward pass of the same graphs.
+add_test(NAME clip_end_to_end
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/run_reference.sh ../clip/test_clip_end_to_end.py
+                 --atlas-bench $<TARGET_FILE:atlas-bench> --corpus ${CMAKE_SOURCE_DIR}/prompts/figurines.json
+                 --report ${CMAKE_BINARY_DIR}/clip_end_to_end.md)
+set_tests_properties(clip_tokenizer_parity clip_preprocess_parity clip_end_to_end PROPERTIES TIMEOUT 300 LABELS clip)
 
 if(ATLAS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
