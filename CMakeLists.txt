@@ -191,6 +191,7 @@ atlas_floor(atlas_metrics
   metrics/standard_metrics.cpp
   metrics/make_metric.cpp
   metrics/render_metric.cpp
+  metrics/clip_metric.cpp
 )
 target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_render atlas_clip atlas_parallel)
 if(TARGET atlas_mujoco)

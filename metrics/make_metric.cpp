@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "metrics/clip_metric.h"
 #include "metrics/metric_params.h"
 #include "metrics/render_metric.h"
 #include "metrics/standard_metrics.h"
@@ -11,7 +12,7 @@
 
 namespace atlas {
 
-std::vector<std::string> metric_names() { return {"static", "trd", "perturbation", "dso", "render"}; }
+std::vector<std::string> metric_names() { return {"static", "trd", "perturbation", "dso", "render", "clip"}; }
 
 std::unique_ptr<Metric> make_metric(const std::string& name, const nlohmann::json& params, const std::string& source) {
   MetricParams p(params, source + ": " + name);
@@ -80,6 +81,34 @@ std::unique_ptr<Metric> make_metric(const std::string& name, const nlohmann::jso
     if (p.text("center", "bbox") != "bbox") throw std::invalid_argument(source + ": render.center: only bbox in a run");
     if (p.text("fall_dt", "auto") != "auto") throw std::invalid_argument(source + ": render.fall_dt: only auto");
     metric = std::make_unique<RenderMetric>(v, fall);
+  } else if (name == "clip") {
+    ClipSettings c;
+    c.files.combined = p.text("model", "");
+    c.files.image = p.text("image_model", "");
+    c.files.text = p.text("text_model", "");
+    if (!c.files.combined.empty() && (!c.files.image.empty() || !c.files.text.empty()))
+      throw std::invalid_argument(source + ": clip: give model (combined) or image_model and text_model, not both");
+    if (c.files.combined.empty() && c.files.image.empty() != c.files.text.empty())
+      throw std::invalid_argument(source + ": clip: image_model and text_model go together");
+    c.vocabulary = p.text("vocab", "");
+    c.threads = static_cast<int>(p.whole("threads", c.threads));
+    c.batch = static_cast<int>(p.whole("batch", c.batch));
+    c.rig.views = static_cast<int>(p.whole("views", c.rig.views));
+    c.size = static_cast<int>(p.whole("size", c.size));
+    c.rig.elevation_deg = p.number("elevation", c.rig.elevation_deg);
+    c.rig.distance = p.number("distance", c.rig.distance);
+    c.rig.fovy_deg = p.number("fovy", c.rig.fovy_deg);
+    c.shade.spp = static_cast<int>(p.whole("spp", c.shade.spp));
+    const std::string background = p.text("background", "white");
+    if (background == "white") c.shade.background = Eigen::Vector3d::Ones();
+    else if (background == "black") c.shade.background = Eigen::Vector3d::Zero();
+    else throw std::invalid_argument(source + ": clip.background: white or black");
+    if (p.text("center", "bbox") != "bbox") throw std::invalid_argument(source + ": clip.center: only bbox in a run");
+    try {
+      metric = std::make_unique<ClipMetric>(c);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(source + ": " + e.what());
+    }
   } else {
     std::string known;
     for (const std::string& n : metric_names()) known += (known.empty() ? "" : ", ") + n;

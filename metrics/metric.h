@@ -24,6 +24,7 @@ struct MetricInput {
   const Platform& platform;      ///< what the simulated metrics stand the body on
   ContactSet contacts;           ///< contact candidates of the simulated metrics
   std::string files_root;        ///< the results store's folder, where a metric may write files (render); empty: none
+  std::string prompt;            ///< the text prompt the mesh stands for (clip); empty: none
 };
 
 /// One metric of the benchmark (static, trd, dso, perturbation, ...).

@@ -25,8 +25,8 @@ std::string with_ci(const std::optional<Estimate>& e, int digits) {
 
 std::string marked(const std::optional<Estimate>& e, int digits) {
   if (!e) return "-";
-  std::string s = (e->mean >= 0 ? "+" : "") + fmt(e->mean, digits) + " [" + fmt(e->low, digits) + ", " +
-                  fmt(e->high, digits) + "]";
+  std::string s = e->mean >= 0 ? "+" : "";
+  s += fmt(e->mean, digits) + " [" + fmt(e->low, digits) + ", " + fmt(e->high, digits) + "]";
   return excludes_zero(*e) ? s + " *" : s;
 }
 
@@ -82,6 +82,16 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
            {}};
   const bool clip = any_clip(d), elo = any_elo(d);
   if (clip) t1.header.push_back("CLIP");
+  if (!clip) {  // the suite asked for CLIP but could not score: say why, and how to get a model
+    std::string status;
+    for (const ReportRow& r : d.store.rows)
+      if (!r.clip_status.empty() && r.clip_status != "scored") status = r.clip_status;
+    if (status == "not configured")
+      t1.note += " CLIP: not configured (no model named): export openai/clip-vit-large-patch14-336 to ONNX as "
+                 "scripts/export_clip.md says, then set metric_params.clip.model in the suite or pass --clip-model.";
+    else if (status == "not built")
+      t1.note += " CLIP: not built (this build has no ONNX Runtime): run scripts/setup.sh, then rebuild.";
+  }
   if (elo) t1.header.push_back("Elo");
   for (const GroupSummary& g : d.groups) {
     std::vector<std::string> row = {g.label, std::to_string(g.rows), std::to_string(g.failed), with_ci(g.trd, 3),
@@ -139,7 +149,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
         std::find(refined_methods.begin(), refined_methods.end(), g.method) == refined_methods.end())
       refined_methods.push_back(g.method);
   for (const ReportRow& r : d.store.rows) by_prompt[r.source + "/" + r.id][r.method] = &r;
-  Table per{"Per prompt: baseline -> refined (TRD; success at phi_max = 0.02; Chamfer % of diagonal)",
+  Table per{"Per prompt: baseline -> refined (TRD; success at phi_max = 0.02; Chamfer % of diagonal; CLIP when scored)",
             {"source/prompt id", "prompt"},
             {},
             "",
@@ -148,8 +158,10 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
     per.header.push_back("TRD " + m);
     per.header.push_back("success " + m);
     per.header.push_back("Chamfer % " + m);
+    if (any_clip(d)) per.header.push_back("CLIP " + m);
   }
   if (refined_methods.empty()) per.header.push_back("TRD");
+  if (refined_methods.empty() && any_clip(d)) per.header.push_back("CLIP");
   for (const auto& [key, methods] : by_prompt) {
     std::vector<std::string> row = {key};
     const ReportRow* base = methods.count("baseline") ? methods.at("baseline") : nullptr;
@@ -162,12 +174,15 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
     };
     const auto trd_of = [](const ReportRow& r) { return r.trd; };
     const auto success_of = [&](const ReportRow& r) { return success_at(r, d.phi_table1); };
+    const auto clip_of = [](const ReportRow& r) { return r.clip; };
     if (refined_methods.empty()) row.push_back(cell(base, trd_of, 3));
+    if (refined_methods.empty() && any_clip(d)) row.push_back(cell(base, clip_of, 3));
     for (const std::string& m : refined_methods) {
       const ReportRow* after = methods.count(m) ? methods.at(m) : nullptr;
       row.push_back(cell(base, trd_of, 3) + " -> " + cell(after, trd_of, 3));
       row.push_back(cell(base, success_of, 2) + " -> " + cell(after, success_of, 2));
       row.push_back(cell(after, [](const ReportRow& r) { return r.chamfer_pct; }, 2));
+      if (any_clip(d)) row.push_back(cell(base, clip_of, 3) + " -> " + cell(after, clip_of, 3));
     }
     per.rows.push_back(row);
   }
@@ -285,6 +300,7 @@ std::string tables_csv(const ReportData& d) {
     put("per_prompt", row_label(r), r.id, "trd", one(r.trd));
     put("per_prompt", row_label(r), r.id, "success_0.02", one(success_at(r, d.phi_table1)));
     put("per_prompt", row_label(r), r.id, "chamfer_pct", one(r.chamfer_pct));
+    put("per_prompt", row_label(r), r.id, "clip", one(r.clip));
   }
   return out.str();
 }

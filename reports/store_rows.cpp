@@ -42,6 +42,7 @@ ReportRow row_of(const nlohmann::json& j) {
   }
   r.dso_angle_deg = number(j, "dso_angle_deg");
   r.clip = number(j, "clip_score");
+  r.clip_status = text(j, "clip_status");
   r.elo = number(j, "elo");
   if (j.contains("refine_cost") && j["refine_cost"].is_object()) {
     const nlohmann::json& c = j["refine_cost"];

@@ -20,6 +20,7 @@ struct ReportRow {
   std::vector<double> phi_max, success_rate;  ///< empty without the perturbation metric
   std::optional<double> dso_angle_deg;
   std::optional<double> clip, elo;            ///< when those metrics exist
+  std::string clip_status;                    ///< clip metric: scored, not configured, not built, no prompt
   bool refined = false;                       ///< a method other than the baseline ran
   std::optional<double> chamfer_pct, hausdorff_pct, volume_change_pct, iterations, refine_seconds;
   std::string stop_reason;

@@ -20,6 +20,10 @@ bash tests/reference/run_reference.sh ../bench/warp_timing.py --benchmark-binary
 # and the refinement's heavy terms (centroid gradient, Chamfer pairs, fidelity budget) against the
 # forward centroid of the same mesh; and the renderer (120 views at 512² of the 54k figure) next to
 # its BM_Trd.
-ATLAS_BENCH_MESHES="$(ls "$work"/*.obj | paste -sd, -)" ./build/tests/atlas_benchmarks \
-  --benchmark_filter='BM_PerturbationSweep/armadillo|BM_Trd/hull/armadillo|BM_Trd/hull/figure-54k|BM_Stand|BM_Centroid|BM_ChamferPairs|BM_FidelityBudget|BM_Render' \
+# The CLIP harness's own cost per 512² view (preprocessing, packing, cosine, tokenizer) on one core,
+# beside a small test model's own time (BM_ClipModel; a real CLIP-L export costs far more).
+clip_model="$(bash tests/reference/run_reference.sh ../clip/clip_models.py --out "$work/clip" --size 336 |
+  python3 -c 'import json, sys; print(json.load(sys.stdin)["combined"])')"
+ATLAS_CLIP_BENCH_MODEL="$clip_model" ATLAS_BENCH_MESHES="$(ls "$work"/*.obj | paste -sd, -)" ./build/tests/atlas_benchmarks \
+  --benchmark_filter='BM_PerturbationSweep/armadillo|BM_Trd/hull/armadillo|BM_Trd/hull/figure-54k|BM_Stand|BM_Centroid|BM_ChamferPairs|BM_FidelityBudget|BM_Render|BM_Clip' \
   --benchmark_out=results/benchmark-sweep.json --benchmark_out_format=json

@@ -82,7 +82,7 @@ set_tests_properties(clip_tokenizer_parity clip_preprocess_parity clip_end_to_en
 
 if(ATLAS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  add_executable(atlas_benchmarks bench/bench_simulation.cpp bench/bench_l_stand.cpp bench/bench_refine_terms.cpp bench/bench_render.cpp
+  add_executable(atlas_benchmarks bench/bench_simulation.cpp bench/bench_l_stand.cpp bench/bench_refine_terms.cpp bench/bench_render.cpp bench/bench_clip.cpp
                  mesh/shapes.cpp)
   target_include_directories(atlas_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(atlas_benchmarks PRIVATE atlas_methods benchmark::benchmark)

@@ -1,5 +1,6 @@
 #include "cli/run_command.h"
 
+#include <algorithm>
 #include <unistd.h>
 
 #include <chrono>
@@ -20,6 +21,7 @@ namespace {
 struct RunArgs {
   std::string suite, out, metric_params, corpus_dir, shard = "1/1";
   std::string profile = "atlas3d", platform = "plane", contacts = "auto", success_rule, dso_engine;
+  std::string clip_model, clip_image_model, clip_text_model;
   std::vector<std::string> methods, metrics, configs;
   int jobs = 0;
   bool force = false, quiet = false;
@@ -78,6 +80,8 @@ int run_run(const RunArgs& a) {
     suite = load_suite(a.suite, a.corpus_dir.empty() ? default_corpus_dir() : a.corpus_dir);
     o.methods = !a.methods.empty() ? a.methods : !suite.methods.empty() ? suite.methods : o.methods;
     o.metrics = !a.metrics.empty() ? a.metrics : !suite.metrics.empty() ? suite.metrics : o.metrics;
+    const bool clip_flags = !a.clip_model.empty() || !a.clip_image_model.empty() || !a.clip_text_model.empty();
+    if (clip_flags && std::find(o.metrics.begin(), o.metrics.end(), "clip") == o.metrics.end()) o.metrics.push_back("clip");
     o.metric_params = suite.metric_params;
     o.params_source = a.suite + ": metric_params";
     if (!a.metric_params.empty()) {
@@ -98,6 +102,14 @@ int run_run(const RunArgs& a) {
       if (!o.metric_params.contains("perturbation") || !o.metric_params["perturbation"].is_object())
         o.metric_params["perturbation"] = nlohmann::json::object();
       o.metric_params["perturbation"]["success_rule"] = a.success_rule;
+    }
+    for (const auto& [key, file] : {std::pair<const char*, const std::string*>{"model", &a.clip_model},
+                                    {"image_model", &a.clip_image_model}, {"text_model", &a.clip_text_model}}) {
+      if (file->empty()) continue;
+      if (!o.metric_params.contains("clip") || !o.metric_params["clip"].is_object())
+        o.metric_params["clip"] = nlohmann::json::object();
+      o.metric_params["clip"][key] = *file;
+      o.params_source += std::string(" with clip.") + key + " from the command line";
     }
     for (const std::string& c : a.configs) {
       const size_t eq = c.find('=');
@@ -156,7 +168,7 @@ std::function<int()> add_run_command(CLI::App& app) {
       ->required();
   cmd->add_option("--out", a->out, "results store folder (default results/<suite name>)");
   cmd->add_option("--methods", a->methods, "methods to run (default: the suite's, else baseline,atlas3d)")->delimiter(',');
-  cmd->add_option("--metrics", a->metrics, "metrics: static, trd, perturbation, dso, render (default: the suite's, else the first four)")
+  cmd->add_option("--metrics", a->metrics, "metrics: static, trd, perturbation, dso, render, clip (default: the suite's, else the first four)")
       ->delimiter(',');
   cmd->add_option("--config", a->configs, "METHOD=FILE: a method's JSON config (repeatable)");
   cmd->add_option("--metric-params", a->metric_params,
@@ -172,6 +184,9 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("--success-rule", a->success_rule,
                   "how perturbation trials are judged: upright-end (default), tilted-end or tilted-all (see README); "
                   "sets perturbation.success_rule over the suite's parameters");
+  cmd->add_option("--clip-model", a->clip_model, "combined CLIP model (.onnx) for the clip metric (metric_params.clip.model)");
+  cmd->add_option("--clip-image-model", a->clip_image_model, "CLIP image encoder (.onnx) for the clip metric");
+  cmd->add_option("--clip-text-model", a->clip_text_model, "CLIP text encoder (.onnx) for the clip metric");
   cmd->add_option("-j,--jobs", a->jobs, "threads shared by rows, trials and the refinement (default: all cores)");
   cmd->add_flag("--force", a->force, "recompute every row, even those the store already holds");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
@@ -20,10 +21,12 @@ double cubic(double x) {
   return 0.0;
 }
 
-/// Per output index: the first input index and the fixed-point weights of the inputs from there.
+/// Per output index: the first input index and `width` fixed-point weights of the inputs from
+/// there (zero past the ones that apply), in one flat array.
 struct Taps {
-  std::vector<int> first;
-  std::vector<std::vector<int32_t>> weights;
+  int width = 0;
+  std::vector<int> first, count;  // count: the weights that apply (the rest are zero)
+  std::vector<int32_t> weights;  // out_size * width
 };
 
 Taps taps(int in_size, int out_size) {
@@ -32,24 +35,24 @@ Taps taps(int in_size, int out_size) {
   const double support = 2.0 * filter_scale;
   const double inverse = 1.0 / filter_scale;
   Taps t;
+  t.width = int(std::ceil(support)) * 2 + 1;
   t.first.resize(size_t(out_size));
-  t.weights.resize(size_t(out_size));
+  t.count.resize(size_t(out_size));
+  t.weights.assign(size_t(out_size) * size_t(t.width), 0);
+  std::vector<double> w(size_t(t.width));
   for (int o = 0; o < out_size; ++o) {
     const double centre = (o + 0.5) * scale;
     const int lo = std::max(0, int(centre - support + 0.5));
     const int hi = std::min(in_size, int(centre + support + 0.5));
-    std::vector<double> w;
     double sum = 0;
+    for (int i = lo; i < hi; ++i) sum += (w[size_t(i - lo)] = cubic((i - centre + 0.5) * inverse));
+    int32_t* fixed = &t.weights[size_t(o) * size_t(t.width)];
     for (int i = lo; i < hi; ++i) {
-      w.push_back(cubic((i - centre + 0.5) * inverse));
-      sum += w.back();
-    }
-    std::vector<int32_t>& fixed = t.weights[size_t(o)];
-    for (double v : w) {
-      const double k = sum != 0.0 ? v / sum : v;
-      fixed.push_back(int32_t(k < 0 ? -0.5 + k * (1 << kPrecisionBits) : 0.5 + k * (1 << kPrecisionBits)));
+      const double k = sum != 0.0 ? w[size_t(i - lo)] / sum : w[size_t(i - lo)];
+      fixed[i - lo] = int32_t(k < 0 ? -0.5 + k * (1 << kPrecisionBits) : 0.5 + k * (1 << kPrecisionBits));
     }
     t.first[size_t(o)] = lo;
+    t.count[size_t(o)] = std::max(0, hi - lo);
   }
   return t;
 }
@@ -59,25 +62,77 @@ uint8_t clamp8(int32_t acc) {
   return uint8_t(std::clamp(v, 0, 255));
 }
 
-/// One pass along x (along_x) or y with the taps of that axis.
-Image8 pass(const Image8& in, int out_w, int out_h, const Taps& t, bool along_x) {
-  Image8 out{out_w, out_h, std::vector<uint8_t>(size_t(out_w) * out_h * 3)};
-  for (int y = 0; y < out_h; ++y) {
-    for (int x = 0; x < out_w; ++x) {
-      const int o = along_x ? x : y;
-      const auto& w = t.weights[size_t(o)];
-      for (int c = 0; c < 3; ++c) {
-        int32_t acc = 1 << (kPrecisionBits - 1);
-        for (size_t k = 0; k < w.size(); ++k) {
-          const int i = t.first[size_t(o)] + int(k);
-          const size_t p = along_x ? size_t(y) * in.width + i : size_t(i) * in.width + x;
-          acc += int32_t(in.rgb[3 * p + c]) * w[k];
-        }
-        out.rgb[(size_t(y) * out_w + x) * 3 + c] = clamp8(acc);
-      }
+/// 8 lanes of 32-bit sums, and 8 bytes.
+typedef int32_t Lanes __attribute__((vector_size(32)));
+typedef uint8_t Bytes __attribute__((vector_size(8)));
+
+/// dst[i] = clamp8(rounding + sum_k src[k][i] * w[k]) for i < count: one output line of the
+/// resampler, 8 values at a time in registers; built also for AVX2 (whole numbers, so every build
+/// gives the same bytes).
+__attribute__((target_clones("avx2", "default"))) void filter_line(const uint8_t* const* src, const int32_t* w, int taps,
+                                                                    size_t count, uint8_t* dst) {
+  constexpr int32_t kHalf = 1 << (kPrecisionBits - 1);
+  size_t i = 0;
+  for (; i + 8 <= count; i += 8) {
+    Lanes acc = {kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf};
+    for (int k = 0; k < taps; ++k) {
+      const uint8_t* s = src[k] + i;
+      const Lanes v = {s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]};
+      acc += v * w[k];
     }
+    acc >>= kPrecisionBits;  // arithmetic: floor
+    acc = acc < 0 ? 0 : acc;
+    acc = acc > 255 ? 255 : acc;
+    const Bytes out = __builtin_convertvector(acc, Bytes);
+    std::memcpy(dst + i, &out, sizeof out);
+  }
+  for (; i < count; ++i) {
+    int32_t a = kHalf;
+    for (int k = 0; k < taps; ++k) a += int32_t(src[k][i]) * w[k];
+    dst[i] = clamp8(a);
+  }
+}
+
+/// A pass across the lines of an array of lines of `length` pixels, stored line after line: each output line o is the weighted sum of input lines first[o], first[o] + 1, ...
+std::vector<uint8_t> filter_lines(const std::vector<uint8_t>& in, int length, int out_lines, const Taps& t) {
+  const size_t stride = size_t(length) * 3;
+  std::vector<uint8_t> out(stride * size_t(out_lines));
+  std::vector<const uint8_t*> src(size_t(t.width));
+  for (int o = 0; o < out_lines; ++o) {
+    const int n = t.count[size_t(o)];
+    for (int k = 0; k < n; ++k) src[size_t(k)] = &in[size_t(t.first[size_t(o)] + k) * stride];
+    filter_line(src.data(), &t.weights[size_t(o) * size_t(t.width)], n, stride, &out[size_t(o) * stride]);
   }
   return out;
+}
+
+/// The pixels of a width x height image, columns first (a transpose of the pixel grid, in tiles
+/// that stay in cache).
+std::vector<uint8_t> transposed(const std::vector<uint8_t>& rgb, int width, int height) {
+  constexpr int kTile = 32;
+  std::vector<uint8_t> out(rgb.size());
+  for (int y0 = 0; y0 < height; y0 += kTile)
+    for (int x0 = 0; x0 < width; x0 += kTile) {
+      const int y1 = std::min(height, y0 + kTile), x1 = std::min(width, x0 + kTile);
+      for (int x = x0; x < x1; ++x) {
+        uint8_t* dst = &out[(size_t(x) * height + y0) * 3];
+        const uint8_t* src = &rgb[(size_t(y0) * width + x) * 3];
+        for (int y = y0; y < y1; ++y, dst += 3, src += size_t(width) * 3) dst[0] = src[0], dst[1] = src[1], dst[2] = src[2];
+      }
+    }
+  return out;
+}
+
+/// Resamples every row to `out_w` pixels (as a pass over the columns of the transposed image).
+Image8 horizontal(const Image8& in, int out_w, const Taps& t) {
+  const std::vector<uint8_t> columns = transposed(in.rgb, in.width, in.height);
+  const std::vector<uint8_t> filtered = filter_lines(columns, in.height, out_w, t);
+  return {out_w, in.height, transposed(filtered, in.height, out_w)};
+}
+
+/// Resamples every column to `out_h` pixels.
+Image8 vertical(const Image8& in, int out_h, const Taps& t) {
+  return {in.width, out_h, filter_lines(in.rgb, in.width, out_h, t)};
 }
 
 }  // namespace
@@ -86,10 +141,11 @@ Image8 resize_bicubic(const Image8& in, int width, int height) {
   if (in.width < 1 || in.height < 1 || in.rgb.size() != size_t(in.width) * in.height * 3)
     throw std::invalid_argument("resize: the image is empty or its pixel count is wrong");
   if (width < 1 || height < 1) throw std::invalid_argument("resize: the new size must be at least 1 x 1");
-  Image8 out = in;
-  if (width != in.width) out = pass(out, width, out.height, taps(in.width, width), true);
-  if (height != in.height) out = pass(out, out.width, height, taps(in.height, height), false);
-  return out;
+  if (width == in.width && height == in.height) return in;
+  if (width == in.width) return vertical(in, height, taps(in.height, height));
+  const Image8 rows = horizontal(in, width, taps(in.width, width));
+  if (height == in.height) return rows;
+  return vertical(rows, height, taps(in.height, height));
 }
 
 std::array<int, 2> resized_size(int width, int height, int side) {
@@ -103,13 +159,18 @@ void clip_preprocess(const Image8& in, int side, float* out) {
   const Image8 r = resize_bicubic(in, w, h);
   const int top = int(std::nearbyint((h - side) / 2.0));  // rounds halves to even, as Python's round
   const int left = int(std::nearbyint((w - side) / 2.0));
+  static const std::array<std::array<float, 256>, 3> normalised = [] {  // every 8-bit value, per channel
+    std::array<std::array<float, 256>, 3> t{};
+    for (size_t c = 0; c < 3; ++c)
+      for (int v = 0; v < 256; ++v) t[c][size_t(v)] = (float(v) / 255.f - kClipMean[c]) / kClipStd[c];
+    return t;
+  }();
   const size_t plane = size_t(side) * side;
-  for (int y = 0; y < side; ++y)
-    for (int x = 0; x < side; ++x)
-      for (int c = 0; c < 3; ++c) {
-        const float v = float(r.rgb[(size_t(y + top) * r.width + (x + left)) * 3 + c]) / 255.f;
-        out[c * plane + size_t(y) * side + x] = (v - kClipMean[size_t(c)]) / kClipStd[size_t(c)];
-      }
+  for (int y = 0; y < side; ++y) {
+    const uint8_t* src = &r.rgb[(size_t(y + top) * r.width + left) * 3];
+    for (int x = 0; x < side; ++x, src += 3)
+      for (size_t c = 0; c < 3; ++c) out[c * plane + size_t(y) * side + x] = normalised[c][src[c]];
+  }
 }
 
 }  // namespace atlas

@@ -170,7 +170,7 @@ nlohmann::json compute_row(const BenchmarkRow& row, const std::string& key, cons
           place_upright(refined, mass_properties(refined, o.physics.profile.mass, o.physics.profile.density).com);
         placed = std::move(refined);
       }
-      shared.fill(row.entry->id, placed, o.physics, plan.metrics, r, &stages, store.root());
+      shared.fill(row.entry->id, placed, o.physics, plan.metrics, r, &stages, store.root(), row.entry->prompt);
     } catch (const std::exception& e) {
       std::string message = e.what();
       if (message.find(path) == std::string::npos) message = path + ": " + message;

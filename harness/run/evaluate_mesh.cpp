@@ -49,7 +49,7 @@ nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& o) {
   }
   try {
     const Mesh mesh = load_upright(item.path, item.up, o.profile.mass, item.extent);
-    fill_record(item.id, mesh, physics_of(o), metrics, r);
+    fill_record(item.id, mesh, physics_of(o), metrics, r, nullptr, "", item.prompt);
   } catch (const std::exception& e) {
     std::string message = e.what();
     if (message.find(item.path) == std::string::npos) message = item.path + ": " + message;

@@ -37,7 +37,8 @@ void null_record_keys(const MetricList& metrics, nlohmann::json& record) {
 }
 
 void fill_record(const std::string& id, const Mesh& upright, const Physics& physics, const MetricList& metrics,
-                 nlohmann::json& record, std::map<std::string, double>* seconds, const std::string& files_root) {
+                 nlohmann::json& record, std::map<std::string, double>* seconds, const std::string& files_root,
+                 const std::string& prompt) {
   record["validation"] = to_json(validate_mesh(upright));
   const MassProperties mp = mass_properties(upright, physics.profile.mass, physics.profile.density);
   record["mass"] = mp.mass;
@@ -45,7 +46,7 @@ void fill_record(const std::string& id, const Mesh& upright, const Physics& phys
   record["com"] = vec_json(mp.com);
   record["inertia"] = mat_json(mp.inertia);
   record["capped_loops"] = mp.capped_loops;
-  const MetricInput in{id, upright, mp, physics.profile, physics.platform, physics.contacts, files_root};
+  const MetricInput in{id, upright, mp, physics.profile, physics.platform, physics.contacts, files_root, prompt};
   for (const auto& m : metrics) {
     const auto t0 = std::chrono::steady_clock::now();
     try {

@@ -21,7 +21,7 @@ std::string content_key(const std::string& id, const Mesh& m) {
 
 void SharedMeasures::fill(const std::string& id, const Mesh& upright, const Physics& physics, const MetricList& metrics,
                           nlohmann::json& record, std::map<std::string, double>* seconds,
-                          const std::string& files_root) {
+                          const std::string& files_root, const std::string& prompt) {
   const std::string key = content_key(id, upright);
   std::promise<nlohmann::json> mine;
   std::shared_future<nlohmann::json> result;
@@ -40,7 +40,7 @@ void SharedMeasures::fill(const std::string& id, const Mesh& upright, const Phys
   if (compute) {
     nlohmann::json part = nlohmann::json::object();
     try {
-      fill_record(id, upright, physics, metrics, part, seconds, files_root);
+      fill_record(id, upright, physics, metrics, part, seconds, files_root, prompt);
       mine.set_value(part);
     } catch (...) {
       mine.set_exception(std::current_exception());

@@ -20,7 +20,8 @@ class SharedMeasures {
   /// go to *seconds); a later one copies the result, waiting while it is in progress, and adds its
   /// wait to (*seconds)["shared_wait"]. A failure is rethrown to every row that shares it.
   void fill(const std::string& id, const Mesh& upright, const Physics& physics, const MetricList& metrics,
-            nlohmann::json& record, std::map<std::string, double>* seconds, const std::string& files_root = "");
+            nlohmann::json& record, std::map<std::string, double>* seconds, const std::string& files_root = "",
+            const std::string& prompt = "");
 
  private:
   std::mutex lock_;

@@ -42,6 +42,67 @@ def clip_score(binary, prompt, views, flags, threads=1):
     return run.returncode, (json.loads(run.stdout) if run.returncode == 0 else None), run.stderr
 
 
+def write_suite(path, meshes, metric_params):
+    """A two-mesh suite of the corpus, baseline only, metrics static and clip."""
+    suite = {"name": "clip-check", "paths_relative_to": "corpus", "normalize_extent": 1.0,
+             "methods": ["baseline"], "metrics": ["static", "clip"], "metric_params": metric_params,
+             "meshes": [{k: m[k] for k in ("id", "prompt", "path", "up")} for m in meshes]}
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(suite, f, indent=1)
+
+
+def run_checks(args, tmp, meshes, model, lines):
+    """Runs the clip metric through `run` and `report`; returns the failures."""
+    failures = []
+    clip = {"model": model, "views": 4, "size": 128}
+    suite = os.path.join(tmp, "suite.json")
+    write_suite(suite, meshes, {"clip": clip})
+    store = os.path.join(tmp, "store")
+    run = subprocess.run([args.atlas_bench, "run", suite, "--out", store, "--corpus-dir", os.path.join(CACHE, "cgal"),
+                          "-q"], capture_output=True, text=True)
+    if run.returncode != 0:
+        return [f"run with the clip metric failed ({run.returncode}): {run.stderr.strip()}"]
+    for m in meshes:
+        with open(os.path.join(store, "items", "given", "baseline", m["id"] + ".json"), encoding="utf-8") as f:
+            record = json.load(f)
+        if record.get("clip_status") != "scored":
+            failures.append(f"{m['id']}: clip_status {record.get('clip_status')!r}, error {record.get('error')!r}")
+            continue
+        views = os.path.join(tmp, "run-views-" + m["id"])
+        subprocess.run([args.atlas_bench, "render", os.path.join(CACHE, "cgal", m["path"]), "--out", views,
+                        "--up", m["up"], "--views", "4", "--size", "128", "--passes", "rgb", "--extent", "1"],
+                       check=True, capture_output=True)
+        pngs = sorted(os.path.join(views, p) for p in os.listdir(views) if p.startswith("rgb_"))
+        ref = reference_scores(model, model, m["prompt"], pngs, 224)
+        error = float(np.abs(np.array(record["clip_scores"]) - ref).max())
+        lines.append(f"- {m['id']}: record clip_score {record['clip_score']:.4f}; per-view error against the "
+                     f"reference on `render`'s views {error:.2e}")
+        if error > 1e-4:
+            failures.append(f"{m['id']}: the run's clip scores differ from the reference by {error:.2e}")
+    report = subprocess.run([args.atlas_bench, "report", store], capture_output=True, text=True)
+    tables = open(os.path.join(store, "report", "tables.md"), encoding="utf-8").read() if report.returncode == 0 else ""
+    has_column = "| CLIP" in tables or "CLIP |" in tables
+    lines.append(f"- report: Table 1 and the per-prompt table carry CLIP: {has_column}")
+    if not has_column:
+        failures.append(f"the report has no CLIP column ({report.returncode}: {report.stderr.strip()})")
+
+    # No model configured: not a failure, and the report says how to get one.
+    write_suite(suite, meshes[:1], {})
+    store2 = os.path.join(tmp, "store-unconfigured")
+    run = subprocess.run([args.atlas_bench, "run", suite, "--out", store2, "--corpus-dir", os.path.join(CACHE, "cgal"),
+                          "-q"], capture_output=True, text=True)
+    report = subprocess.run([args.atlas_bench, "report", store2], capture_output=True, text=True)
+    tables = open(os.path.join(store2, "report", "tables.md"), encoding="utf-8").read() if report.returncode == 0 else ""
+    with open(os.path.join(store2, "items", "given", "baseline", meshes[0]["id"] + ".json"), encoding="utf-8") as f:
+        status = json.load(f).get("clip_status")
+    ok = run.returncode == 0 and status == "not configured" and "CLIP: not configured" in tables and "export_clip.md" in tables
+    lines.append(f"- suite without a model: run exit {run.returncode}, clip_status {status!r}, report note: "
+                 f"{'CLIP: not configured' in tables}")
+    if not ok:
+        failures.append("a suite without a CLIP model did not report 'not configured' cleanly")
+    return failures
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--atlas-bench", required=True)
@@ -111,6 +172,10 @@ def main():
         status, _, err = clip_score(args.atlas_bench, PROMPTS[0], views, ["--clip-image-model", sep224["image"]])
         if status != 2:
             failures.append(f"an image model without a text model gave exit {status}")
+        # The clip metric in a run: its scores against the reference on the same views rendered by
+        # `render`, the report's CLIP columns, and a suite without a model.
+        lines += ["", "## The clip metric in `atlas-bench run`", ""]
+        failures += run_checks(args, tmp, meshes, comb224, lines)
     lines += ["", "Result: " + ("PASS" if not failures else "FAIL: " + "; ".join(failures))]
     text = "\n".join(lines) + "\n"
     print(text)
