@@ -112,6 +112,14 @@ def main():
     lines = ["# CLIP end to end (ONNX Runtime 1.21.0 against a numpy forward pass)", "",
              "| model | mesh | S | views | max abs score error | mean score |", "|---|---|---|---|---|---|"]
     failures = []
+    probe = subprocess.run([args.atlas_bench, "clip-score", "--prompt", "x", "--clip-model", "none.onnx", os.devnull],
+                           capture_output=True, text=True)
+    if "no ONNX Runtime" in probe.stderr:
+        if os.environ.get("CI") == "true":
+            print("FAIL: this build has no ONNX Runtime, and CI must have it (scripts/setup.sh installs it)")
+            return 1
+        print("skipped: this build has no ONNX Runtime (run scripts/setup.sh, then rebuild)")
+        return 77
     with open(args.corpus, encoding="utf-8") as f:
         meshes = json.load(f)["meshes"][:2]
     with tempfile.TemporaryDirectory() as tmp:
