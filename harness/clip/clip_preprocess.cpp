@@ -106,28 +106,33 @@ std::vector<uint8_t> filter_lines(const std::vector<uint8_t>& in, int length, in
   return out;
 }
 
-/// The pixels of a width x height image, columns first (a transpose of the pixel grid, in tiles
-/// that stay in cache).
-std::vector<uint8_t> transposed(const std::vector<uint8_t>& rgb, int width, int height) {
-  constexpr int kTile = 32;
-  std::vector<uint8_t> out(rgb.size());
-  for (int y0 = 0; y0 < height; y0 += kTile)
-    for (int x0 = 0; x0 < width; x0 += kTile) {
-      const int y1 = std::min(height, y0 + kTile), x1 = std::min(width, x0 + kTile);
-      for (int x = x0; x < x1; ++x) {
-        uint8_t* dst = &out[(size_t(x) * height + y0) * 3];
-        const uint8_t* src = &rgb[(size_t(y0) * width + x) * 3];
-        for (int y = y0; y < y1; ++y, dst += 3, src += size_t(width) * 3) dst[0] = src[0], dst[1] = src[1], dst[2] = src[2];
-      }
-    }
-  return out;
-}
-
-/// Resamples every row to `out_w` pixels (as a pass over the columns of the transposed image).
+/// Resamples every row to `out_w` pixels, two rows at a time (they share the weights).
 Image8 horizontal(const Image8& in, int out_w, const Taps& t) {
-  const std::vector<uint8_t> columns = transposed(in.rgb, in.width, in.height);
-  const std::vector<uint8_t> filtered = filter_lines(columns, in.height, out_w, t);
-  return {out_w, in.height, transposed(filtered, in.height, out_w)};
+  constexpr int32_t kHalf = 1 << (kPrecisionBits - 1);
+  Image8 out{out_w, in.height, std::vector<uint8_t>(size_t(out_w) * in.height * 3)};
+  const size_t in_stride = size_t(in.width) * 3, out_stride = size_t(out_w) * 3;
+  for (int y = 0; y < in.height; y += 2) {
+    const bool pair = y + 1 < in.height;
+    const uint8_t* row0 = &in.rgb[size_t(y) * in_stride];
+    const uint8_t* row1 = pair ? row0 + in_stride : row0;
+    uint8_t* dst0 = &out.rgb[size_t(y) * out_stride];
+    uint8_t* dst1 = pair ? dst0 + out_stride : dst0;
+    for (int x = 0; x < out_w; ++x) {
+      const int32_t* w = &t.weights[size_t(x) * size_t(t.width)];
+      const size_t first = size_t(t.first[size_t(x)]) * 3;
+      const uint8_t* p = row0 + first;
+      const uint8_t* q = row1 + first;
+      int32_t r0 = kHalf, g0 = kHalf, b0 = kHalf, r1 = kHalf, g1 = kHalf, b1 = kHalf;
+      for (int k = 0, n = t.count[size_t(x)]; k < n; ++k, p += 3, q += 3) {
+        const int32_t wk = w[k];
+        r0 += int32_t(p[0]) * wk, g0 += int32_t(p[1]) * wk, b0 += int32_t(p[2]) * wk;
+        r1 += int32_t(q[0]) * wk, g1 += int32_t(q[1]) * wk, b1 += int32_t(q[2]) * wk;
+      }
+      dst1[3 * x] = clamp8(r1), dst1[3 * x + 1] = clamp8(g1), dst1[3 * x + 2] = clamp8(b1);
+      dst0[3 * x] = clamp8(r0), dst0[3 * x + 1] = clamp8(g0), dst0[3 * x + 2] = clamp8(b0);
+    }
+  }
+  return out;
 }
 
 /// Resamples every column to `out_h` pixels.
