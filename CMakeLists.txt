@@ -29,17 +29,19 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 find_package(ICU REQUIRED COMPONENTS uc)
 find_package(ZLIB REQUIRED)
 
+# The setup script's cache, where the pinned wheels' libraries and headers are found.
+if(DEFINED ENV{ATLAS_BENCH_CACHE})
+  set(_atlas_cache $ENV{ATLAS_BENCH_CACHE})
+else()
+  set(_atlas_cache $ENV{HOME}/.cache/atlas-bench)
+endif()
+
 # ONNX Runtime's C++ API for the CLIP metric: the library of the pinned PyPI wheel and the headers
 # of Debian trixie's libonnxruntime-dev of the same version, both put into the cache by
 # scripts/setup_onnxruntime.sh. Without it the build goes on and the CLIP metric says "not built".
 set(ATLAS_ORT_VERSION 1.21.0)
 if(NOT ATLAS_ORT_ROOT)
-  if(DEFINED ENV{ATLAS_BENCH_CACHE})
-    set(_atlas_ort_cache $ENV{ATLAS_BENCH_CACHE})
-  else()
-    set(_atlas_ort_cache $ENV{HOME}/.cache/atlas-bench)
-  endif()
-  set(ATLAS_ORT_ROOT "${_atlas_ort_cache}/onnxruntime-${ATLAS_ORT_VERSION}" CACHE PATH "ONNX Runtime (lib/, include/)")
+  set(ATLAS_ORT_ROOT "${_atlas_cache}/onnxruntime-${ATLAS_ORT_VERSION}" CACHE PATH "ONNX Runtime (lib/, include/)")
 endif()
 set(ATLAS_ORT_LIBRARY ${ATLAS_ORT_ROOT}/lib/libonnxruntime.so.${ATLAS_ORT_VERSION})
 if(EXISTS ${ATLAS_ORT_LIBRARY} AND EXISTS ${ATLAS_ORT_ROOT}/lib/libonnxruntime.so.1
@@ -58,11 +60,6 @@ endif()
 # into the reference venv (the wheel ships include/mujoco/*.h and libmujoco.so.<version>).
 set(ATLAS_MUJOCO_VERSION 4.1.0)
 if(NOT ATLAS_MUJOCO_ROOT)
-  if(DEFINED ENV{ATLAS_BENCH_CACHE})
-    set(_atlas_cache $ENV{ATLAS_BENCH_CACHE})
-  else()
-    set(_atlas_cache $ENV{HOME}/.cache/atlas-bench)
-  endif()
   file(GLOB _atlas_mujoco_dirs ${_atlas_cache}/venv-ref/lib/python3*/site-packages/mujoco)
   list(SORT _atlas_mujoco_dirs)
   if(_atlas_mujoco_dirs)

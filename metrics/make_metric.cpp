@@ -12,6 +12,20 @@
 
 namespace atlas {
 
+namespace {
+
+/// The camera circle, image side and samples per pixel of a metric that renders (render, clip).
+void read_views(MetricParams& p, OrbitRig& rig, int& size, int& spp) {
+  rig.views = static_cast<int>(p.whole("views", rig.views));
+  size = static_cast<int>(p.whole("size", size));
+  rig.elevation_deg = p.number("elevation", rig.elevation_deg);
+  rig.distance = p.number("distance", rig.distance);
+  rig.fovy_deg = p.number("fovy", rig.fovy_deg);
+  spp = static_cast<int>(p.whole("spp", spp));
+}
+
+}  // namespace
+
 std::vector<std::string> metric_names() { return {"static", "trd", "perturbation", "dso", "render", "clip"}; }
 
 std::unique_ptr<Metric> make_metric(const std::string& name, const nlohmann::json& params, const std::string& source) {
@@ -62,12 +76,7 @@ std::unique_ptr<Metric> make_metric(const std::string& name, const nlohmann::jso
     metric = std::make_unique<PerturbationMetric>(s);
   } else if (name == "render") {
     ViewSettings v = RenderMetric::gallery_views();
-    v.rig.views = static_cast<int>(p.whole("views", v.rig.views));
-    v.size = static_cast<int>(p.whole("size", v.size));
-    v.rig.elevation_deg = p.number("elevation", v.rig.elevation_deg);
-    v.rig.distance = p.number("distance", v.rig.distance);
-    v.rig.fovy_deg = p.number("fovy", v.rig.fovy_deg);
-    v.shade.spp = static_cast<int>(p.whole("spp", v.shade.spp));
+    read_views(p, v.rig, v.size, v.shade.spp);
     if (v.rig.views < 1 || v.size < 1 || v.shade.spp < 1)
       throw std::invalid_argument(source + ": render.views, render.size and render.spp must be at least 1");
     try {
@@ -93,12 +102,7 @@ std::unique_ptr<Metric> make_metric(const std::string& name, const nlohmann::jso
     c.vocabulary = p.text("vocab", "");
     c.threads = static_cast<int>(p.whole("threads", c.threads));
     c.batch = static_cast<int>(p.whole("batch", c.batch));
-    c.rig.views = static_cast<int>(p.whole("views", c.rig.views));
-    c.size = static_cast<int>(p.whole("size", c.size));
-    c.rig.elevation_deg = p.number("elevation", c.rig.elevation_deg);
-    c.rig.distance = p.number("distance", c.rig.distance);
-    c.rig.fovy_deg = p.number("fovy", c.rig.fovy_deg);
-    c.shade.spp = static_cast<int>(p.whole("spp", c.shade.spp));
+    read_views(p, c.rig, c.size, c.shade.spp);
     const std::string background = p.text("background", "white");
     if (background == "white") c.shade.background = Eigen::Vector3d::Ones();
     else if (background == "black") c.shade.background = Eigen::Vector3d::Zero();
