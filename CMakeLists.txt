@@ -107,6 +107,8 @@ target_link_libraries(atlas_parallel PUBLIC Threads::Threads)
 # Meshes: load, orient, validate, mass properties, hulls, placement, writers.
 atlas_floor(atlas_mesh
   harness/mesh/load_mesh.cpp
+  harness/mesh/declared_sizes.cpp
+  harness/mesh/off_text.cpp
   harness/mesh/load_obj.cpp
   harness/mesh/load_upright.cpp
   harness/mesh/edge_graph.cpp

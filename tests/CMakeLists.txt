@@ -6,6 +6,7 @@ add_executable(atlas_tests
   mesh/test_mass_properties.cpp
   mesh/test_load_mesh.cpp
   mesh/test_validate_mesh.cpp
+  mesh/test_hostile_inputs.cpp
   sim/test_free_fall.cpp
   sim/test_rigid_rotation.cpp
   sim/test_contacts.cpp

@@ -6,52 +6,42 @@
 #include <assimp/Importer.hpp>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <system_error>
 #include <vector>
 
+#include "mesh/declared_sizes.h"
 #include "mesh/file_extension.h"
 #include "mesh/load_obj.h"
 #include "mesh/mesh_error.h"
+#include "mesh/off_text.h"
 
 namespace atlas {
 namespace {
 
-// OFF and PLY headers declare element counts up front; a file that declares more vertices or
-// faces than its size could hold is corrupt, and handing it to Assimp would make it try to
-// allocate for the declared count (seconds of work, or memory exhaustion) before failing.
-void check_declared_counts(const std::string& path, uintmax_t bytes) {
+/// The whole file.
+std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  std::string first;
-  if (!(in >> first)) return;
-  auto too_many = [&](const std::string& what, long double count, long double min_bytes_each) {
-    if (count < 0 || count * min_bytes_each > static_cast<long double>(bytes))
-      throw MeshError(path, "header declares " + std::to_string(static_cast<long long>(count)) + " " + what +
-                                " but the file has only " + std::to_string(bytes) + " bytes (truncated or corrupt)");
-  };
-  if (first == "OFF" || first == "COFF" || first == "NOFF" || first == "CNOFF") {
-    long double nv = 0, nf = 0;
-    if (in >> nv >> nf) {
-      too_many("vertices", nv, 6);  // "0 0 0\n"
-      too_many("faces", nf, 8);     // "3 0 1 2\n"
-    }
-  } else if (first == "ply") {
-    std::string line;
-    bool binary = false;
-    while (std::getline(in, line) && line.rfind("end_header", 0) != 0) {
-      std::istringstream ls(line);
-      std::string word, name;
-      ls >> word;
-      if (word == "format") {
-        ls >> name;
-        binary = name != "ascii";
-      } else if (word == "element") {
-        long double n = 0;
-        ls >> name >> n;
-        too_many(name + " elements", n, binary ? 1 : 2);
-      }
-    }
-  }
+  if (!in) throw MeshError(path, "cannot be opened");
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// The first bytes of a file (to recognise its encoding).
+std::string head_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(512, '\0');
+  in.read(head.data(), std::streamsize(head.size()));
+  head.resize(size_t(in.gcount()));
+  return head;
+}
+
+/// Assimp's reason, in our words where its own misleads.
+std::string assimp_reason(const std::string& why) {
+  if (why.empty()) return "unknown format";
+  if (why.find("contains no faces") != std::string::npos || why.find("has no faces") != std::string::npos)
+    return "point cloud: no faces (" + why + ")";
+  return why;
 }
 
 }  // namespace
@@ -63,9 +53,22 @@ Mesh load_mesh(const std::string& path) {
   const uintmax_t bytes = std::filesystem::file_size(path, ec);
   if (ec) throw MeshError(path, "cannot read its size: " + ec.message());
   if (bytes == 0) throw MeshError(path, "empty file");
-  check_declared_counts(path, bytes);
+  const std::string ext = lowercase_extension(path);
+  check_text_encoding(path, head_of(path), ext == ".obj" || ext == ".off");
   // OBJ is read by our own reader, which keeps the file's vertex order and double precision.
-  if (lowercase_extension(path) == ".obj") return load_obj(path);
+  if (ext == ".obj") return load_obj(path);
+  // OFF and PLY declare their sizes up front; a file that declares more than it can hold would make
+  // Assimp allocate for the declared counts (gigabytes from a few bytes) before failing. An OFF
+  // with comments (anywhere, as CGAL writes them; Assimp's reader stops at one after a value) is
+  // given to Assimp as its plain geometry.
+  std::string off_text;
+  const std::string head = head_of(path);
+  if (ext == ".ply" || head.rfind("ply", 0) == 0) check_ply_sizes(path, read_bytes(path));
+  if (ext == ".off") {
+    const std::string text = read_bytes(path);
+    if (text.find('#') != std::string::npos) off_text = off_geometry(path, text);
+    check_off_counts(path, off_text.empty() ? text : off_text, bytes);
+  }
 
   Assimp::Importer importer;
   // Points and lines are dropped: only surfaces carry volume. Identical vertices are joined so that
@@ -75,11 +78,9 @@ Mesh load_mesh(const std::string& path) {
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                          aiProcess_SortByPType | aiProcess_PreTransformVertices |
                          aiProcess_ValidateDataStructure;
-  const aiScene* scene = importer.ReadFile(path, flags);
-  if (scene == nullptr) {
-    std::string why = importer.GetErrorString();
-    throw MeshError(path, "unreadable: " + (why.empty() ? std::string("unknown format") : why));
-  }
+  const aiScene* scene = off_text.empty() ? importer.ReadFile(path, flags)
+                                          : importer.ReadFileFromMemory(off_text.data(), off_text.size(), flags, "off");
+  if (scene == nullptr) throw MeshError(path, "unreadable: " + assimp_reason(importer.GetErrorString()));
   if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 && scene->mNumMeshes == 0)
     throw MeshError(path, "incomplete scene with no meshes");
 

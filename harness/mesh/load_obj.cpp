@@ -1,10 +1,13 @@
 #include "mesh/load_obj.h"
 
-#include <cmath>
-#include <fstream>
 #include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -60,6 +63,56 @@ std::string diffuse_map(const std::string& mtl, const std::string& name) {
   return first_map;
 }
 
+/// One word of a statement and its 1-based column.
+struct Word {
+  std::string_view text;
+  size_t column = 0;
+};
+
+/// The words of a line, split at spaces and tabs, up to a word that starts a '#' comment.
+std::vector<Word> words_of(std::string_view line) {
+  std::vector<Word> out;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    const size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+    if (i > start) {
+      if (line[start] == '#' && !out.empty()) break;
+      out.push_back({line.substr(start, i - start), start + 1});
+    }
+  }
+  return out;
+}
+
+/// The whole text as a double (from_chars: no locale, no trailing characters), or nothing.
+bool parse_number(std::string_view text, double& value) {
+  const char* end = text.data() + text.size();
+  const char* first = text.data() + (!text.empty() && text[0] == '+' ? 1 : 0);
+  const auto [ptr, ec] = std::from_chars(first, end, value);
+  if (ptr != end) return false;
+  if (ec == std::errc::result_out_of_range) value = std::strtod(std::string(text).c_str(), nullptr);  // ±inf or 0
+  return ec == std::errc() || ec == std::errc::result_out_of_range;
+}
+
+/// 'text', quoted for a message.
+std::string quoted(std::string_view text) {
+  std::string out;
+  out.reserve(text.size() + 2);
+  out += '\'';
+  out.append(text);
+  out += '\'';
+  return out;
+}
+
+/// The whole text as a whole number, or nothing.
+bool parse_index(std::string_view text, long& value) {
+  const char* end = text.data() + text.size();
+  const char* first = text.data() + (!text.empty() && text[0] == '+' ? 1 : 0);
+  const auto [ptr, ec] = std::from_chars(first, end, value);
+  return ptr == end && ec == std::errc() && first != end;
+}
+
 }  // namespace
 
 Mesh load_obj(const std::string& path) {
@@ -75,42 +128,72 @@ Mesh load_obj(const std::string& path) {
   auto fail = [&](const std::string& what) {
     throw MeshError(path, "line " + std::to_string(line_number) + ": " + what);
   };
+  auto fail_at = [&](size_t column, const std::string& what) {
+    throw MeshError(path, "line " + std::to_string(line_number) + ", column " + std::to_string(column) + ": " + what);
+  };
+  // The numbers of a statement's words from index `from`: each must be a whole number word; one
+  // that overflows or reads nan/inf is named with its column.
+  auto numbers = [&](const std::vector<Word>& w, size_t from, const char* what) {
+    std::vector<double> out;
+    for (size_t i = from; i < w.size(); ++i) {
+      double x = 0;
+      if (!parse_number(w[i].text, x)) fail_at(w[i].column, quoted(w[i].text) + " is not a number");
+      if (!std::isfinite(x))
+        fail_at(w[i].column, std::string(what) + " " + std::to_string(i - from + 1) + " (" + quoted(w[i].text) +
+                                 ") is not a finite number");
+      out.push_back(x);
+    }
+    return out;
+  };
   while (std::getline(in, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream ls(line);
-    std::string word;
-    if (!(ls >> word) || word[0] == '#') continue;
+    if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
+    const std::vector<Word> w = words_of(line);
+    if (w.empty() || w[0].text[0] == '#') continue;
+    const std::string_view word = w[0].text;
     if (word == "v") {
-      Eigen::Vector3d p;
-      if (!(ls >> p.x() >> p.y() >> p.z())) fail("a vertex needs three coordinates");
-      Eigen::Vector3d rgb;
-      if (ls >> rgb.x() >> rgb.y() >> rgb.z()) {
+      const std::vector<double> x = numbers(w, 1, "coordinate");
+      // x y z, x y z w, or x y z r g b (colours per vertex)
+      if (x.size() != 3 && x.size() != 4 && x.size() != 6)
+        fail("a vertex has 3 numbers (or 4 with a weight, or 6 with a colour), not " + std::to_string(x.size()));
+      if (x.size() == 6) {
         colours.resize(positions.size(), Eigen::Vector3d::Constant(0.5));
-        colours.push_back(rgb.cwiseMax(0.0).cwiseMin(1.0));
+        colours.push_back(Eigen::Vector3d(x[3], x[4], x[5]).cwiseMax(0.0).cwiseMin(1.0));
       }
-      positions.push_back(p);
+      positions.emplace_back(x[0], x[1], x[2]);
     } else if (word == "vt") {
-      Eigen::Vector2d t(0, 0);
-      if (!(ls >> t.x())) fail("a texture coordinate needs a number");
-      ls >> t.y();
-      texcoords.push_back(t);
+      const std::vector<double> x = numbers(w, 1, "texture coordinate");
+      if (x.empty() || x.size() > 3) fail("a texture coordinate has 1 to 3 numbers, not " + std::to_string(x.size()));
+      texcoords.emplace_back(x[0], x.size() > 1 ? x[1] : 0.0);
     } else if (word == "mtllib" && mtllib.empty()) {
+      std::istringstream ls(line);
+      std::string keyword;
+      ls >> keyword;
       mtllib = rest_of(ls);
     } else if (word == "usemtl" && material.empty()) {
+      std::istringstream ls(line);
+      std::string keyword;
+      ls >> keyword;
       material = rest_of(ls);
     } else if (word == "f") {
+      if (w.size() - 1 > kMaxFaceCorners)
+        fail("a face has " + std::to_string(w.size() - 1) + " corners; the limit is " + std::to_string(kMaxFaceCorners) +
+             " (split the polygon)");
       std::vector<std::pair<long, long>> corners;
-      for (std::string token; ls >> token;) {
-        long v = 0, t = 0;
-        const size_t slash = token.find('/');
-        try {
-          v = std::stol(token.substr(0, slash));
-          if (slash != std::string::npos && slash + 1 < token.size() && token[slash + 1] != '/')
-            t = std::stol(token.substr(slash + 1, token.find('/', slash + 1) - slash - 1));
-        } catch (const std::exception&) {
-          fail("face corner '" + token + "' is not an index");
+      for (size_t i = 1; i < w.size(); ++i) {
+        // v, v/t, v//n or v/t/n: every part present must be a whole number
+        const std::string_view token = w[i].text;
+        const size_t s1 = token.find('/');
+        const size_t s2 = s1 == std::string_view::npos ? std::string_view::npos : token.find('/', s1 + 1);
+        long v = 0, t = 0, n = 0;
+        bool ok = parse_index(token.substr(0, s1), v);
+        if (ok && s1 != std::string_view::npos) {
+          const std::string_view tt = token.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
+          ok = tt.empty() ? s2 != std::string_view::npos : parse_index(tt, t);
+          if (ok && s2 != std::string_view::npos) ok = parse_index(token.substr(s2 + 1), n);
         }
+        if (!ok) fail_at(w[i].column, "face corner " + quoted(token) + " is not an index (v, v/t, v//n or v/t/n)");
         const long vi = resolve(v, positions.size());
         if (vi < 0) fail("face refers to vertex " + std::to_string(v) + " but " + std::to_string(positions.size()) + " are defined");
         long ti = -1;

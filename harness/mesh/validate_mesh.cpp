@@ -1,6 +1,7 @@
 #include "mesh/validate_mesh.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <map>
 #include <numeric>
@@ -108,6 +109,19 @@ nlohmann::json to_json(const ValidationReport& r) {
           {"components", r.components},
           {"signed_volume", r.signed_volume},
           {"warnings", r.warnings}};
+}
+
+std::string no_volume_reason(const Mesh& mesh) {
+  if (mesh.F.rows() == 0) return "point cloud: no faces, so it bounds no volume";
+  const Eigen::RowVector3d mean = mesh.V.colwise().mean();
+  const Eigen::MatrixX3d centred = mesh.V.rowwise() - mean;
+  const Eigen::Vector3d spread = Eigen::JacobiSVD<Eigen::MatrixX3d>(centred).singularValues();
+  if (!(spread(2) > 1e-12 * std::max(spread(0), 1e-300))) return "is flat (every vertex lies in one plane), so it bounds no volume";
+  const ValidationReport r = validate_mesh(mesh);
+  if (r.degenerate_faces == mesh.F.rows()) return "has faces without area only, so it bounds no volume";
+  if (!r.closed)
+    return "is open (" + std::to_string(r.boundary_edges) + " boundary edges) and its holes close no volume";
+  return "has parts whose volumes cancel (inside-out or overlapping shells), so it bounds no volume";
 }
 
 }  // namespace atlas

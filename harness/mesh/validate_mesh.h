@@ -29,6 +29,11 @@ struct ValidationReport {
 /// Checks the topology and orientation of `mesh`.
 ValidationReport validate_mesh(const Mesh& mesh);
 
+/// Why a mesh whose mass came out zero bounds no volume, in words: no faces (a point cloud), flat
+/// (every vertex in one plane), faces without area, open with holes that could not be capped, or
+/// parts whose volumes cancel.
+std::string no_volume_reason(const Mesh& mesh);
+
 /// The report as a JSON object (keys as the struct's fields).
 nlohmann::json to_json(const ValidationReport& report);
 

@@ -8,6 +8,7 @@
 
 #include "mesh/convex_hull.h"
 #include "mesh/mesh_error.h"
+#include "mesh/validate_mesh.h"
 #include "mesh/point_clusters.h"
 
 namespace atlas {
@@ -27,7 +28,7 @@ ContactSet parse_contact_set(const std::string& text) {
 
 SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
                                  const Platform& platform, ContactSet contacts, double hull_band) {
-  if (!(mp.mass > 0) || !std::isfinite(mp.mass)) throw MeshError(mesh.source, "bounds no volume, so the body has no mass");
+  if (!(mp.mass > 0) || !std::isfinite(mp.mass)) throw MeshError(mesh.source, no_volume_reason(mesh) + "; the body has no mass");
   SimModel<double> m;
   m.mass = mp.mass;
   m.com_body = mp.com;

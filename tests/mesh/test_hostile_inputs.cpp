@@ -1,0 +1,128 @@
+// Hostile and odd mesh files, generated here: each is refused fast with a message that names the
+// file and the real cause, or (a BOM, CGAL's inline comments) read as the format's own readers do.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "mesh/load_mesh.h"
+#include "mesh/load_obj.h"
+#include "mesh/mesh_error.h"
+#include "mesh/validate_mesh.h"
+
+namespace atlas {
+namespace {
+
+namespace fs = std::filesystem;
+
+class HostileInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("atlas-hostile-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& bytes) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << bytes;
+    return p.string();
+  }
+  /// load_mesh's error for `path`, which must come within a second.
+  std::string error_of(const std::string& path) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::string what;
+    try {
+      load_mesh(path);
+    } catch (const MeshError& e) {
+      what = e.what();
+      EXPECT_EQ(e.file(), path);
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0) << path;
+    EXPECT_FALSE(what.empty()) << "no error for " << path;
+    return what;
+  }
+  fs::path dir_;
+};
+
+const char* kTetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+
+#define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << (text)
+
+TEST_F(HostileInput, OffCountsBehindCommentsAreChecked) {
+  EXPECT_HAS(error_of(write("a.off", "OFF\n# c\n1000000000 1 0\n0 0 0\n")), "declares 1000000000 vertices");
+  EXPECT_HAS(error_of(write("b.off", "# lead\nOFF\n1000000000 1 0\n")), "declares 1000000000 vertices");
+  EXPECT_HAS(error_of(write("c.off", "OFF 1000000000 1 0\n0 0 0\n")), "declares 1000000000 vertices");
+  EXPECT_HAS(error_of(write("d.off", "OFF\n\n4 1000000000 0\n0 0 0\n")), "1000000000 faces");
+}
+
+TEST_F(HostileInput, PlyListLengthsAreCheckedAgainstTheFile) {
+  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                  "property float z\nelement face 1\nproperty list uint uint vertex_indices\nend_header\n";
+  s.append(36, '\0');
+  const uint32_t count = 0xFFFFFFF0u;
+  s.append(reinterpret_cast<const char*>(&count), 4);
+  s.append(12, '\0');
+  EXPECT_HAS(error_of(write("list.ply", s)), "declares a list of 4294967280 items");
+  EXPECT_HAS(error_of(write("ascii.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                        "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                        "end_header\n0 0 0\n1 0 0\n0 1 0\n99999999 0 1 2\n")),
+             "declares a list of 99999999 items");
+  EXPECT_HAS(error_of(write("count.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
+                                        "property float x\nend_header\n")),
+             "declares 4000000000 'vertex' elements");
+}
+
+TEST_F(HostileInput, ObjFacesHaveACornerLimit) {
+  std::string s = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
+  for (size_t i = 0; i < kMaxFaceCorners + 1; ++i) s += " 1";
+  EXPECT_HAS(error_of(write("long.obj", s + "\n")), "the limit is 65536");
+}
+
+TEST_F(HostileInput, ObjNumbersThatAreNotFiniteOrNotWholeWords) {
+  EXPECT_HAS(error_of(write("nan.obj", std::string("v 0 0 0\nv 1 nan 0\n") + kTetra)), "line 2, column 5: coordinate 2 ('nan') is not a finite number");
+  EXPECT_HAS(error_of(write("inf.obj", std::string("v inf 0 0\n") + kTetra)), "coordinate 1 ('inf') is not a finite number");
+  EXPECT_HAS(error_of(write("big.obj", std::string("v 0 0 1e400\n") + kTetra)), "coordinate 3 ('1e400') is not a finite number");
+  EXPECT_HAS(error_of(write("xyz.obj", std::string("v 0 0 0xyz\n") + kTetra)), "line 1, column 7: '0xyz' is not a number");
+  EXPECT_HAS(error_of(write("exp.obj", std::string("v 0 0 3.1+e2\n") + kTetra)), "'3.1+e2' is not a number");
+  EXPECT_HAS(error_of(write("idx.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1abc 2 3\n")), "line 4, column 3: face corner '1abc' is not an index");
+}
+
+TEST_F(HostileInput, EncodingsAreNamed) {
+  const Mesh bom = load_mesh(write("bom.obj", std::string("\xEF\xBB\xBF") + kTetra));
+  EXPECT_EQ(bom.V.rows(), 4);  // the first vertex is kept
+  std::string utf16 = "\xFF\xFE";
+  for (char c : std::string(kTetra)) utf16 += c, utf16 += '\0';
+  EXPECT_HAS(error_of(write("utf16.obj", utf16)), "UTF-16");
+  EXPECT_HAS(error_of(write("utf16.off", "\xFE\xFF\0O\0F\0F")), "UTF-16");
+  std::string nul = "v\0 0 0 0\n";
+  EXPECT_HAS(error_of(write("nul.obj", std::string(nul.data(), 9))), "NUL bytes");
+}
+
+TEST_F(HostileInput, CgalInlineCommentsAreRead) {
+  const Mesh m = load_mesh(write("colours.off",
+                                 "# lead\nCOFF\n4 4 0\n\n0 0 0 0.9 0 0 #red\n1 0 0 0 0 0.9\n0 1 0 1 0 0# x\n"
+                                 "0 0 1 0 1 0\n3 0 2 1 0.9 0 0 #f\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"));
+  EXPECT_EQ(m.V.rows(), 4);
+  EXPECT_EQ(m.F.rows(), 4);
+}
+
+TEST_F(HostileInput, NoVolumeSaysWhy) {
+  Mesh flat;
+  flat.V.resize(3, 3);
+  flat.V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  flat.F.resize(1, 3);
+  flat.F << 0, 1, 2;
+  EXPECT_HAS(no_volume_reason(flat), "flat");
+  Mesh cloud = flat;
+  cloud.F.resize(0, 3);
+  EXPECT_HAS(no_volume_reason(cloud), "point cloud");
+  Mesh open = load_mesh(write("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\n"));
+  EXPECT_HAS(no_volume_reason(open), "is open (");
+}
+
+}  // namespace
+}  // namespace atlas
