@@ -291,6 +291,7 @@ def main(argv=None):
     try:
         import torch  # noqa: F401
         import transformers
+        transformers.utils.logging.disable_progress_bar()
     except ImportError as e:
         print(f"export_clip: needs torch and transformers ({e}); bash scripts/setup_export.sh makes a venv "
               "with them", file=sys.stderr)

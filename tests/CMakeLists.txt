@@ -84,6 +84,12 @@ add_test(NAME clip_end_to_end
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/run_reference.sh ../clip/test_clip_end_to_end.py
                  --atlas-bench $<TARGET_FILE:atlas-bench> --corpus ${CMAKE_SOURCE_DIR}/prompts/figurines.json
                  --report ${CMAKE_BINARY_DIR}/clip_end_to_end.md)
+# The export path (scripts/export_clip.py on tiny random Hugging Face CLIPModels, both layouts) against
+# PyTorch's own scores; skipped unless scripts/setup_export.sh made its venv (a 3.5 GB download).
+add_test(NAME clip_export_path
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clip/run_export_test.sh --atlas-bench $<TARGET_FILE:atlas-bench>
+                 --corpus-dir ${_atlas_cache}/cgal --report ${CMAKE_BINARY_DIR}/clip_export_path.md)
+set_tests_properties(clip_export_path PROPERTIES TIMEOUT 900 LABELS "clip;export" SKIP_RETURN_CODE 77)
 # clip_end_to_end exits 77 (skipped) in a build without ONNX Runtime, except under CI=true.
 set_tests_properties(clip_tokenizer_parity clip_preprocess_parity clip_end_to_end PROPERTIES TIMEOUT 300 LABELS clip
                      SKIP_RETURN_CODE 77)
