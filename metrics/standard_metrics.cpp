@@ -31,7 +31,9 @@ nlohmann::json step_json(double dt) { return dt == 0 ? nlohmann::json("auto") : 
 
 nlohmann::json StaticMetric::parameters() const { return {{"support_tolerance_fraction_of_height", tolerance_}}; }
 
-std::vector<std::string> StaticMetric::keys() const { return {"standable_static", "stability_margin_rad"}; }
+std::vector<std::string> StaticMetric::keys() const {
+  return {"standable_static", "stability_margin_rad", "com_height", "support_polygon"};
+}
 
 nlohmann::json StaticMetric::evaluate(const MetricInput& in) const {
   const Eigen::MatrixX3d& V = in.upright.V;
@@ -47,7 +49,10 @@ nlohmann::json TrdMetric::parameters() const {
   return {{"dt", step_json(sim_.dt)}, {"T", sim_.T}, {"trd_rule", trd_rule(sim_)}, {"trd_sample_dt", sim_.sample_dt}};
 }
 
-std::vector<std::string> TrdMetric::keys() const { return {"trd", "final_up", "final_tilt_deg"}; }
+std::vector<std::string> TrdMetric::keys() const {
+  return {"trd",         "final_up",          "final_tilt_deg",  "final_com",     "start_com",
+          "contact_candidates", "hull_fallback", "max_penetration", "settled_sink", "settled_contacts"};
+}
 
 nlohmann::json TrdMetric::evaluate(const MetricInput& in) const {
   // Static stability is the flat-ground view; the simulated metrics run on the chosen platform,
@@ -97,7 +102,9 @@ nlohmann::json DsoMetric::parameters() const {
   return p;
 }
 
-std::vector<std::string> DsoMetric::keys() const { return {"dso_angle_deg", "dso_tilt_deg", "dso_unstable"}; }
+std::vector<std::string> DsoMetric::keys() const {
+  return {"dso_angle_deg", "dso_tilt_deg", "dso_unstable", "dso_native_angle_deg", "dso_native_unstable", "dso_engines_agree"};
+}
 
 nlohmann::json DsoMetric::evaluate(const MetricInput& in) const {
   // The 10 s protocol can blow up where the 2 s run did not (explicit penalty contact on a light

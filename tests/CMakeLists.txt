@@ -51,7 +51,7 @@ gtest_discover_tests(atlas_render_tests DISCOVERY_TIMEOUT 60)
 
 # The run floor: the process's task pool, suites, rows and shards.
 add_executable(atlas_run_tests run/test_task_pool.cpp run/test_suite.cpp run/test_ingest.cpp run/test_prompt_selection.cpp
-               run/test_shared_measures.cpp mesh/shapes.cpp)
+               run/test_shared_measures.cpp run/test_write_atomic.cpp run/test_record_volume.cpp mesh/shapes.cpp)
 target_include_directories(atlas_run_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atlas_run_tests PRIVATE atlas_run GTest::gtest GTest::gtest_main)
 target_compile_options(atlas_run_tests PRIVATE -Wall -Wextra)
@@ -113,6 +113,14 @@ set_tests_properties(warp_parity PROPERTIES TIMEOUT 1500 LABELS reference SKIP_R
 # The command line end to end: exit statuses, record keys, errors naming files, atomic output.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli_evaluate COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:atlas-bench>)
+
+# Every record of `evaluate` over CGAL's 143 sample meshes against results/schema/record.schema.json:
+# error records carry null in every metric field.
+add_test(NAME record_schema
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/run_reference.sh ../cli/test_record_schema.py
+                 --atlas-bench $<TARGET_FILE:atlas-bench> --meshes ${_atlas_cache}/cgal/data/meshes
+                 --schema ${CMAKE_SOURCE_DIR}/results/schema/record.schema.json)
+set_tests_properties(record_schema PROPERTIES TIMEOUT 600)
 
 # `atlas-bench run` end to end: store layout, error records, caching by key, shards, kill -9 resume.
 add_test(NAME run_store COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run/test_run_store.py $<TARGET_FILE:atlas-bench>)

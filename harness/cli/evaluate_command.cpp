@@ -185,21 +185,25 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
   cmd->add_option("--dt", args->dt,
                   "integration step of TRD and perturbation runs, s, or auto: the largest step stable for each body's "
                   "mass and contacts (default: auto for profile exact, the authors' 0.001 for atlas3d)");
-  cmd->add_option("--T", args->T, "simulated time for TRD, s")->capture_default_str();
-  cmd->add_option("--density", args->density, "density, kg/m^3 (default: the profile's, 1000)");
-  cmd->add_option("--ke", args->ke, "contact normal stiffness, N/m (default: the profile's)");
-  cmd->add_option("--kd", args->kd, "contact normal damping, N s/m (default: the profile's)");
-  cmd->add_option("--kf", args->kf, "friction stiffness, N s/m (default: the profile's)");
-  cmd->add_option("--mu", args->mu, "Coulomb friction coefficient (default: the profile's)");
+  cmd->add_option("--T", args->T, "simulated time for TRD, s")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--density", args->density, "density, kg/m^3 (default: the profile's, 1000)")->check(CLI::PositiveNumber);
+  cmd->add_option("--ke", args->ke, "contact normal stiffness, N/m (default: the profile's)")->check(CLI::PositiveNumber);
+  cmd->add_option("--kd", args->kd, "contact normal damping, N s/m (default: the profile's)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--kf", args->kf, "friction stiffness, N s/m (default: the profile's)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--mu", args->mu, "Coulomb friction coefficient (default: the profile's)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--extent", args->extent,
                   "scale the named mesh files so their largest side is this many metres (0: keep the file's units)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--support-tol", args->support_tol, "support polygon band, fraction of the mesh height")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--metrics", args->metrics,
                   "extra metrics beyond static, TRD and DSO: perturbation (success rate per phi_max, paper Table 2)")
       ->delimiter(',');
-  cmd->add_option("--trials", args->trials, "perturbation trials per phi_max")->capture_default_str();
+  cmd->add_option("--trials", args->trials, "perturbation trials per phi_max")->capture_default_str()
+      ->check(CLI::Range(1, 100000000));
   cmd->add_option("--seed", args->seed, "perturbation seed (draws depend on mesh id, phi_max, trial, seed)")
       ->capture_default_str();
   cmd->add_option("--phi-max", args->phi_max, "perturbation phi_max values, rad (default 0,0.01,...,0.12)")
@@ -214,7 +218,8 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
                   "upright top), tilted-end (the same window against the tilted start: the paper's words), tilted-all "
                   "(every sample against the tilted start)")
       ->capture_default_str();
-  cmd->add_option("-j,--jobs", args->jobs, "threads shared by meshes and their perturbation trials (default: all cores)");
+  cmd->add_option("-j,--jobs", args->jobs, "threads shared by meshes and their perturbation trials (default: all cores)")
+      ->check(CLI::Range(0, 4096));
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   return [cmd, args] { return cmd->parsed() ? run_evaluate(*args) : -1; };
 }

@@ -23,7 +23,8 @@ std::function<int()> add_place_command(CLI::App& app) {
   cmd->add_option("--profile", a->profile, "whose centre of mass is put over the origin")->capture_default_str();
   cmd->add_option("--out", a->out, "OBJ file to write")->required();
   cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--frame", a->frame,
                   "upright: centre of mass over the origin; atlas3d: moved sideways so the point the atlas3d "
                   "centroid is taken about is the origin (lowest vertex still on z = 0): the frame Atlas3D's own "

@@ -88,7 +88,8 @@ std::function<int()> add_refine_command(CLI::App& app) {
   cmd->add_option("--config", a->config, "JSON config of the method (every key optional; unknown keys are errors)");
   cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str();
   cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--profile", a->profile, "physics profile of the placement and the before/after metrics")
       ->capture_default_str();
   cmd->add_option("--log", a->log, "JSON log (default: OUT with extension .log.json)");

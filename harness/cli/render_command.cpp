@@ -53,8 +53,10 @@ std::function<int()> add_render_command(CLI::App& app) {
   cmd->add_option("--size", a->size, "image side in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   cmd->add_option("--passes", a->passes, "comma-separated: rgb, normal, depth, mask")->capture_default_str();
   cmd->add_option("--elevation", a->elevation, "camera elevation, degrees")->capture_default_str();
-  cmd->add_option("--distance", a->distance, "camera distance from the centre, metres")->capture_default_str();
-  cmd->add_option("--fovy", a->fovy, "vertical field of view, degrees")->capture_default_str();
+  cmd->add_option("--distance", a->distance, "camera distance from the centre, metres")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--fovy", a->fovy, "vertical field of view, degrees")->capture_default_str()
+      ->check(CLI::Range(0.001, 179.9));
   cmd->add_option("--center", a->center,
                   "bbox: place the mesh upright and look at its bounding-box centre; origin: keep the file's "
                   "coordinates (turned z-up) and look at the origin, as for a threestudio export")
@@ -62,7 +64,8 @@ std::function<int()> add_render_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str();
   cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units; bbox only)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--background", a->background, "white, black or R,G,B in [0, 1]")->capture_default_str();
   cmd->add_option("--spp", a->spp, "samples per pixel, on a stratified grid (deterministic)")
       ->check(CLI::Range(1, 256))

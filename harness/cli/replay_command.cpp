@@ -25,8 +25,10 @@ std::function<int()> add_replay_command(CLI::App& app) {
   cmd->add_option("--phi-y", a->phi_y, "tilt about y, rad")->required();
   cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str();
   cmd->add_option("--profile", a->profile, "physics profile")->capture_default_str();
-  cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units)");
-  cmd->add_option("--T", a->T, "simulated time, s")->capture_default_str();
+  cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--T", a->T, "simulated time, s")->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--platform", a->platform, "plane, incline:DEG or sphere:RADIUS")->capture_default_str();
   cmd->add_option("--success-rule", a->success_rule, "upright-end, tilted-end or tilted-all")->capture_default_str();
   return [cmd, a]() -> int {

@@ -26,7 +26,8 @@ std::function<int()> add_report_command(CLI::App& app) {
   cmd->add_option("run", a->store, "results store of `atlas-bench run`")->required();
   cmd->add_option("--out", a->out, "report folder (default RUN/report)");
   cmd->add_option("--seed", a->seed, "bootstrap seed")->capture_default_str();
-  cmd->add_option("--resamples", a->resamples, "bootstrap resamples")->capture_default_str();
+  cmd->add_option("--resamples", a->resamples, "bootstrap resamples")->capture_default_str()
+      ->check(CLI::Range(1, 100000000));
   cmd->add_flag("--no-figures", a->no_figures, "skip the matplotlib figures");
   cmd->add_option("--summary-out", a->summary_out,
                   "also write the store's summary (run.json and each row's numbers) to this file: a baseline for compare");

@@ -187,7 +187,8 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("--clip-model", a->clip_model, "combined CLIP model (.onnx) for the clip metric (metric_params.clip.model)");
   cmd->add_option("--clip-image-model", a->clip_image_model, "CLIP image encoder (.onnx) for the clip metric");
   cmd->add_option("--clip-text-model", a->clip_text_model, "CLIP text encoder (.onnx) for the clip metric");
-  cmd->add_option("-j,--jobs", a->jobs, "threads shared by rows, trials and the refinement (default: all cores)");
+  cmd->add_option("-j,--jobs", a->jobs, "threads shared by rows, trials and the refinement (default: all cores)")
+      ->check(CLI::Range(0, 4096));
   cmd->add_flag("--force", a->force, "recompute every row, even those the store already holds");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");
   return [cmd, a]() -> int { return cmd->parsed() ? run_run(*a) : -1; };

@@ -15,4 +15,6 @@ MassProperties mass_properties(const Mesh& mesh, MassConvention convention, doub
   return mp;
 }
 
+double enclosed_volume(const Mesh& mesh) { return mass_properties(mesh, MassConvention::kExact, 1.0).volume; }
+
 }  // namespace atlas

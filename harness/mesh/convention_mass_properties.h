@@ -17,4 +17,10 @@ enum class MassConvention {
 /// every path of the harness uses (the atlas3d centroid is taken about mesh.centroid_origin).
 MassProperties mass_properties(const Mesh& mesh, MassConvention convention, double density);
 
+/// The volume the surface encloses, m^3: the exact convention's (divergence theorem; an open
+/// surface as the solid its capped loops close). The one definition every record's `volume` and
+/// every volume change use; the atlas3d convention's own count (Warp's unsigned tetrahedra about
+/// the vertex mean, which far-apart parts inflate) is what its mass is made of, not a volume.
+double enclosed_volume(const Mesh& mesh);
+
 }  // namespace atlas

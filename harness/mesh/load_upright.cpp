@@ -14,9 +14,13 @@ Mesh load_upright(const std::string& path, const std::string& up, MassConvention
   if (extent > 0) {
     const double side = (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).maxCoeff();
     if (!(side > 0)) throw MeshError(path, "has zero size, cannot be scaled");
+    // Scaled about the origin (the file's origin stays where it is), in the order that keeps the
+    // shape's precision: the offsets from the mean first, then the scaled mean. Adding back the
+    // unscaled mean would collapse a 1e30-sized mesh scaled to 1 m onto one point.
+    const double s = extent / side;
     const Eigen::RowVector3d mean = mesh.V.colwise().mean();
-    mesh.V = ((mesh.V.rowwise() - mean) * (extent / side)).rowwise() + mean;
-    mesh.centroid_origin = (mesh.centroid_origin - mean.transpose()) * (extent / side) + mean.transpose();
+    mesh.V = ((mesh.V.rowwise() - mean) * s).rowwise() + mean * s;
+    mesh.centroid_origin = (mesh.centroid_origin - mean.transpose()) * s + mean.transpose() * s;
   }
   // The atlas3d centroid's point (SPEC §2): Atlas3D's code turns the generated vertices upright and
   // lifts them so the lowest is at z = 0, then takes the centroid about the origin; on an exported

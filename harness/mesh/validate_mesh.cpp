@@ -33,6 +33,38 @@ int find_root(std::vector<int>& parent, int x) {
   return x;
 }
 
+/// Vertices whose faces form more than one fan: each face around v adds the edge of its other two
+/// corners to v's link, and a manifold (or boundary) vertex's link is one connected path or cycle.
+int count_non_manifold_vertices(const Eigen::MatrixX3i& F, const std::vector<int>& w, int vertices) {
+  std::vector<std::vector<std::pair<int, int>>> link(static_cast<size_t>(vertices));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int t[3] = {w[static_cast<size_t>(F(f, 0))], w[static_cast<size_t>(F(f, 1))], w[static_cast<size_t>(F(f, 2))]};
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+    for (int k = 0; k < 3; ++k) link[static_cast<size_t>(t[k])].emplace_back(t[(k + 1) % 3], t[(k + 2) % 3]);
+  }
+  int count = 0;
+  std::unordered_map<int, int> local;
+  std::vector<int> up;
+  for (const auto& edges : link) {
+    if (edges.size() < 2) continue;
+    local.clear();
+    up.clear();
+    auto id = [&](int u) {
+      auto [it, fresh] = local.emplace(u, static_cast<int>(up.size()));
+      if (fresh) up.push_back(it->second);
+      return it->second;
+    };
+    for (const auto& [a, b] : edges) {
+      const int ra = find_root(up, id(a)), rb = find_root(up, id(b));
+      up[static_cast<size_t>(ra)] = rb;
+    }
+    int roots = 0;
+    for (int i = 0; i < static_cast<int>(up.size()); ++i) roots += find_root(up, i) == i;
+    count += roots > 1;
+  }
+  return count;
+}
+
 }  // namespace
 
 ValidationReport validate_mesh(const Mesh& mesh) {
@@ -82,12 +114,16 @@ ValidationReport validate_mesh(const Mesh& mesh) {
   }
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
     if (find_root(parent, static_cast<int>(f)) == f) ++r.components;
+  r.non_manifold_vertices = count_non_manifold_vertices(mesh.F, w, r.welded_vertices);
   r.closed = r.boundary_edges == 0 && r.non_manifold_edges == 0 && !edges.empty();
 
   if (r.boundary_edges > 0)
     r.warnings.push_back("open surface: " + std::to_string(r.boundary_edges) + " boundary edges; volume and mass are approximate");
   if (r.non_manifold_edges > 0)
     r.warnings.push_back(std::to_string(r.non_manifold_edges) + " non-manifold edges (shared by 3+ faces)");
+  if (r.non_manifold_vertices > 0)
+    r.warnings.push_back(std::to_string(r.non_manifold_vertices) +
+                         " non-manifold vertices (two or more fans of faces meet at one vertex, e.g. a bowtie)");
   if (r.inconsistent_edges > 0)
     r.warnings.push_back(std::to_string(r.inconsistent_edges) + " edges with inconsistent face orientation");
   if (r.degenerate_faces > 0)
@@ -104,6 +140,7 @@ nlohmann::json to_json(const ValidationReport& r) {
           {"closed", r.closed},
           {"boundary_edges", r.boundary_edges},
           {"non_manifold_edges", r.non_manifold_edges},
+          {"non_manifold_vertices", r.non_manifold_vertices},
           {"inconsistent_edges", r.inconsistent_edges},
           {"degenerate_faces", r.degenerate_faces},
           {"components", r.components},

@@ -19,6 +19,7 @@ struct ValidationReport {
   bool closed = false;               ///< every edge is shared by exactly two faces
   int boundary_edges = 0;            ///< edges of one face
   int non_manifold_edges = 0;        ///< edges of three or more faces
+  int non_manifold_vertices = 0;     ///< vertices where two or more fans of faces meet (a bowtie)
   int inconsistent_edges = 0;        ///< edges two faces traverse in the same direction
   int degenerate_faces = 0;          ///< repeated vertex or (near) zero area
   int components = 0;                ///< face-connected components

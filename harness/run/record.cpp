@@ -31,7 +31,8 @@ std::string platform_placement(const Platform& p) {
 }  // namespace
 
 void null_record_keys(const MetricList& metrics, nlohmann::json& record) {
-  for (const char* key : {"mass", "volume", "com", "inertia", "capped_loops", "validation"}) record[key] = nullptr;
+  for (const char* key : {"mass", "volume", "mass_volume", "com", "inertia", "capped_loops", "validation"})
+    record[key] = nullptr;
   for (const auto& m : metrics)
     for (const std::string& key : m->keys()) record[key] = nullptr;
 }
@@ -42,7 +43,8 @@ void fill_record(const std::string& id, const Mesh& upright, const Physics& phys
   record["validation"] = to_json(validate_mesh(upright));
   const MassProperties mp = mass_properties(upright, physics.profile.mass, physics.profile.density);
   record["mass"] = mp.mass;
-  record["volume"] = mp.volume;
+  record["volume"] = enclosed_volume(upright);
+  record["mass_volume"] = mp.volume;  // mass / density as the profile's convention counts it
   record["com"] = vec_json(mp.com);
   record["inertia"] = mat_json(mp.inertia);
   record["capped_loops"] = mp.capped_loops;
@@ -59,6 +61,12 @@ void fill_record(const std::string& id, const Mesh& upright, const Physics& phys
         record["error"] = what.find(upright.source) == std::string::npos ? upright.source + ": " + what : what;
         record["error_kind"] = "integration_unstable";
       }
+    } catch (...) {
+      // The record becomes an error record: no metric field may read as a measurement (a static
+      // verdict computed before the failure would say "stands" for a body without mass).
+      for (const auto& other : metrics)
+        for (const std::string& key : other->keys()) record[key] = nullptr;
+      throw;
     }
     if (seconds != nullptr)
       (*seconds)[m->name()] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

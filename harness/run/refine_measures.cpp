@@ -12,11 +12,11 @@
 namespace atlas {
 namespace {
 
-// The exact volume of `m` put back upright as stand_summary puts it (the same translation, so
+// The enclosed volume of `m` put back upright as stand_summary puts it (the same translation, so
 // the same rounding).
 double upright_volume(Mesh m, const PhysicsProfile& profile) {
   place_upright(m, mass_properties(m, profile.mass, profile.density).com);
-  return exact_mass_properties(m.V, m.F, 1.0).volume;
+  return enclosed_volume(m);
 }
 
 }  // namespace
@@ -29,7 +29,7 @@ nlohmann::json stand_summary(Mesh m, const PhysicsProfile& profile) {
   const StaticStability st = static_stability(m.V, mp.com, 0.005 * height);
   const BodyRun run = simulate_body(m, mp, profile, ground_plane(), ContactSet::kAuto, SimSettings{});
   return {{"trd", trd(run.trajectory)}, {"standable_static", st.standable},
-          {"stability_margin_rad", st.margin_rad}, {"volume", exact_mass_properties(m.V, m.F, 1.0).volume}};
+          {"stability_margin_rad", st.margin_rad}, {"volume", enclosed_volume(m)}};
 }
 
 nlohmann::json refine_cost(const Mesh& input, const Mesh& refined, const PhysicsProfile& profile) {

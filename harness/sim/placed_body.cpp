@@ -113,7 +113,9 @@ BodyRun PlacedBody::record(double phi_x, double phi_y, const SimSettings& settin
   TrajectoryRecorder recorder(s0, settings);
   BodyRun out;
   const LoopEnd end = run(s0, settings, recorder, &out.hull_fallback);
-  if (end.unstable) throw IntegrationUnstable(integration_unstable_message(all_.mass, all_.height, settings.dt, end));
+  if (end.unstable)
+    throw IntegrationUnstable(integration_unstable_message(all_.mass, all_.height, settings.dt, end,
+                                                           stable_dt(settings.sample_dt, settings.sample_dt)));
   recorder.finish(end);
   out.model = out.hull_fallback ? all_ : first();
   out.trajectory = std::move(recorder.trajectory);

@@ -63,13 +63,20 @@ double energy_gain(const SimModel<double>& m, const SimState<double>& s0, const 
   return kinetic_energy(m, s) - kinetic_energy(m, s0) - m.mass * m.gravity.dot(s.x_com - s0.x_com);
 }
 
-std::string integration_unstable_message(double mass, double height, double dt, const LoopEnd& end) {
-  char text[480];
+std::string integration_unstable_message(double mass, double height, double dt, const LoopEnd& end, double stable_dt) {
+  char bound[160] = "";
+  if (stable_dt > 0)
+    std::snprintf(bound, sizeof bound, " is stable for this body up to dt = %.3g s (kd n dt / m < 2 and "
+                                       "dt sqrt(ke n / m) < 2, each halved)", stable_dt);
+  else
+    std::snprintf(bound, sizeof bound, " is unstable when kd n dt / m > 2 or dt sqrt(ke n / m) > 2");
+  char text[720];
   std::snprintf(text, sizeof text,
                 "integration_unstable at t = %g s: a body of %.4g kg and %.4g m height rose %.3g m above its start "
-                "and gained %.3g J that no force supplies, at dt = %g s: the explicit penalty contact is unstable "
-                "for so light a body (kd n dt / m > 2); scale it with --extent 1 or take --dt auto",
-                end.t, mass, height, end.rise, end.energy_gain, dt);
+                "and gained %.3g J that no force supplies, at dt = %g s; the likely cause is a body too light for "
+                "that step: the explicit penalty contact%s; take --dt auto (the stable step) or scale the mesh "
+                "with --extent 1",
+                end.t, mass, height, end.rise, end.energy_gain, dt, bound);
   return text;
 }
 

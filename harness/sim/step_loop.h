@@ -63,8 +63,11 @@ struct IntegrationUnstable : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The message of an integration_unstable run of a body of `mass` kg and `height` m at step dt.
-std::string integration_unstable_message(double mass, double height, double dt, const LoopEnd& end);
+/// The message of an integration_unstable run of a body of `mass` kg and `height` m at step dt:
+/// what happened, the likely cause (a body too light for the step) with the body's stable step
+/// when `stable_dt` > 0, and the fixes (--dt auto, --extent).
+std::string integration_unstable_message(double mass, double height, double dt, const LoopEnd& end,
+                                         double stable_dt = 0);
 
 /// An observer that keeps nothing; observers derive from it and hide what they need.
 struct StepObserver {

@@ -6,10 +6,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <unistd.h>
 
 #include "mesh/load_mesh.h"
 #include "mesh/load_obj.h"
+#include "mesh/load_upright.h"
+#include "mesh/mass_properties.h"
 #include "mesh/mesh_error.h"
 #include "mesh/validate_mesh.h"
 
@@ -122,6 +125,37 @@ TEST_F(HostileInput, NoVolumeSaysWhy) {
   EXPECT_HAS(no_volume_reason(cloud), "point cloud");
   Mesh open = load_mesh(write("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\n"));
   EXPECT_HAS(no_volume_reason(open), "is open (");
+}
+
+TEST_F(HostileInput, ABowtieVertexIsCounted) {
+  Mesh bowtie;  // two triangles that share only vertex 0
+  bowtie.V.resize(5, 3);
+  bowtie.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, -1, 0, 0, -1, -1, 0;
+  bowtie.F.resize(2, 3);
+  bowtie.F << 0, 1, 2, 0, 3, 4;
+  EXPECT_EQ(validate_mesh(bowtie).non_manifold_vertices, 1);
+  Mesh fan = bowtie;  // the same vertex with one connected fan
+  fan.F << 0, 1, 2, 0, 2, 3;
+  EXPECT_EQ(validate_mesh(fan).non_manifold_vertices, 0);
+  const Mesh tetra = load_mesh(write("tetra.obj", kTetra));
+  EXPECT_EQ(validate_mesh(tetra).non_manifold_vertices, 0);
+  EXPECT_TRUE(validate_mesh(tetra).closed);
+}
+
+TEST_F(HostileInput, ExtentScalesHugeAndTinyMeshesWithoutCollapse) {
+  for (double scale : {1e30, 1e-12}) {
+    std::ostringstream obj;
+    obj.precision(17);
+    for (int i = 0; i < 8; ++i)  // a cube of side `scale`, one side away from the origin
+      obj << "v " << scale * (1 + (i & 1)) << " " << scale * (1 + ((i >> 1) & 1)) << " " << scale * (1 + ((i >> 2) & 1)) << "\n";
+    obj << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+    const Mesh m = load_upright(write("cube.obj", obj.str()), "+z", MassConvention::kExact, 1.0);
+    const Eigen::Vector3d size = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).transpose();
+    EXPECT_NEAR(size.x(), 1.0, 1e-12) << scale;
+    EXPECT_NEAR(size.y(), 1.0, 1e-12) << scale;
+    EXPECT_NEAR(size.z(), 1.0, 1e-12) << scale;
+    EXPECT_NEAR(mass_properties(m, MassConvention::kExact, 1.0).volume, 1.0, 1e-9) << scale;
+  }
 }
 
 }  // namespace

@@ -32,6 +32,8 @@ TEST(ScaleGuard, SmallCubesAreFlaggedUnderTheAuthorsStepAndStandUnderAuto) {
       EXPECT_NE(what.find("integration_unstable"), std::string::npos) << what;
       EXPECT_NE(what.find("--extent 1"), std::string::npos) << what;
       EXPECT_NE(what.find("--dt auto"), std::string::npos) << what;
+      EXPECT_NE(what.find("too light for that step"), std::string::npos) << what;  // the likely cause
+      EXPECT_NE(what.find("stable for this body up to dt = "), std::string::npos) << what;  // its bound
     }
     const nlohmann::json r = trd_of(cube, 0);  // auto
     EXPECT_LT(r["trd"].get<double>(), 1e-3) << side;
