@@ -39,7 +39,8 @@ std::string head_of(const std::string& path) {
 /// Assimp's reason, in our words where its own misleads.
 std::string assimp_reason(const std::string& why) {
   if (why.empty()) return "unknown format";
-  if (why.find("contains no faces") != std::string::npos || why.find("has no faces") != std::string::npos)
+  if (why.find("contains no faces") != std::string::npos || why.find("has no faces") != std::string::npos ||
+      why.find("no valid faces") != std::string::npos)
     return "point cloud: no faces (" + why + ")";
   return why;
 }
@@ -80,7 +81,10 @@ Mesh load_mesh(const std::string& path) {
                          aiProcess_ValidateDataStructure;
   const aiScene* scene = off_text.empty() ? importer.ReadFile(path, flags)
                                           : importer.ReadFileFromMemory(off_text.data(), off_text.size(), flags, "off");
-  if (scene == nullptr) throw MeshError(path, "unreadable: " + assimp_reason(importer.GetErrorString()));
+  if (scene == nullptr) {
+    const std::string why = assimp_reason(importer.GetErrorString());
+    throw MeshError(path, why.rfind("point cloud", 0) == 0 ? why : "unreadable: " + why);
+  }
   if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 && scene->mNumMeshes == 0)
     throw MeshError(path, "incomplete scene with no meshes");
 

@@ -54,6 +54,13 @@ def main():
               "header records profile, version and the TRD rule")
         check(not [n for n in os.listdir(os.path.dirname(out)) if ".tmp." in n], "no temporary file left behind")
 
+        for args, what in [(("-j", "-1"), "-j -1"), (("--extent", "-1"), "--extent -1"), (("--T", "0"), "--T 0"),
+                           (("--trials", "0", "--metrics", "perturbation"), "--trials 0"), (("--density", "-5"), "--density -5")]:
+            r = run(binary, "evaluate", good, "--json", out, *args)
+            check(r.returncode == 2 and args[0] in r.stderr, f"evaluate refuses {what} with exit 2, naming the option")
+        r = run(binary, "run", "prompts/figurines.json", "-j", "-3")
+        check(r.returncode == 2, "run refuses -j -3 with exit 2")
+
         r = run(binary, "evaluate", good, bad, "--json", out, "--no-dso")
         check(r.returncode == 1, "one bad mesh among good ones exits 1")
         recs = json.load(open(out))["meshes"]

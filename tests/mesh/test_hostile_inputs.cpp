@@ -105,6 +105,13 @@ TEST_F(HostileInput, EncodingsAreNamed) {
   EXPECT_HAS(error_of(write("nul.obj", std::string(nul.data(), 9))), "NUL bytes");
 }
 
+TEST_F(HostileInput, PointCloudsAreNamed) {
+  const char* ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                    "end_header\n0 0 0\n1 0 0\n0 1 0\n";
+  EXPECT_HAS(error_of(write("cloud.ply", ply)), ": point cloud: no faces");
+  EXPECT_HAS(error_of(write("cloud.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n")), ": point cloud: no faces");
+}
+
 TEST_F(HostileInput, CgalInlineCommentsAreRead) {
   const Mesh m = load_mesh(write("colours.off",
                                  "# lead\nCOFF\n4 4 0\n\n0 0 0 0.9 0 0 #red\n1 0 0 0 0 0.9\n0 1 0 1 0 0# x\n"
