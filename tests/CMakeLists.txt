@@ -122,6 +122,11 @@ add_test(NAME record_schema
                  --schema ${CMAKE_SOURCE_DIR}/results/schema/record.schema.json)
 set_tests_properties(record_schema PROPERTIES TIMEOUT 600)
 
+# Generated hostile files (lying counts, non-finite numbers, garbage, UTF-16, FIFOs, odd names, ...):
+# each exits 1 with the file and the cause named, within 1 s and 100 MB.
+add_test(NAME hostile_files COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hostile_files.py
+                                    $<TARGET_FILE:atlas-bench>)
+
 # `atlas-bench run` end to end: store layout, error records, caching by key, shards, kill -9 resume.
 add_test(NAME run_store COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run/test_run_store.py $<TARGET_FILE:atlas-bench>)
 set_tests_properties(run_store PROPERTIES TIMEOUT 900)

@@ -51,6 +51,8 @@ Mesh load_mesh(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw MeshError(path, "no such file");
   if (std::filesystem::is_directory(path, ec)) throw MeshError(path, "is a directory, not a mesh");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw MeshError(path, "is not a regular file (a FIFO, device or socket), not a mesh");
   const uintmax_t bytes = std::filesystem::file_size(path, ec);
   if (ec) throw MeshError(path, "cannot read its size: " + ec.message());
   if (bytes == 0) throw MeshError(path, "empty file");
