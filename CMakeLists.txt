@@ -10,6 +10,13 @@ endif()
 
 option(ATLAS_BUILD_TESTS "Build the tests" ON)
 option(ATLAS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+# The sanitizer build (preset asan, scripts/sanitize.sh): ASan and UBSan on everything compiled, and
+# with clang the libFuzzer targets of the mesh readers.
+option(ATLAS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(ATLAS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED)

@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcli11-dev libqhull-dev
   libgtest-dev libbenchmark-dev libceres-dev libssl-dev libyaml-cpp-dev libembree-dev
   libopenimageio-dev openimageio-tools libicu-dev zlib1g-dev
+  clang libclang-rt-14-dev
   slurm-wlm munge python3-matplotlib chromium
   libcgal-demo assimp-testmodels
   python3 python3-venv

@@ -19,6 +19,7 @@ add_executable(atlas_tests
   metrics/test_mujoco_dso.cpp
 )
 target_include_directories(atlas_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(atlas_tests PRIVATE ATLAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(atlas_tests PRIVATE atlas_metrics GTest::gtest GTest::gtest_main)
 gtest_discover_tests(atlas_tests DISCOVERY_TIMEOUT 60)
 
@@ -93,6 +94,26 @@ set_tests_properties(clip_export_path PROPERTIES TIMEOUT 900 LABELS "clip;export
 # clip_end_to_end exits 77 (skipped) in a build without ONNX Runtime, except under CI=true.
 set_tests_properties(clip_tokenizer_parity clip_preprocess_parity clip_end_to_end PROPERTIES TIMEOUT 300 LABELS clip
                      SKIP_RETURN_CODE 77)
+
+# Under the sanitizers (preset asan): the loader, validation and simulator-step tests on their own
+# (they link only the mesh and sim floors), and one libFuzzer target per text or binary format.
+if(ATLAS_SANITIZE)
+  add_executable(atlas_sanitized_tests mesh/shapes.cpp mesh/test_load_mesh.cpp mesh/test_hostile_inputs.cpp
+                 mesh/test_validate_mesh.cpp mesh/test_mass_properties.cpp sim/test_free_fall.cpp
+                 sim/test_rigid_rotation.cpp sim/test_contacts.cpp)
+  target_include_directories(atlas_sanitized_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(atlas_sanitized_tests PRIVATE ATLAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(atlas_sanitized_tests PRIVATE atlas_sim GTest::gtest GTest::gtest_main assimp::assimp)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    foreach(format obj off ply stl)
+      add_executable(atlas_fuzz_${format} fuzz/fuzz_load_mesh.cpp)
+      target_compile_definitions(atlas_fuzz_${format} PRIVATE ATLAS_FUZZ_EXTENSION=".${format}")
+      target_compile_options(atlas_fuzz_${format} PRIVATE -fsanitize=fuzzer)
+      target_link_options(atlas_fuzz_${format} PRIVATE -fsanitize=fuzzer)
+      target_link_libraries(atlas_fuzz_${format} PRIVATE atlas_mesh)
+    endforeach()
+  endif()
+endif()
 
 if(ATLAS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

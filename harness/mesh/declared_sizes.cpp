@@ -58,67 +58,114 @@ void check_text_encoding(const std::string& path, const std::string& head, bool 
 }
 
 void check_off_counts(const std::string& path, const std::string& text, size_t bytes) {
+  // The first non-blank line holds the keyword; Assimp reads any line that starts with "OFF" (or a
+  // prefixed form) as one, whatever follows ("OFF35" too, found by fuzzing), and takes the counts
+  // from the keyword's line or the next. Every reading of the counts is checked.
   std::istringstream in(text);
+  std::string first, second;
+  auto blank = [](const std::string& line) { return line.find_first_not_of(" \t\r") == std::string::npos; };
+  while (std::getline(in, first) && blank(first)) {
+  }
+  while (std::getline(in, second) && blank(second)) {
+  }
+  std::istringstream head(first);
   std::string keyword;
-  if (!(in >> keyword)) return;
-  // [ST][C][N][4][n]OFF, possibly with the counts glued on ("OFF8 4 0" does not occur; "OFF" then counts)
-  if (keyword.size() < 3 || keyword.compare(keyword.size() - 3, 3, "OFF") != 0) return;
-  if (keyword.find("BINARY") != std::string::npos) return;
-  if (keyword.find('n') != std::string::npos) {  // nOFF: the dimension comes first
-    long double dimension = 0;
-    in >> dimension;
-  }
-  std::string rest;
-  std::getline(in, rest);
-  if (rest.find("BINARY") != std::string::npos) return;
-  std::istringstream counts(rest.find_first_not_of(" \t\r") == std::string::npos ? std::string() : rest);
-  long double nv = -1, nf = -1;
-  if (!(counts >> nv >> nf)) {
-    if (!(in >> nv >> nf)) return;  // no counts: Assimp's own error names it
-  }
+  if (!(head >> keyword) || keyword.find("OFF") == std::string::npos) return;
+  if (first.find("BINARY") != std::string::npos) return;
   auto check = [&](const char* what, long double n, long double min_bytes) {
-    if (n < 0 || n * min_bytes > static_cast<long double>(bytes))
+    if (n * min_bytes > static_cast<long double>(bytes))
       throw MeshError(path, "header declares " + count_text(n) + " " + what + " but the file has only " +
                                 std::to_string(bytes) + " bytes (truncated or corrupt)");
   };
-  check("vertices", nv, 6);  // "0 0 0\n"
-  check("faces", nf, 8);     // "3 0 1 2\n"
+  // The leading digits of the first two words, as Assimp's integer reader takes them ("60.5" is 60,
+  // found by fuzzing); a word that does not start with a digit is not a count.
+  auto counts_in = [&](std::istream& line) {
+    std::string a, b;
+    if (!(line >> a >> b)) return;
+    const size_t da = a.find_first_not_of("0123456789"), db = b.find_first_not_of("0123456789");
+    if (da == 0 || db == 0) return;
+    check("vertices", std::strtold(a.substr(0, da).c_str(), nullptr), 6);  // "0 0 0\n"
+    check("faces", std::strtold(b.substr(0, db).c_str(), nullptr), 8);     // "3 0 1 2\n"
+  };
+  const std::string glued = keyword.substr(keyword.find("OFF") + 3);  // "OFF35": Assimp may read 35
+  if (!glued.empty() && glued.find_first_not_of("0123456789") == std::string::npos) {
+    std::istringstream line(glued + " " + first.substr(first.find(keyword) + keyword.size()));
+    counts_in(line);
+  }
+  if (keyword.find('n') != std::string::npos) {  // nOFF: the dimension comes before the counts
+    std::string dimension;
+    head >> dimension;
+  }
+  counts_in(head);
+  std::istringstream next(second);
+  counts_in(next);
 }
 
 void check_ply_sizes(const std::string& path, const std::string& bytes) {
-  const size_t header_end = bytes.find("end_header");
-  if (bytes.rfind("ply", 0) != 0 || header_end == std::string::npos) return;  // Assimp names what is wrong
+  // Assimp takes a .ply file whatever its first bytes and loops forever on some ("plY", found by
+  // fuzzing): a PLY file starts with "ply".
+  if (bytes.rfind("ply", 0) != 0) throw MeshError(path, "is not a PLY file: it does not start with 'ply'");
+  // The end_header line, which must be just that: Assimp's reader loops forever on a header that
+  // never ends, or ends in "end_header" with more on its line (both found by fuzzing).
+  size_t header_end = std::string::npos;
+  for (size_t at = bytes.find("\nend_header"); at != std::string::npos; at = bytes.find("\nend_header", at + 1)) {
+    header_end = at + 1;
+    break;
+  }
+  if (header_end == std::string::npos) throw MeshError(path, "PLY header has no end_header line (truncated or corrupt)");
   size_t body = bytes.find('\n', header_end);
   body = body == std::string::npos ? bytes.size() : body + 1;
+  const std::string end_line = bytes.substr(header_end, body - header_end);
+  if (end_line.find_first_not_of(" \t\r\n", 10) != std::string::npos)
+    throw MeshError(path, "PLY header ends in '" + end_line.substr(0, end_line.find_last_not_of(" \t\r\n") + 1) +
+                              "', not 'end_header'");
+  // The header, read strictly: Assimp's reader loops forever on some malformed lines (an element
+  // without a count, found by fuzzing), so every line must be one the PLY grammar allows.
   std::istringstream header(bytes.substr(0, header_end));
   std::vector<PlyElement> elements;
   std::string format = "ascii";
+  int line_number = 0;
+  auto bad = [&](const std::string& what) {
+    throw MeshError(path, "PLY header line " + std::to_string(line_number) + ": " + what);
+  };
   for (std::string line; std::getline(header, line);) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream ls(line);
     std::string word;
-    ls >> word;
+    if (!(ls >> word) || line_number == 1) continue;  // "ply"
+    std::vector<std::string> rest;
+    for (std::string w; ls >> w;) rest.push_back(w);
+    if (word == "comment" || word == "obj_info") continue;
     if (word == "format") {
-      ls >> format;
+      if (rest.size() != 2 || (rest[0] != "ascii" && rest[0] != "binary_little_endian" && rest[0] != "binary_big_endian"))
+        bad("'" + line + "' is not 'format ascii|binary_little_endian|binary_big_endian VERSION'");
+      format = rest[0];
     } else if (word == "element") {
+      if (rest.size() != 2 || rest[1].find_first_not_of("0123456789") != std::string::npos)
+        bad("'" + line + "' is not 'element NAME COUNT' with a whole-number count");
       PlyElement e;
-      ls >> e.name >> e.count;
+      e.name = rest[0];
+      e.count = std::strtold(rest[1].c_str(), nullptr);
       elements.push_back(e);
-    } else if (word == "property" && !elements.empty()) {
-      std::string type;
-      ls >> type;
+    } else if (word == "property") {
+      if (elements.empty()) bad("a property before any element");
       PlyProperty p;
-      if (type == "list") {
-        std::string count_type, item_type;
-        ls >> count_type >> item_type;
+      if (!rest.empty() && rest[0] == "list") {
+        if (rest.size() != 4) bad("'" + line + "' is not 'property list COUNT_TYPE ITEM_TYPE NAME'");
         p.list = true;
-        p.count_size = ply_type_size(count_type);
-        p.size = ply_type_size(item_type);
+        p.count_size = ply_type_size(rest[1]);
+        p.size = ply_type_size(rest[2]);
+        if (p.count_size == 0 || p.size == 0) bad("unknown type in '" + line + "'");
+        if (rest[1] == "float" || rest[1] == "float32" || rest[1] == "double" || rest[1] == "float64")
+          bad("a list count of floating type in '" + line + "'");
       } else {
-        p.size = ply_type_size(type);
+        if (rest.size() != 2) bad("'" + line + "' is not 'property TYPE NAME'");
+        p.size = ply_type_size(rest[0]);
+        if (p.size == 0) bad("unknown type '" + rest[0] + "'");
       }
-      if (p.size == 0 || (p.list && p.count_size == 0)) return;  // an unknown type: Assimp's error names it
       elements.back().properties.push_back(p);
-    }
+    }  // other lines (e.g. a comment without its keyword, as some exporters write) are skipped, as Assimp skips them
   }
   const size_t available = bytes.size() - body;
   const bool binary = format != "ascii";
@@ -130,17 +177,23 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
       throw MeshError(path, "header declares " + count_text(e.count) + " '" + e.name + "' elements but the body has only " +
                                 std::to_string(available) + " bytes (truncated or corrupt)");
   }
-  // Walk the body: each list's length against what remains.
-  size_t at = body;
+  // Walk the body: each list's length against what remains. ASCII is read as Assimp reads it, one
+  // element per line.
+  size_t at = body, line_end = bytes.size();
   const unsigned char* data = reinterpret_cast<const unsigned char*>(bytes.data());
-  auto skip_token = [&]() {  // the next word's extent [start, at)
-    while (at < bytes.size() && std::isspace(data[at])) ++at;
+  auto skip_token = [&]() {  // the next word of the line: its extent [start, at)
+    while (at < line_end && std::isspace(data[at])) ++at;
     const size_t start = at;
-    while (at < bytes.size() && !std::isspace(data[at])) ++at;
+    while (at < line_end && !std::isspace(data[at])) ++at;
     return start;
   };
   for (const PlyElement& e : elements) {
     for (long long i = 0; i < static_cast<long long>(e.count); ++i) {
+      if (!binary) {  // the element's line: the next one that is not blank
+        while (at < bytes.size() && std::isspace(data[at])) ++at;
+        const size_t nl = bytes.find('\n', at);
+        line_end = nl == std::string::npos ? bytes.size() : nl;
+      }
       for (const PlyProperty& p : e.properties) {
         if (!p.list) {
           if (binary) at += size_t(p.size); else skip_token();
@@ -153,9 +206,13 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
           at += size_t(p.count_size);
         } else {
           const size_t start = skip_token();
-          if (start == at) break;
-          n = std::strtold(bytes.substr(start, at - start).c_str(), nullptr);
+          n = start == at ? 0 : std::strtold(bytes.substr(start, at - start).c_str(), nullptr);
         }
+        // Assimp aborts the process (an assertion in its triangulation) on a face of fewer than 3
+        // corners (found by fuzzing), so such a face is refused here.
+        if (e.name == "face" && !(n >= 3))
+          throw MeshError(path, "'face' element " + std::to_string(i) + " lists " + count_text(n) +
+                                    " corners; a face needs at least 3");
         const size_t remain = at < bytes.size() ? bytes.size() - at : 0;
         const long double need = n * (binary ? p.size : 2);
         if (n < 0 || need > static_cast<long double>(remain) + (binary ? 0 : 1))
@@ -163,6 +220,7 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
                                     " items but only " + std::to_string(remain) + " bytes remain (corrupt)");
         if (binary) at += size_t(n) * size_t(p.size); else for (long long k = 0; k < static_cast<long long>(n); ++k) skip_token();
       }
+      if (!binary) at = line_end;
       if (at > bytes.size()) return;  // truncated: Assimp reports it
     }
   }

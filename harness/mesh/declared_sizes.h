@@ -16,7 +16,8 @@ void check_text_encoding(const std::string& path, const std::string& head, bool 
 /// they exceed what `bytes` bytes could hold (a vertex takes at least 6, a face at least 8).
 void check_off_counts(const std::string& path, const std::string& text, size_t bytes);
 
-/// A PLY file's header and body: every element count against the body's size, and (by walking the
+/// A PLY file's header and body: the "ply" magic, the header's lines (format, element, property
+/// as the grammar writes them, and end_header alone on its line), every element count against the body's size, and (by walking the
 /// body, ASCII or binary) every list length against the bytes that remain. Throws MeshError naming
 /// the element, the declared count and what is there.
 void check_ply_sizes(const std::string& path, const std::string& bytes);

@@ -65,8 +65,7 @@ Mesh load_mesh(const std::string& path) {
   // with comments (anywhere, as CGAL writes them; Assimp's reader stops at one after a value) is
   // given to Assimp as its plain geometry.
   std::string off_text;
-  const std::string head = head_of(path);
-  if (ext == ".ply" || head.rfind("ply", 0) == 0) check_ply_sizes(path, read_bytes(path));
+  if (ext == ".ply") check_ply_sizes(path, read_bytes(path));
   if (ext == ".off") {
     const std::string text = read_bytes(path);
     if (text.find('#') != std::string::npos) off_text = off_geometry(path, text);

@@ -60,6 +60,13 @@ TEST_F(HostileInput, OffCountsBehindCommentsAreChecked) {
   EXPECT_HAS(error_of(write("b.off", "# lead\nOFF\n1000000000 1 0\n")), "declares 1000000000 vertices");
   EXPECT_HAS(error_of(write("c.off", "OFF 1000000000 1 0\n0 0 0\n")), "declares 1000000000 vertices");
   EXPECT_HAS(error_of(write("d.off", "OFF\n\n4 1000000000 0\n0 0 0\n")), "1000000000 faces");
+  // Found by the OFF fuzz target: a keyword with digits glued on, which Assimp still reads as OFF
+  // before allocating for the next line's counts (56 GB here).
+  EXPECT_HAS(error_of((fs::path(ATLAS_SOURCE_DIR) / "tests/fuzz/findings/off-keyword-with-digits.off").string()),
+             "declares 3535235358 vertices");
+  // And counts with a fraction glued on, whose digits Assimp reads as the count.
+  EXPECT_HAS(error_of((fs::path(ATLAS_SOURCE_DIR) / "tests/fuzz/findings/off-count-with-fraction.off").string()),
+             "declares 353535235358 vertices");
 }
 
 TEST_F(HostileInput, PlyListLengthsAreCheckedAgainstTheFile) {
@@ -77,6 +84,25 @@ TEST_F(HostileInput, PlyListLengthsAreCheckedAgainstTheFile) {
   EXPECT_HAS(error_of(write("count.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
                                         "property float x\nend_header\n")),
              "declares 4000000000 'vertex' elements");
+}
+
+TEST_F(HostileInput, PlyHeadersAreReadStrictly) {
+  // Found by the PLY fuzz target (tests/fuzz/findings/ply-element-without-count.ply): a header
+  // without end_header, whose element line lacks its count, made Assimp's reader loop forever.
+  EXPECT_HAS(error_of(write("nocount.ply", "ply\nformat ascii 1.0\nelement vertex0\n1 2 3\nend_header\n1 2 3\n")),
+             "PLY header line 3: 'element vertex0' is not 'element NAME COUNT'");
+  EXPECT_HAS(error_of(write("type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty flot x\nend_header\n1\n")),
+             "unknown type 'flot'");
+  EXPECT_HAS(error_of(write("format.ply", "ply\nformat utf8 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n")),
+             "is not 'format ascii|binary_little_endian|binary_big_endian VERSION'");
+  const fs::path findings = fs::path(ATLAS_SOURCE_DIR) / "tests/fuzz/findings";
+  EXPECT_HAS(error_of((findings / "ply-element-without-count.ply").string()), "PLY header has no end_header line");
+  // And an end_header line with more on it, on which Assimp's reader loops too.
+  EXPECT_HAS(error_of((findings / "ply-end-header-with-more.ply").string()), "ends in 'end_headeralp', not 'end_header'");
+  EXPECT_HAS(error_of((findings / "ply-magic-in-capitals.ply").string()), "is not a PLY file: it does not start with 'ply'");
+  // Also found by it: a face of one corner, on which Assimp's triangulation asserts and aborts.
+  EXPECT_HAS(error_of((findings / "ply-face-of-one-corner.ply").string()), "corners; a face needs at least 3");
+  EXPECT_HAS(error_of((findings / "ply-face-line-of-garbage.ply").string()), "corners; a face needs at least 3");
 }
 
 TEST_F(HostileInput, ObjFacesHaveACornerLimit) {

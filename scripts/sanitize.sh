@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The sanitizer job: the mesh readers, mesh validation and the simulator step under AddressSanitizer
+# and UndefinedBehaviorSanitizer (clang, preset asan, build-asan/), then one libFuzzer target per
+# format (OBJ, OFF, PLY, STL: our checks and readers, then Assimp) for a fixed number of runs from a
+# fixed seed, seeded with the test packages' files. A crash or sanitizer report fails the job and
+# leaves the input in build-asan/fuzz/findings-*. Prints each target's runs and time.
+#
+#   ATLAS_FUZZ_RUNS     inputs per target (default: OBJ 20000, OFF 5000, PLY 10000, STL 1500, about
+#                       10 to 30 s each here: Assimp reads OFF and STL inputs slowest)
+#   ATLAS_FUZZ_FORMATS  which targets (default: obj off ply stl)
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+formats="${ATLAS_FUZZ_FORMATS:-obj off ply stl}"
+cache="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}"
+
+cmake --preset asan >/dev/null
+targets=(atlas_sanitized_tests atlas_fuzz_obj atlas_fuzz_off atlas_fuzz_ply atlas_fuzz_stl)
+cmake --build build-asan --target "${targets[@]}" -- -j"$(nproc)"
+
+# Leaks inside Assimp (a Debian library, kept in its static state) are suppressed; ours are findings.
+export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp"
+export UBSAN_OPTIONS=print_stacktrace=1
+ASAN_OPTIONS=detect_leaks=1 ./build-asan/tests/atlas_sanitized_tests --gtest_brief=1
+
+for format in $formats; do
+  case "$format" in obj) default=20000 ;; off) default=5000 ;; ply) default=10000 ;; *) default=1500 ;; esac
+  runs="${ATLAS_FUZZ_RUNS:-$default}"
+  corpus="build-asan/fuzz/corpus-$format"
+  rm -rf "$corpus" && mkdir -p "$corpus"
+  # Seeds: the test packages' files of this format, up to 64 kB each.
+  { dpkg -L assimp-testmodels 2>/dev/null; ls -d "$cache"/cgal/data/meshes/* 2>/dev/null; } |
+    grep -i "\.$format\$" | while read -r f; do
+      [ -f "$f" ] && [ "$(stat -c %s "$f")" -le 65536 ] && cp "$f" "$corpus/" || true
+    done
+  start=$SECONDS
+  ASAN_OPTIONS=detect_leaks=1 "./build-asan/tests/atlas_fuzz_$format" \
+    -seed=1 -runs="$runs" -max_len=65536 -rss_limit_mb=2048 -timeout=25 \
+    -artifact_prefix="build-asan/fuzz/findings-$format-" "$corpus" > "build-asan/fuzz/$format.log" 2>&1 || {
+      tail -n 40 "build-asan/fuzz/$format.log"
+      echo "sanitize: the $format fuzz target found a failing input (build-asan/fuzz/findings-$format-*)" >&2
+      exit 1
+    }
+  echo "sanitize: fuzz $format: $(grep -o 'Done [0-9]* runs in [0-9]* second(s)' "build-asan/fuzz/$format.log"), $(ls "$corpus" | wc -l) corpus files after, $((SECONDS - start)) s"
+done

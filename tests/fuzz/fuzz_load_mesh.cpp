@@ -1,0 +1,31 @@
+// libFuzzer target: bytes as a mesh file of one format (ATLAS_FUZZ_EXTENSION: .obj, .off, .ply or
+// .stl), through our own checks and readers and then Assimp, as `atlas-bench evaluate` reads a file.
+// Any exception is a refused file; a crash, a sanitizer report or a leak is a finding.
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "mesh/load_mesh.h"
+#include "mesh/validate_mesh.h"
+
+#ifndef ATLAS_FUZZ_EXTENSION
+#error "define ATLAS_FUZZ_EXTENSION"
+#endif
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const std::string path = "/tmp/atlas-fuzz-" + std::to_string(::getpid()) + ATLAS_FUZZ_EXTENSION;
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) return 0;
+  std::fwrite(data, 1, size, f);
+  std::fclose(f);
+  try {
+    const atlas::Mesh m = atlas::load_mesh(path);
+    (void)atlas::validate_mesh(m);
+  } catch (const std::exception&) {
+  }
+  return 0;
+}
