@@ -105,6 +105,9 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
   // Assimp takes a .ply file whatever its first bytes and loops forever on some ("plY", found by
   // fuzzing): a PLY file starts with "ply".
   if (bytes.rfind("ply", 0) != 0) throw MeshError(path, "is not a PLY file: it does not start with 'ply'");
+  const size_t magic_end = bytes.find('\n');
+  if (bytes.substr(0, magic_end).find_first_not_of(" \t\r", 3) != std::string::npos)  // "plyply": a bad free in Assimp
+    throw MeshError(path, "is not a PLY file: its first line is not 'ply'");
   // The end_header line, which must be just that: Assimp's reader loops forever on a header that
   // never ends, or ends in "end_header" with more on its line (both found by fuzzing).
   size_t header_end = std::string::npos;

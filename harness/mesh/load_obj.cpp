@@ -69,11 +69,12 @@ struct Word {
   size_t column = 0;
 };
 
-/// The words of a line, split at spaces and tabs, up to a word that starts a '#' comment.
-std::vector<Word> words_of(std::string_view line) {
+/// The words of a line, split at spaces and tabs, up to a word that starts a '#' comment, and at
+/// most `limit` of them (a longer line is refused by its statement, so its memory stays bounded).
+std::vector<Word> words_of(std::string_view line, size_t limit) {
   std::vector<Word> out;
   size_t i = 0;
-  while (i < line.size()) {
+  while (i < line.size() && out.size() < limit) {
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
     const size_t start = i;
     while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
@@ -149,7 +150,7 @@ Mesh load_obj(const std::string& path) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
-    const std::vector<Word> w = words_of(line);
+    const std::vector<Word> w = words_of(line, kMaxFaceCorners + 2);
     if (w.empty() || w[0].text[0] == '#') continue;
     const std::string_view word = w[0].text;
     if (word == "v") {
@@ -178,8 +179,7 @@ Mesh load_obj(const std::string& path) {
       material = rest_of(ls);
     } else if (word == "f") {
       if (w.size() - 1 > kMaxFaceCorners)
-        fail("a face has " + std::to_string(w.size() - 1) + " corners; the limit is " + std::to_string(kMaxFaceCorners) +
-             " (split the polygon)");
+        fail("a face has more than " + std::to_string(kMaxFaceCorners) + " corners, the limit (split the polygon)");
       std::vector<std::pair<long, long>> corners;
       for (size_t i = 1; i < w.size(); ++i) {
         // v, v/t, v//n or v/t/n: every part present must be a whole number

@@ -100,6 +100,7 @@ TEST_F(HostileInput, PlyHeadersAreReadStrictly) {
   // And an end_header line with more on it, on which Assimp's reader loops too.
   EXPECT_HAS(error_of((findings / "ply-end-header-with-more.ply").string()), "ends in 'end_headeralp', not 'end_header'");
   EXPECT_HAS(error_of((findings / "ply-magic-in-capitals.ply").string()), "is not a PLY file: it does not start with 'ply'");
+  EXPECT_HAS(error_of((findings / "ply-magic-twice.ply").string()), "its first line is not 'ply'");
   // Also found by it: a face of one corner, on which Assimp's triangulation asserts and aborts.
   EXPECT_HAS(error_of((findings / "ply-face-of-one-corner.ply").string()), "corners; a face needs at least 3");
   EXPECT_HAS(error_of((findings / "ply-face-line-of-garbage.ply").string()), "corners; a face needs at least 3");
@@ -108,7 +109,7 @@ TEST_F(HostileInput, PlyHeadersAreReadStrictly) {
 TEST_F(HostileInput, ObjFacesHaveACornerLimit) {
   std::string s = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
   for (size_t i = 0; i < kMaxFaceCorners + 1; ++i) s += " 1";
-  EXPECT_HAS(error_of(write("long.obj", s + "\n")), "the limit is 65536");
+  EXPECT_HAS(error_of(write("long.obj", s + "\n")), "more than 65536 corners, the limit");
 }
 
 TEST_F(HostileInput, ObjNumbersThatAreNotFiniteOrNotWholeWords) {
