@@ -24,9 +24,10 @@ def run(binary, *args, timeout=600):
 
 
 def items(store):
+    """The store's finished records (not a write's temporary file, which lives until its fsync ends)."""
     out = []
     for root, _, files in os.walk(os.path.join(store, "items")):
-        out += [os.path.relpath(os.path.join(root, f), store) for f in files]
+        out += [os.path.relpath(os.path.join(root, f), store) for f in files if f.endswith(".json")]
     return sorted(out)
 
 
