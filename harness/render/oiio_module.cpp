@@ -38,6 +38,9 @@ int atlas_oiio_write(const char* path, const char* tmp, int width, int height, i
   // Our colour is already over its background and the alpha is the coverage mask: the values
   // are stored as they are (without this, the PNG writer divides colour by alpha).
   spec.attribute("oiio:UnassociatedAlpha", 1);
+  // A fixed date: the EXR writer would stamp the wall clock (capDate), and the same render must
+  // give the same bytes.
+  spec.attribute("DateTime", "2000:01:01 00:00:00");
   // Renders are many and their flat backgrounds compress well even at a light zlib level.
   spec.attribute("png:compressionLevel", 3);
   bool ok = out->open(tmp, spec);
