@@ -94,7 +94,7 @@ add_custom_target(atlas_version_header
   COMMENT "version header")
 
 # The floors, each a library that links only the floors below it, so the linker keeps the layering:
-#   atlas_io, atlas_parallel  <-  atlas_mesh  <-  atlas_sim  <-  atlas_render  <-  atlas_clip  <-  atlas_metrics  <-  atlas_methods
+#   atlas_io, atlas_parallel, atlas_image  <-  atlas_mesh  <-  atlas_sim  <-  atlas_render  <-  atlas_clip  <-  atlas_metrics  <-  atlas_methods
 #   <-  atlas_run  <-  atlas-bench (cli);  atlas_reports reads only result documents (JSON).
 function(atlas_floor name)
   add_library(${name} ${ARGN})
@@ -103,7 +103,7 @@ function(atlas_floor name)
 endfunction()
 
 # Files: written whole (temporary name, then rename), and content hashes.
-atlas_floor(atlas_io harness/io/write_atomic.cpp harness/io/sha256.cpp harness/io/read_json.cpp)
+atlas_floor(atlas_io harness/io/write_atomic.cpp harness/io/append_lines.cpp harness/io/sha256.cpp harness/io/read_json.cpp)
 target_link_libraries(atlas_io PUBLIC nlohmann_json::nlohmann_json)
 target_link_libraries(atlas_io PRIVATE OpenSSL::Crypto)
 
@@ -146,6 +146,18 @@ atlas_floor(atlas_sim
 )
 target_link_libraries(atlas_sim PUBLIC atlas_mesh)
 
+# Images: OpenImageIO in a module loaded on first use (render/oiio_module.cpp says why), files
+# written whole and read back as 8-bit RGB, and images laid out on a grid. The renderer writes through it; the judging
+# bundles (reports) read the stored renders through it.
+atlas_floor(atlas_image harness/render/oiio_library.cpp harness/render/write_image.cpp harness/render/contact_sheet.cpp)
+target_link_libraries(atlas_image PUBLIC atlas_io PRIVATE ${CMAKE_DL_LIBS})
+add_library(atlas_oiio MODULE harness/render/oiio_module.cpp)
+target_include_directories(atlas_oiio PRIVATE ${CMAKE_SOURCE_DIR}/harness)
+target_link_libraries(atlas_oiio PRIVATE PkgConfig::OpenImageIO)
+target_compile_options(atlas_oiio PRIVATE -Wall -Wextra)
+add_dependencies(atlas_image atlas_oiio)
+target_compile_definitions(atlas_image PRIVATE ATLAS_OIIO_MODULE_PATH="$<TARGET_FILE:atlas_oiio>")
+
 # The renderer: Embree (every call in render/embree_scene.cpp) and OpenImageIO; the test cameras,
 # the passes, contact sheets and the fall filmstrip (which reads the simulator's poses).
 atlas_floor(atlas_render
@@ -153,20 +165,10 @@ atlas_floor(atlas_render
   harness/render/orbit_cameras.cpp
   harness/render/surface_look.cpp
   harness/render/render_view.cpp
-  harness/render/write_image.cpp
-  harness/render/oiio_library.cpp
-  harness/render/contact_sheet.cpp
   harness/render/render_views.cpp
   harness/render/fall_strip.cpp
 )
-target_link_libraries(atlas_render PUBLIC atlas_sim atlas_parallel PRIVATE embree ${CMAKE_DL_LIBS})
-# OpenImageIO in a module loaded on first use (render/oiio_module.cpp says why).
-add_library(atlas_oiio MODULE harness/render/oiio_module.cpp)
-target_include_directories(atlas_oiio PRIVATE ${CMAKE_SOURCE_DIR}/harness)
-target_link_libraries(atlas_oiio PRIVATE PkgConfig::OpenImageIO)
-target_compile_options(atlas_oiio PRIVATE -Wall -Wextra)
-add_dependencies(atlas_render atlas_oiio)
-target_compile_definitions(atlas_render PRIVATE ATLAS_OIIO_MODULE_PATH="$<TARGET_FILE:atlas_oiio>")
+target_link_libraries(atlas_render PUBLIC atlas_sim atlas_image atlas_parallel PRIVATE embree)
 
 # CLIP: tokenizer, preprocessing, a user's ONNX export through ONNX Runtime, scores over views.
 atlas_floor(atlas_clip
@@ -217,9 +219,25 @@ atlas_floor(atlas_reports
   reports/report_html.cpp
   reports/write_report.cpp
   reports/compare_runs.cpp
+  reports/table_text.cpp
+  reports/tally.cpp
+  reports/judging/criteria.cpp
+  reports/judging/judgments.cpp
+  reports/judging/elo_fit.cpp
+  reports/judging/elo_board.cpp
 )
-target_link_libraries(atlas_reports PUBLIC atlas_io nlohmann_json::nlohmann_json)
+target_link_libraries(atlas_reports PUBLIC atlas_io nlohmann_json::nlohmann_json PRIVATE Eigen3::Eigen)
 target_compile_definitions(atlas_reports PRIVATE ATLAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Judging: pairings and bundles from the store's renders, external and automatic judges (reads the
+# store and its images only, like the reports).
+atlas_floor(atlas_judging
+  reports/judging/judge_plan.cpp
+  reports/judging/external_judge.cpp
+  reports/judging/judge_run.cpp
+  reports/judging/judge_page.cpp
+)
+target_link_libraries(atlas_judging PUBLIC atlas_reports atlas_image atlas_parallel)
 
 # The benchmark run: work items, suites, the results store, provenance, sharding.
 add_subdirectory(harness/run)
@@ -235,10 +253,13 @@ add_executable(atlas-bench
   harness/cli/prompts_command.cpp
   harness/cli/report_command.cpp
   harness/cli/compare_command.cpp
+  harness/cli/tally_command.cpp
   harness/cli/render_command.cpp
   harness/cli/clip_command.cpp
+  harness/cli/judge_command.cpp
+  harness/cli/elo_command.cpp
 )
-target_link_libraries(atlas-bench PRIVATE atlas_run atlas_reports CLI11::CLI11)
+target_link_libraries(atlas-bench PRIVATE atlas_run atlas_reports atlas_judging CLI11::CLI11)
 target_compile_options(atlas-bench PRIVATE -Wall -Wextra)
 
 if(ATLAS_BUILD_TESTS)

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace atlas {
@@ -21,6 +22,23 @@ struct BootstrapSettings {
   double level = 0.95;
   uint64_t seed = 0;
 };
+
+/// The resamples of one bootstrap: resample b draws n indices of [0, n) with replacement from a
+/// counter-based generator keyed by (seed, key, b, draw), the same on every platform.
+class BootstrapDraws {
+ public:
+  /// The draws of the bootstrap named `key` under `seed`.
+  BootstrapDraws(const std::string& key, uint64_t seed);
+  /// The n indices of resample `b`.
+  std::vector<size_t> resample(int b, size_t n) const;
+
+ private:
+  uint64_t base_;
+};
+
+/// The percentile interval of `samples` at `level`: the floor(q m)-th smallest of the m samples
+/// for q = (1 - level)/2 and 1 - q. `samples` must not be empty.
+std::pair<double, double> percentile_interval(std::vector<double> samples, double level);
 
 /// The mean of `values` and its bootstrap interval: `resamples` draws of n values with replacement
 /// from a counter-based generator keyed by (seed, `key`, resample, draw), so the same inputs give

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <stdexcept>
 
 namespace atlas {
 namespace {
@@ -20,6 +21,20 @@ std::optional<double> standing_value(const ReportRow& r) {
   return s ? std::optional<double>(*s ? 1.0 : 0.0) : std::nullopt;
 }
 
+// The rating of `label` on `criterion` of an Elo board, as an estimate (n: its games).
+std::optional<Estimate> board_rating(const nlohmann::json& board, const std::string& criterion, const std::string& label) {
+  if (criterion.empty()) return std::nullopt;
+  const nlohmann::json& ratings = board["criteria"][criterion]["ratings"];
+  if (!ratings.contains(label)) return std::nullopt;
+  const nlohmann::json& r = ratings[label];
+  Estimate e;
+  e.mean = r["elo"].get<double>();
+  e.low = r["ci"][0].get<double>();
+  e.high = r["ci"][1].get<double>();
+  e.n = r["games"].get<size_t>();
+  return e;
+}
+
 int method_rank(const nlohmann::json& run, const std::string& method) {
   if (run.contains("method_order") && run["method_order"].is_array())
     for (size_t k = 0; k < run["method_order"].size(); ++k)
@@ -29,9 +44,20 @@ int method_rank(const nlohmann::json& run, const std::string& method) {
 
 }  // namespace
 
-ReportData report_data(StoreView store, const BootstrapSettings& boot) {
+ReportData report_data(StoreView store, const BootstrapSettings& boot, const std::string& elo_criterion) {
   ReportData d;
   d.bootstrap = boot;
+  if (store.elo.is_object() && store.elo.contains("criteria") && !store.elo["criteria"].empty()) {
+    const nlohmann::json& criteria = store.elo["criteria"];
+    if (!elo_criterion.empty() && !criteria.contains(elo_criterion))
+      throw std::invalid_argument(store.root + "/judging/elo.json: rates no criterion '" + elo_criterion + "'");
+    d.elo_criterion = !elo_criterion.empty() ? elo_criterion : criteria.contains("overall") ? "overall" : criteria.begin().key();
+    const nlohmann::json& c = criteria[d.elo_criterion];
+    std::string judges;
+    for (const auto& j : c["judges"]) judges += (judges.empty() ? "" : ", ") + j.get<std::string>();
+    d.elo_header = "Elo (" + c["name"].get<std::string>() + "; " + judges +
+                   (c["proxy"].get<bool>() ? ", an automatic proxy" : "") + ")";
+  }
   std::map<std::pair<std::string, std::string>, std::vector<const ReportRow*>> groups;
   for (const ReportRow& r : store.rows) groups[{r.source, r.method}].push_back(&r);
   std::vector<std::pair<std::string, std::string>> order;
@@ -56,7 +82,7 @@ ReportData report_data(StoreView store, const BootstrapSettings& boot) {
     g.success = bootstrap_mean(values(ok, [&](const ReportRow& r) { return success_at(r, d.phi_table1); }),
                                g.label + "/success", boot);
     g.clip = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.clip; }), g.label + "/clip", boot);
-    g.elo = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.elo; }), g.label + "/elo", boot);
+    g.elo = board_rating(store.elo, d.elo_criterion, g.label);
     for (const ReportRow* r : ok)
       if (!r->phi_max.empty()) {
         g.phi_max = r->phi_max;
@@ -100,6 +126,7 @@ ReportData report_data(StoreView store, const BootstrapSettings& boot) {
     c.success = paired([&](const ReportRow& r) { return success_at(r, d.phi_table1); }, "success");
     d.comparisons.push_back(std::move(c));
   }
+  if (!store.tally_csv.empty()) d.trials = tally_trials(parse_trials(store.tally_csv, store.tally_path));
   d.store = std::move(store);
   return d;
 }

@@ -9,6 +9,7 @@
 
 #include "reports/bootstrap.h"
 #include "reports/store_rows.h"
+#include "reports/tally.h"
 
 namespace atlas {
 
@@ -17,7 +18,8 @@ struct GroupSummary {
   std::string label, source, method;
   size_t rows = 0, failed = 0;
   std::optional<Estimate> trd, standing, success;  ///< standing: TRD <= 0.1; success at phi_max = 0.02
-  std::optional<Estimate> clip, elo;               ///< when the records carry them
+  std::optional<Estimate> clip;                    ///< when the records carry them
+  std::optional<Estimate> elo;                     ///< the store's Elo board on ReportData::elo_criterion (interval: its bootstrap)
   std::vector<double> phi_max;                     ///< the sweep's values (those of the first row)
   std::vector<Estimate> success_curve;             ///< per phi_max
   // Refinement cost (refined rows only): means.
@@ -38,10 +40,16 @@ struct ReportData {
   double phi_table1 = 0.02;  ///< Table 1's success column
   std::vector<GroupSummary> groups;
   std::vector<BaselineDifference> comparisons;
+  std::string elo_criterion;  ///< the Elo column's criterion (empty: the store has no Elo board)
+  std::string elo_header;     ///< the Elo column's title: criterion, judges, and whether they are proxies
+  std::optional<TrialTally> trials;  ///< the run's real-world trials (the store's tally.csv), when it has them
 };
 
-/// Summarises `store`; groups in (source, the run's method order).
-ReportData report_data(StoreView store, const BootstrapSettings& bootstrap);
+/// Summarises `store`; groups in (source, the run's method order). Throws std::invalid_argument
+/// naming the file and line when the store's tally.csv does not read as trials.
+/// The Elo column shows `elo_criterion` of the store's judging/elo.json (default: "overall" when
+/// rated, else the board's first criterion); a criterion the board lacks is std::invalid_argument.
+ReportData report_data(StoreView store, const BootstrapSettings& bootstrap, const std::string& elo_criterion = "");
 
 /// Whether an interval excludes 0 (the difference is marked in the tables).
 inline bool excludes_zero(const Estimate& e) { return e.low > 0 || e.high < 0; }

@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "reports/table_text.h"
+
 namespace atlas {
 namespace {
 
@@ -92,7 +94,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
     else if (status == "not built")
       t1.note += " CLIP: not built (this build has no ONNX Runtime): run scripts/setup.sh, then rebuild.";
   }
-  if (elo) t1.header.push_back("Elo");
+  if (elo) t1.header.push_back(d.elo_header);
   for (const GroupSummary& g : d.groups) {
     std::vector<std::string> row = {g.label, std::to_string(g.rows), std::to_string(g.failed), with_ci(g.trd, 3),
                                     with_ci(g.standing, 2), with_ci(g.success, 2)};
@@ -187,36 +189,15 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
     per.rows.push_back(row);
   }
   out.push_back(per);
-  return out;
-}
-
-namespace {
-
-std::string latex_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '_': out += "\\_"; break;
-      case '%': out += "\\%"; break;
-      case '&': out += "\\&"; break;
-      case '#': out += "\\#"; break;
-      case '$': out += "\\$"; break;
-      case '{': out += "\\{"; break;
-      case '}': out += "\\}"; break;
-      case '~': out += "\\textasciitilde{}"; break;
-      case '^': out += "\\textasciicircum{}"; break;
-      case '\\': out += "\\textbackslash{}"; break;
-      default: out += c;
-    }
+  if (d.trials) {  // the paper's appendix tallies, when the suite named a CSV of real-world trials
+    const TallyTable t = tally_table(*d.trials);
+    out.push_back({"Real-world trials: success rate per figure and method (the run's tally.csv)", t.header, t.rows,
+                   t.note, {}});
   }
   return out;
 }
 
-std::string markdown_cell(const std::string& s) {
-  std::string out;
-  for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
-  return out;
-}
+namespace {
 
 std::string csv_cell(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -301,6 +282,14 @@ std::string tables_csv(const ReportData& d) {
     put("per_prompt", row_label(r), r.id, "success_0.02", one(success_at(r, d.phi_table1)));
     put("per_prompt", row_label(r), r.id, "chamfer_pct", one(r.chamfer_pct));
     put("per_prompt", row_label(r), r.id, "clip", one(r.clip));
+  }
+  if (d.trials) {  // group: the method; prompt: the figure ("Overall" pools the figures); fractions
+    auto count = [](const SuccessCount& c) { return std::optional<Estimate>(Estimate{c.rate, c.low, c.high, size_t(c.trials)}); };
+    const TrialTally& t = *d.trials;
+    for (const std::string& f : t.figures)
+      for (const std::string& m : t.methods)
+        if (const auto it = t.cells.find({f, m}); it != t.cells.end()) put("real_world", m, f, "success_rate", count(it->second));
+    for (size_t m = 0; m < t.methods.size(); ++m) put("real_world", t.methods[m], "Overall", "success_rate", count(t.overall[m]));
   }
   return out.str();
 }

@@ -25,13 +25,15 @@ std::vector<ReportTable> report_tables(const ReportData& d);
 /// Table 1 (per source and method: mean TRD, share standing, success at phi_max = 0.02, CLIP and
 /// Elo when present, each with its 95 % bootstrap interval), the paired differences against the
 /// baseline (marked * where the interval excludes 0), Table 2 (success per phi_max), the
-/// refinement cost, and the per-prompt before -> after table, as Markdown.
+/// refinement cost, the per-prompt before -> after table, and the real-world trials per figure and
+/// method (Wilson intervals) when the store holds a tally.csv, as Markdown.
 std::string tables_markdown(const ReportData& d);
 
 /// The same tables as LaTeX (booktabs).
 std::string tables_latex(const ReportData& d);
 
-/// The same numbers as one long CSV: table, group, prompt, column, value, ci_low, ci_high, n.
+/// The same numbers as one long CSV: table, group, prompt, column, value, ci_low, ci_high, n (the
+/// real-world trials: table real_world, group the method, prompt the figure or "Overall").
 std::string tables_csv(const ReportData& d);
 
 /// What reports/figures.py draws: success curves, TRD before/after pairs, TRD values per group.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "io/read_json.h"
@@ -43,7 +45,6 @@ ReportRow row_of(const nlohmann::json& j) {
   r.dso_angle_deg = number(j, "dso_angle_deg");
   r.clip = number(j, "clip_score");
   r.clip_status = text(j, "clip_status");
-  r.elo = number(j, "elo");
   if (j.contains("refine_cost") && j["refine_cost"].is_object()) {
     const nlohmann::json& c = j["refine_cost"];
     r.refined = true;
@@ -55,6 +56,7 @@ ReportRow row_of(const nlohmann::json& j) {
     for (const auto& [pass, file] : j["render_sheets"].items())
       if (file.is_string()) r.render_sheets[pass] = file.get<std::string>();
   r.render_fall = text(j, "render_fall");
+  r.render_dir = text(j, "render_dir");
   if (j.contains("refine") && j["refine"].is_object()) {
     r.iterations = number(j["refine"], "iterations");
     r.refine_seconds = number(j["refine"], "seconds");
@@ -74,13 +76,13 @@ nlohmann::json row_record(const ReportRow& r) {
   j["standable_static"] = r.standable_static ? nlohmann::json(*r.standable_static) : nlohmann::json(nullptr);
   if (!r.phi_max.empty()) j["perturbation"] = {{"phi_max", r.phi_max}, {"success_rate", r.success_rate}};
   if (r.clip) j["clip_score"] = *r.clip;
-  if (r.elo) j["elo"] = *r.elo;
   if (r.refined)
     j["refine_cost"] = {{"chamfer_fraction_of_diagonal", r.chamfer_pct ? nlohmann::json(*r.chamfer_pct / 100) : nlohmann::json(nullptr)},
                         {"hausdorff_fraction_of_diagonal", r.hausdorff_pct ? nlohmann::json(*r.hausdorff_pct / 100) : nlohmann::json(nullptr)},
                         {"volume_change_percent", opt(r.volume_change_pct)}};
   if (!r.render_sheets.empty()) j["render_sheets"] = r.render_sheets;
   if (!r.render_fall.empty()) j["render_fall"] = r.render_fall;
+  if (!r.render_dir.empty()) j["render_dir"] = r.render_dir;
   if (r.iterations || !r.stop_reason.empty())
     j["refine"] = {{"iterations", opt(r.iterations)}, {"seconds", opt(r.refine_seconds)}, {"stop_reason", r.stop_reason}};
   return j;
@@ -126,6 +128,17 @@ StoreView read_store(const std::string& root) {
     return std::tie(a.source, a.method, a.id) < std::tie(b.source, b.method, b.id);
   });
   std::sort(view.bad_files.begin(), view.bad_files.end());
+  const fs::path elo = fs::path(root) / "judging" / "elo.json";
+  if (fs::is_regular_file(elo, ec)) view.elo = read_json_object(elo.string(), "Elo board");
+  const fs::path tally = fs::path(root) / "tally.csv";
+  if (fs::is_regular_file(tally, ec)) {
+    std::ifstream in(tally, std::ios::binary);
+    if (!in) throw std::invalid_argument(tally.string() + ": cannot open the run's trials");
+    std::ostringstream text;
+    text << in.rdbuf();
+    view.tally_csv = text.str();
+    view.tally_path = tally.string();
+  }
   return view;
 }
 

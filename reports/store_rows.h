@@ -19,7 +19,7 @@ struct ReportRow {
   std::optional<double> margin_rad;
   std::vector<double> phi_max, success_rate;  ///< empty without the perturbation metric
   std::optional<double> dso_angle_deg;
-  std::optional<double> clip, elo;            ///< when those metrics exist
+  std::optional<double> clip;                 ///< when the clip metric ran
   std::string clip_status;                    ///< clip metric: scored, not configured, not built, no prompt
   bool refined = false;                       ///< a method other than the baseline ran
   std::optional<double> chamfer_pct, hausdorff_pct, volume_change_pct, iterations, refine_seconds;
@@ -27,6 +27,7 @@ struct ReportRow {
   std::string record;                         ///< path of the record, relative to the store
   std::map<std::string, std::string> render_sheets;  ///< render metric: pass -> contact sheet, relative to the store
   std::string render_fall;                    ///< render metric: the TRD run's filmstrip, relative to the store
+  std::string render_dir;                     ///< render metric: the folder of its views, relative to the store
 };
 
 /// The store as the reports see it.
@@ -35,9 +36,13 @@ struct StoreView {
   nlohmann::json run;                 ///< run.json
   std::vector<ReportRow> rows;        ///< sorted by (source, method, id)
   std::vector<std::string> bad_files; ///< records that could not be read, with the reason
+  nlohmann::json elo;                 ///< judging/elo.json (`atlas-bench elo`), null without one
+  std::string tally_csv;              ///< tally.csv, the run's real-world trials (empty: the store has none)
+  std::string tally_path;             ///< where tally_csv was read (for messages)
 };
 
-/// Reads the store at `root`, or a store summary file (see store_summary) when `root` is a file.
+/// Reads the store at `root` (run.json, the item records and tally.csv when there is one), or a
+/// store summary file (see store_summary) when `root` is a file.
 /// Throws std::invalid_argument naming the file when run.json or the summary is missing or
 /// unreadable; an unreadable item is listed in bad_files.
 StoreView read_store(const std::string& root);

@@ -27,7 +27,7 @@ std::string default_figures_command() {
 }
 
 ReportFiles write_report(const std::string& store_dir, const ReportSettings& s) {
-  const ReportData d = report_data(read_store(store_dir), s.bootstrap);
+  const ReportData d = report_data(read_store(store_dir), s.bootstrap, s.elo_criterion);
   ReportFiles out;
   out.out_dir = s.out_dir.empty() ? (fs::path(store_dir) / "report").string() : s.out_dir;
   auto put = [&](const std::string& name, const std::string& text) {

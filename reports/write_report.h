@@ -12,6 +12,7 @@ namespace atlas {
 struct ReportSettings {
   std::string out_dir;            ///< default: <store>/report
   BootstrapSettings bootstrap;
+  std::string elo_criterion;      ///< the Elo column's criterion (default: overall, else the board's first)
   std::string figures_command;    ///< "python3 <reports/figures.py>"; empty: no figures
 };
 

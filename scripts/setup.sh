@@ -12,7 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev libceres-dev libssl-dev libyaml-cpp-dev libembree-dev
   libopenimageio-dev openimageio-tools libicu-dev zlib1g-dev
   clang libclang-rt-14-dev
-  slurm-wlm munge python3-matplotlib chromium
+  slurm-wlm munge python3-matplotlib chromium chromium-driver
   libcgal-demo assimp-testmodels
   python3 python3-venv
 )

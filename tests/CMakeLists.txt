@@ -58,6 +58,20 @@ target_link_libraries(atlas_run_tests PRIVATE atlas_run GTest::gtest GTest::gtes
 target_compile_options(atlas_run_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(atlas_run_tests DISCOVERY_TIMEOUT 60)
 
+# The report floor on its own: the real-world tallies (CSV of trials, Wilson intervals, tables).
+add_executable(atlas_report_tests reports/test_tally.cpp)
+target_link_libraries(atlas_report_tests PRIVATE atlas_reports GTest::gtest GTest::gtest_main)
+target_compile_options(atlas_report_tests PRIVATE -Wall -Wextra)
+gtest_discover_tests(atlas_report_tests DISCOVERY_TIMEOUT 60)
+
+# Judging and Elo: the Bradley-Terry fit (the paper's 7 : 5 pair, known ratings, frozen boards),
+# judgment records, GPTEval3D's file and atomic appends.
+add_executable(atlas_judging_tests reports/test_elo.cpp reports/test_append_lines.cpp)
+target_include_directories(atlas_judging_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(atlas_judging_tests PRIVATE atlas_reports GTest::gtest GTest::gtest_main)
+target_compile_options(atlas_judging_tests PRIVATE -Wall -Wextra)
+gtest_discover_tests(atlas_judging_tests DISCOVERY_TIMEOUT 60)
+
 # CLIP: the tokenizer, preprocessing, scores through ONNX Runtime (tests/clip/).
 add_executable(atlas_clip_dump_preprocessed clip/dump_preprocessed.cpp)
 target_link_libraries(atlas_clip_dump_preprocessed PRIVATE atlas_clip)
@@ -165,6 +179,11 @@ add_test(NAME report_browser_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT
 add_test(NAME report_compare COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_report_compare.py
                                      $<TARGET_FILE:atlas-bench>)
 set_tests_properties(report_figures report_browser_check report_compare PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+# `tally` on the paper's user-study and robot-arm trials (its overall rates), a bad file (exit 2,
+# named), and a suite's "tally" carried by `run` into the store and by `report` into its tables.
+add_test(NAME tally_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_tally_cli.py
+                                $<TARGET_FILE:atlas-bench>)
+set_tests_properties(tally_cli PROPERTIES TIMEOUT 300)
 
 # DSO's stability protocol (MuJoCo, 10 s at 1 ms, unstable above 20 degrees) against our `dso`
 # numbers on the analytic shapes and every corpus mesh: the same verdict on at least 90 % of them.

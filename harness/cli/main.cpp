@@ -4,8 +4,10 @@
 
 #include "cli/clip_command.h"
 #include "cli/compare_command.h"
+#include "cli/elo_command.h"
 #include "cli/evaluate_command.h"
 #include "cli/ingest_command.h"
+#include "cli/judge_command.h"
 #include "cli/place_command.h"
 #include "cli/prompts_command.h"
 #include "cli/refine_command.h"
@@ -13,6 +15,7 @@
 #include "cli/replay_command.h"
 #include "cli/report_command.h"
 #include "cli/run_command.h"
+#include "cli/tally_command.h"
 #include "run/provenance.h"
 
 int main(int argc, char** argv) {
@@ -23,9 +26,10 @@ int main(int argc, char** argv) {
                                                 atlas::add_replay_command(app), atlas::add_refine_command(app),
                                                 atlas::add_run_command(app), atlas::add_ingest_command(app),
                                                 atlas::add_prompts_command(app), atlas::add_report_command(app),
-                                                atlas::add_compare_command(app),
+                                                atlas::add_compare_command(app), atlas::add_tally_command(app),
                                                 atlas::add_render_command(app), atlas::add_clip_score_command(app),
-                                                atlas::add_clip_tokenize_command(app)};
+                                                atlas::add_clip_tokenize_command(app), atlas::add_judge_command(app),
+                                                atlas::add_elo_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

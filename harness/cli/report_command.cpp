@@ -12,7 +12,7 @@ namespace atlas {
 
 std::function<int()> add_report_command(CLI::App& app) {
   struct Args {
-    std::string store, out, summary_out;
+    std::string store, out, summary_out, criterion;
     uint64_t seed = 0;
     int resamples = 1000;
     bool no_figures = false;
@@ -28,6 +28,8 @@ std::function<int()> add_report_command(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "bootstrap seed")->capture_default_str();
   cmd->add_option("--resamples", a->resamples, "bootstrap resamples")->capture_default_str()
       ->check(CLI::Range(1, 100000000));
+  cmd->add_option("--criterion", a->criterion,
+                  "the Elo column's criterion, from RUN/judging/elo.json (`atlas-bench elo`; default: overall, else its first)");
   cmd->add_flag("--no-figures", a->no_figures, "skip the matplotlib figures");
   cmd->add_option("--summary-out", a->summary_out,
                   "also write the store's summary (run.json and each row's numbers) to this file: a baseline for compare");
@@ -39,6 +41,7 @@ std::function<int()> add_report_command(CLI::App& app) {
       s.out_dir = a->out;
       s.bootstrap.seed = a->seed;
       s.bootstrap.resamples = a->resamples;
+      s.elo_criterion = a->criterion;
       if (!a->no_figures) s.figures_command = default_figures_command();
       const ReportFiles files = write_report(a->store, s);
       if (!files.figures_error.empty()) std::fprintf(stderr, "atlas-bench report: %s\n", files.figures_error.c_str());

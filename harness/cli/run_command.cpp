@@ -8,10 +8,12 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 
 #include "cli/exit_status.h"
 #include "io/read_json.h"
 #include "parallel/task_pool.h"
+#include "reports/tally.h"
 #include "run/benchmark_run.h"
 #include "run/manifest.h"
 
@@ -72,12 +74,22 @@ class Progress {
   std::string current_;
 };
 
+// A suite's "tally" must read as trials before any row runs, not fail the report afterwards.
+void check_tally(const Suite& suite) {
+  std::ifstream in(suite.tally, std::ios::binary);
+  if (!in) throw std::invalid_argument(suite.path + ": \"tally\": cannot open " + suite.tally);
+  std::ostringstream text;
+  text << in.rdbuf();
+  parse_trials(text.str(), suite.tally);
+}
+
 int run_run(const RunArgs& a) {
   Suite suite;
   RunOptions o;
   std::string out;
   try {
     suite = load_suite(a.suite, a.corpus_dir.empty() ? default_corpus_dir() : a.corpus_dir);
+    if (!suite.tally.empty()) check_tally(suite);
     o.methods = !a.methods.empty() ? a.methods : !suite.methods.empty() ? suite.methods : o.methods;
     o.metrics = !a.metrics.empty() ? a.metrics : !suite.metrics.empty() ? suite.metrics : o.metrics;
     const bool clip_flags = !a.clip_model.empty() || !a.clip_image_model.empty() || !a.clip_text_model.empty();

@@ -4,11 +4,14 @@
 #include <filesystem>
 #include <chrono>
 #include <exception>
+#include <fstream>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 
 #include "io/sha256.h"
+#include "io/write_atomic.h"
 #include "mesh/load_upright.h"
 #include "mesh/place_upright.h"
 #include "mesh/save_mesh.h"
@@ -99,6 +102,20 @@ nlohmann::json run_document(const Suite& suite, size_t rows, const RunOptions& o
               {"layout", {{"items", "items/<source>/<method>/<id>.json"},
                           {"refined_meshes", "meshes/<source>/<method>/<id>.obj and <id>.log.json"}}}});
   return doc;
+}
+
+// The store's copy of the suite's "tally" CSV (the report's real-world trials).
+constexpr char kTallyName[] = "tally.csv";
+
+// The bytes of the suite's tally file; throws std::invalid_argument naming the suite and the file.
+std::string tally_bytes(const Suite& suite) {
+  std::error_code ec;
+  std::ifstream in(suite.tally, std::ios::binary);
+  if (!in || !fs::is_regular_file(suite.tally, ec))
+    throw std::invalid_argument(suite.path + ": \"tally\": cannot open " + suite.tally);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
 }
 
 // The key of a row: what its result depends on. An unchanged key means an unchanged result.
@@ -196,7 +213,18 @@ RunSummary run_benchmark(const Suite& suite, const std::string& store_dir, const
   summary.rows = all.size();
   summary.taken = rows.size();
   summary.stale_temporaries_removed = store.remove_stale_temporaries();
-  store.write("run.json", run_document(suite, all.size(), o, plan));
+  nlohmann::json run_doc = run_document(suite, all.size(), o, plan);
+  run_doc["tally"] = nullptr;
+  if (!suite.tally.empty()) {
+    // The suite's real-world trials, copied so the report reads them from the store alone.
+    const std::string trials = tally_bytes(suite);
+    write_file_atomic(store.path_of(kTallyName), trials);
+    run_doc["tally"] = {{"file", kTallyName}, {"source", suite.tally}, {"sha256", sha256_hex(trials)}};
+  } else {
+    std::error_code ec;
+    fs::remove(store.path_of(kTallyName), ec);  // an earlier run's trials are not this suite's
+  }
+  store.write("run.json", run_doc);
 
   std::mutex lock;
   size_t finished = 0;

@@ -47,7 +47,8 @@ struct RunSummary {
   std::map<std::string, double> stage_seconds;  ///< summed over computed rows: load, refine, each metric
 };
 
-/// Runs `suite` under `options` into the store at `store_dir`: writes run.json, then each row of
+/// Runs `suite` under `options` into the store at `store_dir`: writes run.json (and tally.csv, a
+/// copy of the suite's "tally" file, or removes an earlier one when the suite names none), then each row of
 /// the shard whose record is missing, failed, or keyed differently (or all with `force`), rows in
 /// parallel on the process's task pool. Methods, configs and metric parameters are checked first
 /// and throw std::invalid_argument naming the bad value; a bad mesh becomes an error record and the

@@ -88,6 +88,12 @@ Suite load_suite(const std::string& path, const std::string& corpus_dir, PathBas
       throw std::invalid_argument(path + ": \"metric_params\" must be an object {metric: {parameter: value}}");
     suite.metric_params = doc["metric_params"];
   }
+  if (doc.contains("tally")) {
+    if (!doc["tally"].is_string() || doc["tally"].get<std::string>().empty())
+      throw std::invalid_argument(path + ": \"tally\" must be the path of a CSV of real-world trials");
+    // Like the suite's meshes by default: a relative path is beside the suite file.
+    suite.tally = resolve(doc["tally"].get<std::string>(), fs::path(path).parent_path());
+  }
   double extent = 0;
   if (doc.contains("normalize_extent")) {
     if (!doc["normalize_extent"].is_number() || doc["normalize_extent"].get<double>() < 0)

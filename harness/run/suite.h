@@ -33,6 +33,7 @@ struct Suite {
   std::vector<std::string> methods;   ///< empty when the file names none
   std::vector<std::string> metrics;   ///< empty when the file names none
   nlohmann::json metric_params = nlohmann::json::object();  ///< {metric: {parameter: value}}
+  std::string tally;  ///< the "tally" CSV of real-world trials, resolved against the suite's folder; empty: none
   std::vector<SuiteEntry> entries;
 };
 

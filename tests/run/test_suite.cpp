@@ -87,6 +87,28 @@ TEST(Suite, CorpusPathsAndBadEntries) {
   fs::remove_all(dir);
 }
 
+TEST(Suite, TallyResolvesBesideTheSuiteEvenForCorpusPaths) {
+  const fs::path dir = temp_dir("tally");
+  const Suite none = load_suite(write_file(dir, "n.json", R"({"meshes": [{"path": "a.obj"}]})"), "/corpus");
+  EXPECT_TRUE(none.tally.empty());
+  const Suite s = load_suite(
+      write_file(dir, "s.json", R"({"paths_relative_to": "corpus", "tally": "trials/user_study.csv", "meshes": [{"path": "a.obj"}]})"),
+      "/corpus");
+  EXPECT_EQ(s.tally, (dir / "trials/user_study.csv").string());
+  EXPECT_EQ(s.entries[0].sources[0].path, "/corpus/a.obj");
+  const Suite abs = load_suite(write_file(dir, "a.json", R"({"tally": "/data/t.csv", "meshes": []})"), "/corpus");
+  EXPECT_EQ(abs.tally, "/data/t.csv");
+  for (const char* bad : {R"({"tally": 3, "meshes": []})", R"({"tally": "", "meshes": []})"}) {
+    try {
+      load_suite(write_file(dir, "b.json", bad), "/corpus");
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("b.json: \"tally\""), std::string::npos) << e.what();
+    }
+  }
+  fs::remove_all(dir);
+}
+
 TEST(Rows, ShardsAreDisjointAndCoverEveryRow) {
   const fs::path dir = temp_dir("rows");
   const std::string path = write_file(dir, "s.json", R"({"meshes": [

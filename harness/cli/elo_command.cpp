@@ -1,0 +1,108 @@
+#include "cli/elo_command.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <set>
+
+#include "cli/exit_status.h"
+#include "io/read_json.h"
+#include "io/write_atomic.h"
+#include "reports/judging/criteria.h"
+#include "reports/judging/elo_board.h"
+#include "reports/judging/judgments.h"
+#include "run/provenance.h"
+
+namespace atlas {
+
+std::function<int()> add_elo_command(CLI::App& app) {
+  struct Args {
+    std::string store, judgments, criteria, frozen, judge, json;
+    std::vector<std::string> anchors;
+    int resamples = 1000;
+    uint64_t seed = 0;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "elo",
+      "Elo ratings per criterion from pairwise judgments, as GPTEval3D fits them: the maximum-likelihood Bradley-Terry "
+      "model P(i beats j) = 1 / (1 + 10^((e_j - e_i)/400)), a tie a win for both, everyone from 1000 (mean 1000 "
+      "without an anchor), by Newton's method; 95 % intervals by bootstrap over prompts. Writes RUN/judging/elo.json "
+      "(the report's Elo column) and prints one table per criterion.");
+  cmd->add_option("run", a->store, "results store with judging/judgments.jsonl (or give --judgments)");
+  cmd->add_option("--judgments", a->judgments,
+                  "rate this file instead: judgments.jsonl (ours) or .json (GPTEval3D's {criterion: [{m1, m2, result}]})");
+  cmd->add_option("--criteria", a->criteria, "comma-separated criteria to rate (default: every one judged)");
+  cmd->add_option("--anchor", a->anchors, "METHOD=ELO held fixed (repeatable), e.g. --anchor given/baseline=1000");
+  cmd->add_option("--frozen", a->frozen, "an earlier board (elo.json): its ratings stay fixed while new methods join");
+  cmd->add_option("--judge", a->judge,
+                  "only this judge's records; 'all' pools every judge (needed when more than one judged)");
+  cmd->add_option("--bootstrap", a->resamples, "bootstrap resamples over prompts (0: no interval)")
+      ->capture_default_str()->check(CLI::Range(0, 1000000));
+  cmd->add_option("--seed", a->seed, "bootstrap seed")->capture_default_str();
+  cmd->add_option("--json", a->json, "also write the board here: {\"criteria\": {C: {\"ratings\": {M: {\"elo\", \"ci\", \"games\"}}}}}");
+  return [cmd, a]() -> int {
+    if (!cmd->parsed()) return -1;
+    return exit_status_of("elo", [&] {
+      namespace fs = std::filesystem;
+      if (a->store.empty() == a->judgments.empty()) throw std::invalid_argument("give a results store or --judgments FILE (one of them)");
+      std::vector<Judgment> js;
+      const std::string source = a->judgments.empty() ? (fs::path(a->store) / "judging" / "judgments.jsonl").string() : a->judgments;
+      if (!fs::is_regular_file(source))
+        throw std::invalid_argument(source + ": no judgments (run `atlas-bench judge run` or `judge import` first)");
+      if (fs::path(source).extension() == ".json") {
+        js = from_gpteval3d(read_json_file(source, "GPTEval3D judgment file"), "gpteval3d", source);
+      } else {
+        const JudgmentsFile f = read_judgments(source);
+        for (const std::string& why : f.rejected) std::fprintf(stderr, "atlas-bench elo: skipped %s\n", why.c_str());
+        js = f.judgments;
+      }
+      if (js.empty()) throw std::invalid_argument(source + ": holds no judgments");
+      BoardSettings s;
+      for (const Criterion& c : a->criteria.empty() ? std::vector<Criterion>{} : parse_criteria(a->criteria)) s.criteria.push_back(c.id);
+      std::set<std::string> judges;
+      for (const Judgment& j : js) judges.insert(j.judge);
+      if (a->judge.empty() && judges.size() > 1) {
+        std::string names;
+        for (const std::string& j : judges) names += (names.empty() ? "" : ", ") + j;
+        throw std::invalid_argument("judgments from several judges (" + names +
+                                    "): rate one with --judge NAME, or pool them with --judge all");
+      }
+      s.judge = a->judge == "all" ? "" : a->judge;
+      if (!s.judge.empty() && !judges.count(s.judge)) throw std::invalid_argument("--judge: no records by '" + s.judge + "'");
+      for (const std::string& an : a->anchors) {
+        const size_t eq = an.rfind('=');
+        double v = 0;
+        size_t used = 0;
+        try {
+          v = std::stod(an.substr(eq + 1), &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (eq == std::string::npos || eq == 0 || used == 0 || used != an.size() - eq - 1 || !std::isfinite(v))
+          throw std::invalid_argument("--anchor: '" + an + "' is not METHOD=ELO");
+        s.anchors[an.substr(0, eq)] = v;
+      }
+      if (!a->frozen.empty()) {
+        s.frozen = read_json_object(a->frozen, "Elo board");
+        if (!s.frozen.contains("criteria") || !s.frozen["criteria"].is_object())
+          throw std::invalid_argument(a->frozen + ": not an Elo board (no \"criteria\")");
+      }
+      s.resamples = a->resamples;
+      s.seed = a->seed;
+      nlohmann::json board = elo_board(js, s);
+      board["provenance"] = provenance("elo");
+      board["judgments"] = a->judgments.empty() ? "judging/judgments.jsonl" : a->judgments;
+      std::printf("%s", elo_board_markdown(board).c_str());
+      const std::string text = board.dump(2) + "\n";
+      if (!a->store.empty()) {
+        const std::string out = (fs::path(a->store) / "judging" / "elo.json").string();
+        write_file_atomic(out, text);
+        std::fprintf(stderr, "atlas-bench elo: wrote %s (the report's Elo column)\n", out.c_str());
+      }
+      if (!a->json.empty()) write_file_atomic(a->json, text);
+    });
+  };
+}
+
+}  // namespace atlas

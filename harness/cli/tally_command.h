@@ -1,0 +1,13 @@
+// `atlas-bench tally TRIALS.csv`: the paper's appendix tallies of real-world trials (user study,
+// robot arm) as Markdown and LaTeX tables.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace atlas {
+
+/// Registers the subcommand on `app`; the returned callback runs it and gives the exit status.
+std::function<int()> add_tally_command(CLI::App& app);
+
+}  // namespace atlas

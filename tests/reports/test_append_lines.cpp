@@ -1,0 +1,59 @@
+// Appends that a crash cannot turn into a half record: cut-off lines stay alone and unread.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "io/append_lines.h"
+#include "reports/judging/judgments.h"
+
+namespace atlas {
+namespace {
+
+std::string fresh_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("atlas_append_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto p = dir / name;
+  std::filesystem::remove(p);
+  return p.string();
+}
+
+TEST(AppendLines, CutOffLineIsNeverJoinedToTheNextRecord) {
+  const std::string path = fresh_path("judgments.jsonl");
+  const Judgment j{"p1", "a/m", "b/m", "overall", "left", "test", "", "2026-12-17T00:00:00Z"};
+  append_judgments(path, {j});
+  {  // a writer killed mid-line: half a record, no newline
+    std::ofstream out(path, std::ios::app | std::ios::binary);
+    out << judgment_line(j).substr(0, 30);
+  }
+  JudgmentsFile read = read_judgments(path);
+  EXPECT_EQ(read.judgments.size(), 1u);
+  ASSERT_EQ(read.rejected.size(), 1u);
+  EXPECT_NE(read.rejected[0].find("cut-off"), std::string::npos);
+  Judgment k = j;
+  k.prompt = "p2";
+  append_judgments(path, {k});
+  read = read_judgments(path);
+  ASSERT_EQ(read.judgments.size(), 2u);  // the new record stayed whole
+  EXPECT_EQ(read.judgments[1].prompt, "p2");
+  ASSERT_EQ(read.rejected.size(), 1u);  // the cut line alone, rejected
+  EXPECT_NE(read.rejected[0].find(":2:"), std::string::npos) << read.rejected[0];
+}
+
+TEST(AppendLines, LaterRecordReplacesTheSameKey) {
+  const std::string path = fresh_path("replace.jsonl");
+  Judgment j{"p1", "a/m", "b/m", "overall", "left", "test", "", ""};
+  append_judgments(path, {j});
+  j.winner = "right";
+  append_judgments(path, {j});
+  const JudgmentsFile read = read_judgments(path);
+  ASSERT_EQ(read.judgments.size(), 1u);
+  EXPECT_EQ(read.judgments[0].winner, "right");
+}
+
+TEST(AppendLines, RefusesARecordWithANewline) {
+  EXPECT_THROW(append_lines(fresh_path("bad.jsonl"), {"a\nb"}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace atlas
