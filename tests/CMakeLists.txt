@@ -178,6 +178,8 @@ add_test(NAME report_figures COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURC
 add_test(NAME report_browser_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_check_html.py)
 add_test(NAME report_compare COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_report_compare.py
                                      $<TARGET_FILE:atlas-bench>)
+add_test(NAME judging_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_judging.py $<TARGET_FILE:atlas-bench>)
+set_tests_properties(judging_cli PROPERTIES TIMEOUT 600)
 set_tests_properties(report_figures report_browser_check report_compare PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 # `tally` on the paper's user-study and robot-arm trials (its overall rates), a bad file (exit 2,
 # named), and a suite's "tally" carried by `run` into the store and by `report` into its tables.

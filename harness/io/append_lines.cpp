@@ -42,7 +42,7 @@ void append_lines(const std::string& path, const std::vector<std::string>& lines
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw std::runtime_error(path + ": cannot create directory: " + ec.message());
   }
-  const Descriptor d{::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644)};
+  const Descriptor d{::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644)};
   if (d.fd < 0) throw std::runtime_error(path + ": cannot open for appending (" + std::strerror(errno) + ")");
   while (::flock(d.fd, LOCK_EX) != 0)
     if (errno != EINTR) throw std::runtime_error(path + ": cannot lock (" + std::strerror(errno) + ")");

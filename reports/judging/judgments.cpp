@@ -33,7 +33,7 @@ std::string judgment_line(const Judgment& j) {
 
 Judgment parse_judgment(const std::string& line) {
   const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw std::invalid_argument("not a JSON object");
+  if (j.is_discarded() || !j.is_object()) throw std::invalid_argument("not a JSON object (a line cut off by a crash, or not a record)");
   Judgment r;
   r.prompt = text_field(j, "prompt");
   r.left = text_field(j, "left");

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "io/append_lines.h"
 #include "reports/judging/judgments.h"
@@ -38,6 +39,15 @@ TEST(AppendLines, CutOffLineIsNeverJoinedToTheNextRecord) {
   EXPECT_EQ(read.judgments[1].prompt, "p2");
   ASSERT_EQ(read.rejected.size(), 1u);  // the cut line alone, rejected
   EXPECT_NE(read.rejected[0].find(":2:"), std::string::npos) << read.rejected[0];
+}
+
+TEST(AppendLines, WholeLinesFollowOneAnotherWithoutBlankLines) {
+  const std::string path = fresh_path("plain.jsonl");
+  append_lines(path, {"a", "b"});
+  append_lines(path, {"c"});
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "a\nb\nc\n");
 }
 
 TEST(AppendLines, LaterRecordReplacesTheSameKey) {
