@@ -72,6 +72,14 @@ target_link_libraries(atlas_judging_tests PRIVATE atlas_reports GTest::gtest GTe
 target_compile_options(atlas_judging_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(atlas_judging_tests DISCOVERY_TIMEOUT 60)
 
+# The human judges' page (`judge page`) driven in headless Chromium by selenium: buttons, keys,
+# progress across a reload, Export's download, then `judge import` and `elo`. 77 without a browser
+# (a failure under CI=true).
+add_test(NAME judge_page_browser
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/run_reference.sh ../reports/test_judge_page.py
+                 --atlas-bench $<TARGET_FILE:atlas-bench>)
+set_tests_properties(judge_page_browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+
 # CLIP: the tokenizer, preprocessing, scores through ONNX Runtime (tests/clip/).
 add_executable(atlas_clip_dump_preprocessed clip/dump_preprocessed.cpp)
 target_link_libraries(atlas_clip_dump_preprocessed PRIVATE atlas_clip)

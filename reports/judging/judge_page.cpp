@@ -27,7 +27,8 @@ const char* kPage = R"PAGE(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>atlas-bench: judge the bundles</title>
 <style>
 body{font-family:system-ui,sans-serif;margin:1.5em;max-width:1200px}
-#bundle img{max-width:100%;border:1px solid #ccc}
+#bundle img{width:100%;max-width:1100px;border:1px solid #ccc;image-rendering:pixelated}
+.sides{display:flex;max-width:1100px;font-weight:bold}.sides span{flex:1;text-align:center}
 .criterion{display:flex;align-items:center;gap:.6em;margin:.3em 0;padding:.2em .4em}
 .criterion.current{background:#fff6d5}
 .criterion .name{width:14em}
@@ -44,7 +45,7 @@ views as normal maps. For each question choose left, right or tie. Keys: <b>&lar
 next / previous bundle. Progress stays in this browser; <b>Export</b> saves judgments.jsonl for
 <code>atlas-bench judge import</code>.</p>
 <p>Judge name: <input id="judge-name" value="human"> <span id="progress"></span></p>
-<div id="bundle"><div id="prompt"></div><img id="image" alt="the two objects of this bundle"><div id="criteria"></div></div>
+<div id="bundle"><div id="prompt"></div><div class="sides"><span>left</span><span>right</span></div><img id="image" alt="the two objects of this bundle"><div id="criteria"></div></div>
 <p><button id="prev">Previous</button> <button id="next">Next</button> <button id="export">Export judgments.jsonl</button></p>
 <textarea id="export-text" readonly placeholder="exported judgments appear here too"></textarea>
 <script type="application/json" id="plan">@PLAN@</script>
@@ -56,16 +57,19 @@ let state = {judge: 'human', answers: {}, at: 0};
 try { const s = JSON.parse(localStorage.getItem(key)); if (s && s.answers) state = s; } catch (e) {}
 const nameBox = document.getElementById('judge-name');
 nameBox.value = state.judge;
-nameBox.addEventListener('change', () => { state.judge = nameBox.value.trim() || 'human'; save(); });
+const setName = () => { state.judge = nameBox.value.trim().replace(/^human:/, '') || 'human'; save(); };
+nameBox.addEventListener('input', setName);
+nameBox.addEventListener('change', setName);
 function save(){ localStorage.setItem(key, JSON.stringify(state)); }
 function answers(b){ return state.answers[b.bundle] || (state.answers[b.bundle] = {}); }
 function current(b){ const a = answers(b); return b.criteria.findIndex(c => !(c.id in a)); }
 function answered(){ let n = 0; for (const b of plan.bundles) for (const c of b.criteria) if (answers(b)[c.id]) n++; return n; }
 function total(){ let n = 0; for (const b of plan.bundles) n += b.criteria.length; return n; }
 function choose(b, cid, winner){
+  const wasOpen = current(b) >= 0;
   answers(b)[cid] = {winner: winner, time: new Date().toISOString().replace(/\.\d+Z$/, 'Z')};
   save();
-  if (current(b) < 0 && state.at + 1 < plan.bundles.length) state.at++;
+  if (wasOpen && current(b) < 0 && state.at + 1 < plan.bundles.length) state.at++;  // finished it: on to the next
   show();
 }
 function show(){
@@ -115,7 +119,7 @@ document.getElementById('export').addEventListener('click', () => {
   document.body.appendChild(a); a.click(); a.remove();
 });
 document.addEventListener('keydown', (e) => {
-  if (e.target === nameBox) return;
+  if (e.target === nameBox || e.target.tagName === 'TEXTAREA' || e.ctrlKey || e.metaKey || e.altKey || e.repeat) return;  // not Ctrl+A, a held key
   const b = plan.bundles[state.at], cur = current(b);
   const k = e.key.toLowerCase();
   const w = (k === 'arrowleft' || k === 'a') ? 'left' : (k === 'arrowright' || k === 'l') ? 'right' :

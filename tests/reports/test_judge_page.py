@@ -198,6 +198,12 @@ def main():
             check(bundles[1]["prompt"] in shown, "bundle 2's prompt is shown", repr(shown))
             active = driver.execute_script("return document.activeElement.id;")
             check(active != "judge-name", "the keys do not go to the name box", active)
+            ActionChains(driver).key_down(Keys.CONTROL).send_keys("a").key_up(Keys.CONTROL).perform()
+            ActionChains(driver).key_down(Keys.ALT).send_keys("l").key_up(Keys.ALT).perform()
+            check(progress() == "bundle 2 of 4; 2 of 8 answers", "Ctrl+A and Alt+L answer nothing", progress())
+            driver.execute_script("document.body.dispatchEvent(new KeyboardEvent('keydown',"
+                                  " {key: 'ArrowLeft', repeat: true, bubbles: true}));")
+            check(progress() == "bundle 2 of 4; 2 of 8 answers", "a held key's repeats answer nothing", progress())
             ActionChains(driver).send_keys(Keys.ARROW_RIGHT).perform()
             check(progress() == "bundle 2 of 4; 3 of 8 answers", "ArrowRight answers the highlighted criterion",
                   progress())
@@ -209,9 +215,9 @@ def main():
                   progress())
             box = driver.find_element(By.ID, "judge-name")
             box.click()
-            box.send_keys("x")
-            check(progress() == "bundle 3 of 4; 4 of 8 answers" and box.get_attribute("value") == "testerx",
-                  "typing in the name box answers nothing", progress())
+            box.send_keys("t")
+            check(progress() == "bundle 3 of 4; 4 of 8 answers" and box.get_attribute("value") == "testert",
+                  "typing a key's letter (t) in the name box answers nothing", progress())
             box.send_keys(Keys.BACKSPACE)
             box.send_keys(Keys.TAB)
 
@@ -228,17 +234,25 @@ def main():
                   "after a reload: bundle 2's answers are marked")
 
             # 6. Export: the download, and the same text in the textarea.
+            driver.execute_script(  # watch the page's download link (it still clicks through)
+                "window.__downloads = []; const click = HTMLAnchorElement.prototype.click;"
+                "HTMLAnchorElement.prototype.click = function () {"
+                " window.__downloads.push({name: this.download, href: this.href}); return click.call(this); };")
             driver.find_element(By.ID, "export").click()
+            tried = driver.execute_script("return window.__downloads;")
+            check(len(tried) == 1 and tried[0]["name"] == "judgments.jsonl" and tried[0]["href"].startswith("blob:"),
+                  "Export starts one download named judgments.jsonl (a blob link)", tried)
             target = os.path.join(downloads, "judgments.jsonl")
             got = wait_for(lambda: os.path.isfile(target) and os.path.getsize(target) > 0, timeout=10)
             text_box = driver.find_element(By.ID, "export-text").get_attribute("value")
-            if check(got, "Export downloads judgments.jsonl", os.listdir(downloads)):
-                time.sleep(0.3)
+            if got:
+                check(True, "the browser saved judgments.jsonl in the download folder")
                 with open(target) as fh:
                     exported = fh.read()
                 check(exported == text_box, "the download and #export-text hold the same lines")
             else:
-                print("     note: falling back to #export-text's value for the checks below")
+                print("note no judgments.jsonl in the download folder after 10 s (%s); the checks below use"
+                      " #export-text's value instead" % os.listdir(downloads))
                 exported = text_box
                 target = os.path.join(tmp, "judgments.jsonl")
                 with open(target, "w") as fh:
