@@ -23,6 +23,9 @@ find_package(assimp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Qhull REQUIRED)
+# CGAL (header-only here): the constrained Delaunay triangulation that caps a plane cut.
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL 5.5 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(yaml-cpp REQUIRED)
@@ -127,13 +130,15 @@ atlas_floor(atlas_mesh
   harness/mesh/convex_hull.cpp
   harness/mesh/point_clusters.cpp
   harness/mesh/place_upright.cpp
+  harness/mesh/cap_polygon.cpp
+  harness/mesh/plane_cut.cpp
   harness/mesh/save_obj.cpp
   harness/mesh/save_ply.cpp
   harness/mesh/save_glb.cpp
   harness/mesh/save_mesh.cpp
 )
 target_link_libraries(atlas_mesh PUBLIC atlas_io Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE assimp::assimp
-                                        Qhull::qhull_r)
+                                        Qhull::qhull_r CGAL::CGAL)
 
 # The simulator: profiles, models, contacts, the one stepping loop, platforms.
 atlas_floor(atlas_sim

@@ -31,4 +31,5 @@ target_sources(atlas_methods PRIVATE
   atlas3d/refine_atlas3d.cpp
   atlas3d/stand_check.cpp
   atlas3d/atlas3d_method.cpp
+  cut_plane/cut_plane_method.cpp
 )

@@ -1,6 +1,7 @@
-// The interface every refinement method implements (baseline, atlas3d, and later cut-plane,
-// make-it-stand or a user's own): an upright mesh in, a refined mesh out with the same vertex
-// order, faces and UVs, so that textures stay attached.
+// The interface every refinement method implements (baseline, atlas3d, cut-plane, or a user's
+// own): an upright mesh in, a refined mesh out. A method that moves vertices keeps their order,
+// faces and UVs, so that textures stay attached; one that changes the topology (cut-plane) keeps
+// the order of the vertices it keeps with their UVs and appends new ones, and its log says so.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -34,8 +35,8 @@ class Method {
   /// naming config.source and the key for an unknown key or a bad value.
   virtual nlohmann::json resolved_config(const MethodConfig& config) const = 0;
 
-  /// The refined mesh of `upright` (z up, lowest vertex on z = 0; SPEC §1), in the same frame.
-  /// The result has upright's vertex count and order, faces and UVs. `log` (may be null) receives
+  /// The refined mesh of `upright` (z up, lowest vertex on z = 0; docs/protocol.md §1.3), in the same frame.
+  /// The result keeps upright's vertices' order and UVs (see the file comment). `log` (may be null) receives
   /// the config used, the losses per iteration and timings.
   virtual Mesh refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const = 0;
 };

@@ -15,7 +15,7 @@ nlohmann::json to_json(const RefineLog& log) {
   }
   return {{"method", log.method},          {"config", log.config},   {"stop_reason", log.stop_reason},
           {"seconds", log.seconds},        {"timings", log.timings}, {"iteration_count", log.iterations.size()},
-          {"attempts", log.attempts},      {"returned_attempt", log.returned_attempt}, {"iterations", its}};
+          {"attempts", log.attempts},      {"returned_attempt", log.returned_attempt}, {"changes", log.changes}, {"iterations", its}};
 }
 
 }  // namespace atlas

@@ -43,6 +43,7 @@ struct RefineLog {
   /// seconds, check: {trd, success, passed}}, and which attempt was returned (`returned_attempt`).
   nlohmann::json attempts = nlohmann::json::array();
   int returned_attempt = 0;
+  nlohmann::json changes = nlohmann::json::object();  ///< what the method changed, in its own terms (cut-plane: the cut)
   std::function<void(const IterationRecord&)> on_iteration;
 };
 

@@ -1,5 +1,5 @@
 // The CLIP score in the run (paper Table 1): the judged mesh rendered from its own 120 test views
-// (SPEC §4) and scored against the row's prompt with the user's CLIP export.
+// (docs/protocol.md §4) and scored against the row's prompt with the user's CLIP export.
 #pragma once
 
 #include <memory>

@@ -1,4 +1,4 @@
-// DSO's stability check (RuiningLi/dso evaluate_stability.py, SPEC §3) run with our simulator.
+// DSO's stability check (RuiningLi/dso evaluate_stability.py, docs/protocol.md §3.4) run with our simulator.
 #pragma once
 
 #include <string>

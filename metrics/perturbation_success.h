@@ -1,4 +1,4 @@
-// Success under perturbation (Atlas3D §5, SPEC §3): tilt the upright model by random small angles,
+// Success under perturbation (Atlas3D §5, docs/protocol.md §3.2): tilt the upright model by random small angles,
 // drop it onto the ground, and count the trials in which its top stays within 3 % of where it began.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The benchmark's four simulator metrics as Metric objects (SPEC §3): static stability, TRD over
+// The benchmark's four simulator metrics as Metric objects (docs/protocol.md §3): static stability, TRD over
 // the 2 s run, the DSO protocol, and success under perturbation.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Static stability without simulation (Make-It-Stand's view, SPEC §3): support polygon, whether the
+// Static stability without simulation (Make-It-Stand's view, docs/protocol.md §3.3): support polygon, whether the
 // centre of mass projects inside it, and the smallest toppling angle.
 #pragma once
 

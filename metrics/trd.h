@@ -1,4 +1,4 @@
-// Time-averaged rotation deviation, Atlas3D eq. (8) (SPEC §3).
+// Time-averaged rotation deviation, Atlas3D eq. (8) (docs/protocol.md §3.1).
 #pragma once
 
 #include "sim/simulate.h"

@@ -7,6 +7,7 @@ add_executable(atlas_tests
   mesh/test_load_mesh.cpp
   mesh/test_validate_mesh.cpp
   mesh/test_hostile_inputs.cpp
+  mesh/test_plane_cut.cpp
   sim/test_free_fall.cpp
   sim/test_rigid_rotation.cpp
   sim/test_contacts.cpp
@@ -37,6 +38,7 @@ target_sources(atlas_method_tests PRIVATE
   methods/test_refine.cpp
   methods/test_mesh_export.cpp
   methods/test_surface_distance.cpp
+  methods/test_cut_plane.cpp
 )
 target_include_directories(atlas_method_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atlas_method_tests PRIVATE atlas_methods atlas_run GTest::gtest GTest::gtest_main)
@@ -194,6 +196,9 @@ set_tests_properties(report_figures report_browser_check report_compare PROPERTI
 add_test(NAME tally_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_tally_cli.py
                                 $<TARGET_FILE:atlas-bench>)
 set_tests_properties(tally_cli PROPERTIES TIMEOUT 300)
+# docs/protocol.md holds the line: no file cites the unpublished notes it replaced, and every
+# "docs/protocol.md §N" citation names a heading of that document.
+add_test(NAME protocol_refs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_protocol_refs.py ${CMAKE_SOURCE_DIR})
 
 # DSO's stability protocol (MuJoCo, 10 s at 1 ms, unstable above 20 degrees) against our `dso`
 # numbers on the analytic shapes and every corpus mesh: the same verdict on at least 90 % of them.

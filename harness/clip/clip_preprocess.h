@@ -9,7 +9,7 @@
 
 namespace atlas {
 
-/// CLIP's per-channel normalisation (SPEC §3).
+/// CLIP's per-channel normalisation (docs/protocol.md §3.5).
 inline constexpr std::array<float, 3> kClipMean{0.48145466f, 0.4578275f, 0.40821073f};
 inline constexpr std::array<float, 3> kClipStd{0.26862954f, 0.26130258f, 0.27577711f};
 

@@ -1,4 +1,4 @@
-// Mass properties in one of the harness's two named conventions (SPEC §2).
+// Mass properties in one of the harness's two named conventions (docs/protocol.md §2.6).
 #pragma once
 
 #include "mesh/mass_properties.h"

@@ -22,7 +22,7 @@ Mesh load_upright(const std::string& path, const std::string& up, MassConvention
     mesh.V = ((mesh.V.rowwise() - mean) * s).rowwise() + mean * s;
     mesh.centroid_origin = (mesh.centroid_origin - mean.transpose()) * s + mean.transpose() * s;
   }
-  // The atlas3d centroid's point (SPEC §2): Atlas3D's code turns the generated vertices upright and
+  // The atlas3d centroid's point (docs/protocol.md §2.3): Atlas3D's code turns the generated vertices upright and
   // lifts them so the lowest is at z = 0, then takes the centroid about the origin; on an exported
   // mesh that is the ground point under the file's origin. A closed surface's centroid does not
   // depend on the point, so there the vertex mean's ground point is taken, which keeps precision

@@ -1,5 +1,5 @@
 // Mass, centre of mass and inertia of a solid bounded by a triangle mesh, in the harness's two
-// physics conventions (SPEC §2).
+// physics conventions (docs/protocol.md §2.2, §2.6).
 #pragma once
 
 #include <Eigen/Core>

@@ -14,7 +14,7 @@ namespace atlas {
 ///   texture  the diffuse texture's path (an OBJ material's map_Kd), or empty; it is read only
 ///       by the renderer, which warns when it is missing
 ///   centroid_origin  the point the atlas3d convention's signed-volume centroid is taken about
-///       (SPEC §2; it matters only for open surfaces). load_upright sets it; every placement moves
+///       (docs/protocol.md §2.3; it matters only for open surfaces). load_upright sets it; every placement moves
 ///       it with the vertices, so the body is the same whatever path placed the mesh.
 struct Mesh {
   Eigen::MatrixX3d V;

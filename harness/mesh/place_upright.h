@@ -1,4 +1,4 @@
-// Upright placement (SPEC §1): lowest vertex on z = 0, centre of mass above the origin.
+// Upright placement (docs/protocol.md §1.3): lowest vertex on z = 0, centre of mass above the origin.
 #pragma once
 
 #include <Eigen/Core>

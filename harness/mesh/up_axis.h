@@ -1,4 +1,4 @@
-// The declared up axis of a mesh file and the proper rotation that makes it +z (SPEC §1).
+// The declared up axis of a mesh file and the proper rotation that makes it +z (docs/protocol.md §1.2).
 #pragma once
 
 #include <Eigen/Core>

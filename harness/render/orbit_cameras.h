@@ -1,4 +1,4 @@
-// threestudio's test cameras (SPEC §4), which Atlas3D's CLIP scores and GPTEval3D's judge bundles
+// threestudio's test cameras (docs/protocol.md §4), which Atlas3D's CLIP scores and GPTEval3D's judge bundles
 // are rendered from: views on a circle around the object at one elevation, OpenGL convention
 // (the camera looks along its own -z).
 #pragma once

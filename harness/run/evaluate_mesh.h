@@ -21,7 +21,7 @@ struct EvaluateOptions {
   double support_tolerance = 0.005;   ///< support polygon band, as a fraction of the mesh height
   bool dso = true;                    ///< also run the 10 s DSO protocol
   DsoSettings dso_settings;
-  bool perturbation = false;          ///< also run the perturbation sweep (SPEC §3)
+  bool perturbation = false;          ///< also run the perturbation sweep (docs/protocol.md §3.2)
   PerturbationSettings perturbation_settings;
 };
 
@@ -32,7 +32,7 @@ MetricList evaluate_metrics(const EvaluateOptions& options);
 /// The run parameters as JSON (profile constants, dt, T, rules), for the result file header.
 nlohmann::json to_json(const EvaluateOptions& options);
 
-/// Loads, orients, validates, places and simulates one mesh, returning its record (SPEC §3
+/// Loads, orients, validates, places and simulates one mesh, returning its record (docs/protocol.md §3
 /// metrics; keys listed in the README). Any failure becomes a record whose "error" names the file.
 nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& options);
 

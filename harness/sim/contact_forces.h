@@ -1,4 +1,4 @@
-// The penalty contact law of Warp 1.0.2's eval_rigid_contacts (SPEC §2), for every contact
+// The penalty contact law of Warp 1.0.2's eval_rigid_contacts (docs/protocol.md §2.4), for every contact
 // candidate against the platform, summed into a force and a torque about the centre of mass.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Named physics conventions (SPEC §2): which mass properties and which contact constants a run uses.
+// Named physics conventions (docs/protocol.md §2.6): which mass properties and which contact constants a run uses.
 #pragma once
 
 #include <string>

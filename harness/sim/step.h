@@ -1,4 +1,4 @@
-// One semi-implicit Euler step of Warp 1.0.2's integrate_bodies (SPEC §2), written once for any
+// One semi-implicit Euler step of Warp 1.0.2's integrate_bodies (docs/protocol.md §2.5), written once for any
 // scalar type: double for simulation, a Jet when a caller differentiates through it.
 #pragma once
 

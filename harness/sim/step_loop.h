@@ -81,7 +81,7 @@ struct StepObserver {
   bool on_sample(long /*k*/, double /*t*/, const SimState<double>& /*s*/) { return true; }
 };
 
-/// Steps `s0` on model `m` for settings.T seconds (forces from the start-of-step state, SPEC §2),
+/// Steps `s0` on model `m` for settings.T seconds (forces from the start-of-step state, docs/protocol.md §2.5),
 /// calling the observer after every step and at every sample.
 template <class Observer>
 LoopEnd step_loop(const SimModel<double>& m, const SimState<double>& s0, const SimSettings& settings, Observer& obs) {

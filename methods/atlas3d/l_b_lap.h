@@ -1,4 +1,4 @@
-// L_b-lap, Atlas3D's bottom Laplacian-smoothness loss (SPEC §5), with its gradient with respect to
+// L_b-lap, Atlas3D's bottom Laplacian-smoothness loss (docs/protocol.md §5.5), with its gradient with respect to
 // every vertex.
 #pragma once
 

@@ -1,4 +1,4 @@
-// L_normal, Atlas3D's normal-consistency loss (SPEC §5), over the face pairs that share an edge,
+// L_normal, Atlas3D's normal-consistency loss (docs/protocol.md §5.4), over the face pairs that share an edge,
 // with its gradient with respect to every vertex.
 #pragma once
 

@@ -1,4 +1,4 @@
-// L_stable, Atlas3D's potential-well (stable-equilibrium) loss (SPEC §5), with its gradient with
+// L_stable, Atlas3D's potential-well (stable-equilibrium) loss (docs/protocol.md §5.3), with its gradient with
 // respect to every vertex, the signed-volume centre of mass included.
 #pragma once
 

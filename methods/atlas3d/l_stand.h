@@ -1,4 +1,4 @@
-// L_stand, Atlas3D's standing loss (SPEC §5): how far the body has turned after T seconds of the
+// L_stand, Atlas3D's standing loss (docs/protocol.md §5.2): how far the body has turned after T seconds of the
 // simulation, with its gradient with respect to every vertex by reverse-mode accumulation over
 // the stored trajectory.
 #pragma once

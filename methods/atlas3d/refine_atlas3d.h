@@ -1,4 +1,4 @@
-// Atlas3D's refinement loop in post-processing mode (paper §4 and Fig. 7e; SPEC §5): Adam on the
+// Atlas3D's refinement loop in post-processing mode (paper §4 and Fig. 7e; docs/protocol.md §5): Adam on the
 // vertex positions of a finished mesh against the physical losses, a fidelity term standing in
 // for SDS, and an optional external guidance.
 #pragma once

@@ -6,86 +6,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include "methods/config_reader.h"
 #include "sim/physics_profile.h"
 
 namespace atlas {
 namespace {
-
-/// Reads one JSON object against a table of known keys, naming the file and the key path on error.
-class ObjectReader {
- public:
-  ObjectReader(const nlohmann::json& j, std::string source, std::string path)
-      : j_(j), source_(std::move(source)), path_(std::move(path)) {
-    if (!j_.is_object()) fail(path_.empty() ? "the config must be a JSON object" : "must be a JSON object");
-  }
-
-  void number(const std::string& key, double& out, double lo, double hi) {
-    known_.push_back(key);
-    if (!j_.contains(key)) return;
-    const auto& v = j_.at(key);
-    if (!v.is_number()) fail_key(key, "must be a number");
-    const double x = v.get<double>();
-    if (!(x >= lo && x <= hi))
-      fail_key(key, "must be in [" + num(lo) + ", " + num(hi) + "], got " + num(x));
-    out = x;
-  }
-  void integer(const std::string& key, int& out, int lo, int hi) {
-    known_.push_back(key);
-    if (!j_.contains(key)) return;
-    const auto& v = j_.at(key);
-    if (!v.is_number_integer()) fail_key(key, "must be an integer");
-    const long long x = v.get<long long>();
-    if (x < lo || x > hi) fail_key(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    out = static_cast<int>(x);
-  }
-  void boolean(const std::string& key, bool& out) {
-    known_.push_back(key);
-    if (!j_.contains(key)) return;
-    if (!j_.at(key).is_boolean()) fail_key(key, "must be true or false");
-    out = j_.at(key).get<bool>();
-  }
-  void text(const std::string& key, std::string& out) {
-    known_.push_back(key);
-    if (!j_.contains(key)) return;
-    if (!j_.at(key).is_string()) fail_key(key, "must be a string");
-    out = j_.at(key).get<std::string>();
-  }
-  /// Reads the sub-object `key` (absent: nothing) with `body`.
-  void object(const std::string& key, const std::function<void(ObjectReader&)>& body) {
-    known_.push_back(key);
-    if (!j_.contains(key)) return;
-    ObjectReader sub(j_.at(key), source_, dotted(key));
-    body(sub);
-    sub.finish();
-  }
-  /// Marks `key` as read by the caller itself.
-  void known(const std::string& key) { known_.push_back(key); }
-  /// Rejects every key no reader asked for.
-  void finish() const {
-    for (const auto& [key, value] : j_.items()) {
-      (void)value;
-      if (std::find(known_.begin(), known_.end(), key) == known_.end()) {
-        std::string list;
-        for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
-        throw std::invalid_argument(source_ + ": unknown key '" + dotted(key) + "' (known here: " + list + ")");
-      }
-    }
-  }
-  [[noreturn]] void fail_key(const std::string& key, const std::string& what) const {
-    throw std::invalid_argument(source_ + ": '" + dotted(key) + "' " + what);
-  }
-
- private:
-  const nlohmann::json& j_;
-  std::string source_, path_;
-  std::vector<std::string> known_;
-
-  std::string dotted(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::invalid_argument(source_ + ": " + (path_.empty() ? "" : "'" + path_ + "' ") + what);
-  }
-  static std::string num(double x) { return nlohmann::json(x).dump(); }
-};
 
 constexpr double kBig = 1e300;
 
@@ -93,10 +18,10 @@ constexpr double kBig = 1e300;
 
 RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string& source) {
   RefineConfig c;
-  ObjectReader top(j, source, "");
+  ConfigReader top(j, source, "");
   top.integer("iterations", c.iterations, 0, 1000000);
   top.integer("chamfer_pairs_every", c.chamfer_pairs_every, 1, 1000000);
-  top.object("weights", [&](ObjectReader& r) {
+  top.object("weights", [&](ConfigReader& r) {
     r.number("normal", c.weights.normal, 0, kBig);
     r.number("stand", c.weights.stand, 0, kBig);
     r.number("stable", c.weights.stable, 0, kBig);
@@ -105,7 +30,7 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     r.number("chamfer", c.weights.chamfer, 0, kBig);
     r.number("guidance", c.weights.guidance, 0, kBig);
   });
-  top.object("adam", [&](ObjectReader& r) {
+  top.object("adam", [&](ConfigReader& r) {
     r.number("lr_fraction", c.lr_fraction, 0, 1);
     r.number("beta1", c.beta1, 0, 0.999999);
     r.number("beta2", c.beta2, 0, 0.999999);
@@ -114,7 +39,7 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     r.number("smoothing", c.smoothing, 0, 1e6);
     r.number("lr_decay", c.lr_decay, 1e-6, 1e6);
   });
-  top.object("stand", [&](ObjectReader& r) {
+  top.object("stand", [&](ConfigReader& r) {
     r.integer("every", c.stand_every, 1, 1000000);
     r.boolean("reuse_gradient", c.stand_reuse_gradient);
     r.number("backtrack", c.stand_backtrack, 0, kBig);
@@ -132,7 +57,7 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     }
     if (c.T_max < c.T_min) r.fail_key("T_max", "must be at least T_min");
   });
-  top.object("stop", [&](ObjectReader& r) {
+  top.object("stop", [&](ConfigReader& r) {
     r.number("stand_below", c.stop_stand_below, 0, kBig);
     r.integer("checks", c.stop_checks, 1, 1000000);
     r.boolean("skip_if_standing", c.skip_if_standing);
@@ -141,12 +66,12 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     r.integer("chamfer_budget_every", c.chamfer_budget_every, 1, 1000000);
     r.integer("chamfer_budget_samples", c.chamfer_budget_samples, 0, 100000000);
   });
-  top.object("stable", [&](ObjectReader& r) {
+  top.object("stable", [&](ConfigReader& r) {
     r.integer("azimuths", c.stable.azimuths, 1, 100000);
     r.integer("tilts", c.stable.tilts, 1, 100000);
     r.number("max_tilt", c.stable.max_tilt, 0, 1.5);
   });
-  top.object("b_lap", [&](ObjectReader& r) {
+  top.object("b_lap", [&](ConfigReader& r) {
     std::string form = c.b_lap.form == BLapForm::abs_z ? "abs_z" : "norm";
     r.text("form", form);
     if (form != "abs_z" && form != "norm") r.fail_key("form", "must be \"abs_z\" (the authors' code) or \"norm\" (the paper)");
@@ -164,7 +89,7 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
       c.restarts.push_back(r[k]);
     }
   }
-  top.object("check", [&](ObjectReader& r) {
+  top.object("check", [&](ConfigReader& r) {
     r.number("trd_below", c.check.trd_below, 0, kBig);
     r.number("phi_max", c.check.phi_max, 0, 1.5);
     r.integer("trials", c.check.trials, 1, 1000000);

@@ -12,7 +12,7 @@
 namespace atlas {
 
 /// Weights of the loop's objective. Adam is invariant to a common scale of the gradient (up to eps),
-/// so only the ratios matter. stand and stable are the paper's 1e5 (SPEC §5); normal 2e3 and b-lap
+/// so only the ratios matter. stand and stable are the paper's 1e5 (docs/protocol.md §5.7); normal 2e3 and b-lap
 /// 2e6 are the paper's 1e4 and 1e7 divided by 5, i.e. stand and stable at 5e5 (the top of the
 /// paper's range 1e5 to 5e5) against the paper's normal and b-lap: tuned on the corpus's falling
 /// meshes, where at the paper's ratios the smoothness and fidelity terms win before they stand.

@@ -124,6 +124,32 @@ Mesh cone(double r, double h, int segments) {
   return from_lists(v, f);
 }
 
+Mesh cylinder(double r, double h, int segments, double shear, int stacks) {
+  std::vector<Eigen::Vector3d> v;
+  std::vector<Eigen::Vector3i> f;
+  for (int ring = 0; ring <= stacks; ++ring) {
+    const double z = h * ring / stacks;
+    for (int i = 0; i < segments; ++i) {
+      const double a = 2 * M_PI * i / segments;
+      v.emplace_back(r * std::cos(a) + shear * z, r * std::sin(a), z);
+    }
+  }
+  const int bottom = int(v.size()), top = bottom + 1;
+  v.emplace_back(0, 0, 0);
+  v.emplace_back(shear * h, 0, h);
+  for (int ring = 0; ring < stacks; ++ring)
+    for (int i = 0; i < segments; ++i) {
+      const int a = ring * segments + i, b = ring * segments + (i + 1) % segments;
+      f.emplace_back(a, b, b + segments);
+      f.emplace_back(a, b + segments, a + segments);
+    }
+  for (int i = 0; i < segments; ++i) {
+    f.emplace_back(bottom, (i + 1) % segments, i);
+    f.emplace_back(top, stacks * segments + i, stacks * segments + (i + 1) % segments);
+  }
+  return from_lists(v, f);
+}
+
 Mesh merge(const Mesh& a, const Mesh& b, bool invert_b) {
   Mesh m;
   m.source = a.source;

@@ -17,6 +17,10 @@ Mesh torus(double R, double r, int nu, int nv);
 /// Cone with its apex at the origin pointing down (-z) and base disc of radius r at z = h.
 Mesh cone(double r, double h, int segments);
 
+/// Closed cylinder of radius r from z = 0 to z = h about the z axis; the top is moved by
+/// shear * h in x (a leaning prism when shear != 0). Side split into `stacks` rings of quads.
+Mesh cylinder(double r, double h, int segments, double shear = 0, int stacks = 1);
+
 /// Concatenates b into a (a's vertex indices first); flips b's winding if `invert_b`.
 Mesh merge(const Mesh& a, const Mesh& b, bool invert_b);
 

@@ -1,4 +1,4 @@
-// Atlas3D's geometric losses (SPEC §5): closed forms, the independent reading of the authors'
+// Atlas3D's geometric losses (docs/protocol.md §5): closed forms, the independent reading of the authors'
 // L_stable, central finite differences of every gradient on generic meshes, and the invariances
 // the losses must have (translation, and rotation or scale where they hold).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Open surfaces (SPEC §2): one body model on every path. The TRD run is the φ = (0, 0) trial step
+// Open surfaces (docs/protocol.md §2.3): one body model on every path. The TRD run is the φ = (0, 0) trial step
 // for step, at any file offset; the atlas3d centroid is taken about the ground point under the
 // file's origin and moves with every placement; profile exact weighs the capped solid.
 #include <gtest/gtest.h>

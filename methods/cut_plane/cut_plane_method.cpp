@@ -1,0 +1,133 @@
+#include "methods/cut_plane/cut_plane_method.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "mesh/mass_properties.h"
+#include "mesh/place_upright.h"
+#include "mesh/plane_cut.h"
+#include "methods/config_reader.h"
+#include "metrics/static_stability.h"
+#include "metrics/trd.h"
+#include "sim/placed_body.h"
+#include "sim/physics_profile.h"
+
+namespace atlas {
+namespace {
+
+// How one cut height did.
+struct Candidate {
+  double margin_rad = 0;
+  double trd = -1;  ///< -1: not simulated (the COM was outside)
+  std::string error;
+};
+
+// Static margin and, when positive, TRD of `m` placed upright under `profile`.
+Candidate judge(Mesh m, const PhysicsProfile& profile, const CutPlaneConfig& c) {
+  Candidate out;
+  place_upright(m, mass_properties(m, profile.mass, profile.density).com);
+  const MassProperties mp = mass_properties(m, profile.mass, profile.density);
+  const double height = m.V.col(2).maxCoeff() - m.V.col(2).minCoeff();
+  out.margin_rad = static_stability(m.V, mp.com, c.support_tolerance * height).margin_rad;
+  if (out.margin_rad <= 0) return out;
+  out.trd = trd(PlacedBody(m, mp, profile, ground_plane()).record(0, 0, SimSettings{}).trajectory);
+  return out;
+}
+
+std::string fixed(double v, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, v);
+  return text;
+}
+
+}  // namespace
+
+CutPlaneConfig cut_plane_config(const MethodConfig& config) {
+  CutPlaneConfig c;
+  ConfigReader r(config.values, config.source, "");
+  r.text("profile", c.profile);
+  r.number("max_height_fraction", c.max_height_fraction, 1e-6, 0.5);
+  r.integer("steps", c.steps, 1, 10000);
+  r.number("trd_below", c.trd_below, 0, 2);
+  r.number("support_tolerance", c.support_tolerance, 0, 0.5);
+  r.finish();
+  physics_profile(c.profile);  // an unknown profile is an error here, not at the first cut
+  return c;
+}
+
+nlohmann::json CutPlaneMethod::resolved_config(const MethodConfig& config) const {
+  const CutPlaneConfig c = cut_plane_config(config);
+  return {{"profile", c.profile}, {"max_height_fraction", c.max_height_fraction}, {"steps", c.steps},
+          {"trd_below", c.trd_below}, {"support_tolerance", c.support_tolerance}};
+}
+
+Mesh CutPlaneMethod::refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const {
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const CutPlaneConfig c = cut_plane_config(config);
+  const PhysicsProfile profile = physics_profile(c.profile);
+  RefineLog scratch;
+  RefineLog& L = log != nullptr ? *log : scratch;
+  L.method = name();
+  L.config = resolved_config(config);
+  const double zmin = upright.V.col(2).minCoeff(), height = upright.V.col(2).maxCoeff() - zmin;
+  auto finish = [&](const std::string& why) {
+    L.stop_reason = why;
+    L.seconds = elapsed();
+  };
+  const Candidate as_given = judge(upright, profile, c);
+  if (as_given.trd >= 0 && as_given.trd < c.trd_below) {
+    L.changes = {{"cut", false}};
+    finish("already stands (TRD " + fixed(as_given.trd, 4) + "): not cut");
+    return upright;
+  }
+  double best_margin = as_given.margin_rad, best_h = 0;
+  for (int k = 1; k <= c.steps; ++k) {
+    const double h = double(k) / c.steps * c.max_height_fraction * height;
+    IterationRecord it;
+    it.iteration = k;
+    Candidate cand;
+    PlaneCut cut;
+    try {
+      cut = cut_below_plane(upright, zmin + h);
+      cand = judge(cut.mesh, profile, c);
+    } catch (const std::exception& e) {
+      cand.error = e.what();
+      cand.margin_rad = -1e9;
+    }
+    it.terms = {{"h", h, h}, {"margin_rad", cand.margin_rad, cand.margin_rad}, {"cap_area", cut.cap_area, cut.cap_area},
+                {"trd", cand.trd, cand.trd}};
+    it.total = cand.trd;
+    it.stand_evaluated = cand.trd >= 0;
+    it.seconds = elapsed();
+    L.iterations.push_back(it);
+    if (L.on_iteration) L.on_iteration(it);
+    if (cand.margin_rad > best_margin) best_margin = cand.margin_rad, best_h = h;
+    if (cand.trd >= 0 && cand.trd < c.trd_below) {
+      L.changes = {{"cut", true},
+                   {"h", h},
+                   {"h_fraction_of_height", h / height},
+                   {"plane_z", cut.z},
+                   {"cap_area", cut.cap_area},
+                   {"cap_loops", cut.cap_loops},
+                   {"cap_triangles", cut.cap_triangles},
+                   {"vertices_removed", int(upright.V.rows()) - cut.kept_vertices},
+                   {"vertices_appended", cut.new_vertices},
+                   {"vertex_order", "the kept vertices in their input order, then the new ones on the cut"},
+                   {"notes", cut.notes}};
+      finish("stands: cut at h = " + fixed(h, 4) + " m (" + fixed(100 * h / height, 1) + " % of the height), cap " +
+             fixed(cut.cap_area * 1e4, 1) + " cm^2, TRD " + fixed(cand.trd, 4) + ", margin " + fixed(cand.margin_rad, 3) + " rad");
+      return cut.mesh;
+    }
+  }
+  L.changes = {{"cut", false}};
+  if (best_margin <= 0)
+    finish("not fixable: the centre of mass projects outside every cap up to " + fixed(100 * c.max_height_fraction, 0) +
+           " % of the height (best margin " + fixed(best_margin, 3) + " rad at h = " + fixed(best_h, 4) + " m)");
+  else
+    finish("not fixable: caps that hold the centre of mass up to " + fixed(100 * c.max_height_fraction, 0) +
+           " % of the height still move in simulation (TRD at or above " + fixed(c.trd_below, 3) + ")");
+  return upright;
+}
+
+}  // namespace atlas
