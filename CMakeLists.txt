@@ -132,6 +132,7 @@ atlas_floor(atlas_mesh
   harness/mesh/place_upright.cpp
   harness/mesh/cap_polygon.cpp
   harness/mesh/plane_cut.cpp
+  harness/mesh/solid_voxels.cpp
   harness/mesh/save_obj.cpp
   harness/mesh/save_ply.cpp
   harness/mesh/save_glb.cpp
@@ -249,6 +250,7 @@ add_subdirectory(harness/run)
 
 add_executable(atlas-bench
   harness/cli/main.cpp
+  harness/cli/argument_checks.cpp
   harness/cli/evaluate_command.cpp
   harness/cli/place_command.cpp
   harness/cli/replay_command.cpp

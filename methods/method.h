@@ -39,6 +39,10 @@ class Method {
   /// The result keeps upright's vertices' order and UVs (see the file comment). `log` (may be null) receives
   /// the config used, the losses per iteration and timings.
   virtual Mesh refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const = 0;
+
+  /// The physics profile its results must be judged under ("": any); `run` refuses another one
+  /// unless told otherwise.
+  virtual std::string judged_under() const { return ""; }
 };
 
 }  // namespace atlas

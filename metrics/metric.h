@@ -41,7 +41,7 @@ class Metric {
   /// The keys of its part of the record (each is null in the record of an item that failed).
   virtual std::vector<std::string> keys() const = 0;
 
-  /// Its part of the record for one mesh: an object whose keys are keys(), perhaps more.
+  /// Its part of the record for one mesh: an object with every key of keys() (null where not measured).
   virtual nlohmann::json evaluate(const MetricInput& in) const = 0;
 };
 

@@ -50,8 +50,9 @@ nlohmann::json TrdMetric::parameters() const {
 }
 
 std::vector<std::string> TrdMetric::keys() const {
-  return {"trd",         "final_up",          "final_tilt_deg",  "final_com",     "start_com",
-          "contact_candidates", "hull_fallback", "max_penetration", "settled_sink", "settled_contacts"};
+  return {"platform",       "dt",        "contacts",     "contacts_note",    "contact_candidates",
+          "hull_fallback",  "max_penetration", "start_com", "trd",          "final_up",
+          "final_tilt_deg", "final_com", "settled_sink", "settled_contacts", "warnings"};
 }
 
 nlohmann::json TrdMetric::evaluate(const MetricInput& in) const {
@@ -74,6 +75,7 @@ nlohmann::json TrdMetric::evaluate(const MetricInput& in) const {
                       {"dt", sim.dt},
                       {"settled_sink", body.settled_sink()},
                       {"settled_contacts", body.settled_contacts()},
+                      {"contacts_note", nullptr},
                       {"warnings", nlohmann::json::array()}};
   const double height = in.upright.V.col(2).maxCoeff() - in.upright.V.col(2).minCoeff();
   if (body.settled_sink() > kSinkWarningFraction * height) {
@@ -103,7 +105,8 @@ nlohmann::json DsoMetric::parameters() const {
 }
 
 std::vector<std::string> DsoMetric::keys() const {
-  return {"dso_angle_deg", "dso_tilt_deg", "dso_unstable", "dso_native_angle_deg", "dso_native_unstable", "dso_engines_agree"};
+  return {"dso_engine",           "dso_error",           "dso_angle_deg",    "dso_tilt_deg",     "dso_unstable",
+          "dso_native_angle_deg", "dso_native_unstable", "dso_native_error", "dso_engines_agree"};
 }
 
 nlohmann::json DsoMetric::evaluate(const MetricInput& in) const {
@@ -113,7 +116,7 @@ nlohmann::json DsoMetric::evaluate(const MetricInput& in) const {
   nlohmann::json r = {{"dso_error", nullptr}, {"dso_angle_deg", nullptr}, {"dso_tilt_deg", nullptr},
                       {"dso_unstable", nullptr}, {"dso_engine", mujoco ? "mujoco" : "native"},
                       {"dso_native_angle_deg", nullptr}, {"dso_native_unstable", nullptr},
-                      {"dso_engines_agree", nullptr}};
+                      {"dso_native_error", nullptr}, {"dso_engines_agree", nullptr}};
   std::optional<DsoResult> native;
   try {
     native = dso_protocol(in.upright, in.profile, settings_);

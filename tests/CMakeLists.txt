@@ -39,6 +39,7 @@ target_sources(atlas_method_tests PRIVATE
   methods/test_mesh_export.cpp
   methods/test_surface_distance.cpp
   methods/test_cut_plane.cpp
+  methods/test_make_it_stand.cpp
 )
 target_include_directories(atlas_method_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atlas_method_tests PRIVATE atlas_methods atlas_run GTest::gtest GTest::gtest_main)
@@ -147,8 +148,10 @@ if(ATLAS_BUILD_BENCHMARKS)
   target_link_libraries(atlas_benchmarks PRIVATE atlas_methods benchmark::benchmark)
 endif()
 
-# Parity with the simulator the Atlas3D authors ran (NVIDIA Warp 1.0.2, CPU): analytic shapes and
-# the first 12 corpus meshes, same stand/fall verdict, final up axes within 1 degree, TRD within 0.01.
+# Parity with the simulator the Atlas3D authors ran (NVIDIA Warp 1.0.2, CPU, version checked): analytic
+# shapes, the first 12 corpus meshes and two original files the test places itself; same verdict, no
+# one-sided divergence, tilts at 0.1/0.2/0.3 s within 3e-3 deg + 1e-3 tilt, standing meshes' TRD within
+# float32 bounds (3e-5, or 4e-4 TRD once it rocks) and final up axes within 0.01 deg. CI=true: no skip.
 add_test(NAME warp_parity
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/run_reference.sh test_warp_parity.py
                  --atlas-bench $<TARGET_FILE:atlas-bench> --corpus ${CMAKE_SOURCE_DIR}/prompts/figurines.json
@@ -158,13 +161,21 @@ set_tests_properties(warp_parity PROPERTIES TIMEOUT 1500 LABELS reference SKIP_R
 # The command line end to end: exit statuses, record keys, errors naming files, atomic output.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli_evaluate COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:atlas-bench>)
+# The README's synopses against every command's --help: no option it names is missing, none it has is left out.
+add_test(NAME readme_synopsis COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_readme_synopsis.py
+                                      $<TARGET_FILE:atlas-bench> ${CMAKE_SOURCE_DIR}/README.md)
+# The README against the code on what it drifted on: ctest commands that run from the root, the guard's
+# wording, SDS stand-in weights, the ATLAS_* variables, the TRD thresholds and refine's defaults.
+add_test(NAME readme_facts COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_readme_facts.py
+                                   $<TARGET_FILE:atlas-bench> ${CMAKE_SOURCE_DIR})
 
 # Every record of `evaluate` over CGAL's 143 sample meshes against results/schema/record.schema.json:
-# error records carry null in every metric field.
+# error records carry null in every metric field; the README's record keys, the schema's required keys
+# and every record's keys are one list.
 add_test(NAME record_schema
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/run_reference.sh ../cli/test_record_schema.py
                  --atlas-bench $<TARGET_FILE:atlas-bench> --meshes ${_atlas_cache}/cgal/data/meshes
-                 --schema ${CMAKE_SOURCE_DIR}/results/schema/record.schema.json)
+                 --schema ${CMAKE_SOURCE_DIR}/results/schema/record.schema.json --readme ${CMAKE_SOURCE_DIR}/README.md)
 set_tests_properties(record_schema PROPERTIES TIMEOUT 600)
 
 # Generated hostile files (lying counts, non-finite numbers, garbage, UTF-16, FIFOs, odd names, ...):
@@ -188,6 +199,8 @@ add_test(NAME report_figures COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURC
 add_test(NAME report_browser_check COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_check_html.py)
 add_test(NAME report_compare COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_report_compare.py
                                      $<TARGET_FILE:atlas-bench>)
+add_test(NAME methods_in_run COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/methods/test_methods_in_run.py $<TARGET_FILE:atlas-bench>)
+set_tests_properties(methods_in_run PROPERTIES TIMEOUT 600)
 add_test(NAME judging_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_judging.py $<TARGET_FILE:atlas-bench>)
 set_tests_properties(judging_cli PROPERTIES TIMEOUT 600)
 set_tests_properties(report_figures report_browser_check report_compare PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
@@ -200,8 +213,9 @@ set_tests_properties(tally_cli PROPERTIES TIMEOUT 300)
 # "docs/protocol.md §N" citation names a heading of that document.
 add_test(NAME protocol_refs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_protocol_refs.py ${CMAKE_SOURCE_DIR})
 
-# DSO's stability protocol (MuJoCo, 10 s at 1 ms, unstable above 20 degrees) against our `dso`
-# numbers on the analytic shapes and every corpus mesh: the same verdict on at least 90 % of them.
+# DSO's stability protocol (MuJoCo, 10 s at 1 ms, unstable above 20 degrees) in MuJoCo's Python bindings
+# against our MuJoCo-engine `dso` angle on the analytic shapes, every corpus mesh and two original files
+# the test places itself: within 0.1 degree and the same verdict on every mesh, none dropped. CI=true: no skip.
 add_test(NAME mujoco_dso_parity
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/run_reference.sh test_mujoco_parity.py
                  --atlas-bench $<TARGET_FILE:atlas-bench> --corpus ${CMAKE_SOURCE_DIR}/prompts/figurines.json

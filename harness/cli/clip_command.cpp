@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/argument_checks.h"
 #include "cli/exit_status.h"
 #include "clip/clip_model.h"
 #include "clip/clip_score.h"
@@ -66,8 +67,12 @@ std::function<int()> add_clip_score_command(CLI::App& app) {
     if (!cmd->parsed()) return -1;
     return exit_status_of("clip-score", [&] {
       if (a->dir.empty() == a->files.empty()) throw std::invalid_argument("give image files or --views DIR (one of them)");
-      const std::vector<std::string> files = a->dir.empty() ? a->files : views_in(a->dir);
       if (!clip_runtime_built()) throw std::runtime_error("this build has no ONNX Runtime, so no CLIP: run scripts/setup.sh, then rebuild");
+      check_input_file_option("--clip-model", a->model);
+      check_input_file_option("--clip-image-model", a->image_model);
+      check_input_file_option("--clip-text-model", a->text_model);
+      check_input_file_option("--clip-vocab", a->vocab);
+      const std::vector<std::string> files = a->dir.empty() ? a->files : views_in(a->dir);
       const ClipTokenizer tokenizer(a->vocab);
       const ClipModel model({a->model, a->image_model, a->text_model}, {a->threads});
       std::vector<Image8> views;
@@ -99,6 +104,7 @@ std::function<int()> add_clip_tokenize_command(CLI::App& app) {
       const bool has_text = cmd->count("text") > 0;
       if (has_text == !a->lines.empty())
         throw std::invalid_argument("give TEXT or --lines FILE (one of them)");
+      check_input_file_option("--clip-vocab", a->vocab);
       const ClipTokenizer tokenizer(a->vocab);
       auto print = [&](const std::string& text) {
         const std::vector<int64_t> ids = tokenizer.tokenize(text);

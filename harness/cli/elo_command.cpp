@@ -39,7 +39,7 @@ std::function<int()> add_elo_command(CLI::App& app) {
                   "only this judge's records; 'all' pools every judge (needed when more than one judged)");
   cmd->add_option("--bootstrap", a->resamples, "bootstrap resamples over prompts (0: no interval)")
       ->capture_default_str()->check(CLI::Range(0, 1000000));
-  cmd->add_option("--seed", a->seed, "bootstrap seed")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "bootstrap seed")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("--json", a->json, "also write the board here: {\"criteria\": {C: {\"ratings\": {M: {\"elo\", \"ci\", \"games\"}}}}}");
   return [cmd, a]() -> int {
     if (!cmd->parsed()) return -1;

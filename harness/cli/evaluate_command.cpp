@@ -9,6 +9,7 @@
 #include <iostream>
 #include <mutex>
 
+#include "cli/argument_checks.h"
 #include "parallel/task_pool.h"
 #include "run/provenance.h"
 #include "reports/evaluate_table.h"
@@ -48,9 +49,9 @@ struct EvaluateArgs {
 int run_evaluate(const EvaluateArgs& a) {
   EvaluateOptions o;
   try {
-    o.profile = physics_profile(a.profile);
-    o.contacts = parse_contact_set(a.contacts);
-    o.platform = parse_platform(a.platform);
+    o.profile = parse_option("--profile", [&] { return physics_profile(a.profile); });
+    o.contacts = parse_option("--contacts", [&] { return parse_contact_set(a.contacts); });
+    o.platform = parse_option("--platform", [&] { return parse_platform(a.platform); });
     if (o.contacts == ContactSet::kHull && !o.platform.hull_contacts_suffice())
       throw std::invalid_argument("--contacts hull is not exact on " + a.platform +
                                   " (concave parts of a body can touch a sphere); use auto or all");
@@ -77,13 +78,25 @@ int run_evaluate(const EvaluateArgs& a) {
   }
   o.perturbation_settings.sim.dt = o.sim.dt;
   o.sim.T = a.T;
+  // Every value is checked before the first mesh is read: a bad one is exit 2, not a failed record per mesh.
+  try {
+    check_up_option("--up", a.up);
+    check_run_shape(o.sim);
+    check_run_shape(o.perturbation_settings.sim);
+    for (const double phi : a.phi_max) {
+      if (phi < 0) throw std::invalid_argument("--phi-max: " + std::to_string(phi) + " rad is negative");
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "atlas-bench evaluate: " << e.what() << "\n";
+    return 2;
+  }
   o.support_tolerance = a.support_tol;
   o.dso = !a.no_dso;
   for (const std::string& m : a.metrics) {
     if (m == "perturbation") {
       o.perturbation = true;
     } else {
-      std::cerr << "atlas-bench evaluate: unknown metric '" << m << "' (known: perturbation)\n";
+      std::cerr << "atlas-bench evaluate: --metrics: unknown metric '" << m << "' (known: perturbation)\n";
       return 2;
     }
   }
@@ -173,7 +186,8 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
   cmd->add_option("--up", args->up, "up axis of the named mesh files: +x -x +y -y +z -z")->capture_default_str();
   cmd->add_option("--profile", args->profile, "physics: atlas3d (the authors' Warp run), atlas3d-paper-params, exact")
       ->capture_default_str();
-  cmd->add_option("--json", args->json, "result file (default results/evaluate-<manifest or 'meshes'>.json)");
+  cmd->add_option("--json", args->json, "result file (default results/evaluate-<manifest name, or 'meshes' for named files>.json, relative to the "
+                  "current directory)");
   cmd->add_option("--manifest", args->manifest, "evaluate every mesh of a corpus manifest, e.g. prompts/figurines.json");
   cmd->add_option("--corpus-dir", args->corpus_dir, "directory manifest paths are relative to (default: the setup cache)");
   cmd->add_option("--contacts", args->contacts, "contact candidates: all vertices, hull vertices, or auto (hull on planes)")
@@ -205,7 +219,8 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
   cmd->add_option("--trials", args->trials, "perturbation trials per phi_max")->capture_default_str()
       ->check(CLI::Range(1, 100000000));
   cmd->add_option("--seed", args->seed, "perturbation seed (draws depend on mesh id, phi_max, trial, seed)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--phi-max", args->phi_max, "perturbation phi_max values, rad (default 0,0.01,...,0.12)")
       ->delimiter(',');
   cmd->add_flag("--no-dso", args->no_dso, "skip the 10 s DSO protocol run");

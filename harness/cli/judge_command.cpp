@@ -87,7 +87,7 @@ std::function<int()> add_judge_command(CLI::App& app) {
                    "text-geometry-alignment, texture-details, geometry-details, overall)");
   plan->add_option("--views", a->views, "four views in the 120-view numbering (azimuth 3 v degrees), as a 2 x 2 grid")
       ->capture_default_str();
-  plan->add_option("--seed", a->seed, "draws which object is shown left")->capture_default_str();
+  plan->add_option("--seed", a->seed, "draws which object is shown left")->capture_default_str()->check(CLI::NonNegativeNumber);
   plan->add_option("-j,--jobs", a->jobs, "threads (default: all cores)")->check(CLI::Range(0, 4096));
 
   CLI::App* run = judge->add_subcommand(

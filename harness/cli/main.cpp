@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli/argument_checks.h"
 #include "cli/clip_command.h"
 #include "cli/compare_command.h"
 #include "cli/elo_command.h"
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
                                                 atlas::add_render_command(app), atlas::add_clip_score_command(app),
                                                 atlas::add_clip_tokenize_command(app), atlas::add_judge_command(app),
                                                 atlas::add_elo_command(app)};
+  atlas::require_finite_floats(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,7 +2,9 @@
 
 #include <memory>
 
+#include "cli/argument_checks.h"
 #include "cli/exit_status.h"
+#include "mesh/file_extension.h"
 #include "mesh/save_obj.h"
 #include "sim/physics_profile.h"
 #include "mesh/load_upright.h"
@@ -34,7 +36,11 @@ std::function<int()> add_place_command(CLI::App& app) {
   return [cmd, a]() -> int {
     if (!cmd->parsed()) return -1;
     return exit_status_of("place", [&] {
-      Mesh m = load_upright(a->mesh, a->up, physics_profile(a->profile).mass, a->extent);
+      check_up_option("--up", a->up);
+      const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a->profile); });
+      if (lowercase_extension(a->out) != ".obj")
+        throw std::invalid_argument("--out " + a->out + ": place writes OBJ; name a .obj file");
+      Mesh m = load_upright(a->mesh, a->up, profile.mass, a->extent);
       if (a->frame == "atlas3d") {
         const Eigen::RowVector3d shift(m.centroid_origin.x(), m.centroid_origin.y(), 0.0);
         m.V.rowwise() -= shift;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "cli/argument_checks.h"
 #include "cli/exit_status.h"
 #include "mesh/save_mesh.h"
 #include "methods/make_method.h"
@@ -30,11 +31,12 @@ std::string default_log_path(const std::string& out) {
 
 void run_refine(const RefineArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::unique_ptr<Method> method = make_method(a.method);
+  check_up_option("--up", a.up);
+  const std::unique_ptr<Method> method = parse_option("--method", [&] { return make_method(a.method); });
   const MethodConfig config = a.config.empty() ? MethodConfig{} : load_method_config(a.config);
   const nlohmann::json used = method->resolved_config(config);  // bad keys fail here, before any work
   check_saveable(a.out);
-  const PhysicsProfile profile = physics_profile(a.profile);
+  const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a.profile); });
 
   const Mesh input = load_upright(a.mesh, a.up, profile.mass, a.extent);
   RefineLog log;

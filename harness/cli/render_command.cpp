@@ -4,6 +4,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/argument_checks.h"
 #include "cli/exit_status.h"
 #include "mesh/load_mesh.h"
 #include "mesh/load_upright.h"
@@ -81,13 +82,16 @@ std::function<int()> add_render_command(CLI::App& app) {
   return [cmd, a]() -> int {
     if (!cmd->parsed()) return -1;
     return exit_status_of("render", [&] {
-      const PhysicsProfile profile = physics_profile(a->profile);
+      // Every value is checked before the mesh is read, --platform also without --fall.
+      check_up_option("--up", a->up);
+      const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a->profile); });
+      const Platform platform = parse_option("--platform", [&] { return parse_platform(a->platform); });
+      const std::vector<std::string> passes = parse_option("--passes", [&] { return parse_passes(a->passes); });
       ShadeSettings shade;
       shade.spp = a->spp;
       shade.background = parse_background(a->background);
       if (a->fall) {
         const Mesh mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
-        const Platform platform = parse_platform(a->platform);
         const MassProperties mp = mass_properties(mesh, profile.mass, profile.density);
         std::vector<std::string> warnings;
         FallStripSettings fs;
@@ -104,7 +108,7 @@ std::function<int()> add_render_command(CLI::App& app) {
       ViewSettings s;
       s.rig = {a->views, a->elevation, a->distance, a->fovy};
       s.size = a->size;
-      s.passes = parse_passes(a->passes);
+      s.passes = passes;
       s.shade = shade;
       s.sheet_every = a->sheet_every;
       s.centre_at_origin = a->center == "origin";

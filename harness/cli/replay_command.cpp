@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/argument_checks.h"
 #include "cli/exit_status.h"
 #include "metrics/perturbation_success.h"
 #include "mesh/load_upright.h"
@@ -34,13 +35,16 @@ std::function<int()> add_replay_command(CLI::App& app) {
   return [cmd, a]() -> int {
     if (!cmd->parsed()) return -1;
     return exit_status_of("replay", [&] {
-      const PhysicsProfile profile = physics_profile(a->profile);
-      const Mesh mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
-      const Platform platform = parse_platform(a->platform);
-      const PlacedBody body(mesh, mass_properties(mesh, profile.mass, profile.density), profile, platform);
+      // Every value is checked before the mesh is read.
+      check_up_option("--up", a->up);
+      const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a->profile); });
+      const Platform platform = parse_option("--platform", [&] { return parse_platform(a->platform); });
       PerturbationSettings st;
       st.sim.T = a->T;
-      st.rule = parse_success_rule(a->success_rule);
+      check_run_shape(st.sim);
+      st.rule = parse_option("--success-rule", [&] { return parse_success_rule(a->success_rule); });
+      const Mesh mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
+      const PlacedBody body(mesh, mass_properties(mesh, profile.mass, profile.density), profile, platform);
       st.end_window = std::min(st.end_window, st.sim.T);
       st.early_exit = false;
       st.record_samples = true;

@@ -25,7 +25,7 @@ std::function<int()> add_report_command(CLI::App& app) {
       "phi_max, refinement cost, per-prompt before -> after), figures (SVG and PDF, matplotlib) and index.html.");
   cmd->add_option("run", a->store, "results store of `atlas-bench run`")->required();
   cmd->add_option("--out", a->out, "report folder (default RUN/report)");
-  cmd->add_option("--seed", a->seed, "bootstrap seed")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "bootstrap seed")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("--resamples", a->resamples, "bootstrap resamples")->capture_default_str()
       ->check(CLI::Range(1, 100000000));
   cmd->add_option("--criterion", a->criterion,

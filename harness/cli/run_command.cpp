@@ -10,11 +10,13 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/argument_checks.h"
 #include "cli/exit_status.h"
 #include "io/read_json.h"
 #include "parallel/task_pool.h"
 #include "reports/tally.h"
 #include "run/benchmark_run.h"
+#include "methods/make_method.h"
 #include "run/manifest.h"
 
 namespace atlas {
@@ -26,7 +28,7 @@ struct RunArgs {
   std::string clip_model, clip_image_model, clip_text_model;
   std::vector<std::string> methods, metrics, configs;
   int jobs = 0;
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, any_profile = false;
 };
 
 std::string duration_text(double s) {
@@ -115,9 +117,15 @@ int run_run(const RunArgs& a) {
         o.metric_params["perturbation"] = nlohmann::json::object();
       o.metric_params["perturbation"]["success_rule"] = a.success_rule;
     }
-    for (const auto& [key, file] : {std::pair<const char*, const std::string*>{"model", &a.clip_model},
-                                    {"image_model", &a.clip_image_model}, {"text_model", &a.clip_text_model}}) {
+    struct ClipFlag {
+      const char *key, *option;
+      const std::string* file;
+    };
+    for (const auto& [key, option, file] : {ClipFlag{"model", "--clip-model", &a.clip_model},
+                                            ClipFlag{"image_model", "--clip-image-model", &a.clip_image_model},
+                                            ClipFlag{"text_model", "--clip-text-model", &a.clip_text_model}}) {
       if (file->empty()) continue;
+      check_input_file_option(option, *file);
       if (!o.metric_params.contains("clip") || !o.metric_params["clip"].is_object())
         o.metric_params["clip"] = nlohmann::json::object();
       o.metric_params["clip"][key] = *file;
@@ -129,13 +137,20 @@ int run_run(const RunArgs& a) {
         throw std::invalid_argument("--config '" + c + "': expected METHOD=FILE, e.g. atlas3d=config.json");
       o.configs[c.substr(0, eq)] = load_method_config(c.substr(eq + 1));
     }
-    o.physics.profile = physics_profile(a.profile);
-    o.physics.platform = parse_platform(a.platform);
-    o.physics.contacts = parse_contact_set(a.contacts);
+    o.physics.profile = parse_option("--profile", [&] { return physics_profile(a.profile); });
+    o.physics.platform = parse_option("--platform", [&] { return parse_platform(a.platform); });
+    o.physics.contacts = parse_option("--contacts", [&] { return parse_contact_set(a.contacts); });
     if (o.physics.contacts == ContactSet::kHull && !o.physics.platform.hull_contacts_suffice())
       throw std::invalid_argument("--contacts hull is not exact on " + a.platform + "; use auto or all");
     o.shard = parse_shard(a.shard);
     o.force = a.force;
+    for (const std::string& m : o.methods) {
+      const std::string wants = make_method(m)->judged_under();
+      if (!wants.empty() && wants != o.physics.profile.name && !a.any_profile)
+        throw std::invalid_argument("method " + m + " must be judged under profile " + wants + ", not " +
+                                    o.physics.profile.name + " (e.g. Warp's unsigned tetrahedra count its cavity as extra "
+                                    "volume): run it with --profile " + wants + ", or pass --any-profile to judge it anyway");
+    }
     set_worker_threads(a.jobs);
     out = a.out.empty() ? "results/" + suite.name : a.out;
   } catch (const std::invalid_argument& e) {
@@ -202,6 +217,8 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("-j,--jobs", a->jobs, "threads shared by rows, trials and the refinement (default: all cores)")
       ->check(CLI::Range(0, 4096));
   cmd->add_flag("--force", a->force, "recompute every row, even those the store already holds");
+  cmd->add_flag("--any-profile", a->any_profile,
+                "run methods under a profile other than the one they must be judged under (make-it-stand outside exact)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");
   return [cmd, a]() -> int { return cmd->parsed() ? run_run(*a) : -1; };
 }

@@ -33,13 +33,14 @@ nlohmann::json to_json(const EvaluateOptions& o) {
 
 nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& o) {
   nlohmann::json r = {{"id", item.id}, {"mesh", item.path}, {"up", item.up}, {"profile", o.profile.name}};
-  if (!item.prompt.empty()) r["prompt"] = item.prompt;
+  r["prompt"] = item.prompt.empty() ? nlohmann::json(nullptr) : nlohmann::json(item.prompt);
   r["normalize_extent"] = item.extent > 0 ? nlohmann::json(item.extent) : nlohmann::json(nullptr);
   const MetricList metrics = evaluate_metrics(o);
-  null_record_keys(metrics, r);
-  // evaluate's record has always carried the DSO keys, null under --no-dso.
-  if (!o.dso)
-    for (const std::string& key : DsoMetric().keys()) r[key] = nullptr;
+  // One shape for every record (results/schema/record.schema.json): the keys of every metric evaluate
+  // can run, null for a metric not asked for (--no-dso, no --metrics perturbation) or not measured.
+  EvaluateOptions every = o;
+  every.dso = every.perturbation = true;
+  null_record_keys(evaluate_metrics(every), r);
   r["error"] = nullptr;
   r["error_kind"] = nullptr;
   if (!item.error.empty()) {

@@ -1,5 +1,6 @@
 """End-to-end checks of `atlas-bench evaluate`, `place` and `refine`: exit statuses, the JSON record keys,
-errors that name the file while the other meshes go on, and atomic output."""
+errors that name the file while the other meshes go on, and atomic output; every command that reads a
+mesh refuses a bad value with exit 2, naming the option, before it reads the mesh."""
 import json
 import os
 import subprocess
@@ -21,8 +22,42 @@ def box_obj(path, w, h):
             fh.write("f %d %d %d %d\n" % q)
 
 
-def run(binary, *args):
-    return subprocess.run([binary, *args], capture_output=True, text=True, timeout=300)
+def run(binary, *args, cwd=None):
+    return subprocess.run([binary, *args], capture_output=True, text=True, timeout=300, cwd=cwd)
+
+
+# One bad value per validated option, given with a mesh (or a suite's mesh) that does not exist: a
+# command that read the mesh first would exit 1 naming the missing file instead of 2 naming the option.
+BAD_VALUES = [  # (command, the option the error must name, arguments)
+    ("evaluate", "--up", ["--up", "sideways"]), ("evaluate", "--dt", ["--dt", "0.0007"]),
+    ("evaluate", "--dt", ["--dt", "soon"]), ("evaluate", "--T", ["--T", "0.03"]),
+    ("evaluate", "--phi-max", ["--phi-max", "-0.1"]), ("evaluate", "--ke", ["--ke", "nan"]),
+    ("evaluate", "--seed", ["--seed", "-1"]), ("evaluate", "--profile", ["--profile", "nonsense"]),
+    ("evaluate", "--contacts", ["--contacts", "some"]), ("evaluate", "--platform", ["--platform", "moon"]),
+    ("evaluate", "--metrics", ["--metrics", "bogus"]), ("evaluate", "--dso-engine", ["--dso-engine", "x"]),
+    ("evaluate", "--success-rule", ["--success-rule", "x"]), ("evaluate", "--support-tol", ["--support-tol", "-1"]),
+    ("evaluate", "--mu", ["--mu", "inf"]),
+    ("place", "--up", ["--up", "sideways", "--out", "p.obj"]), ("place", "--profile", ["--profile", "x", "--out", "p.obj"]),
+    ("place", "--out", ["--out", "p.ply"]), ("place", "--frame", ["--frame", "x", "--out", "p.obj"]),
+    ("place", "--extent", ["--extent", "-1", "--out", "p.obj"]),
+    ("replay", "--up", ["--phi-x", "0", "--phi-y", "0", "--up", "sideways"]),
+    ("replay", "--platform", ["--phi-x", "0", "--phi-y", "0", "--platform", "moon"]),
+    ("replay", "--success-rule", ["--phi-x", "0", "--phi-y", "0", "--success-rule", "x"]),
+    ("replay", "--T", ["--phi-x", "0", "--phi-y", "0", "--T", "0.03"]),
+    ("replay", "--phi-x", ["--phi-x", "nan", "--phi-y", "0"]),
+    ("replay", "--profile", ["--phi-x", "0", "--phi-y", "0", "--profile", "x"]),
+    ("refine", "--up", ["--out", "r.obj", "--up", "sideways"]), ("refine", "--profile", ["--out", "r.obj", "--profile", "x"]),
+    ("refine", "--method", ["--out", "r.obj", "--method", "x"]), ("refine", "r.stl", ["--out", "r.stl"]),
+    ("refine", "/no/such/config.json", ["--out", "r.obj", "--config", "/no/such/config.json"]),
+    ("render", "--up", ["--out", "rd", "--up", "sideways"]), ("render", "--platform", ["--out", "rd", "--platform", "moon"]),
+    ("render", "--profile", ["--out", "rd", "--profile", "x"]), ("render", "--passes", ["--out", "rd", "--passes", "rgb,foo"]),
+    ("render", "--background", ["--out", "rd", "--background", "red"]),
+    ("render", "--elevation", ["--out", "rd", "--elevation", "nan"]),
+]
+# The same for `run`, on a suite whose one mesh does not exist.
+BAD_RUN_VALUES = [["--profile", "x"], ["--platform", "moon"], ["--contacts", "x"], ["--shard", "3/2"],
+                  ["--dso-engine", "x"], ["--success-rule", "x"], ["--methods", "x"], ["--metrics", "x"],
+                  ["--config", "x"], ["--clip-model", "/no/such/model.onnx"], ["-j", "-3"]]
 
 
 def main():
@@ -60,6 +95,43 @@ def main():
             check(r.returncode == 2 and args[0] in r.stderr, f"evaluate refuses {what} with exit 2, naming the option")
         r = run(binary, "run", "prompts/figurines.json", "-j", "-3")
         check(r.returncode == 2, "run refuses -j -3 with exit 2")
+
+        missing = os.path.join(tmp, "no-such-mesh.obj")
+        for cmd, option, args in BAD_VALUES:
+            r = run(binary, cmd, missing, *args, cwd=tmp)
+            check(r.returncode == 2 and option in r.stderr and "no such file" not in r.stderr,
+                  f"{cmd} {' '.join(args)}: exit 2 naming {option}, before reading the mesh")
+        suite = os.path.join(tmp, "missing-suite.json")
+        with open(suite, "w") as fh:
+            json.dump({"meshes": [{"id": "missing", "prompt": "a missing mesh", "path": "no-such-mesh.obj"}]}, fh)
+        for args in BAD_RUN_VALUES:
+            r = run(binary, "run", suite, "--out", os.path.join(tmp, "store"), "-q", *args)
+            check(r.returncode == 2 and not os.path.exists(os.path.join(tmp, "store", "items")),
+                  f"run {' '.join(args)}: exit 2 before any row")
+        r = run(binary, "clip-score", "--prompt", "x", "--clip-model", "/no/such/model.onnx", missing)
+        check(r.returncode == 2 and "--clip-model" in r.stderr or "no ONNX Runtime" in r.stderr,
+              "clip-score refuses a missing --clip-model with exit 2")
+        r = run(binary, "clip-tokenize", "--clip-vocab", "/no/such/vocab.txt.gz", "hello")
+        check(r.returncode == 2 and "--clip-vocab" in r.stderr, "clip-tokenize refuses a missing --clip-vocab with exit 2")
+        for cmd in (["report", tmp], ["elo", tmp], ["judge", "plan", tmp, "--pairs", "a:b"]):
+            r = run(binary, *cmd, "--seed", "-1")
+            check(r.returncode == 2 and "--seed" in r.stderr, f"{' '.join(cmd[:2])} refuses --seed -1 with exit 2")
+
+        # The default result file is relative to the current directory: results/evaluate-meshes.json
+        # for named files, results/evaluate-<manifest name>.json for a manifest.
+        here = os.path.join(tmp, "cwd")
+        os.makedirs(here)
+        r = run(binary, "evaluate", good, "--no-dso", "-q", cwd=here)
+        check(r.returncode == 0 and os.path.exists(os.path.join(here, "results", "evaluate-meshes.json")),
+              "evaluate of named files writes results/evaluate-meshes.json under the current directory")
+        manifest = os.path.join(tmp, "my-suite.json")
+        with open(manifest, "w") as fh:
+            json.dump({"paths_relative_to": "suite", "meshes": [{"id": "box", "prompt": "a box", "path": "box.obj"}]}, fh)
+        r = run(binary, "evaluate", "--manifest", manifest, "--no-dso", "-q", cwd=here)
+        recs = json.load(open(os.path.join(here, "results", "evaluate-my-suite.json")))["meshes"] \
+            if os.path.exists(os.path.join(here, "results", "evaluate-my-suite.json")) else []
+        check(r.returncode == 0 and [x.get("prompt") for x in recs] == ["a box"],
+              "evaluate --manifest writes results/evaluate-<manifest name>.json there, with the entry's prompt")
 
         r = run(binary, "evaluate", good, bad, "--json", out, "--no-dso")
         check(r.returncode == 1, "one bad mesh among good ones exits 1")
@@ -102,7 +174,7 @@ def main():
         check(r.returncode == 0 and abs(com1[0] - com0[0]) > 0.5, "box slides down incline:10 at mu 0.1")
         r = run(binary, "evaluate", good, "--json", out, "--no-dso", "--platform", "sphere:5")
         rec = json.load(open(out))["meshes"][0]
-        check(r.returncode == 0 and rec["contacts"] == "all" and "contacts_note" in rec and rec["trd"] < 0.05,
+        check(r.returncode == 0 and rec["contacts"] == "all" and rec.get("contacts_note") and rec["trd"] < 0.05,
               "box on a large sphere stays, all-vertex contacts noted")
         check(run(binary, "evaluate", good, "--platform", "sphere:-1").returncode == 2, "bad platform exits 2")
         check(run(binary, "evaluate", good, "--platform", "sphere:1", "--contacts", "hull").returncode == 2,

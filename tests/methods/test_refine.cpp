@@ -1,14 +1,20 @@
-// The refinement machinery: Adam on a quadratic, the config file (defaults, overrides, errors that
-// name the file and the key), the method registry, the baseline, and Atlas3D's loop on a falling
-// shape (it must stand better afterwards and keep vertex count, faces and UVs).
+// The refinement machinery: Adam on a quadratic, the config file (its defaults against
+// docs/protocol.md, overrides, errors that name the file and the key), the method registry, the
+// baseline, and Atlas3D's loop on a falling shape (it must stand better afterwards and keep vertex
+// count, faces and UVs; the same bitwise on any thread count; lr_decay and smoothing doing what
+// they say to the steps).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <utility>
+#include <vector>
 
+#include "mesh/edge_graph.h"
 #include "mesh/mass_properties.h"
 #include "mesh/place_upright.h"
 #include "mesh/shapes.h"
@@ -20,6 +26,7 @@
 #include "methods/make_method.h"
 #include "metrics/perturbation_success.h"
 #include "metrics/surface_distance.h"
+#include "parallel/task_pool.h"
 
 namespace atlas {
 namespace {
@@ -81,33 +88,51 @@ std::string write_temp(const std::string& name, const std::string& text) {
   return path;
 }
 
-TEST(RefineConfig, DefaultsAreThePapers) {
+TEST(RefineConfig, DefaultsAreDocumented) {
+  // Every default against docs/protocol.md (§5.6 chamfer pairs, §5.7 weights, §5.8 optimiser and
+  // schedule, §5.9 stop rule, budget, check and restarts; the README's "All keys with their
+  // defaults" block says the same). Not all are the paper's: normal and b_lap are the paper's / 5,
+  // laplacian and chamfer, eps_relative, lr_fraction, reuse_gradient, backtracking, the budget, the
+  // check and the restart are ours (the origin of each is in those tables).
+  const nlohmann::json documented = nlohmann::json::parse(R"({
+    "iterations": 1000, "chamfer_pairs_every": 10,
+    "weights": {"stand": 1e5, "stable": 1e5, "normal": 2e3, "b_lap": 2e6, "laplacian": 2e5, "chamfer": 6e5, "guidance": 1},
+    "adam": {"beta1": 0.9, "beta2": 0.99, "eps": 1e-15, "lr_fraction": 1e-3, "eps_relative": 5e-3, "lr_decay": 1, "smoothing": 0},
+    "stand": {"every": 10, "T_min": 0.5, "T_max": 2.0, "T_step": 0.1, "T_adapt_below": 1e-3, "reuse_gradient": true,
+              "backtrack": 0, "backtrack_lr": 0.5, "dt": 1e-3, "profile": "atlas3d"},
+    "stable": {"azimuths": 20, "tilts": 10, "max_tilt": 0.1},
+    "b_lap": {"form": "abs_z", "bottom_fraction": 0.02},
+    "stop": {"skip_if_standing": true, "skip_stand_below": 1e-3, "stand_below": 1e-4, "checks": 1,
+             "chamfer_budget_every": 20, "chamfer_budget_samples": 4000, "chamfer_budget": 0.009},
+    "check": {"trd_below": 0.02, "phi_max": 0.02, "trials": 20, "success_at_least": 0.95},
+    "restarts": [{"iterations": 2000, "stand": {"backtrack": 10}, "weights": {"stable": 5e5}}]})");
   const RefineConfig c = refine_config_from_json(nlohmann::json::object(), "none");
+  EXPECT_EQ(to_json(RefineConfig{}), to_json(c));  // the struct's defaults are the file's
+  // Key by key, both ways: a default that changes, or a new setting nobody documented, fails here.
+  const nlohmann::json have = to_json(c).flatten(), want = documented.flatten();
+  for (const auto& [key, value] : want.items()) {
+    ASSERT_TRUE(have.contains(key)) << key << " is documented but not in the config";
+    EXPECT_EQ(have[key], value) << key;
+  }
+  for (const auto& [key, value] : have.items()) EXPECT_TRUE(want.contains(key)) << key << " = " << value << " has no documented default";
+  // Spot checks on the struct itself (to_json could write the wrong field).
   EXPECT_EQ(c.weights.normal, 2e3);
-  // stand and stable the paper's; normal and b-lap the paper's / 5 (tuned on the corpus fallers:
-  // under Adam the same as stand and stable at 5e5, the top of the paper's range).
-  EXPECT_EQ(c.weights.stand, 1e5);
-  EXPECT_EQ(c.weights.stable, 1e5);
   EXPECT_EQ(c.weights.b_lap, 2e6);
-  EXPECT_EQ(c.beta1, 0.9);
-  EXPECT_EQ(c.beta2, 0.99);
-  EXPECT_EQ(c.eps, 1e-15);
-  EXPECT_EQ(c.eps_relative, 5e-3);  // ours, not the authors': see RefineConfig and the README
-  EXPECT_EQ(c.lr_fraction, 1e-3);
-  EXPECT_EQ(c.stand_every, 10);
-  EXPECT_EQ(c.T_min, 0.5);
-  EXPECT_EQ(c.T_max, 2.0);
-  EXPECT_EQ(c.T_step, 0.1);
-  EXPECT_EQ(c.T_adapt_below, 1e-3);
-  EXPECT_EQ(c.stable.azimuths, 20);
+  EXPECT_EQ(c.eps_relative, 5e-3);
+  EXPECT_EQ(c.smoothing, 0);
+  EXPECT_EQ(c.lr_decay, 1);
+  EXPECT_TRUE(c.stand_reuse_gradient);
   EXPECT_TRUE(c.b_lap.form == BLapForm::abs_z);
-  ASSERT_EQ(c.restarts.size(), 1u);  // ours: one restart when the result fails the check
-  EXPECT_EQ(restart_config(c, 0).iterations, 2000);
-  EXPECT_EQ(restart_config(c, 0).stand_backtrack, 10);
-  EXPECT_EQ(restart_config(c, 0).weights.stable, 5e5);
-  EXPECT_EQ(c.check.trd_below, 0.02);
-  EXPECT_EQ(c.check.phi_max, 0.02);
-  EXPECT_EQ(c.check.success_at_least, 0.95);
+  EXPECT_EQ(c.check.tilt_key, "atlas3d-restart-check");  // not a config key: it only keys the check's tilts
+  // The default restart, as the loop will run it (§5.9): over the base, without restarts of its own.
+  ASSERT_EQ(c.restarts.size(), 1u);
+  const RefineConfig r = restart_config(c, 0);
+  EXPECT_EQ(r.iterations, 2000);
+  EXPECT_EQ(r.stand_backtrack, 10);
+  EXPECT_EQ(r.stand_backtrack_lr, 0.5);
+  EXPECT_EQ(r.weights.stable, 5e5);
+  EXPECT_EQ(r.weights.stand, 1e5);  // the rest is the base's
+  EXPECT_TRUE(r.restarts.empty());
 }
 
 TEST(RefineConfig, OverridesFromAFileAndRoundTrips) {
@@ -274,18 +299,33 @@ TEST(Atlas3d, AStandingBoxIsReturnedUnchanged) {
 }
 
 TEST(Atlas3d, TwoRunsGiveBitwiseTheSameMesh) {
-  // The loop evaluates its terms on two threads; the sums are taken in a fixed order.
+  // The loop evaluates its terms in two halves on the task pool; the sums are taken in a fixed
+  // order, so two runs on two threads and a serial run (one thread: the halves one after the
+  // other) give bitwise the same mesh and the same log (README, "each iteration's terms").
   const Mesh m = overhanging_box();
   RefineConfig c;
   c.iterations = 80;
   c.chamfer_budget = 0.5;
   Guidance none;
-  RefineLog a, b;
+  RefineLog a, b, serial_log;
+  set_worker_threads(2);
   const Mesh first = refine_atlas3d(m, c, none, &a), second = refine_atlas3d(m, c, none, &b);
+  set_worker_threads(1);
+  const Mesh serial = refine_atlas3d(m, c, none, &serial_log);
+  set_worker_threads(0);
   EXPECT_GT((first.V - m.V).cwiseAbs().maxCoeff(), 0);
   EXPECT_EQ(first.V, second.V);
+  EXPECT_EQ(first.V, serial.V);
+  EXPECT_EQ(a.stop_reason, serial_log.stop_reason);
   ASSERT_EQ(a.iterations.size(), b.iterations.size());
-  for (size_t k = 0; k < a.iterations.size(); ++k) EXPECT_EQ(a.iterations[k].total, b.iterations[k].total) << k;
+  ASSERT_EQ(a.iterations.size(), serial_log.iterations.size());
+  for (size_t k = 0; k < a.iterations.size(); ++k) {
+    EXPECT_EQ(a.iterations[k].total, b.iterations[k].total) << k;
+    EXPECT_EQ(a.iterations[k].total, serial_log.iterations[k].total) << k;
+    ASSERT_EQ(a.iterations[k].terms.size(), serial_log.iterations[k].terms.size()) << k;
+    for (size_t t = 0; t < a.iterations[k].terms.size(); ++t)
+      EXPECT_EQ(a.iterations[k].terms[t].raw, serial_log.iterations[k].terms[t].raw) << k << " " << a.iterations[k].terms[t].name;
+  }
 }
 
 TEST(Atlas3d, BacktrackingReturnsToTheBestIterateAtT) {
@@ -412,19 +452,182 @@ TEST(Atlas3d, TheFidelityBudgetBoundsTheReturnedMesh) {
   EXPECT_EQ(out.F, m.F);
 }
 
-TEST(Atlas3d, SmoothStepsAndADecayingStepSizeRunAndKeepTheTopology) {
-  const Mesh m = overhanging_box();
+/// A guidance whose gradient is fixed, recording the vertices the loop hands it on every iteration
+/// (the iterate before that iteration's step).
+class PushGuidance : public Guidance {
+ public:
+  explicit PushGuidance(Eigen::MatrixX3d gradient) : gradient_(std::move(gradient)) {}
+  std::vector<Eigen::MatrixX3d> seen;
+  std::string name() const override { return "push"; }
+  LossValue guidance(const Mesh& current, int /*iteration*/) override {
+    seen.push_back(current.V);
+    LossValue l;
+    l.gradient = gradient_;
+    return l;
+  }
+
+ private:
+  Eigen::MatrixX3d gradient_;
+};
+
+/// ||K D|| / ||D||, K = degree - adjacency of F's edge graph: 0 for a translation, sqrt(d (d + 1))
+/// for a displacement of one vertex of degree d.
+double roughness(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& D) {
+  Eigen::MatrixX3d KD = Eigen::MatrixX3d::Zero(D.rows(), 3);
+  for (const auto& [i, j] : directed_edges(F)) KD.row(i) += D.row(i) - D.row(j);
+  return KD.norm() / D.norm();
+}
+
+/// Guidance alone (every other weight 0), no budget, no skip: the loop's steps are Adam's on the
+/// push and nothing else.
+RefineConfig push_only(int iterations) {
   RefineConfig c;
-  c.iterations = 60;
-  c.smoothing = 4;
-  c.lr_decay = 0.1;
+  c.iterations = iterations;
+  c.weights = RefineWeights{0, 0, 0, 0, 0, 0, 1.0};
   c.chamfer_budget = 0;
+  c.skip_if_standing = false;
+  return c;
+}
+
+TEST(Atlas3d, ADecayingStepSizeShrinksEveryStepGeometrically) {
+  // A constant push of every vertex along +x: Adam's bias-corrected moments are then g and g^2, so
+  // each step moves every vertex by lr_k / (1 + eps_relative) (eps_relative of the largest
+  // sqrt(v_hat) = 1 is added to it), and lr_k = lr_fraction diagonal lr_decay^(k / (iterations - 1)).
+  const Mesh m = overhanging_box();
+  const double diagonal = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+  const int n = 30;
+  RefineConfig c = push_only(n);
+  c.lr_decay = 0.1;
+  Eigen::MatrixX3d push = Eigen::MatrixX3d::Zero(m.V.rows(), 3);
+  push.col(0).setConstant(-1.0);
+  PushGuidance g(push);
   RefineLog log;
-  Guidance none;
-  const Mesh out = refine_atlas3d(m, c, none, &log);
-  EXPECT_EQ(log.iterations.size(), 60u);
-  EXPECT_TRUE(out.V.allFinite());
-  EXPECT_EQ(out.F, m.F);
+  refine_atlas3d(m, c, g, &log);
+  ASSERT_EQ(log.iterations.size(), size_t(n));
+  ASSERT_EQ(g.seen.size(), size_t(n));
+  const double lr0 = c.lr_fraction * diagonal;
+  EXPECT_NEAR(log.iterations.front().lr, lr0, 1e-15 * lr0);
+  EXPECT_NEAR(log.iterations.back().lr, 0.1 * lr0, 1e-14 * lr0);  // lr_decay times the first, at the last
+  for (int k = 0; k < n; ++k) {
+    const double lr = lr0 * std::pow(0.1, double(k) / (n - 1));
+    EXPECT_NEAR(log.iterations[k].lr, lr, 1e-14 * lr0) << k;
+    if (k + 1 == n) break;
+    const Eigen::MatrixX3d step = g.seen[k + 1] - g.seen[k];
+    EXPECT_NEAR(step.col(0).minCoeff(), lr / (1 + c.eps_relative), 1e-12 * lr0) << "step " << k;
+    EXPECT_NEAR(step.col(0).maxCoeff(), lr / (1 + c.eps_relative), 1e-12 * lr0) << "step " << k;
+    EXPECT_EQ(step.rightCols(2).cwiseAbs().maxCoeff(), 0.0) << "step " << k;
+  }
+  // The last step is a tenth of the first (constant lr: all the same).
+  const double first = (g.seen[1] - g.seen[0])(0, 0), last = (g.seen[n - 1] - g.seen[n - 2])(0, 0);
+  EXPECT_NEAR(last / first, std::pow(0.1, double(n - 2) / (n - 1)), 1e-10);
+}
+
+TEST(Atlas3d, SmoothStepsTurnAOneVertexPushIntoASmoothUpdate) {
+  // A push on one vertex: plain Adam moves that vertex alone (the others have no gradient); smooth
+  // steps (Adam on (I + 4 K) V) move its neighbourhood with it, less and less with the graph
+  // distance, in the push's direction only, and the displacement is far less rough. A push on every
+  // vertex (a translation, in K's null space) passes unsmoothed.
+  // Not checked: refine_config.h's "a smooth patch about sqrt(smoothing) edges wide". Adam
+  // normalises each coordinate of the preconditioned gradient (I + 4 K)^-1 g, so every coordinate
+  // above eps_relative of the largest takes about a full step: here the whole box moves, its far
+  // side by half as much as the pushed vertex (with eps_relative 0, all of it by lr: a translation).
+  const Mesh m = test::box(0.4, 0.4, 0.4, Eigen::Vector3d(0, 0, 0.2), 8);
+  Eigen::Index top = 0;  // the centre of the top face, degree 6
+  (m.V.rowwise() - Eigen::RowVector3d(0, 0, 0.4)).rowwise().norm().minCoeff(&top);
+  ASSERT_LT((m.V.row(top) - Eigen::RowVector3d(0, 0, 0.4)).norm(), 1e-12);
+  const double diagonal = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+  // Graph distance from `top` (breadth first over the edge graph), up to 4.
+  std::vector<int> ring(static_cast<size_t>(m.V.rows()), -1);
+  ring[static_cast<size_t>(top)] = 0;
+  const std::vector<std::pair<int, int>> edges = directed_edges(m.F);
+  for (int d = 0; d < 4; ++d)
+    for (const auto& [i, j] : edges)
+      if (ring[static_cast<size_t>(i)] == d && ring[static_cast<size_t>(j)] < 0) ring[static_cast<size_t>(j)] = d + 1;
+  auto first_step = [&](double smoothing, const Eigen::MatrixX3d& push) {
+    RefineConfig c = push_only(2);
+    c.smoothing = smoothing;
+    PushGuidance g(push);
+    refine_atlas3d(m, c, g, nullptr);
+    EXPECT_EQ(g.seen.size(), 2u);
+    return Eigen::MatrixX3d(g.seen[1] - g.seen[0]);
+  };
+  Eigen::MatrixX3d spike = Eigen::MatrixX3d::Zero(m.V.rows(), 3);
+  spike(top, 0) = -1.0;
+  const double lr = RefineConfig{}.lr_fraction * diagonal, full = lr / (1 + RefineConfig{}.eps_relative);
+  const Eigen::MatrixX3d plain = first_step(0, spike), smooth = first_step(4, spike);
+  // Plain: one vertex, by lr / (1 + eps_relative).
+  EXPECT_NEAR(plain(top, 0), full, 1e-12 * lr);
+  EXPECT_EQ((plain.array() != 0).count(), 1);
+  // Smooth: the neighbourhood moves along +x, falling off ring by ring; y and z stay (up to the
+  // rounding of V = (I + 4 K)^-1 U).
+  double ring_mean[5] = {0, 0, 0, 0, 0};
+  int ring_count[5] = {0, 0, 0, 0, 0};
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
+    const int d = ring[static_cast<size_t>(i)];
+    if (d < 0) continue;
+    ring_mean[d] += smooth(i, 0);
+    ++ring_count[d];
+    EXPECT_GT(smooth(i, 0), 0) << "vertex " << i << " ring " << d;
+  }
+  for (int d = 0; d < 5; ++d) ring_mean[d] /= ring_count[d];
+  std::printf("[ smooth   ] one-vertex push, smoothing 4: x moves by ring %.4g %.4g %.4g %.4g %.4g (plain %.4g, one vertex); roughness %.3g (plain %.3g)\n",
+              ring_mean[0], ring_mean[1], ring_mean[2], ring_mean[3], ring_mean[4], plain(top, 0), roughness(m.F, smooth),
+              roughness(m.F, plain));
+  EXPECT_EQ(ring_count[1], 6);
+  for (int d = 0; d < 4; ++d) EXPECT_GT(ring_mean[d], ring_mean[d + 1]) << "ring " << d;
+  EXPECT_LT(smooth(top, 0), plain(top, 0));
+  EXPECT_LT(smooth.rightCols(2).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_NEAR(roughness(m.F, plain), std::sqrt(6.0 * 7.0), 1e-12);  // one vertex of degree 6
+  EXPECT_LT(roughness(m.F, smooth), 0.2 * roughness(m.F, plain));
+  // A translation passes unchanged: (I + 4 K) 1 = 1.
+  Eigen::MatrixX3d all = Eigen::MatrixX3d::Zero(m.V.rows(), 3);
+  all.col(0).setConstant(-1.0);
+  const Eigen::MatrixX3d moved = first_step(4, all);
+  EXPECT_NEAR((moved.col(0).array() - full).abs().maxCoeff(), 0.0, 1e-9 * lr);
+}
+
+TEST(Atlas3d, SmoothStepsAndADecayingStepSizeOnTheLoopsOwnLosses) {
+  // 40 steps on the loop's losses: plain; smoothing 4; smoothing 4 with lr_decay 0.1. The iterate
+  // before the last step is compared (recorded through a guidance with zero gradient, which changes
+  // nothing), since the loop may hand back the input when L_stand(T_max) got worse.
+  const Mesh m = overhanging_box();
+  struct Run {
+    Eigen::MatrixX3d moved;
+    RefineLog log;
+    Mesh out;
+  };
+  auto run = [&](double smoothing, double lr_decay) {
+    RefineConfig c;
+    c.iterations = 40;
+    c.chamfer_budget = 0;
+    c.smoothing = smoothing;
+    c.lr_decay = lr_decay;
+    c.weights.guidance = 1;
+    PushGuidance recorder(Eigen::MatrixX3d::Zero(m.V.rows(), 3));
+    Run r;
+    r.out = refine_atlas3d(m, c, recorder, &r.log);
+    EXPECT_EQ(r.log.iterations.size(), 40u);
+    r.moved = recorder.seen.back() - m.V;
+    return r;
+  };
+  const Run plain = run(0, 1), smooth = run(4, 1), decayed = run(4, 0.1);
+  const double rp = roughness(m.F, plain.moved), rs = roughness(m.F, smooth.moved);
+  std::printf("[ smooth   ] overhanging box, 39 steps: roughness of the update %.3g (smoothing 4) against %.3g (plain); "
+              "moved %.3g (lr_decay 0.1) against %.3g\n", rs, rp, decayed.moved.norm(), smooth.moved.norm());
+  ASSERT_GT(plain.moved.norm(), 0);
+  EXPECT_LT(rs, 0.25 * rp);
+  // lr: constant, or geometric from lr_fraction x diagonal down to a tenth of it at the last iteration.
+  const double lr0 = RefineConfig{}.lr_fraction * (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+  for (size_t k = 0; k < 40; ++k) {
+    EXPECT_NEAR(smooth.log.iterations[k].lr, lr0, 1e-15 * lr0) << k;
+    EXPECT_NEAR(decayed.log.iterations[k].lr, lr0 * std::pow(0.1, double(k) / 39), 1e-14 * lr0) << k;
+  }
+  EXPECT_LT(decayed.moved.norm(), 0.8 * smooth.moved.norm());
+  for (const Run* r : {&plain, &smooth, &decayed}) {
+    EXPECT_TRUE(r->out.V.allFinite());
+    EXPECT_EQ(r->out.F, m.F);
+    EXPECT_EQ(r->out.UV, m.UV);
+  }
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""DSO's stability protocol (RuiningLi/dso `evaluation/evaluate_stability.py`, SPEC §3) in MuJoCo.
+"""DSO's stability protocol (RuiningLi/dso `evaluation/evaluate_stability.py`, docs/protocol.md §3.4) in MuJoCo.
 
 Per mesh: weld duplicate vertices, centre on the vertex mean, scale so the largest absolute
 coordinate is 0.5, move the lowest vertex to z = 0; one free body carrying the mesh as a mesh geom

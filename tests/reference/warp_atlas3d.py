@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Atlas3D's rigid-body stability run, reproduced in NVIDIA Warp 1.0.2 on the CPU.
 
-This is the reference our `atlas3d` physics profile is checked against (SPEC.md sections 2-3).
+This is the reference our `atlas3d` physics profile is checked against (docs/protocol.md §2 and §3).
 It sets the scene up the way Atlas3D's `WarpSimulator` does: one body carrying the mesh as a
 `wp.sim.Mesh` shape (density 1000, every other material argument left at the ModelBuilder
 defaults), a z-up ground plane with the default material, `finalize()`, then the centre of mass
@@ -20,8 +20,9 @@ What Warp 1.0.2 does with that scene (read from warp/sim, checked by `--self-che
 
 Input : --in meshes.json = {"meshes": [{"id": str, "obj": path}]}; each OBJ already in the world
         frame (z up, lowest vertex at z = 0).
-Output: --out warp.json, one entry per mesh (see `evaluate_mesh`).
-TRD   : right-endpoint rule, samples t_k = 0.02 k for k = 1..T/0.02 (SPEC section 3).
+Output: --out warp.json, one entry per mesh (see `evaluate_mesh`); "tilt_samples_deg"[k-1] is the
+        body's tilt from world z in degrees at t_k = 0.02 k ("sample_dt"), k = 1..T/0.02.
+TRD   : right-endpoint rule, samples t_k = 0.02 k for k = 1..T/0.02 (docs/protocol.md §3.1).
 """
 
 import argparse
@@ -34,7 +35,7 @@ import time
 
 import numpy as np
 
-SAMPLE_INTERVAL = 0.02  # TRD quadrature step, seconds (SPEC section 3)
+SAMPLE_INTERVAL = 0.02  # TRD quadrature step, seconds (docs/protocol.md §3.1)
 DENSITY = 1000.0  # kg/m^3, what Atlas3D's add_shape_mesh call gets from the defaults
 GRAVITY = -9.81
 
@@ -231,6 +232,9 @@ def evaluate_mesh(V, F, dt, T):
     trd = float(np.mean(np.linalg.norm(ups - up0, axis=1)))
     final_up = up_of_quat(final_q[3:7])
     final_com = final_q[0:3] + rotate_by_quat(final_q[3:7], com)
+    # The tilt (angle of the body's up axis from world z) at every TRD sample t_k = 0.02 k: the
+    # trajectory the parity test compares before a falling body's motion turns chaotic.
+    tilts = [angle_deg(u, up0) for u in ups]
     mass = float(model.body_mass.numpy()[0])
     stability = contact_stability(V, com, mass, samples)
     return {
@@ -240,6 +244,8 @@ def evaluate_mesh(V, F, dt, T):
         "trd": trd,
         "final_up": final_up.tolist(),
         "final_tilt_deg": angle_deg(final_up, up0),
+        "sample_dt": SAMPLE_INTERVAL,
+        "tilt_samples_deg": tilts,
         "final_com": final_com.tolist(),
         "seconds": seconds,
         "rigid_contact_max": int(model.rigid_contact_max),

@@ -1,8 +1,11 @@
-// The contact law on the plane: resting penetration from the spring law, and hull-only contact
-// candidates giving exactly the all-vertex trajectory.
+// The contact law on the plane: resting penetration from the spring law, hull-only contact
+// candidates giving exactly the all-vertex trajectory, and the fallback past the band being the
+// all-vertex run.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "sim/sim_fixture.h"
@@ -52,14 +55,56 @@ TEST(Contacts, HullCandidatesGiveTheAllVertexTrajectory) {
 }
 
 TEST(Contacts, SimulateBodyFallsBackWhenTheBandIsExceeded) {
-  // A soft contact where the box sinks deeper than 1 % of its size must be redone with all vertices.
-  const Mesh box = test::placed(test::box(0.5, 0.5, 0.5, Eigen::Vector3d::Zero(), 4));
+  // A soft contact where the body sinks deeper than its band must be redone with all vertices, and
+  // the redone run is the all-vertex run: step_loop_with_fallback restarts the recorder and steps
+  // from the same start state on the same all-vertex model, so the two agree bitwise. A box
+  // whose bottom has a 10 mm dent: its 9 inner bottom vertices lie 10 mm inside the hull, beyond
+  // the 8.7 mm band, so the hull set leaves them out; sunk past 10 mm they touch, and the hull-only
+  // run (16 bottom springs) differs from the all-vertex one (25).
+  Mesh box = test::box(0.5, 0.5, 0.5, Eigen::Vector3d::Zero(), 4);
+  int dented = 0;
+  for (Eigen::Index i = 0; i < box.V.rows(); ++i)
+    if (box.V(i, 2) == -0.25 && std::abs(box.V(i, 0)) < 0.2 && std::abs(box.V(i, 1)) < 0.2) {
+      box.V(i, 2) += 0.01;
+      ++dented;
+    }
+  ASSERT_EQ(dented, 9);
+  box = test::placed(box);
   PhysicsProfile soft = physics_profile("atlas3d");
-  soft.material.ke = 2e3;  // 125 kg on 25 springs sinks ~2.5 cm, past the 8.7 mm band
-  const BodyRun r = simulate_body(box, mass_properties(box, soft.mass, soft.density), soft, ground_plane(), ContactSet::kHull,
-                                  SimSettings{1e-3, 1.0, 0.02});
+  soft.material.ke = 2e3;  // ~125 kg, settled: 16 springs alone would sink ~38 mm, all 25 ~28 mm
+  const MassProperties mp = mass_properties(box, soft.mass, soft.density);
+  const SimSettings settings{1e-3, 1.0, 0.02};
+  const BodyRun r = simulate_body(box, mp, soft, ground_plane(), ContactSet::kHull, settings);
+  const BodyRun all = simulate_body(box, mp, soft, ground_plane(), ContactSet::kAll, settings);
   EXPECT_TRUE(r.hull_fallback);
   EXPECT_EQ(r.model.contacts, "all");
+  EXPECT_FALSE(all.hull_fallback);
+  EXPECT_EQ(r.model.contact_points.cols(), all.model.contact_points.cols());
+  const Trajectory& a = r.trajectory;
+  const Trajectory& b = all.trajectory;
+  ASSERT_EQ(a.states.size(), b.states.size());  // the hull run's samples were dropped, not kept in front
+  EXPECT_EQ(a.t, b.t);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.max_depth, b.max_depth);
+  EXPECT_EQ(a.max_active, b.max_active);
+  for (size_t k = 0; k < a.states.size(); ++k) {
+    ASSERT_EQ(a.states[k].x_com, b.states[k].x_com) << "sample " << k;
+    ASSERT_EQ(a.states[k].q.coeffs(), b.states[k].q.coeffs()) << "sample " << k;
+    ASSERT_EQ(a.states[k].v, b.states[k].v) << "sample " << k;
+    ASSERT_EQ(a.states[k].w, b.states[k].w) << "sample " << k;
+  }
+  // What was abandoned: the hull-only run from the same start sinks past the band, touches with
+  // 16 vertices, and ends lower than the all-vertex run (8 mm after 1 s; 10 mm once settled).
+  const PlacedBody hull_only(box, mp, soft, ground_plane(), ContactSet::kHull);
+  ASSERT_EQ(hull_only.first().contacts, "hull");
+  const Trajectory h = simulate(hull_only.first(), hull_only.start(0, 0), settings);
+  std::printf("dented box, ke 2e3: hull-only %ld candidates sink %.4f m (band %.4f m); all %ld sink %.4f m\n",
+              long(hull_only.first().contact_points.cols()), h.max_depth, hull_only.band(),
+              long(all.model.contact_points.cols()), b.max_depth);
+  EXPECT_GE(h.max_depth, hull_only.band());
+  EXPECT_EQ(h.max_active, 16);
+  EXPECT_EQ(b.max_active, 25);
+  EXPECT_GT(b.states.back().x_com.z() - h.states.back().x_com.z(), 0.005);
 }
 
 // Steps `m` from rest for `steps` steps, with or without the clearance memory, and returns the

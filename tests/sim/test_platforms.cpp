@@ -1,7 +1,8 @@
 // The incline and the sphere against closed-form mechanics: static friction holds a box on a
 // 10 degree slope, Coulomb sliding has acceleration g (sin θ - μ cos θ), a ball rolls with
-// 5/7 g sin θ, and a cube on a sphere is stable exactly when its centre of mass lies below the
-// sphere's radius above the contact (h < R).
+// 5/7 g sin θ, and a cube on a sphere is stable when its centre of mass lies below the sphere's
+// radius above the contact (h < R): far from the boundary with the profile's friction, and near it
+// as rigid rolling predicts once the friction does not creep.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -130,24 +131,40 @@ TEST(Platforms, BallRollsDownTheIncline) {
   EXPECT_NEAR(spin * radius, v, 0.02 * v);  // rolling, not sliding
 }
 
-// A 30 cm cube flat on top of a sphere of radius R, its centre of mass 2 mm off the top: it is
+// A 30 cm cube flat on top of a sphere of radius R, its centre of mass s0 = 2 mm off the top: it is
 // h = 15 cm above the contact, so it rocks back when R > h and rolls off when R < h. The faces are
-// gridded because contacts are vertices: a sphere smaller than the face must meet a vertex.
-double cube_on_sphere_worst_tilt(double R) {
-  const Mesh cube = test::placed(test::box(0.3, 0.3, 0.3, Eigen::Vector3d::Zero(), 20));
+// gridded (n x n) because contacts are vertices: a sphere smaller than the face must meet a vertex.
+struct CubeOnSphere {
+  double worst_deg = 0;  ///< largest tilt from the start
+  double worst_t = 0;    ///< when, s
+  double final_deg = 0;  ///< tilt at T
+};
+CubeOnSphere cube_on_sphere(double R, int n = 20, double kf = -1, double dt = 1e-3, double T = 2.0) {
+  const Mesh cube = test::placed(test::box(0.3, 0.3, 0.3, Eigen::Vector3d::Zero(), n));
   PhysicsProfile p = physics_profile("exact");
+  if (kf > 0) p.material.kf = kf;
   Platform sphere = sphere_platform(R);
   const Mesh on = place_on_platform(cube, mass_properties(cube, p.mass, p.density).com, sphere);
   sphere.point.x() -= 2e-3;  // the face is flat, so the moved sphere still touches it
   const SimModel<double> m = build_sim_model(on, mass_properties(on, p.mass, p.density), p, sphere, ContactSet::kAuto,
                                              default_hull_band(on));
   EXPECT_EQ(m.contacts, "all") << "the hull shortcut is not exact on a sphere";
-  const Trajectory t = simulate(m, rest_state(m), SimSettings{1e-3, 2.0, 0.02});
-  double worst = 0;
-  for (const SimState<double>& s : t.states) worst = std::max(worst, tilt_deg(t.states[0].q, s.q));
-  std::printf("cube (h = 0.15 m) on sphere R = %.2f m: largest tilt %.2f deg\n", R, worst);
-  return worst;
+  const Trajectory t = simulate(m, rest_state(m), SimSettings{dt, T, 0.02});
+  CubeOnSphere out;
+  for (size_t k = 0; k < t.states.size(); ++k) {
+    const double tilt = tilt_deg(t.states[0].q, t.states[k].q);
+    if (tilt > out.worst_deg) {
+      out.worst_deg = tilt;
+      out.worst_t = t.t[k];
+    }
+  }
+  out.final_deg = tilt_deg(t.states[0].q, t.states.back().q);
+  std::printf("cube (h = 0.15 m, %dx%d grid) on sphere R = %.3f m (h/R %.3f), kf %g, dt %g: largest tilt %.2f deg at %.2f s, %.2f deg at %.1f s\n",
+              n, n, R, 0.15 / R, p.material.kf, dt, out.worst_deg, out.worst_t, out.final_deg, T);
+  return out;
 }
+
+double cube_on_sphere_worst_tilt(double R) { return cube_on_sphere(R).worst_deg; }
 
 TEST(Platforms, CubeStaysOnALargeSphere) {
   EXPECT_LT(cube_on_sphere_worst_tilt(2.0), 10.0);
@@ -157,6 +174,49 @@ TEST(Platforms, CubeStaysOnALargeSphere) {
 TEST(Platforms, CubeFallsOffASmallSphere) {
   EXPECT_GT(cube_on_sphere_worst_tilt(0.1), 30.0);
   EXPECT_GT(cube_on_sphere_worst_tilt(0.05), 30.0);
+}
+
+// Rolling without slipping from rest, a flat face on a sphere: after turning by a the centre of
+// mass is at height (R + h) cos a + (R a - s0) sin a above the sphere's centre (the contact has
+// moved R a along the face). Energy is only lost, so the cube turns back no later than where that
+// height returns to its start, R + h: the first a > 0 at which it does, in degrees, or -1 when it
+// never does before 90 degrees (it rolls off). Small a: a = 2 s0 / (R - h), so none for R <= h; for
+// s0 = 2 mm the last R with a turning point is 0.1642 (turning at 24 degrees).
+double rolling_turn_deg(double R, double h = 0.15, double s0 = 2e-3) {
+  for (double a = 1e-5; a < M_PI / 2; a += 1e-5)
+    if ((R + h) * std::cos(a) + (R * a - s0) * std::sin(a) >= R + h) return a * 180 / M_PI;
+  return -1;
+}
+
+TEST(Platforms, CubeOnASphereNearTheBoundaryRocksAsRollingPredicts) {
+  // Near h = R the restoring offset at the turn is only 2 s0 = 4 mm, so two things the far tests
+  // can ignore decide the outcome: the face's vertex spacing (a 60 x 60 grid: 5 mm) and the
+  // viscous friction, under which a held body creeps (docs/protocol.md §2.7: no static friction).
+  // With kf 2e4 the creep is 20 times slower and the contact rolls (dt 1e-4 keeps kf n dt / m = 1.6
+  // < 2 for the 27 kg cube on its ~21 touching vertices); then the largest tilt is the rolling
+  // model's turning angle, less what damping takes (5-6 % here), and the cube turns back.
+  const int n = 60;
+  const double kf = 2e4, dt = 1e-4, T = 3.0;
+  for (const double R : {0.2, 0.18, 0.17}) {  // h/R 0.75, 0.83, 0.88
+    const double turn = rolling_turn_deg(R);
+    ASSERT_GT(turn, 0);
+    const CubeOnSphere c = cube_on_sphere(R, n, kf, dt, T);
+    std::printf("  rolling model: turns back at %.2f deg\n", turn);
+    EXPECT_LT(c.worst_deg, 1.02 * turn) << "R " << R;
+    EXPECT_GT(c.worst_deg, 0.85 * turn) << "R " << R;
+    EXPECT_LT(c.final_deg, 0.9 * c.worst_deg) << "R " << R << ": it turned back";
+  }
+  // Just past the model's boundary for this offset (R 0.16 < 0.1642, though still h < R), and just
+  // past h = R: no turning point, it rolls off.
+  for (const double R : {0.16, 0.145}) {  // h/R 0.94, 1.03
+    EXPECT_LT(rolling_turn_deg(R), 0);
+    EXPECT_GT(cube_on_sphere(R, n, kf, dt, T).worst_deg, 30.0) << "R " << R;
+  }
+  // With the profile's kf 1e3 the same cube creeps: at h/R 0.83 it is past the rolling model's
+  // turn within 2 s and still going (that is why the far tests keep away from the boundary).
+  const CubeOnSphere creeping = cube_on_sphere(0.18, n, -1, dt, 2.0);
+  EXPECT_GT(creeping.worst_deg, 1.2 * rolling_turn_deg(0.18));
+  EXPECT_NEAR(creeping.worst_t, 2.0, 1e-9);  // the largest tilt is the last
 }
 
 }  // namespace

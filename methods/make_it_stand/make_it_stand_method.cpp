@@ -1,0 +1,245 @@
+#include "methods/make_it_stand/make_it_stand_method.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <map>
+#include <tuple>
+
+#include "mesh/convention_mass_properties.h"
+#include "mesh/solid_voxels.h"
+#include "methods/config_reader.h"
+#include "metrics/static_stability.h"
+#include "sim/physics_profile.h"
+
+namespace atlas {
+namespace {
+
+// Signed distance from p to the convex polygon P (counter-clockwise): positive inside.
+double inside_distance(const std::vector<Eigen::Vector2d>& P, const Eigen::Vector2d& p) {
+  if (P.size() < 3) return -1e300;
+  double d = 1e300;
+  bool outside = false;
+  double nearest = 1e300;
+  for (size_t k = 0; k < P.size(); ++k) {
+    const Eigen::Vector2d a = P[k], b = P[(k + 1) % P.size()], e = b - a;
+    const double side = (e.x() * (p - a).y() - e.y() * (p - a).x()) / e.norm();
+    d = std::min(d, side);
+    outside = outside || side < 0;
+    const double t = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+    nearest = std::min(nearest, (a + t * e - p).norm());
+  }
+  return outside ? -nearest : d;
+}
+
+// The area centroid of the convex polygon P.
+Eigen::Vector2d polygon_centroid(const std::vector<Eigen::Vector2d>& P) {
+  double area = 0;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (size_t k = 0; k < P.size(); ++k) {
+    const Eigen::Vector2d a = P[k], b = P[(k + 1) % P.size()];
+    const double cross = a.x() * b.y() - b.x() * a.y();
+    area += cross / 2;
+    c += (a + b) * cross / 6;
+  }
+  return area != 0 ? Eigen::Vector2d(c / area) : P.front();
+}
+
+std::string fixed(double v, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, v);
+  return text;
+}
+
+}  // namespace
+
+MakeItStandConfig make_it_stand_config(const MethodConfig& config) {
+  MakeItStandConfig c;
+  ConfigReader r(config.values, config.source, "");
+  r.text("profile", c.profile);
+  r.integer("resolution", c.resolution, 4, 512);
+  r.number("shell_fraction", c.shell_fraction, 0, 0.5);
+  r.number("theta", c.theta, 0, 1.5);
+  r.number("support_tolerance", c.support_tolerance, 0, 0.5);
+  r.finish();
+  physics_profile(c.profile);
+  return c;
+}
+
+nlohmann::json MakeItStandMethod::resolved_config(const MethodConfig& config) const {
+  const MakeItStandConfig c = make_it_stand_config(config);
+  return {{"profile", c.profile}, {"resolution", c.resolution}, {"shell_fraction", c.shell_fraction},
+          {"theta", c.theta}, {"support_tolerance", c.support_tolerance}};
+}
+
+Mesh MakeItStandMethod::refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const {
+  const auto start = std::chrono::steady_clock::now();
+  const MakeItStandConfig c = make_it_stand_config(config);
+  const PhysicsProfile profile = physics_profile(c.profile);
+  RefineLog scratch;
+  RefineLog& L = log != nullptr ? *log : scratch;
+  L.method = name();
+  L.config = resolved_config(config);
+  auto finish = [&](const std::string& why) {
+    L.stop_reason = why;
+    L.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  const MassProperties mp = mass_properties(upright, profile.mass, profile.density);
+  const double zmin = upright.V.col(2).minCoeff(), height = upright.V.col(2).maxCoeff() - zmin;
+  const StaticStability st = static_stability(upright.V, mp.com, c.support_tolerance * height);
+  const std::vector<Eigen::Vector2d>& P = st.support_polygon;
+  auto margin_of = [&](const Eigen::Vector3d& com) { return std::atan2(inside_distance(P, com.head<2>()), com.z() - zmin); };
+  L.changes = {{"carved", false}, {"judge_under", "exact"},
+               {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
+  if (margin_of(mp.com) >= c.theta) {
+    finish("already stands: toppling angle " + fixed(margin_of(mp.com), 3) + " rad >= theta: not carved");
+    return upright;
+  }
+  const SolidVoxels g = solid_voxels(upright, c.resolution);
+  // Steps from each inside voxel to the nearest outside one (26-neighbourhood): the shell.
+  std::vector<int> steps(g.inside.size(), -1);
+  std::deque<std::tuple<int, int, int>> frontier;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i)
+        if (!g.inside[g.at(i, j, k)]) {
+          steps[g.at(i, j, k)] = 0;
+          frontier.emplace_back(i, j, k);
+        }
+  while (!frontier.empty()) {
+    const auto [i, j, k] = frontier.front();
+    frontier.pop_front();
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int a = i + di, b = j + dj, e = k + dk;
+          if (a < 0 || b < 0 || e < 0 || a >= g.nx || b >= g.ny || e >= g.nz || steps[g.at(a, b, e)] >= 0) continue;
+          steps[g.at(a, b, e)] = steps[g.at(i, j, k)] + 1;
+          frontier.emplace_back(a, b, e);
+        }
+  }
+  const double diagonal = (upright.V.colwise().maxCoeff() - upright.V.colwise().minCoeff()).norm();
+  const int shell = int(std::ceil(c.shell_fraction * diagonal / g.size));
+  // Carvable voxels on the centre of mass's side of the plane through the target, farthest first.
+  const Eigen::Vector2d target = P.size() >= 3 ? polygon_centroid(P) : Eigen::Vector2d(mp.com.head<2>());
+  Eigen::Vector2d away = mp.com.head<2>() - target;
+  if (away.norm() == 0) away = Eigen::Vector2d::UnitX();
+  away.normalize();
+  std::vector<std::pair<double, size_t>> order;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t v = g.at(i, j, k);
+        if (!g.inside[v] || steps[v] <= shell) continue;
+        const double score = (g.centre(i, j, k).head<2>() - target).dot(away);
+        if (score > 0) order.push_back({-score, v});
+      }
+  std::sort(order.begin(), order.end());
+  const double voxel_mass = profile.density * g.size * g.size * g.size;
+  double mass = mp.mass;
+  Eigen::Vector3d moment = mp.mass * mp.com;
+  std::vector<char> carved(g.inside.size(), 0);
+  size_t count = 0;
+  double margin = margin_of(mp.com);
+  for (const auto& [minus_score, v] : order) {
+    if (mass - voxel_mass <= 0) break;
+    const int i = int(v % size_t(g.nx)), j = int(v / size_t(g.nx) % size_t(g.ny)), k = int(v / (size_t(g.nx) * size_t(g.ny)));
+    carved[v] = 1;
+    ++count;
+    mass -= voxel_mass;
+    moment -= voxel_mass * g.centre(i, j, k);
+    margin = margin_of(moment / mass);
+    if (margin >= c.theta) break;
+  }
+  IterationRecord it;
+  it.iteration = 1;
+  it.terms = {{"voxels_carved", double(count), double(count)}, {"margin_rad", margin, margin}};
+  L.iterations.push_back(it);
+  if (margin < c.theta) {
+    finish("not fixable by carving: with every voxel beyond the " + std::to_string(shell) + "-voxel shell on the heavy side emptied (" +
+           std::to_string(count) + "), the toppling angle reaches " + fixed(margin, 3) + " rad < theta " + fixed(c.theta, 3));
+    return upright;
+  }
+  // The cavity's boundary: each face between a carved voxel and a kept one, facing into the cavity.
+  Mesh out = upright;
+  std::map<std::tuple<int, int, int>, int> lattice;
+  std::vector<Eigen::Vector3d> V;
+  std::vector<Eigen::Vector3i> F;
+  auto corner = [&](int i, int j, int k) {
+    const auto key = std::make_tuple(i, j, k);
+    if (const auto found = lattice.find(key); found != lattice.end()) return found->second;
+    const int id = int(upright.V.rows() + Eigen::Index(V.size()));
+    V.push_back(g.origin + g.size * Eigen::Vector3d(i, j, k));
+    lattice[key] = id;
+    return id;
+  };
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        if (!carved[g.at(i, j, k)]) continue;
+        const int p[3] = {i, j, k};
+        for (int axis = 0; axis < 3; ++axis)
+          for (int sign : {-1, 1}) {
+            int q[3] = {i, j, k};
+            q[axis] += sign;
+            if (carved[g.at(q[0], q[1], q[2])]) continue;  // carved voxels lie inside the shell: q is in the grid
+            // The shared square, at p[axis] + (sign > 0); corners counter-clockwise about +axis.
+            const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+            int c0[3] = {p[0], p[1], p[2]};
+            c0[axis] += sign > 0 ? 1 : 0;
+            int cs[4][3];
+            const int du[4] = {0, 1, 1, 0}, dw[4] = {0, 0, 1, 1};
+            for (int n = 0; n < 4; ++n) {
+              for (int d = 0; d < 3; ++d) cs[n][d] = c0[d];
+              cs[n][u] += du[n];
+              cs[n][w] += dw[n];
+            }
+            int id[4];
+            for (int n = 0; n < 4; ++n) id[n] = corner(cs[n][0], cs[n][1], cs[n][2]);
+            // Facing the cavity: against the neighbour's direction (-sign along the axis).
+            if (sign > 0) {
+              F.emplace_back(id[0], id[2], id[1]);
+              F.emplace_back(id[0], id[3], id[2]);
+            } else {
+              F.emplace_back(id[0], id[1], id[2]);
+              F.emplace_back(id[0], id[2], id[3]);
+            }
+          }
+      }
+  const Eigen::Index n = upright.V.rows(), m = upright.F.rows();
+  out.V.conservativeResize(n + Eigen::Index(V.size()), 3);
+  for (size_t k = 0; k < V.size(); ++k) out.V.row(n + Eigen::Index(k)) = V[k].transpose();
+  out.F.conservativeResize(m + Eigen::Index(F.size()), 3);
+  for (size_t k = 0; k < F.size(); ++k) out.F.row(m + Eigen::Index(k)) = F[k].transpose();
+  if (upright.UV.rows() == n) {
+    out.UV.conservativeResize(out.V.rows(), 2);
+    out.UV.bottomRows(Eigen::Index(V.size())).setZero();
+  }
+  if (upright.C.rows() == n) {
+    out.C.conservativeResize(out.V.rows(), 3);
+    out.C.bottomRows(Eigen::Index(V.size())).setConstant(0.7);
+  }
+  const double carved_volume = double(count) * g.size * g.size * g.size;
+  L.changes = {{"carved", true},
+               {"voxels_carved", count},
+               {"voxel_size", g.size},
+               {"shell_voxels", shell},
+               {"carved_volume", carved_volume},
+               {"mass_before", mp.mass},
+               {"mass_after", mass},
+               {"toppling_angle_before", margin_of(mp.com)},
+               {"toppling_angle_after", margin},
+               {"cavity_vertices", V.size()},
+               {"cavity_triangles", F.size()},
+               {"vertex_order", "the outer surface as given (vertices, faces, UVs), then the cavity's shell"},
+               {"judge_under", "exact"},
+               {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
+  finish("stands: " + std::to_string(count) + " voxels of " + fixed(g.size * 100, 2) + " cm carved (" +
+         fixed(100 * (1 - mass / mp.mass), 1) + " % of the mass), toppling angle " + fixed(margin_of(mp.com), 3) + " -> " +
+         fixed(margin, 3) + " rad");
+  return out;
+}
+
+}  // namespace atlas
