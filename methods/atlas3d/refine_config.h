@@ -40,8 +40,10 @@ struct RefineConfig {
   double beta1 = 0.9, beta2 = 0.99, eps = 1e-15, eps_relative = 5e-3;
   /// Smooth steps (Nicolet et al. 2021, "Large steps in inverse rendering of geometry"): Adam acts
   /// on u = (I + smoothing K) V, K the combinatorial Laplacian of the edge graph (degree - adjacency),
-  /// and V = (I + smoothing K)^-1 u, so a gradient on a few vertices moves a smooth patch around
-  /// them (about sqrt(smoothing) edges wide) instead of a spike. 0: plain Adam on V.
+  /// and V = (I + smoothing K)^-1 u. The update is smoother than plain Adam's, but Adam's
+  /// per-coordinate scaling brings each coordinate back to about a full step, so a push on one
+  /// vertex moves the whole connected surface (not a patch sqrt(smoothing) edges wide; Nicolet et
+  /// al. use one second moment for all coordinates). 0: plain Adam on V.
   double smoothing = 0;
   /// lr decays geometrically over `iterations` to lr_decay times its first value (1: constant).
   double lr_decay = 1;
