@@ -40,8 +40,9 @@ for format in $formats; do
       # Reported, not fatal: most findings so far are Assimp's own faults, and a fuzzer's path moves
       # with every change, so a new one must not turn an unrelated commit red. Each finding becomes a
       # test under tests/ (and a check before Assimp) in the session that reads this line.
-      grep -E "ERROR|SUMMARY|ai_assert" "build-asan/fuzz/$format.log" | head -n 5
-      echo "sanitize: FINDING: the $format fuzz target found a failing input: $(ls build-asan/fuzz/findings-$format-* | head -n 1)"
+      # (|| true: a report without these words, e.g. ASan's own "CHECK failed", must not end the script)
+      grep -E "ERROR|SUMMARY|ai_assert|CHECK failed" "build-asan/fuzz/$format.log" | head -n 5 || true
+      echo "sanitize: FINDING: the $format fuzz target found a failing input: $(ls build-asan/fuzz/findings-$format-* 2>/dev/null | head -n 1)"
     }
   echo "sanitize: fuzz $format: $(grep -o 'Done [0-9]* runs in [0-9]* second(s)' "build-asan/fuzz/$format.log"), $(ls "$corpus" | wc -l) corpus files after, $((SECONDS - start)) s"
 done
