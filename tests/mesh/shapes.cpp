@@ -162,6 +162,17 @@ Mesh merge(const Mesh& a, const Mesh& b, bool invert_b) {
   return m;
 }
 
+Eigen::Matrix3d about_x(double a) {
+  Eigen::Matrix3d R;
+  R << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
+  return R;
+}
+
+Mesh on_ground(Mesh m) {
+  m.V.col(2).array() -= m.V.col(2).minCoeff();
+  return m;
+}
+
 Mesh rotated(const Mesh& m, const Eigen::Matrix3d& R) {
   Mesh out = m;
   out.V = (m.V * R.transpose()).eval();

@@ -24,6 +24,12 @@ Mesh cylinder(double r, double h, int segments, double shear = 0, int stacks = 1
 /// Concatenates b into a (a's vertex indices first); flips b's winding if `invert_b`.
 Mesh merge(const Mesh& a, const Mesh& b, bool invert_b);
 
+/// The rotation by `a` radians about the x axis.
+Eigen::Matrix3d about_x(double a);
+
+/// `m` moved so its lowest vertex is on z = 0.
+Mesh on_ground(Mesh m);
+
 /// A copy rotated by R about the origin.
 Mesh rotated(const Mesh& m, const Eigen::Matrix3d& R);
 

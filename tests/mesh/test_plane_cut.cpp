@@ -13,18 +13,6 @@
 namespace atlas {
 namespace {
 
-Eigen::Matrix3d about_x(double a) {
-  Eigen::Matrix3d R;
-  R << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
-  return R;
-}
-
-// `m` moved so its lowest vertex is on z = 0.
-Mesh on_ground(Mesh m) {
-  m.V.col(2).array() -= m.V.col(2).minCoeff();
-  return m;
-}
-
 // The signed volume of a closed surface: positive when it is wound outwards throughout.
 double signed_volume(const Mesh& m) {
   double v = 0;
@@ -39,7 +27,7 @@ double polygon_area(double r, int n) { return 0.5 * n * r * r * std::sin(2 * M_P
 TEST(PlaneCut, TiltedCylinderCapIsTheEllipse) {
   const double r = 0.1, theta = 15 * M_PI / 180;
   const int n = 64;
-  Mesh m = on_ground(test::rotated(test::cylinder(r, 1.0, n), about_x(theta)));
+  Mesh m = test::on_ground(test::rotated(test::cylinder(r, 1.0, n), test::about_x(theta)));
   m.UV.resize(m.V.rows(), 2);
   for (Eigen::Index i = 0; i < m.V.rows(); ++i) m.UV.row(i) << double(i), 0.5;
   const double h = 0.08;  // above 2 r sin(theta) = 0.052: the plane crosses the side wall only

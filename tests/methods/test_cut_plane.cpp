@@ -20,17 +20,6 @@
 namespace atlas {
 namespace {
 
-Eigen::Matrix3d about_x(double a) {
-  Eigen::Matrix3d R;
-  R << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
-  return R;
-}
-
-Mesh on_ground(Mesh m) {
-  m.V.col(2).array() -= m.V.col(2).minCoeff();
-  return m;
-}
-
 // TRD and static margin of `m` under the atlas3d profile, placed as the run places it.
 std::pair<double, double> trd_and_margin(Mesh m) {
   const PhysicsProfile p = physics_profile("atlas3d");
@@ -55,7 +44,7 @@ double section_area(double r, double theta, double h) {
 TEST(CutPlane, TiltedCylinderStandsOnTheEllipse) {
   const double r = 0.12, theta = 12 * M_PI / 180;
   const int n = 128;
-  const Mesh tilted = on_ground(test::rotated(test::cylinder(r, 1.0, n, 0, 8), about_x(theta)));
+  const Mesh tilted = test::on_ground(test::rotated(test::cylinder(r, 1.0, n, 0, 8), test::about_x(theta)));
   ASSERT_GT(trd_and_margin(tilted).first, 0.02);  // as given it rocks onto its base: a faller
   RefineLog log;
   const Mesh out = make_method("cut-plane")->refine(tilted, MethodConfig{}, &log);
@@ -92,7 +81,7 @@ TEST(CutPlane, LeaningPastEveryFootprintIsNotFixable) {
 
 TEST(CutPlane, StandingInputIsNotCut) {
   RefineLog log;
-  const Mesh box = on_ground(test::box(0.4, 0.4, 0.3));
+  const Mesh box = test::on_ground(test::box(0.4, 0.4, 0.3));
   const Mesh out = make_method("cut-plane")->refine(box, MethodConfig{}, &log);
   EXPECT_EQ(out.V, box.V);
   EXPECT_NE(log.stop_reason.find("already stands"), std::string::npos);
