@@ -1,6 +1,8 @@
 #include "mesh/declared_sizes.h"
 
+#include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cstdint>
 #include <cstring>
 #include <sstream>
@@ -131,16 +133,28 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
   auto bad = [&](const std::string& what) {
     throw MeshError(path, "PLY header line " + std::to_string(line_number) + ": " + what);
   };
+  bool has_format = false;
   for (std::string line; std::getline(header, line);) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    // Control bytes in a header line (NUL, 0x1f, DEL): Assimp corrupted its heap on such a header
+    // (found by fuzzing, tests/fuzz/findings/ply-unknown-header-lines.ply).
+    for (const unsigned char c : line)
+      if ((c < 0x20 && c != '\t') || c == 0x7f) {
+        char code[8];
+        std::snprintf(code, sizeof code, "0x%02x", c);
+        bad(std::string("has the control byte ") + code + "; a PLY header is text");
+      }
     std::istringstream ls(line);
     std::string word;
     if (!(ls >> word) || line_number == 1) continue;  // "ply"
     std::vector<std::string> rest;
     for (std::string w; ls >> w;) rest.push_back(w);
     if (word == "comment" || word == "obj_info") continue;
+    if (word != "format" && word != "comment" && word != "obj_info" && !has_format)
+      bad("'" + line + "' comes before the format line; a PLY header's second line is 'format ...'");
     if (word == "format") {
+      has_format = true;
       if (rest.size() != 2 || (rest[0] != "ascii" && rest[0] != "binary_little_endian" && rest[0] != "binary_big_endian"))
         bad("'" + line + "' is not 'format ascii|binary_little_endian|binary_big_endian VERSION'");
       format = rest[0];
@@ -170,6 +184,9 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
       elements.back().properties.push_back(p);
     }  // other lines (e.g. a comment without its keyword, as some exporters write) are skipped, as Assimp skips them
   }
+  if (!has_format) throw MeshError(path, "PLY header has no format line");
+  if (std::none_of(elements.begin(), elements.end(), [](const PlyElement& e) { return e.name == "vertex"; }))
+    throw MeshError(path, "PLY header declares no 'vertex' element");
   const size_t available = bytes.size() - body;
   const bool binary = format != "ascii";
   const bool big_endian = format == "binary_big_endian";

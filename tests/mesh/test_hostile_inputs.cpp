@@ -104,6 +104,23 @@ TEST_F(HostileInput, PlyHeadersAreReadStrictly) {
   // Also found by it: a face of one corner, on which Assimp's triangulation asserts and aborts.
   EXPECT_HAS(error_of((findings / "ply-face-of-one-corner.ply").string()), "corners; a face needs at least 3");
   EXPECT_HAS(error_of((findings / "ply-face-line-of-garbage.ply").string()), "corners; a face needs at least 3");
+  // And a header of lines with unknown keywords, no format and bytes that are not text, after
+  // which Assimp corrupted its heap (seen under ASan as "CHECK failed").
+  EXPECT_HAS(error_of((findings / "ply-unknown-header-lines.ply").string()),
+             "PLY header line 2: 'fo flop ' comes before the format line");
+  EXPECT_HAS(error_of(write("nul.ply", std::string("ply\nformat ascii 1.0\ncomment a\0b\nelement vertex 1\n", 50) +
+                                       "property float x\nend_header\n1\n")),
+             "PLY header line 3: has the control byte 0x00");
+  EXPECT_HAS(error_of(write("noformat.ply", "ply\nelement vertex 1\nproperty float x\nend_header\n1\n")),
+             "'element vertex 1' comes before the format line");
+  EXPECT_HAS(error_of(write("novertex.ply", "ply\nformat ascii 1.0\nelement face 0\n"
+                                           "property list uchar int vertex_indices\nend_header\n")),
+             "PLY header declares no 'vertex' element");
+  // A line of text without its comment keyword after the format line, as Blender 2.47 wrote, is read.
+  EXPECT_HAS(error_of(write("blender.ply", "ply\nformat ascii 1.0\nCreated by Blender3D 247\nelement vertex 3\n"
+                                          "property float x\nproperty float y\nproperty float z\nend_header\n"
+                                          "0 0 0\n1 0 0\n0 1 0\n")),
+             "point cloud: no faces");
 }
 
 TEST_F(HostileInput, ObjFacesHaveACornerLimit) {
