@@ -133,6 +133,7 @@ atlas_floor(atlas_mesh
   harness/mesh/cap_polygon.cpp
   harness/mesh/plane_cut.cpp
   harness/mesh/solid_voxels.cpp
+  harness/mesh/subdivide_midpoint.cpp
   harness/mesh/save_obj.cpp
   harness/mesh/save_ply.cpp
   harness/mesh/save_glb.cpp

@@ -69,6 +69,57 @@ std::string success_rule_text(const ReportData& d) {
   return "the top within 3 % of its reference height, rule " + rule + " (README: the success rule)";
 }
 
+/// Issue 17's measure of a refinement, per refined source and method: of the prompts whose
+/// baseline row falls (TRD >= 0.02, or not standable as placed), how many have a refined row with
+/// TRD < 0.02, success >= 0.95 at phi_max = 0.02 and Chamfer <= 1 % of the diagonal.
+struct TargetCount {
+  std::string label;
+  int fallers = 0, all = 0, trd_ok = 0, success_ok = 0, chamfer_ok = 0;
+  std::string missed;  ///< the prompts that miss a target
+};
+
+std::vector<TargetCount> refinement_target_counts(const ReportData& d) {
+  std::map<std::string, const ReportRow*> baseline;  // "source/id" -> the baseline row
+  for (const ReportRow& r : d.store.rows)
+    if (r.method == "baseline" && r.error.empty()) baseline[r.source + "/" + r.id] = &r;
+  std::vector<TargetCount> out;
+  for (const GroupSummary& g : d.groups) {
+    if (g.method == "baseline") continue;
+    TargetCount t{g.label};
+    for (const ReportRow& r : d.store.rows) {
+      if (r.source != g.source || r.method != g.method) continue;
+      const auto b = baseline.find(r.source + "/" + r.id);
+      if (b == baseline.end() || !b->second->trd) continue;
+      if (!(*b->second->trd >= 0.02 || !b->second->standable_static.value_or(true))) continue;
+      ++t.fallers;
+      const std::optional<double> success = success_at(r, d.phi_table1);
+      const bool a = r.error.empty() && r.trd && *r.trd < 0.02;
+      const bool s = r.error.empty() && success && *success >= 0.95;
+      const bool c = r.error.empty() && r.chamfer_pct && *r.chamfer_pct <= 1.0;
+      t.trd_ok += a;
+      t.success_ok += s;
+      t.chamfer_ok += c;
+      if (a && s && c) ++t.all;
+      else t.missed += (t.missed.empty() ? "" : ", ") + r.id;
+    }
+    if (t.fallers > 0) out.push_back(t);
+  }
+  return out;
+}
+
+ReportTable refinement_targets(const ReportData& d) {
+  ReportTable t{"Refinement targets: fallers meeting TRD < 0.02, success >= 0.95 at phi_max = 0.02 and Chamfer <= 1 % of the diagonal",
+                {"source/method", "fallers", "meet all three", "share", "TRD < 0.02", "success >= 0.95", "Chamfer <= 1 %", "not met"},
+                {},
+                "A faller: its baseline row has TRD >= 0.02 or is not standable as placed. 'not met' lists the prompts that miss a target.",
+                {}};
+  for (const TargetCount& c : refinement_target_counts(d))
+    t.rows.push_back({c.label, std::to_string(c.fallers), std::to_string(c.all), fmt(double(c.all) / c.fallers, 2),
+                      std::to_string(c.trd_ok), std::to_string(c.success_ok), std::to_string(c.chamfer_ok),
+                      c.missed.empty() ? "-" : c.missed});
+  return t;
+}
+
 }  // namespace
 
 std::vector<ReportTable> report_tables(const ReportData& d) {
@@ -143,6 +194,8 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
                          m(g.iterations, 0), m(g.seconds, 1)});
   }
   if (!cost.rows.empty()) out.push_back(cost);
+  const Table targets = refinement_targets(d);
+  if (!targets.rows.empty()) out.push_back(targets);
   // Per prompt: the baseline against each refined method of the same source.
   std::map<std::string, std::map<std::string, const ReportRow*>> by_prompt;  // "source/id" -> method -> row
   std::vector<std::string> refined_methods;
@@ -268,6 +321,13 @@ std::string tables_csv(const ReportData& d) {
     put("cost", g.label, "", "volume_change_pct", g.volume_change_pct);
     put("cost", g.label, "", "iterations", g.iterations);
     put("cost", g.label, "", "seconds", g.seconds);
+  }
+  for (const TargetCount& c : refinement_target_counts(d)) {
+    auto count = [](int n) { return std::optional<Estimate>(Estimate{double(n), double(n), double(n), 1}); };
+    put("targets", c.label, "", "fallers", count(c.fallers));
+    put("targets", c.label, "", "meet_all", count(c.all));
+    const double share = double(c.all) / c.fallers;
+    put("targets", c.label, "", "share", Estimate{share, share, share, size_t(c.fallers)});
   }
   for (const BaselineDifference& c : d.comparisons) {
     put("difference", c.label + " - " + c.baseline, "", "delta_mean_trd", c.trd);

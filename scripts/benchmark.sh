@@ -8,7 +8,7 @@ bash scripts/build.sh
 corpus="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}/cgal/data/meshes"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-for id in cow camel bear armadillo refined_elephant; do
+for id in cow camel bear armadillo refined_elephant diplodocus; do
   ./build/atlas-bench place "$corpus/$id.off" --up=+y --extent 1 --out "$work/$id.obj"
 done
 mkdir -p results
@@ -25,5 +25,5 @@ bash tests/reference/run_reference.sh ../bench/warp_timing.py --benchmark-binary
 clip_model="$(bash tests/reference/run_reference.sh ../clip/clip_models.py --out "$work/clip" --size 336 |
   python3 -c 'import json, sys; print(json.load(sys.stdin)["combined"])')"
 ATLAS_CLIP_BENCH_MODEL="$clip_model" ATLAS_BENCH_MESHES="$(ls "$work"/*.obj | paste -sd, -)" ./build/tests/atlas_benchmarks \
-  --benchmark_filter='BM_PerturbationSweep/armadillo|BM_Trd/hull/armadillo|BM_Trd/hull/figure-54k|BM_Stand|BM_Centroid|BM_ChamferPairs|BM_FidelityBudget|BM_Render|BM_Clip' \
+  --benchmark_filter='BM_PerturbationSweep/armadillo|BM_Trd/hull/armadillo|BM_Trd/hull/diplodocus|BM_Trd/hull/figure-54k|BM_Stand|BM_Centroid|BM_ChamferPairs|BM_FidelityBudget|BM_Normal|BM_Laplacian|BM_Stable|BM_Refine/diplodocus|BM_Render|BM_Clip' \
   --benchmark_out=results/benchmark-sweep.json --benchmark_out_format=json

@@ -8,6 +8,7 @@ add_executable(atlas_tests
   mesh/test_validate_mesh.cpp
   mesh/test_hostile_inputs.cpp
   mesh/test_plane_cut.cpp
+  mesh/test_subdivide.cpp
   sim/test_free_fall.cpp
   sim/test_rigid_rotation.cpp
   sim/test_contacts.cpp
@@ -211,6 +212,15 @@ add_test(NAME tally_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR
 set_tests_properties(tally_cli PROPERTIES TIMEOUT 300)
 # docs/protocol.md holds the line: no file cites the unpublished notes it replaced, and every
 # "docs/protocol.md §N" citation names a heading of that document.
+# The parametric shapes of the tuning and validation suites against their known answers.
+add_test(NAME known_shapes COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/methods/test_known_shapes.py
+                                   $<TARGET_FILE:atlas-bench>)
+
+# A small part of the validation suite (its coarse shapes) through run and report at the defaults.
+add_test(NAME validation_small COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/methods/test_validation_run.py
+                                   $<TARGET_FILE:atlas-bench>)
+set_tests_properties(validation_small PROPERTIES TIMEOUT 1200)
+
 add_test(NAME protocol_refs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_protocol_refs.py ${CMAKE_SOURCE_DIR})
 
 # DSO's stability protocol (MuJoCo, 10 s at 1 ms, unstable above 20 degrees) in MuJoCo's Python bindings

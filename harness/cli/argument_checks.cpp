@@ -12,7 +12,7 @@ namespace atlas {
 
 void check_up_option(const std::string& option, const std::string& up) {
   try {
-    parse_up_axis(up);
+    parse_orientation(up);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(option + ": " + e.what());
   }

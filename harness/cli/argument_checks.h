@@ -20,7 +20,7 @@ auto parse_option(const char* option, Parse&& parse) -> decltype(parse()) {
   }
 }
 
-/// Throws std::invalid_argument naming `option` unless `up` is an axis parse_up_axis reads.
+/// Throws std::invalid_argument naming `option` unless `up` is an axis parse_orientation reads.
 void check_up_option(const std::string& option, const std::string& up);
 
 /// Refuses nan and inf (which CLI11's range checks let through) in every floating-point option of

@@ -183,7 +183,7 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
       "Does each mesh stand? Static stability (support polygon, margin), TRD over a 2 s simulation as "
       "Atlas3D's Warp run computes it, final tilt, and the DSO protocol angle. Prints a table and writes JSON.");
   cmd->add_option("meshes", args->meshes, "mesh files (OBJ, PLY, OFF, STL, GLB/GLTF)");
-  cmd->add_option("--up", args->up, "up axis of the named mesh files: +x -x +y -y +z -z")->capture_default_str();
+  cmd->add_option("--up", args->up, "up axis of the named mesh files: +x -x +y -y +z -z, optionally leaning after it, e.g. +y@x:8 (8 degrees about +x)")->capture_default_str();
   cmd->add_option("--profile", args->profile, "physics: atlas3d (the authors' Warp run), atlas3d-paper-params, exact")
       ->capture_default_str();
   cmd->add_option("--json", args->json, "result file (default results/evaluate-<manifest name, or 'meshes' for named files>.json, relative to the "

@@ -1,6 +1,8 @@
 #include "mesh/up_axis.h"
 
 #include <Eigen/Geometry>
+#include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace atlas {
@@ -46,8 +48,25 @@ Eigen::Matrix3d rotation_to_z_up(const Eigen::Vector3d& up) {
   return Eigen::Quaterniond::FromTwoVectors(u, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 
+Eigen::Matrix3d parse_orientation(const std::string& text) {
+  const size_t at = text.find('@');
+  const Eigen::Matrix3d up = rotation_to_z_up(parse_up_axis(text.substr(0, at)));
+  if (at == std::string::npos) return up;
+  const std::string lean = text.substr(at + 1);
+  const size_t colon = lean.find(':');
+  const std::string axis = lean.substr(0, colon);
+  const std::string number = colon == std::string::npos ? "" : lean.substr(colon + 1);
+  char* end = nullptr;
+  const double degrees = number.empty() ? 0 : std::strtod(number.c_str(), &end);
+  if ((axis != "x" && axis != "y") || number.empty() || *end != '\0' || !(std::fabs(degrees) <= 90))
+    throw std::invalid_argument("orientation '" + text + "': the lean after '@' must be x:DEGREES or y:DEGREES with "
+                                "DEGREES a number within ±90, e.g. '+y@x:8'");
+  const Eigen::Vector3d about = axis == "x" ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return Eigen::AngleAxisd(degrees * M_PI / 180.0, about).toRotationMatrix() * up;
+}
+
 void orient_z_up(Mesh& mesh, const std::string& up) {
-  const Eigen::Matrix3d R = rotation_to_z_up(parse_up_axis(up));
+  const Eigen::Matrix3d R = parse_orientation(up);
   if (R.isIdentity(0.0)) return;
   mesh.V = (mesh.V * R.transpose()).eval();
   mesh.centroid_origin = R * mesh.centroid_origin;

@@ -14,7 +14,13 @@ Eigen::Vector3d parse_up_axis(const std::string& text);
 /// The rotation (det +1, never a mirror) that takes the unit axis `up` to +z.
 Eigen::Matrix3d rotation_to_z_up(const Eigen::Vector3d& up);
 
-/// Rotates the mesh in place so that its declared up axis becomes +z; winding is unchanged.
+/// The rotation of an orientation "AXIS" or "AXIS@LEAN_AXIS:DEGREES" ("+y@x:8"): AXIS to +z, then
+/// a turn of DEGREES (within ±90) about the +x or +y axis, right-handed, so that a mesh can be made
+/// to lean (a standing figure tipped onto its toes). Throws std::invalid_argument naming the text.
+Eigen::Matrix3d parse_orientation(const std::string& text);
+
+/// Rotates the mesh in place by parse_orientation(up): its declared up axis becomes +z (then the
+/// lean, if given); winding is unchanged.
 void orient_z_up(Mesh& mesh, const std::string& up);
 
 }  // namespace atlas

@@ -126,9 +126,17 @@ Suite load_suite(const std::string& path, const std::string& corpus_dir, PathBas
       ids.insert(entry.id);
       if (e.contains("prompt") && e["prompt"].is_string()) entry.prompt = e["prompt"];
       const std::string up = e.contains("up") && e["up"].is_string() ? e["up"].get<std::string>() : "+z";
+      // An entry may resolve its paths against the other base than the suite's (a suite of corpus
+      // meshes and of shapes kept beside it).
+      fs::path entry_base = base;
+      if (e.contains("paths_relative_to")) {
+        if (e["paths_relative_to"] != "corpus" && e["paths_relative_to"] != "suite")
+          throw std::runtime_error("\"paths_relative_to\" must be \"corpus\" or \"suite\"");
+        entry_base = e["paths_relative_to"] == "corpus" ? fs::path(corpus_dir) : fs::path(path).parent_path();
+      }
       const double entry_extent =
           e.contains("normalize_extent") && e["normalize_extent"].is_number() ? e["normalize_extent"].get<double>() : extent;
-      if (e.contains("path")) entry.sources.push_back(source_of("given", e["path"], up, entry_extent, base));
+      if (e.contains("path")) entry.sources.push_back(source_of("given", e["path"], up, entry_extent, entry_base));
       if (e.contains("sources")) {
         if (!e["sources"].is_object()) throw std::runtime_error("\"sources\" must be an object {label: mesh path}");
         for (const auto& [label, v] : e["sources"].items()) {
@@ -136,7 +144,7 @@ Suite load_suite(const std::string& path, const std::string& corpus_dir, PathBas
             throw std::runtime_error("source label '" + label + "' must be letters, digits, '.', '_' or '-'");
           if (label == "given" && e.contains("path"))
             throw std::runtime_error("source label 'given' is taken by the entry's \"path\"");
-          entry.sources.push_back(source_of(label, v, up, entry_extent, base));
+          entry.sources.push_back(source_of(label, v, up, entry_extent, entry_base));
         }
       }
       if (entry.sources.empty()) throw std::runtime_error("has no mesh: give \"path\" or \"sources\"");

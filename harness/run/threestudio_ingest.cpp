@@ -149,7 +149,7 @@ nlohmann::ordered_json suite_document(const ThreestudioSuite& built, const Three
 }  // namespace
 
 ThreestudioSuite ingest_threestudio(const ThreestudioIngestOptions& options) {
-  parse_up_axis(options.up);  // a bad --up fails before any scanning
+  parse_orientation(options.up);  // a bad --up fails before any scanning
   const fs::path outputs(options.outputs_dir);
   std::error_code ec;
   if (!fs::exists(outputs, ec)) throw std::runtime_error(options.outputs_dir + ": no such outputs folder");

@@ -17,8 +17,12 @@ void Adam::step(Eigen::MatrixX3d& X, const Eigen::MatrixX3d& G) {
   m_ = s_.beta1 * m_ + (1 - s_.beta1) * G;
   v_ = s_.beta2 * v_ + (1 - s_.beta2) * G.cwiseAbs2();
   const double c1 = 1 - std::pow(s_.beta1, t_), c2 = 1 - std::pow(s_.beta2, t_);
-  const double eps = s_.eps + (s_.eps_relative > 0 ? s_.eps_relative * std::sqrt(v_.maxCoeff() / c2) : 0.0);
-  X.array() -= s_.lr * (m_.array() / c1) / ((v_.array() / c2).sqrt() + eps);
+  const double largest = std::sqrt(v_.maxCoeff() / c2);
+  const double eps = s_.eps + (s_.eps_relative > 0 ? s_.eps_relative * largest : 0.0);
+  if (s_.uniform)
+    X.array() -= s_.lr * (m_.array() / c1) / (largest + eps);
+  else
+    X.array() -= s_.lr * (m_.array() / c1) / ((v_.array() / c2).sqrt() + eps);
 }
 
 void Adam::restart() {

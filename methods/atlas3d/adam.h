@@ -16,6 +16,10 @@ struct AdamSettings {
   /// that coordinates whose gradient is far below the largest move in proportion to it rather
   /// than by a full step, whatever the loss's overall scale (0: plain Adam).
   double eps_relative = 0;
+  /// One second moment for all coordinates, the largest (Nicolet et al. 2021's uniform Adam): each
+  /// step is lr m_hat / sqrt(max v_hat), so the update keeps the gradient's shape. Smooth steps
+  /// need it: per-coordinate scaling would undo their preconditioning.
+  bool uniform = false;
 };
 
 /// Adam's state for a #V by 3 parameter block: first and second moments and the step count.

@@ -58,6 +58,18 @@ FaceAdjacency face_adjacency(const Eigen::MatrixX3i& F) {
   adjacency.pairs.erase(std::unique(adjacency.pairs.begin(), adjacency.pairs.end(),
                                     [](const FacePair& a, const FacePair& b) { return a.faces == b.faces; }),
                         adjacency.pairs.end());
+  // Each face's corners from its vertices in its own winding as a pair names them: f = (p, q, r),
+  // g = (q, p, s) or (p, q, s). A cross product of two edges from one corner does not depend on
+  // which corner, so every pair naming a face gives it the same normal.
+  int face_count = 0;
+  for (const FacePair& pair : adjacency.pairs) face_count = std::max(face_count, pair.faces[1] + 1);
+  adjacency.corners.assign(static_cast<size_t>(face_count), std::array<int, 3>{-1, -1, -1});
+  for (const FacePair& pair : adjacency.pairs) {
+    const auto [p, q, r, s] = pair.vertices;
+    adjacency.corners[static_cast<size_t>(pair.faces[0])] = {p, q, r};
+    adjacency.corners[static_cast<size_t>(pair.faces[1])] =
+        pair.opposed ? std::array<int, 3>{q, p, s} : std::array<int, 3>{p, q, s};
+  }
   return adjacency;
 }
 
@@ -70,29 +82,26 @@ LossValue L_normal(const Eigen::MatrixX3d& V, const FaceAdjacency& adjacency) {
   if (adjacency.pairs.empty()) return out;
   const double weight = 1.0 / double(adjacency.pairs.size());
 
-  // Each face's (unnormalised) normal once, from its vertices in its own winding as a pair names
-  // them: f = (p, q, r), g = (q, p, s) or (p, q, s). A cross product of two edges from one corner
-  // does not depend on which corner, so every pair naming a face gives it the same normal.
-  int face_count = 0;
-  for (const FacePair& pair : adjacency.pairs) face_count = std::max(face_count, pair.faces[1] + 1);
-  std::vector<std::array<int, 3>> corners(static_cast<size_t>(face_count), std::array<int, 3>{-1, -1, -1});
-  for (const FacePair& pair : adjacency.pairs) {
-    const auto [p, q, r, s] = pair.vertices;
-    corners[static_cast<size_t>(pair.faces[0])] = {p, q, r};
-    corners[static_cast<size_t>(pair.faces[1])] = pair.opposed ? std::array<int, 3>{q, p, s} : std::array<int, 3>{p, q, s};
-  }
-  std::vector<Eigen::Vector3d> normal(static_cast<size_t>(face_count), Eigen::Vector3d::Zero());
-  std::vector<double> squared(static_cast<size_t>(face_count), 0.0);
+  // Each face's (unnormalised) normal once. Vertices are read from, and the gradient gathered in,
+  // a row-major copy: a vertex's three coordinates then share a cache line.
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const Rows P = V;
+  Rows grad = Rows::Zero(V.rows(), 3);
+  auto at = [&](int i) { return Eigen::Vector3d(P(i, 0), P(i, 1), P(i, 2)); };
+  const std::vector<std::array<int, 3>>& corners = adjacency.corners;
+  const size_t face_count = corners.size();
+  std::vector<Eigen::Vector3d> normal(face_count, Eigen::Vector3d::Zero());
+  std::vector<double> squared(face_count, 0.0);
   for (size_t f = 0; f < corners.size(); ++f) {
     if (corners[f][0] < 0) continue;
-    const Eigen::Vector3d a = V.row(corners[f][0]).transpose();
-    normal[f] = (Eigen::Vector3d(V.row(corners[f][1]).transpose()) - a).cross(Eigen::Vector3d(V.row(corners[f][2]).transpose()) - a);
+    const Eigen::Vector3d a = at(corners[f][0]);
+    normal[f] = (at(corners[f][1]) - a).cross(at(corners[f][2]) - a);
     squared[f] = normal[f].squaredNorm();
   }
 
   // Per pair, 1 - n_f . n_g / (|n_f| |n_g|) and its derivative with respect to each raw normal:
   // d/dn_f = -(w - (u . w) u) / |n_f| with u, w the unit normals (and f, g swapped).
-  std::vector<Eigen::Vector3d> dn(static_cast<size_t>(face_count), Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> dn(face_count, Eigen::Vector3d::Zero());
   for (const FacePair& pair : adjacency.pairs) {
     const size_t f = static_cast<size_t>(pair.faces[0]), g = static_cast<size_t>(pair.faces[1]);
     const double ff = squared[f], gg = squared[g];
@@ -112,13 +121,14 @@ LossValue L_normal(const Eigen::MatrixX3d& V, const FaceAdjacency& adjacency) {
   for (size_t f = 0; f < corners.size(); ++f) {
     if (corners[f][0] < 0 || squared[f] == 0.0) continue;
     const auto [ia, ib, ic] = corners[f];
-    const Eigen::Vector3d a = V.row(ia).transpose();
-    const Eigen::Vector3d e1 = Eigen::Vector3d(V.row(ib).transpose()) - a, e2 = Eigen::Vector3d(V.row(ic).transpose()) - a;
+    const Eigen::Vector3d a = at(ia);
+    const Eigen::Vector3d e1 = at(ib) - a, e2 = at(ic) - a;
     const Eigen::Vector3d g1 = e2.cross(dn[f]), g2 = dn[f].cross(e1);
-    out.gradient.row(ib) += g1.transpose();
-    out.gradient.row(ic) += g2.transpose();
-    out.gradient.row(ia) -= (g1 + g2).transpose();
+    grad.row(ib) += g1.transpose();
+    grad.row(ic) += g2.transpose();
+    grad.row(ia) -= (g1 + g2).transpose();
   }
+  out.gradient = grad;
   return out;
 }
 

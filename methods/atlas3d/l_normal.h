@@ -25,6 +25,9 @@ struct FacePair {
 struct FaceAdjacency {
   std::vector<FacePair> pairs;
   int min_vertices = 0;  ///< 1 + the largest vertex index in F: the fewest rows a V can have
+  /// Per face up to the largest paired one: its corners in its own winding as its pairs name
+  /// them, or {-1, -1, -1} for a face in no pair.
+  std::vector<std::array<int, 3>> corners;
 };
 
 /// Builds the face pairs of F (#F by 3 vertex indices), sorted by (f, g).

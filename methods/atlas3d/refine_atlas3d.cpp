@@ -136,6 +136,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
   as.beta2 = c.beta2;
   as.eps = c.eps;
   as.eps_relative = c.eps_relative;
+  as.uniform = c.smoothing > 0;  // smooth steps keep the preconditioned gradient's shape
   Adam adam(V.rows(), as);
   // Smooth steps: Adam on U = M V, M = I + smoothing K, factored once.
   const bool smooth = c.smoothing > 0;
@@ -157,6 +158,9 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
   Eigen::MatrixX3d stand_gradient = Eigen::MatrixX3d::Zero(V.rows(), 3);  // the last L_stand's, weighted
   Eigen::MatrixX3d within_budget = V;  // the last iterate checked against the fidelity budget and within it
   int within_budget_iteration = 0;
+  int backoffs = 0;                     // budget backoffs taken
+  double backoff_lr = 1, fidelity = 1;  // their factors on lr and on the fidelity weights
+  Eigen::MatrixX3d within_budget_U;     // with smooth steps, U at within_budget
   std::unique_ptr<SurfaceReference> budget_reference;  // the input's surface, prepared once
   // Backtracking: the iterate with the lowest L_stand at the current T, and the step-size factor.
   struct BestAtT {
@@ -213,22 +217,38 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     if (times != nullptr)
       for (const auto& [stage, t] : times_a) (*times)[stage] += t;
     if (budget_due) {
+      if (budget_d > c.chamfer_budget && backoffs < c.budget_backoffs) {
+        // Back to the last iterate within the budget, with a shorter step and more weight on
+        // fidelity; the terms are evaluated there on the next iteration.
+        ++backoffs;
+        backoff_lr *= c.budget_backoff_lr;
+        fidelity *= c.budget_backoff_fidelity;
+        V = within_budget;
+        if (smooth) U = within_budget_U;
+        adam.restart();
+        rec.backtracked = true;
+        rec.lr = as.lr * lr_scale * backoff_lr;
+        emit(rec);
+        continue;
+      }
       if (budget_d > c.chamfer_budget) {
         V = within_budget;
         char why[200];
         std::snprintf(why, sizeof why,
-                      "fidelity budget: Chamfer %.4g of the diagonal > %g at iteration %d; returned iteration %d's vertices",
-                      budget_d, c.chamfer_budget, it, within_budget_iteration);
+                      "fidelity budget: Chamfer %.4g of the diagonal > %g at iteration %d%s; returned iteration %d's vertices",
+                      budget_d, c.chamfer_budget, it, backoffs > 0 ? (" after " + std::to_string(backoffs) + " backoff(s)").c_str() : "",
+                      within_budget_iteration);
         return not_worse(why);
       }
       within_budget = V;
+      if (smooth) within_budget_U = U;
       within_budget_iteration = it;
     }
     add("stable", c.weights.stable, stable);
     add("normal", c.weights.normal, normal);
     add("b_lap", c.weights.b_lap, b_lap);
-    add("laplacian", c.weights.laplacian, laplacian);
-    add("chamfer", c.weights.chamfer, chamfer);
+    add("laplacian", c.weights.laplacian * fidelity, laplacian);
+    add("chamfer", c.weights.chamfer * fidelity, chamfer);
     if (c.weights.guidance != 0) add("guidance", c.weights.guidance, guided);
     if (stand_due) {
       rec.terms.push_back({"stand", s.value, c.weights.stand * s.value});
@@ -269,7 +289,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
       }
     }
     if (c.stand_reuse_gradient) G += stand_gradient;  // the last L_stand's, on every iteration
-    double lr = as.lr * lr_scale;
+    double lr = as.lr * lr_scale * backoff_lr;
     if (c.lr_decay != 1 && c.iterations > 1) lr *= std::pow(c.lr_decay, double(it) / double(c.iterations - 1));
     rec.lr = lr;
     emit(rec);

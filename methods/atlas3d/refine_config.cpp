@@ -21,6 +21,7 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
   ConfigReader top(j, source, "");
   top.integer("iterations", c.iterations, 0, 1000000);
   top.integer("chamfer_pairs_every", c.chamfer_pairs_every, 1, 1000000);
+  top.integer("subdivide_below", c.subdivide_below, 0, 100000000);
   top.object("weights", [&](ConfigReader& r) {
     r.number("normal", c.weights.normal, 0, kBig);
     r.number("stand", c.weights.stand, 0, kBig);
@@ -65,6 +66,9 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     r.number("chamfer_budget", c.chamfer_budget, 0, kBig);
     r.integer("chamfer_budget_every", c.chamfer_budget_every, 1, 1000000);
     r.integer("chamfer_budget_samples", c.chamfer_budget_samples, 0, 100000000);
+    r.integer("budget_backoffs", c.budget_backoffs, 0, 1000);
+    r.number("budget_backoff_lr", c.budget_backoff_lr, 1e-6, 1);
+    r.number("budget_backoff_fidelity", c.budget_backoff_fidelity, 1, 1e6);
   });
   top.object("stable", [&](ConfigReader& r) {
     r.integer("azimuths", c.stable.azimuths, 1, 100000);
@@ -94,6 +98,7 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     r.number("phi_max", c.check.phi_max, 0, 1.5);
     r.integer("trials", c.check.trials, 1, 1000000);
     r.number("success_at_least", c.check.success_at_least, 0, 1);
+    r.number("chamfer_at_most", c.check.chamfer_at_most, 0, kBig);
   });
   top.finish();
   // Each restart must read as a config over this one: its errors name the file and the restart.
@@ -112,6 +117,7 @@ nlohmann::json to_json(const RefineConfig& c) {
   const RefineWeights& w = c.weights;
   return {
       {"iterations", c.iterations},
+      {"subdivide_below", c.subdivide_below},
       {"chamfer_pairs_every", c.chamfer_pairs_every},
       {"weights", {{"normal", w.normal}, {"stand", w.stand}, {"stable", w.stable}, {"b_lap", w.b_lap},
                    {"laplacian", w.laplacian}, {"chamfer", w.chamfer}, {"guidance", w.guidance}}},
@@ -122,11 +128,13 @@ nlohmann::json to_json(const RefineConfig& c) {
                  {"T_adapt_below", c.T_adapt_below}, {"dt", c.dt}, {"profile", c.profile}}},
       {"stop", {{"stand_below", c.stop_stand_below}, {"checks", c.stop_checks}, {"skip_if_standing", c.skip_if_standing},
                 {"skip_stand_below", c.skip_stand_below}, {"chamfer_budget", c.chamfer_budget},
-                {"chamfer_budget_every", c.chamfer_budget_every}, {"chamfer_budget_samples", c.chamfer_budget_samples}}},
+                {"chamfer_budget_every", c.chamfer_budget_every}, {"chamfer_budget_samples", c.chamfer_budget_samples},
+                {"budget_backoffs", c.budget_backoffs}, {"budget_backoff_lr", c.budget_backoff_lr},
+                {"budget_backoff_fidelity", c.budget_backoff_fidelity}}},
       {"stable", {{"azimuths", c.stable.azimuths}, {"tilts", c.stable.tilts}, {"max_tilt", c.stable.max_tilt}}},
       {"b_lap", {{"form", c.b_lap.form == BLapForm::abs_z ? "abs_z" : "norm"}, {"bottom_fraction", c.b_lap.bottom_fraction}}},
       {"restarts", c.restarts},
-      {"check", {{"trd_below", c.check.trd_below}, {"phi_max", c.check.phi_max}, {"trials", c.check.trials},
+      {"check", {{"trd_below", c.check.trd_below}, {"phi_max", c.check.phi_max}, {"trials", c.check.trials}, {"chamfer_at_most", c.check.chamfer_at_most},
                  {"success_at_least", c.check.success_at_least}}},
   };
 }

@@ -33,6 +33,13 @@ struct RefineConfig {
   RefineWeights weights;
   int iterations = 1000;          ///< most Adam steps (the stop rule usually ends the loop earlier)
   int chamfer_pairs_every = 10;   ///< L_chamfer's nearest-vertex pairs are searched anew every this many iterations
+  /// Coarse meshes (ours): an input with fewer vertices than this is split at its edge midpoints
+  /// (subdivide_midpoint, at most 4 levels) until it has at least this many, before the loop; the
+  /// surface is the same, its vertices keep their indices, new ones are appended with interpolated
+  /// UVs, and the log's `changes` says so; an input that no attempt moves is returned as it came.
+  /// 0: never. (300: tuned on the tuning part; at 1000, flat bottoms of light bodies gained so many
+  /// contact vertices that L_stand's explicit penalty contact became unstable.)
+  int subdivide_below = 300;
   // Adam: lr is a length in vertex space, lr_fraction times the input's bounding-box diagonal.
   // eps_relative: coordinates whose gradient is well below that fraction of the largest move in
   // proportion to it rather than by a full step (AdamSettings; the README gives the measurements).
@@ -40,10 +47,9 @@ struct RefineConfig {
   double beta1 = 0.9, beta2 = 0.99, eps = 1e-15, eps_relative = 5e-3;
   /// Smooth steps (Nicolet et al. 2021, "Large steps in inverse rendering of geometry"): Adam acts
   /// on u = (I + smoothing K) V, K the combinatorial Laplacian of the edge graph (degree - adjacency),
-  /// and V = (I + smoothing K)^-1 u. The update is smoother than plain Adam's, but Adam's
-  /// per-coordinate scaling brings each coordinate back to about a full step, so a push on one
-  /// vertex moves the whole connected surface (not a patch sqrt(smoothing) edges wide; Nicolet et
-  /// al. use one second moment for all coordinates). 0: plain Adam on V.
+  /// and V = (I + smoothing K)^-1 u, with one second moment for all coordinates (their uniform
+  /// Adam), so a push on one vertex moves a smooth patch around it (at smoothing 4 its step falls
+  /// by about a fifth per ring of edges). 0: plain Adam on V.
   double smoothing = 0;
   /// lr decays geometrically over `iterations` to lr_decay times its first value (1: constant).
   double lr_decay = 1;
@@ -75,15 +81,25 @@ struct RefineConfig {
   double chamfer_budget = 0.009;
   int chamfer_budget_every = 20;
   int chamfer_budget_samples = 4000;
+  /// Budget backoffs (ours): a measure above the budget, while fewer than this many backoffs were
+  /// taken, sends the loop back to the last iterate within it with a fresh Adam, lr times
+  /// budget_backoff_lr and the fidelity weights (laplacian, chamfer) times budget_backoff_fidelity,
+  /// for the rest of the attempt, instead of stopping. 0: the budget stops the loop at once.
+  int budget_backoffs = 0;
+  double budget_backoff_lr = 0.5;
+  double budget_backoff_fidelity = 4;
   StableSettings stable;
   BLapSettings b_lap;
   /// Restarts (ours): a result that fails `check` is refined again from the input under the next
   /// of `restarts`, each a partial config over this one (it may not hold "restarts" itself). The
   /// first attempt that passes is returned; when none does, the one that stands best (success,
-  /// then TRD). The default second attempt backtracks on L_stand, weighs L_stable 5e5 and may take
-  /// 2000 iterations.
+  /// then TRD). An attempt whose iterate the simulation cannot step (integration_unstable) fails
+  /// with that reason. The second attempt backtracks on L_stand, weighs L_stable 5e5 and may take
+  /// 2000 iterations; the third weighs L_stable 5e5 and backs off from the fidelity budget 4 times
+  /// instead of stopping at it.
   std::vector<nlohmann::json> restarts = {
-      nlohmann::json{{"iterations", 2000}, {"stand", {{"backtrack", 10.0}}}, {"weights", {{"stable", 5e5}}}}};
+      nlohmann::json{{"iterations", 2000}, {"stand", {{"backtrack", 10.0}}}, {"weights", {{"stable", 5e5}}}},
+      nlohmann::json{{"iterations", 2000}, {"stop", {{"budget_backoffs", 4}}}, {"weights", {{"stable", 5e5}}}}};
   StandCheckSettings check;
 };
 

@@ -16,6 +16,10 @@ struct StandCheckSettings {
   double phi_max = 0.02;           ///< ... and perturbation success at this phi_max, rad, ...
   int trials = 20;                 ///< ... over this many trials ...
   double success_at_least = 0.95;  ///< ... at least this
+  /// ... and (the method's part of the check) the symmetric surface Chamfer distance to the input,
+  /// measured as the benchmark's refinement cost measures it, at most this fraction of the
+  /// diagonal (0: not checked).
+  double chamfer_at_most = 0.01;
   std::string tilt_key = "atlas3d-restart-check";  ///< keys the trial tilts (evaluate keys them by mesh id)
 };
 
@@ -23,6 +27,7 @@ struct StandCheckSettings {
 struct StandCheck {
   double trd = 0;
   double success = 0;
+  double chamfer = 0;  ///< fraction of the diagonal, when chamfer_at_most > 0
   bool passed = false;
 };
 

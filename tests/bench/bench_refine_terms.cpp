@@ -5,10 +5,16 @@
 //   BM_ChamferPairs   nearest-vertex pairs both ways (the Chamfer term, every 10 iterations)
 //   BM_FidelityBudget the symmetric surface distance of the budget check (Embree closest points,
 //                     4000 samples besides the vertices; every 20 iterations)
+//   BM_Normal, BM_Laplacian, BM_Stable  L_normal, L_laplacian and L_stable with their gradients
+//                     (every iteration)
+//   BM_Refine         the whole atlas3d method at its defaults (one run: issue 17's diplodocus target)
 // Registered for every placed OBJ in $ATLAS_BENCH_MESHES as BM_<name>/<file stem>.
 #include <benchmark/benchmark.h>
 
 #include "methods/atlas3d/l_fidelity.h"
+#include "methods/atlas3d/l_normal.h"
+#include "methods/atlas3d/l_stable.h"
+#include "methods/make_method.h"
 #include "methods/atlas3d/mass_properties_vjp.h"
 #include "mesh/mass_properties.h"
 #include "mesh/mesh.h"
@@ -47,6 +53,33 @@ void BM_FidelityBudget(benchmark::State& state, const Mesh* mesh) {
   for (auto _ : state) benchmark::DoNotOptimize(ref.distance_to(moved).chamfer);
 }
 
+void BM_Normal(benchmark::State& state, const Mesh* mesh) {
+  const FaceAdjacency adjacency = face_adjacency(mesh->F);
+  const Eigen::MatrixX3d V = iterate_of(*mesh);
+  for (auto _ : state) benchmark::DoNotOptimize(L_normal(V, adjacency).value);
+}
+
+void BM_Laplacian(benchmark::State& state, const Mesh* mesh) {
+  const FidelityReference ref = fidelity_reference(mesh->V, mesh->F);
+  const Eigen::MatrixX3d V = iterate_of(*mesh);
+  for (auto _ : state) benchmark::DoNotOptimize(L_laplacian(V, ref).value);
+}
+
+void BM_Stable(benchmark::State& state, const Mesh* mesh) {
+  const Eigen::MatrixX3d V = iterate_of(*mesh);
+  for (auto _ : state) benchmark::DoNotOptimize(L_stable(V, mesh->F, StableSettings{}, mesh->centroid_origin).value);
+}
+
+void BM_Refine(benchmark::State& state, const Mesh* mesh) {
+  const std::unique_ptr<Method> method = make_method("atlas3d");
+  for (auto _ : state) {
+    RefineLog log;
+    benchmark::DoNotOptimize(method->refine(*mesh, MethodConfig{}, &log).V.data());
+    state.counters["iterations"] = double(log.iterations.size());
+    state.counters["attempts"] = double(log.attempts.size());
+  }
+}
+
 }  // namespace
 
 /// Registers the refinement-term benchmarks for `mesh` (kept alive by the caller).
@@ -55,6 +88,10 @@ void register_refine_term_benchmarks(const std::string& id, const Mesh* mesh) {
   benchmark::RegisterBenchmark(("BM_CentroidVjp/" + id).c_str(), BM_CentroidVjp, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark(("BM_ChamferPairs/" + id).c_str(), BM_ChamferPairs, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark(("BM_FidelityBudget/" + id).c_str(), BM_FidelityBudget, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_Normal/" + id).c_str(), BM_Normal, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_Laplacian/" + id).c_str(), BM_Laplacian, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_Stable/" + id).c_str(), BM_Stable, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_Refine/" + id).c_str(), BM_Refine, mesh)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 }
 
 }  // namespace atlas

@@ -163,6 +163,23 @@ TEST(UpAxis, EveryAxisBecomesZByAProperRotation) {
   EXPECT_NEAR(box.V.col(2).maxCoeff() - box.V.col(2).minCoeff(), 0.5, 1e-15);
 }
 
+TEST(UpAxis, ALeanTurnsAboutTheNamedAxisAfterTheUpAxis) {
+  // "+y@x:30": +y to +z (a quarter turn about x), then 30 degrees about +x, right-handed, so the
+  // file's +y ends at (0, -sin 30, cos 30) and its +x stays +x.
+  const Eigen::Matrix3d R = parse_orientation("+y@x:30");
+  EXPECT_TRUE((R * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d(0, -0.5, std::sqrt(3.0) / 2), 1e-15));
+  EXPECT_TRUE((R * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitX(), 1e-15));
+  const Eigen::Matrix3d Y = parse_orientation("+z@y:-90");  // -90 about +y takes +z to -x
+  EXPECT_TRUE((Y * Eigen::Vector3d::UnitZ()).isApprox(-Eigen::Vector3d::UnitX(), 1e-15));
+  EXPECT_TRUE(parse_orientation("-x").isApprox(rotation_to_z_up(-Eigen::Vector3d::UnitX()), 0));
+  for (const char* bad : {"+y@z:5", "+y@x", "+y@x:", "+y@x:5deg", "+y@x:91", "+q@x:5"})
+    EXPECT_THROW(parse_orientation(bad), std::invalid_argument) << bad;
+  // A box leaning 30 degrees on an edge: its height is h cos 30 + w sin 30.
+  Mesh box = test::box(0.2, 0.2, 0.6);
+  orient_z_up(box, "+z@x:30");
+  EXPECT_NEAR(box.V.col(2).maxCoeff() - box.V.col(2).minCoeff(), 0.6 * std::sqrt(3.0) / 2 + 0.2 * 0.5, 1e-12);
+}
+
 TEST_F(LoadMesh, BadFilesAreErrorsThatNameTheFile) {
   const std::vector<std::string> bad = {
       write("empty.obj", ""),

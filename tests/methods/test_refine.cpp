@@ -18,6 +18,7 @@
 #include "mesh/mass_properties.h"
 #include "mesh/place_upright.h"
 #include "mesh/shapes.h"
+#include "mesh/subdivide_midpoint.h"
 #include "methods/atlas3d/adam.h"
 #include "methods/atlas3d/l_stable.h"
 #include "methods/atlas3d/l_stand.h"
@@ -95,7 +96,7 @@ TEST(RefineConfig, DefaultsAreDocumented) {
   // laplacian and chamfer, eps_relative, lr_fraction, reuse_gradient, backtracking, the budget, the
   // check and the restart are ours (the origin of each is in those tables).
   const nlohmann::json documented = nlohmann::json::parse(R"({
-    "iterations": 1000, "chamfer_pairs_every": 10,
+    "iterations": 1000, "chamfer_pairs_every": 10, "subdivide_below": 300,
     "weights": {"stand": 1e5, "stable": 1e5, "normal": 2e3, "b_lap": 2e6, "laplacian": 2e5, "chamfer": 6e5, "guidance": 1},
     "adam": {"beta1": 0.9, "beta2": 0.99, "eps": 1e-15, "lr_fraction": 1e-3, "eps_relative": 5e-3, "lr_decay": 1, "smoothing": 0},
     "stand": {"every": 10, "T_min": 0.5, "T_max": 2.0, "T_step": 0.1, "T_adapt_below": 1e-3, "reuse_gradient": true,
@@ -103,9 +104,11 @@ TEST(RefineConfig, DefaultsAreDocumented) {
     "stable": {"azimuths": 20, "tilts": 10, "max_tilt": 0.1},
     "b_lap": {"form": "abs_z", "bottom_fraction": 0.02},
     "stop": {"skip_if_standing": true, "skip_stand_below": 1e-3, "stand_below": 1e-4, "checks": 1,
-             "chamfer_budget_every": 20, "chamfer_budget_samples": 4000, "chamfer_budget": 0.009},
-    "check": {"trd_below": 0.02, "phi_max": 0.02, "trials": 20, "success_at_least": 0.95},
-    "restarts": [{"iterations": 2000, "stand": {"backtrack": 10}, "weights": {"stable": 5e5}}]})");
+             "chamfer_budget_every": 20, "chamfer_budget_samples": 4000, "chamfer_budget": 0.009,
+             "budget_backoffs": 0, "budget_backoff_lr": 0.5, "budget_backoff_fidelity": 4},
+    "check": {"trd_below": 0.02, "phi_max": 0.02, "trials": 20, "success_at_least": 0.95, "chamfer_at_most": 0.01},
+    "restarts": [{"iterations": 2000, "stand": {"backtrack": 10}, "weights": {"stable": 5e5}},
+                 {"iterations": 2000, "stop": {"budget_backoffs": 4}, "weights": {"stable": 5e5}}]})");
   const RefineConfig c = refine_config_from_json(nlohmann::json::object(), "none");
   EXPECT_EQ(to_json(RefineConfig{}), to_json(c));  // the struct's defaults are the file's
   // Key by key, both ways: a default that changes, or a new setting nobody documented, fails here.
@@ -124,8 +127,14 @@ TEST(RefineConfig, DefaultsAreDocumented) {
   EXPECT_TRUE(c.stand_reuse_gradient);
   EXPECT_TRUE(c.b_lap.form == BLapForm::abs_z);
   EXPECT_EQ(c.check.tilt_key, "atlas3d-restart-check");  // not a config key: it only keys the check's tilts
-  // The default restart, as the loop will run it (§5.9): over the base, without restarts of its own.
-  ASSERT_EQ(c.restarts.size(), 1u);
+  // The default restarts, as the loop will run them (§5.9): over the base, without restarts of their own.
+  ASSERT_EQ(c.restarts.size(), 2u);
+  const RefineConfig r2 = restart_config(c, 1);
+  EXPECT_EQ(r2.budget_backoffs, 4);
+  EXPECT_EQ(r2.stand_backtrack, 0);
+  EXPECT_EQ(r2.weights.stable, 5e5);
+  EXPECT_EQ(c.subdivide_below, 300);
+  EXPECT_EQ(c.check.chamfer_at_most, 0.01);
   const RefineConfig r = restart_config(c, 0);
   EXPECT_EQ(r.iterations, 2000);
   EXPECT_EQ(r.stand_backtrack, 10);
@@ -370,7 +379,8 @@ TEST(Atlas3d, AResultThatFailsTheCheckIsRefinedAgain) {
   const Mesh m = overhanging_box();
   MethodConfig mc;
   mc.values = nlohmann::json::parse(R"({"iterations": 5, "stop": {"chamfer_budget": 0},
-                                        "restarts": [{"iterations": 1000}], "check": {"trials": 10, "trd_below": 0.1}})");
+                                        "restarts": [{"iterations": 1000}],
+                                        "check": {"trials": 10, "trd_below": 0.1, "chamfer_at_most": 0}})");
   // (The box settles onto its base with TRD about 0.025 whatever the attempt: the check here is on success.)
   RefineLog log;
   const Mesh out = make_method("atlas3d")->refine(m, mc, &log);
@@ -498,8 +508,10 @@ TEST(Atlas3d, ADecayingStepSizeShrinksEveryStepGeometrically) {
   const int n = 30;
   RefineConfig c = push_only(n);
   c.lr_decay = 0.1;
+  // Strong enough that the fidelity terms hold the mesh far outside the budget even at 16 times
+  // their weights (their pull grows with the distance moved).
   Eigen::MatrixX3d push = Eigen::MatrixX3d::Zero(m.V.rows(), 3);
-  push.col(0).setConstant(-1.0);
+  push.col(0).setConstant(-1e4);
   PushGuidance g(push);
   RefineLog log;
   refine_atlas3d(m, c, g, &log);
@@ -524,13 +536,10 @@ TEST(Atlas3d, ADecayingStepSizeShrinksEveryStepGeometrically) {
 
 TEST(Atlas3d, SmoothStepsTurnAOneVertexPushIntoASmoothUpdate) {
   // A push on one vertex: plain Adam moves that vertex alone (the others have no gradient); smooth
-  // steps (Adam on (I + 4 K) V) move its neighbourhood with it, less and less with the graph
-  // distance, in the push's direction only, and the displacement is far less rough. A push on every
-  // vertex (a translation, in K's null space) passes unsmoothed.
-  // Not checked: refine_config.h's "a smooth patch about sqrt(smoothing) edges wide". Adam
-  // normalises each coordinate of the preconditioned gradient (I + 4 K)^-1 g, so every coordinate
-  // above eps_relative of the largest takes about a full step: here the whole box moves, its far
-  // side by half as much as the pushed vertex (with eps_relative 0, all of it by lr: a translation).
+  // steps (Adam on (I + 4 K) V, one second moment for all coordinates) move a patch around it, less
+  // and less with the graph distance, in the push's direction only, and the displacement is far
+  // less rough (by about a fifth per ring at smoothing 4); the far side of the box barely moves. A push on every vertex (a translation, in
+  // K's null space) passes unsmoothed.
   const Mesh m = test::box(0.4, 0.4, 0.4, Eigen::Vector3d(0, 0, 0.2), 8);
   Eigen::Index top = 0;  // the centre of the top face, degree 6
   (m.V.rowwise() - Eigen::RowVector3d(0, 0, 0.4)).rowwise().norm().minCoeff(&top);
@@ -570,12 +579,19 @@ TEST(Atlas3d, SmoothStepsTurnAOneVertexPushIntoASmoothUpdate) {
     EXPECT_GT(smooth(i, 0), 0) << "vertex " << i << " ring " << d;
   }
   for (int d = 0; d < 5; ++d) ring_mean[d] /= ring_count[d];
-  std::printf("[ smooth   ] one-vertex push, smoothing 4: x moves by ring %.4g %.4g %.4g %.4g %.4g (plain %.4g, one vertex); roughness %.3g (plain %.3g)\n",
-              ring_mean[0], ring_mean[1], ring_mean[2], ring_mean[3], ring_mean[4], plain(top, 0), roughness(m.F, smooth),
+  // The bottom face, opposite the push: a patch, not the whole box (per-coordinate Adam moved it by
+  // half the pushed vertex's step).
+  double far = 0;
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    if (m.V(i, 2) < 1e-12) far = std::max(far, std::abs(smooth(i, 0)));
+  std::printf("[ smooth   ] one-vertex push, smoothing 4: x moves by ring %.4g %.4g %.4g %.4g %.4g (plain %.4g, one vertex), far side %.3g; roughness %.3g (plain %.3g)\n",
+              ring_mean[0], ring_mean[1], ring_mean[2], ring_mean[3], ring_mean[4], plain(top, 0), far, roughness(m.F, smooth),
               roughness(m.F, plain));
   EXPECT_EQ(ring_count[1], 6);
   for (int d = 0; d < 4; ++d) EXPECT_GT(ring_mean[d], ring_mean[d + 1]) << "ring " << d;
-  EXPECT_LT(smooth(top, 0), plain(top, 0));
+  EXPECT_LT(smooth(top, 0), plain(top, 0) * (1 + 1e-9));
+  EXPECT_LT(far, 0.1 * smooth(top, 0)) << "the far side moved " << far;  // 7.5 % measured
+  EXPECT_LT(ring_mean[4], 0.5 * ring_mean[0]);
   EXPECT_LT(smooth.rightCols(2).cwiseAbs().maxCoeff(), 1e-13);
   EXPECT_NEAR(roughness(m.F, plain), std::sqrt(6.0 * 7.0), 1e-12);  // one vertex of degree 6
   EXPECT_LT(roughness(m.F, smooth), 0.2 * roughness(m.F, plain));
@@ -628,6 +644,107 @@ TEST(Atlas3d, SmoothStepsAndADecayingStepSizeOnTheLoopsOwnLosses) {
     EXPECT_EQ(r->out.F, m.F);
     EXPECT_EQ(r->out.UV, m.UV);
   }
+}
+
+}  // namespace
+}  // namespace atlas
+
+namespace atlas {
+namespace {
+
+TEST(Atlas3d, BudgetBackoffsGoBackWithAShorterStepAndMoreFidelity) {
+  // A push on every vertex along +x against the fidelity terms: the budget (a tight 0.002 of the
+  // diagonal, measured every 10 iterations) is crossed again and again. With 2 backoffs the loop
+  // goes back twice, each time to the last iterate within the budget (its losses bitwise the same
+  // on the next iteration), with lr halved and the laplacian and chamfer weights times 4; the third
+  // crossing stops it and the reason counts the backoffs.
+  const Mesh m = overhanging_box();
+  RefineConfig c = push_only(400);
+  c.weights.laplacian = 2e5;
+  c.weights.chamfer = 6e5;
+  c.chamfer_budget = 0.002;
+  c.chamfer_budget_every = 10;
+  c.budget_backoffs = 2;
+  // Strong enough that the fidelity terms hold the mesh far outside the budget even at 16 times
+  // their weights (their pull grows with the distance moved).
+  Eigen::MatrixX3d push = Eigen::MatrixX3d::Zero(m.V.rows(), 3);
+  push.col(0).setConstant(-1e4);
+  PushGuidance g(push);
+  RefineLog log;
+  refine_atlas3d(m, c, g, &log);
+  std::vector<size_t> backs;
+  for (size_t k = 0; k < log.iterations.size(); ++k)
+    if (log.iterations[k].backtracked) backs.push_back(k);
+  ASSERT_EQ(backs.size(), 2u) << log.stop_reason << " after " << log.iterations.size() << " iterations";
+  EXPECT_NE(log.stop_reason.find("fidelity budget"), std::string::npos) << log.stop_reason;
+  EXPECT_NE(log.stop_reason.find("after 2 backoff(s)"), std::string::npos) << log.stop_reason;
+  const double lr0 = log.iterations.front().lr;
+  auto weight_of = [](const IterationRecord& r, const std::string& name) {
+    for (const auto& t : r.terms)
+      if (t.name == name && t.raw != 0) return t.weighted / t.raw;
+    return 0.0;
+  };
+  for (size_t b = 0; b < backs.size(); ++b) {
+    const size_t k = backs[b];
+    EXPECT_EQ(k % 10, 0u) << "a backoff comes on a budget iteration";
+    const IterationRecord& next = log.iterations[k + 1];
+    EXPECT_NEAR(next.lr, lr0 * std::pow(0.5, double(b + 1)), 1e-15 * lr0);
+    // The weights, read one step later (at the input itself both terms are 0).
+    const IterationRecord& later = log.iterations[k + 2];
+    EXPECT_NEAR(weight_of(later, "chamfer"), 6e5 * std::pow(4.0, double(b + 1)), 1e-6);
+    EXPECT_NEAR(weight_of(later, "laplacian"), 2e5 * std::pow(4.0, double(b + 1)), 1e-6);
+    // Back to the iterate measured 10 iterations earlier: the next iteration's terms are its.
+    EXPECT_EQ(g.seen[k + 1], g.seen[k - 10]) << "backoff at " << k;
+  }
+}
+
+TEST(Atlas3d, CoarseInputsAreRefinedAsTheirSubdivision) {
+  // The overhanging box of 3 x 3 quads a side (56 vertices) is split twice (to 866 >= 300); the
+  // result keeps the input's vertices first, the log says what changed, and UVs follow the
+  // vertices. An input that stands is handed back as it came, not subdivided.
+  const Mesh m = overhanging_box();
+  ASSERT_LT(m.V.rows(), 300);
+  MethodConfig mc;
+  mc.values = nlohmann::json::parse(R"({"iterations": 60, "restarts": [], "check": {"trials": 4}})");
+  RefineLog log;
+  const Mesh out = make_method("atlas3d")->refine(m, mc, &log);
+  ASSERT_TRUE(log.changes.contains("subdivided")) << log.changes.dump();
+  const nlohmann::json& sub = log.changes["subdivided"];
+  EXPECT_EQ(sub["vertices_before"], m.V.rows());
+  EXPECT_GE(sub["vertices_after"].get<long>(), 300);
+  EXPECT_EQ(sub["levels"].get<int>(), subdivision_levels_for(m, 300));
+  if (!sub.contains("dropped")) {
+    EXPECT_EQ(out.V.rows(), sub["vertices_after"].get<long>());
+    EXPECT_EQ(out.UV.rows(), out.V.rows());
+    EXPECT_EQ(out.F.rows(), m.F.rows() << (2 * sub["levels"].get<int>()));
+  }
+  const Mesh cube = [] {
+    Mesh b = test::box(0.3, 0.3, 0.3, Eigen::Vector3d(0, 0, 0.15));
+    place_upright(b, atlas3d_mass_properties(b.V, b.F, 1000).com);
+    return b;
+  }();
+  RefineLog standing;
+  const Mesh same = make_method("atlas3d")->refine(cube, mc, &standing);
+  EXPECT_EQ(same.V, cube.V);
+  EXPECT_EQ(same.F, cube.F);
+  EXPECT_EQ(standing.changes["subdivided"]["returned"], "the input unchanged (no vertex moved)");
+}
+
+TEST(Atlas3d, TheCheckMeasuresFidelityAsTheReportDoes) {
+  // With chamfer_at_most far below what any move costs, an attempt that stands still fails the
+  // check on its Chamfer distance, measured as refine_cost measures it.
+  const Mesh m = overhanging_box();
+  MethodConfig mc;
+  mc.values = nlohmann::json::parse(R"({"subdivide_below": 0, "iterations": 1000, "stop": {"chamfer_budget": 0},
+                                        "restarts": [], "check": {"trials": 10, "trd_below": 0.1, "chamfer_at_most": 1e-7}})");
+  RefineLog log;
+  const Mesh out = make_method("atlas3d")->refine(m, mc, &log);
+  ASSERT_EQ(log.attempts.size(), 1u);
+  const nlohmann::json& check = log.attempts[0]["check"];
+  const SurfaceDistance d = surface_distance(m, out);
+  EXPECT_NEAR(check["chamfer"].get<double>(), d.chamfer / d.diagonal, 1e-12);
+  EXPECT_GT(check["chamfer"].get<double>(), 1e-7);
+  EXPECT_FALSE(check["passed"].get<bool>());
 }
 
 }  // namespace

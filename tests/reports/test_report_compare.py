@@ -63,6 +63,20 @@ def main():
                    for f in os.listdir(os.path.join(A, "items/given/baseline"))]
         mean_trd = sum(x["trd"] for x in records) / len(records)
         check(abs(float(base_trd["value"]) - mean_trd) < 1e-6, "Table 1's mean TRD is the mean of the records")
+        # The refinement targets, counted again from the records: fallers by their baseline row.
+        refined = {x["id"]: x for x in (json.load(open(os.path.join(A, "items/given/atlas3d", f)))
+                                        for f in os.listdir(os.path.join(A, "items/given/atlas3d")))}
+        fallers = [b for b in records if not b["error"] and (b["trd"] >= 0.02 or not b["standable_static"])]
+        def meets(r):
+            p = r["perturbation"]
+            return (not r["error"] and r["trd"] < 0.02 and p["success_rate"][p["phi_max"].index(0.02)] >= 0.95
+                    and r["refine_cost"]["chamfer_fraction_of_diagonal"] * 100 <= 1.0)
+        met = sum(meets(refined[b["id"]]) for b in fallers)
+        targets = {x["column"]: float(x["value"]) for x in rows if x["table"] == "targets" and x["group"] == "given/atlas3d"}
+        check(len(fallers) > 0 and targets.get("fallers") == len(fallers) and targets.get("meet_all") == met,
+              "the refinement targets count the fallers and those meeting all three (%d of %d)" % (met, len(fallers)), targets)
+        check("Refinement targets" in md and "| given/atlas3d | %d | %d |" % (len(fallers), met) in md,
+              "tables.md has the refinement targets table", md[md.find("Refinement targets"):][:600])
         html = open(os.path.join(rep, "index.html")).read()
         check("<b>bold</b>" not in html and "&lt;b&gt;bold&lt;/b&gt; &amp; &quot;quoted&quot;" in html,
               "prompt text is escaped in the page")

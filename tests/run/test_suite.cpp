@@ -87,6 +87,20 @@ TEST(Suite, CorpusPathsAndBadEntries) {
   fs::remove_all(dir);
 }
 
+TEST(Suite, AnEntryMayResolveItsPathsAgainstTheOtherBase) {
+  const fs::path dir = temp_dir("entry-base");
+  const Suite s = load_suite(write_file(dir, "s.json", R"({"paths_relative_to": "corpus", "meshes": [
+      {"id": "c", "path": "m/c.off"},
+      {"id": "s", "path": "shapes/s.obj", "paths_relative_to": "suite"},
+      {"id": "x", "path": "x.obj", "paths_relative_to": "elsewhere"}]})"),
+                             "/corpus");
+  ASSERT_EQ(s.entries.size(), 3u);
+  EXPECT_EQ(s.entries[0].sources[0].path, "/corpus/m/c.off");
+  EXPECT_EQ(s.entries[1].sources[0].path, (dir / "shapes/s.obj").string());
+  EXPECT_NE(s.entries[2].error.find("entry 'x' \"paths_relative_to\" must be"), std::string::npos) << s.entries[2].error;
+  fs::remove_all(dir);
+}
+
 TEST(Suite, TallyResolvesBesideTheSuiteEvenForCorpusPaths) {
   const fs::path dir = temp_dir("tally");
   const Suite none = load_suite(write_file(dir, "n.json", R"({"meshes": [{"path": "a.obj"}]})"), "/corpus");
