@@ -108,7 +108,7 @@ TEST(RefineConfig, DefaultsAreDocumented) {
              "budget_backoffs": 0, "budget_backoff_lr": 0.5, "budget_backoff_fidelity": 4},
     "check": {"trd_below": 0.02, "phi_max": 0.02, "trials": 20, "success_at_least": 0.95, "chamfer_at_most": 0.01},
     "restarts": [{"iterations": 2000, "stand": {"backtrack": 10}, "weights": {"stable": 5e5}},
-                 {"iterations": 2000, "stop": {"budget_backoffs": 4}, "weights": {"stable": 5e5}}]})");
+                 {"iterations": 4000, "stop": {"budget_backoffs": 8, "budget_backoff_lr": 0.7, "budget_backoff_fidelity": 2}, "weights": {"stable": 5e5}}]})");
   const RefineConfig c = refine_config_from_json(nlohmann::json::object(), "none");
   EXPECT_EQ(to_json(RefineConfig{}), to_json(c));  // the struct's defaults are the file's
   // Key by key, both ways: a default that changes, or a new setting nobody documented, fails here.
@@ -130,7 +130,10 @@ TEST(RefineConfig, DefaultsAreDocumented) {
   // The default restarts, as the loop will run them (§5.9): over the base, without restarts of their own.
   ASSERT_EQ(c.restarts.size(), 2u);
   const RefineConfig r2 = restart_config(c, 1);
-  EXPECT_EQ(r2.budget_backoffs, 4);
+  EXPECT_EQ(r2.budget_backoffs, 8);
+  EXPECT_EQ(r2.iterations, 4000);
+  EXPECT_EQ(r2.budget_backoff_lr, 0.7);
+  EXPECT_EQ(r2.budget_backoff_fidelity, 2);
   EXPECT_EQ(r2.stand_backtrack, 0);
   EXPECT_EQ(r2.weights.stable, 5e5);
   EXPECT_EQ(c.subdivide_below, 300);
