@@ -26,31 +26,36 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
     log->config = resolved_config(config);
   }
   const PhysicsProfile profile = physics_profile(base.profile);
-  // A coarse input is refined as its midpoint subdivision: the same surface with room to move locally.
+  // A coarse input is refined as it came and then, when no attempt passes, as its midpoint
+  // subdivision: the same surface with room to move locally.
   const int levels = base.subdivide_below > 0 ? subdivision_levels_for(upright, base.subdivide_below) : 0;
-  Mesh input = levels > 0 ? subdivide_midpoint(upright, levels) : upright;
-  bool dividing = levels > 0;
-  if (log != nullptr && levels > 0)
-    log->changes["subdivided"] = {
-        {"levels", levels},
-        {"vertices_before", upright.V.rows()},
-        {"vertices_after", input.V.rows()},
-        {"faces_after", input.F.rows()},
-        {"note", "midpoint subdivision before the loop (subdivide_below " + std::to_string(base.subdivide_below) +
-                     "): vertex count and faces changed; the input's vertices keep their indices, new ones are "
-                     "appended, UVs and colours interpolated"}};
+  const Mesh subdivided = levels > 0 ? subdivide_midpoint(upright, levels) : Mesh();
   Mesh best;
   StandCheck best_check;
-  bool have_best = false;
+  bool have_best = false, best_subdivided = false;
   const int attempts = static_cast<int>(base.restarts.size()) + 1;
-  for (int k = 0; k < attempts; ++k) {
+  const int total = levels > 0 ? 2 * attempts : attempts;
+  for (int a = 0; a < total; ++a) {
+    const bool on_subdivision = a >= attempts;
+    const int k = a % attempts;  // the restart this attempt runs
+    const Mesh& input = on_subdivision ? subdivided : upright;
+    if (on_subdivision && k == 0 && log != nullptr)
+      log->changes["subdivided"] = {
+          {"levels", levels},
+          {"vertices_before", upright.V.rows()},
+          {"vertices_after", subdivided.V.rows()},
+          {"faces_after", subdivided.F.rows()},
+          {"note", "no attempt on the input as given passed, so they ran again on its midpoint subdivision "
+                   "(subdivide_below " + std::to_string(base.subdivide_below) +
+                   "); a result from there has more vertices and other faces: the input's vertices keep their "
+                   "indices, new ones are appended, UVs and colours interpolated"}};
     const RefineConfig c = k == 0 ? base : restart_config(base, static_cast<size_t>(k - 1), config.source);
     const double offset = elapsed();
     RefineLog attempt;
     if (log != nullptr && log->on_iteration)
       attempt.on_iteration = [&](const IterationRecord& r) {
         IterationRecord shown = r;
-        shown.attempt = static_cast<int>(k);
+        shown.attempt = a;
         shown.seconds += offset;
         log->on_iteration(shown);
       };
@@ -58,25 +63,20 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
     try {
       out = refine_atlas3d(input, c, *guidance_, &attempt);
     } catch (const IntegrationUnstable& e) {
-      if (k == 0 && dividing && attempt.iterations.empty()) {
-        // The subdivision itself cannot be stepped (a flat bottom's new contacts on a light body):
-        // the loop runs on the input as it came.
-        dividing = false;
-        input = upright;
-        if (log != nullptr) {
-          for (const auto& [stage, t] : attempt.timings) log->timings[stage] += t;
-          log->changes["subdivided"]["dropped"] = std::string("the subdivided input is not simulable: ") + e.what();
-        }
-        k = -1;
-        continue;
-      }
       // An iterate the simulation cannot step (often many flat contacts on a light body): the
       // attempt fails with that reason and the next one runs; with none left, the row's error.
-      if (k == attempts - 1 && !have_best) throw;
+      if (a == total - 1 && !have_best) throw;
       if (log != nullptr) {
         for (const auto& [stage, t] : attempt.timings) log->timings[stage] += t;
-        log->attempts.push_back({{"attempt", k}, {"stop_reason", std::string("failed: ") + e.what()},
+        log->attempts.push_back({{"attempt", a}, {"input", on_subdivision ? "subdivided" : "as given"},
+                                 {"stop_reason", std::string("failed: ") + e.what()},
                                  {"iterations", attempt.iterations.size()}, {"seconds", elapsed() - offset}});
+      }
+      // The subdivision itself cannot be stepped (a flat bottom's new contacts on a light body):
+      // its other attempts would fail the same way.
+      if (on_subdivision && k == 0 && attempt.iterations.empty()) {
+        if (log != nullptr) log->changes["subdivided"]["dropped"] = std::string("not simulable: ") + e.what();
+        break;
       }
       continue;
     }
@@ -92,36 +92,36 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
     }
     if (log != nullptr) {
       for (IterationRecord r : attempt.iterations) {
-        r.attempt = static_cast<int>(k);
+        r.attempt = a;
         r.seconds += offset;
         log->iterations.push_back(r);
       }
-      for (const auto& [stage, s] : attempt.timings) log->timings[stage] += s;
-      nlohmann::json a = {{"attempt", k}, {"stop_reason", attempt.stop_reason},
-                          {"iterations", attempt.iterations.size()}, {"seconds", attempt.seconds}};
-      if (!skipped) a["check"] = {{"trd", check.trd}, {"success", check.success}, {"chamfer", check.chamfer}, {"passed", check.passed}};
-      if (k > 0) a["config"] = base.restarts[static_cast<size_t>(k - 1)];
-      log->attempts.push_back(a);
+      for (const auto& [stage, t] : attempt.timings) log->timings[stage] += t;
+      nlohmann::json entry = {{"attempt", a}, {"input", on_subdivision ? "subdivided" : "as given"},
+                              {"stop_reason", attempt.stop_reason},
+                              {"iterations", attempt.iterations.size()}, {"seconds", attempt.seconds}};
+      if (!skipped) entry["check"] = {{"trd", check.trd}, {"success", check.success}, {"chamfer", check.chamfer}, {"passed", check.passed}};
+      if (k > 0) entry["config"] = base.restarts[static_cast<size_t>(k - 1)];
+      log->attempts.push_back(entry);
     }
-    const bool better = !have_best || std::make_tuple(check.passed, check.success, -check.trd) >
-                                      std::make_tuple(best_check.passed, best_check.success, -best_check.trd);
+    // A result that did not move (returned unchanged) never wins over the input as given.
+    const bool unmoved = on_subdivision && out.V == subdivided.V;
+    const bool better = !have_best || (!unmoved && std::make_tuple(check.passed, check.success, -check.trd) >
+                                                       std::make_tuple(best_check.passed, best_check.success, -best_check.trd));
     if (better) {
-      best = std::move(out);
+      best = unmoved ? upright : std::move(out);
       best_check = check;
       have_best = true;
+      best_subdivided = on_subdivision && !unmoved;
       if (log != nullptr) {
-        log->returned_attempt = static_cast<int>(k);
+        log->returned_attempt = a;
         log->stop_reason = attempt.stop_reason;
       }
     }
     if (check.passed) break;
   }
-  // Nothing moved (the input already stood, or no attempt did better): the input as it was, not
-  // its subdivision.
-  if (dividing && best.V == input.V) {
-    best = upright;
-    if (log != nullptr) log->changes["subdivided"]["returned"] = "the input unchanged (no vertex moved)";
-  }
+  if (log != nullptr && log->changes.contains("subdivided"))
+    log->changes["subdivided"]["returned"] = best_subdivided ? "the subdivision's result" : "a result on the input as given";
   if (log != nullptr) {
     log->seconds = elapsed();
     if (log->attempts.size() > 1) {

@@ -33,12 +33,12 @@ struct RefineConfig {
   RefineWeights weights;
   int iterations = 1000;          ///< most Adam steps (the stop rule usually ends the loop earlier)
   int chamfer_pairs_every = 10;   ///< L_chamfer's nearest-vertex pairs are searched anew every this many iterations
-  /// Coarse meshes (ours): an input with fewer vertices than this is split at its edge midpoints
-  /// (subdivide_midpoint, at most 4 levels) until it has at least this many, before the loop; the
-  /// surface is the same, its vertices keep their indices, new ones are appended with interpolated
-  /// UVs, and the log's `changes` says so; an input that no attempt moves is returned as it came.
-  /// 0: never. (300: tuned on the tuning part; at 1000, flat bottoms of light bodies gained so many
-  /// contact vertices that L_stand's explicit penalty contact became unstable.)
+  /// Coarse meshes (ours): when no attempt on an input of fewer vertices than this passes the
+  /// check, the attempts run again on its midpoint subdivision (subdivide_midpoint, at most 4
+  /// levels, until it has at least this many): the same surface, its vertices keeping their indices,
+  /// new ones appended with interpolated UVs; the best result of all is returned and the log's
+  /// `changes` says which. 0: never. (300: tuned on the tuning part; at 1000, flat bottoms of light
+  /// bodies gained so many contact vertices that L_stand's explicit penalty contact became unstable.)
   int subdivide_below = 300;
   // Adam: lr is a length in vertex space, lr_fraction times the input's bounding-box diagonal.
   // eps_relative: coordinates whose gradient is well below that fraction of the largest move in

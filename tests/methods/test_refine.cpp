@@ -701,26 +701,37 @@ TEST(Atlas3d, BudgetBackoffsGoBackWithAShorterStepAndMoreFidelity) {
   }
 }
 
-TEST(Atlas3d, CoarseInputsAreRefinedAsTheirSubdivision) {
-  // The overhanging box of 3 x 3 quads a side (56 vertices) is split twice (to 866 >= 300); the
-  // result keeps the input's vertices first, the log says what changed, and UVs follow the
-  // vertices. An input that stands is handed back as it came, not subdivided.
+TEST(Atlas3d, CoarseInputsAreRefinedAgainAsTheirSubdivision) {
+  // The overhanging box of 3 x 3 quads a side (56 vertices): 60 iterations on it as given do not
+  // make it stand, so the attempt runs again on its midpoint subdivision (twice split, to 866 >= 300).
+  // The log says so; a result from there keeps the input's vertices first and carries UVs for every
+  // vertex. An input that stands is handed back as it came, never subdivided.
   const Mesh m = overhanging_box();
   ASSERT_LT(m.V.rows(), 300);
   MethodConfig mc;
   mc.values = nlohmann::json::parse(R"({"iterations": 60, "restarts": [], "check": {"trials": 4}})");
   RefineLog log;
   const Mesh out = make_method("atlas3d")->refine(m, mc, &log);
+  ASSERT_EQ(log.attempts.size(), 2u) << log.attempts.dump();
+  EXPECT_EQ(log.attempts[0]["input"], "as given");
+  EXPECT_FALSE(log.attempts[0]["check"]["passed"].get<bool>());
+  EXPECT_EQ(log.attempts[1]["input"], "subdivided");
   ASSERT_TRUE(log.changes.contains("subdivided")) << log.changes.dump();
   const nlohmann::json& sub = log.changes["subdivided"];
   EXPECT_EQ(sub["vertices_before"], m.V.rows());
   EXPECT_GE(sub["vertices_after"].get<long>(), 300);
   EXPECT_EQ(sub["levels"].get<int>(), subdivision_levels_for(m, 300));
-  if (!sub.contains("dropped")) {
-    EXPECT_EQ(out.V.rows(), sub["vertices_after"].get<long>());
-    EXPECT_EQ(out.UV.rows(), out.V.rows());
+  const Eigen::Index n = out.V.rows();
+  if (sub["returned"] == "the subdivision's result") {
+    EXPECT_EQ(log.returned_attempt, 1);
+    EXPECT_EQ(n, sub["vertices_after"].get<long>());
     EXPECT_EQ(out.F.rows(), m.F.rows() << (2 * sub["levels"].get<int>()));
+  } else {
+    EXPECT_EQ(sub["returned"], "a result on the input as given");
+    EXPECT_EQ(n, m.V.rows());
+    EXPECT_EQ(out.F, m.F);
   }
+  EXPECT_EQ(out.UV.rows(), n);
   const Mesh cube = [] {
     Mesh b = test::box(0.3, 0.3, 0.3, Eigen::Vector3d(0, 0, 0.15));
     place_upright(b, atlas3d_mass_properties(b.V, b.F, 1000).com);
@@ -730,7 +741,7 @@ TEST(Atlas3d, CoarseInputsAreRefinedAsTheirSubdivision) {
   const Mesh same = make_method("atlas3d")->refine(cube, mc, &standing);
   EXPECT_EQ(same.V, cube.V);
   EXPECT_EQ(same.F, cube.F);
-  EXPECT_EQ(standing.changes["subdivided"]["returned"], "the input unchanged (no vertex moved)");
+  EXPECT_FALSE(standing.changes.contains("subdivided"));
 }
 
 TEST(Atlas3d, TheCheckMeasuresFidelityAsTheReportDoes) {

@@ -14,7 +14,8 @@ sys.path.insert(0, os.path.join(HERE, "..", "run"))
 from store_fixture import write_suite  # noqa: E402
 
 PARAMS = {"perturbation": {"trials": 8, "phi_max": [0, 0.01, 0.02, 0.04]}, "render": {"size": 64, "spp": 1, "views": 2}}
-CONFIG = {"iterations": 300, "restarts": []}
+# One short attempt on the fixture's meshes as they are (the gate is under test here, not subdivision).
+CONFIG = {"iterations": 300, "restarts": [], "subdivide_below": 0}
 
 
 def run(*cmd, timeout=900):
