@@ -11,18 +11,15 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, ".."))
+from check_list import CheckList  # noqa: E402
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 SHAPES = os.path.join(ROOT, "prompts", "shapes")
 
 
 def main():
     binary = sys.argv[1]
-    failures = []
-
-    def check(cond, what, detail=""):
-        print(("ok   " if cond else "FAIL ") + what + ("" if cond else "\n     " + str(detail)[:2000]))
-        if not cond:
-            failures.append(what)
+    check = CheckList()
 
     r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "make_shapes.py"), "--check", "--out", SHAPES],
                        capture_output=True, text=True)
@@ -49,8 +46,7 @@ def main():
             tilt = math.radians(m["final_tilt_deg"])
             check(abs(tilt - expected) < 0.15 * expected,
                   "%s tips onto its short leg by %.3f rad, within 15 %% of atan(short / arm) = %.3f" % (name, tilt, expected))
-    print("%d failure(s)" % len(failures))
-    return 1 if failures else 0
+    return check.status()
 
 
 if __name__ == "__main__":

@@ -9,6 +9,8 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, ".."))
+from check_list import CheckList  # noqa: E402
 sys.path.insert(0, os.path.join(HERE, "..", "run"))
 from store_fixture import write_suite  # noqa: E402
 
@@ -21,11 +23,7 @@ def run(*cmd):
 
 def main():
     binary = sys.argv[1]
-    failures, passed = [], []
-
-    def check(cond, what, detail=""):
-        print(("ok   " if cond else "FAIL ") + what + ("" if cond else "\n     " + str(detail)[:3000]))
-        (passed if cond else failures).append(what)
+    check = CheckList()
 
     with tempfile.TemporaryDirectory() as tmp:
         suite = write_suite(os.path.join(tmp, "suite"), metrics=["static", "trd", "perturbation"],
@@ -58,8 +56,7 @@ def main():
         r = run(binary, "run", suite, "--out", os.path.join(tmp, "forced"), "--methods", "make-it-stand", "--any-profile", "-q")
         check(r.returncode == 0, "--any-profile lets it run under atlas3d", r.stderr[-1000:])
 
-    print("%d passed, %d failed" % (len(passed), len(failures)))
-    return 1 if failures else 0
+    return check.status()
 
 
 if __name__ == "__main__":

@@ -11,6 +11,8 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, ".."))
+from check_list import CheckList  # noqa: E402
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 # The coarse shapes of the validation part, and those of them that met all three targets with the
 # defaults when they were chosen (README: tuning and validation).
@@ -20,12 +22,7 @@ MET = {"table-b-coarse"}
 
 def main():
     binary = sys.argv[1]
-    failures = []
-
-    def check(cond, what, detail=""):
-        print(("ok   " if cond else "FAIL ") + what + ("" if cond else "\n     " + str(detail)[:2000]))
-        if not cond:
-            failures.append(what)
+    check = CheckList()
 
     suite = json.load(open(os.path.join(ROOT, "prompts", "validation.json")))
     entries = [dict(e, path=os.path.join(ROOT, "prompts", e["path"])) for e in suite["meshes"] if e["id"] in SMALL]
@@ -62,8 +59,7 @@ def main():
         check(MET <= met, "the shapes that met the targets still do (%s of %s)" % (sorted(met), sorted(MET)))
         check(targets.get("meet_all") == len(met), "the report counts %d meeting all three" % len(met), targets)
         print("validation (small): %d of %d fallers meet all three targets: %s" % (len(met), len(SMALL), ", ".join(sorted(met))))
-    print("%d failure(s)" % len(failures))
-    return 1 if failures else 0
+    return check.status()
 
 
 if __name__ == "__main__":

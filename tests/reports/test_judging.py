@@ -16,6 +16,8 @@ import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, ".."))
+from check_list import CheckList  # noqa: E402
 sys.path.insert(0, HERE)
 from judging_fixture import make_store  # noqa: E402
 
@@ -53,11 +55,7 @@ def records(store, judge=None):
 
 def main():
     binary = sys.argv[1]
-    failures, passed = [], []
-
-    def check(cond, what, detail=""):
-        print(("ok   " if cond else "FAIL ") + what + ("" if cond else "\n     " + str(detail)[:3000]))
-        (passed if cond else failures).append(what)
+    check = CheckList()
 
     with tempfile.TemporaryDirectory() as tmp:
         S = make_store(binary, tmp)
@@ -225,8 +223,7 @@ def main():
         r = run(binary, "judge", "import", T, bad)
         check(r.returncode == 2 and "bad.jsonl:1" in r.stderr, "a bad judgments file exits 2 naming its line", r.stderr)
 
-    print("%d passed, %d failed" % (len(passed), len(failures)))
-    return 1 if failures else 0
+    return check.status()
 
 
 if __name__ == "__main__":

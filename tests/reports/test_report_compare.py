@@ -10,6 +10,8 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, ".."))
+from check_list import CheckList  # noqa: E402
 sys.path.insert(0, os.path.join(HERE, "..", "run"))
 from store_fixture import write_suite  # noqa: E402
 
@@ -24,11 +26,7 @@ def run(*cmd, timeout=900):
 
 def main():
     binary = sys.argv[1]
-    failures, passed = [], []
-
-    def check(cond, what, detail=""):
-        print(("ok   " if cond else "FAIL ") + what + ("" if cond else "\n     " + str(detail)[:3000]))
-        (passed if cond else failures).append(what)
+    check = CheckList()
 
     with tempfile.TemporaryDirectory() as tmp:
         extra = [{"id": "odd", "prompt": "a <b>bold</b> & \"quoted\" prompt", "path": "pillar.obj"}]
@@ -120,8 +118,7 @@ def main():
         r = run(binary, "compare", A, A, "--gate", bad_gate)
         check(r.returncode == 2 and "mean_trd_rise" in r.stderr, "an unknown gate key exits 2 naming it", r.stderr)
 
-    print("%d passed, %d failed" % (len(passed), len(failures)))
-    return 1 if failures else 0
+    return check.status()
 
 
 if __name__ == "__main__":

@@ -10,6 +10,8 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, ".."))
+from check_list import CheckList  # noqa: E402
 sys.path.insert(0, os.path.join(HERE, "..", "run"))
 from store_fixture import cylinder, write_obj  # noqa: E402
 
@@ -29,11 +31,7 @@ def overall_row(markdown):
 
 def main():
     binary = sys.argv[1]
-    failures, passed = [], []
-
-    def check(cond, what, detail=""):
-        print(("ok   " if cond else "FAIL ") + what + ("" if cond else "\n     " + str(detail)[:3000]))
-        (passed if cond else failures).append(what)
+    check = CheckList()
 
     with tempfile.TemporaryDirectory() as tmp:
         md_file, tex_file = os.path.join(tmp, "out", "t.md"), os.path.join(tmp, "out", "t.tex")
@@ -134,8 +132,7 @@ def main():
         check(r.returncode == 2 and "broken.csv: line 2" in r.stderr and not os.path.exists(fresh),
               "a bad tally fails the run with exit 2, naming file and line, writing nothing", r.stderr)
 
-    print("%d passed, %d failed" % (len(passed), len(failures)))
-    return 1 if failures else 0
+    return check.status()
 
 
 if __name__ == "__main__":
