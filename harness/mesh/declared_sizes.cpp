@@ -187,6 +187,21 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
   if (!has_format) throw MeshError(path, "PLY header has no format line");
   if (std::none_of(elements.begin(), elements.end(), [](const PlyElement& e) { return e.name == "vertex"; }))
     throw MeshError(path, "PLY header declares no 'vertex' element");
+  // An ASCII body is text: after a control byte in a face line Assimp's triangulation asserts and
+  // aborts the process (found by fuzzing, tests/fuzz/findings/ply-ascii-body-with-control-bytes.ply).
+  if (format == "ascii") {
+    int body_line = 1;
+    for (size_t i = body; i < bytes.size(); ++i) {
+      const unsigned char c = static_cast<unsigned char>(bytes[i]);
+      if (c == '\n') ++body_line;
+      if ((c < 0x20 && !std::isspace(c)) || c == 0x7f) {
+        char code[8];
+        std::snprintf(code, sizeof code, "0x%02x", c);
+        throw MeshError(path, std::string("ASCII PLY body line ") + std::to_string(body_line) + " has the control byte " +
+                                  code + "; an ASCII body is text");
+      }
+    }
+  }
   const size_t available = bytes.size() - body;
   const bool binary = format != "ascii";
   const bool big_endian = format == "binary_big_endian";

@@ -116,6 +116,9 @@ TEST_F(HostileInput, PlyHeadersAreReadStrictly) {
   EXPECT_HAS(error_of(write("novertex.ply", "ply\nformat ascii 1.0\nelement face 0\n"
                                            "property list uchar int vertex_indices\nend_header\n")),
              "PLY header declares no 'vertex' element");
+  // A control byte in an ASCII body, after which Assimp's triangulation asserted and aborted.
+  EXPECT_HAS(error_of((findings / "ply-ascii-body-with-control-bytes.ply").string()),
+             "ASCII PLY body line 7 has the control byte 0x04");
   // A line of text without its comment keyword after the format line, as Blender 2.47 wrote, is read.
   EXPECT_HAS(error_of(write("blender.ply", "ply\nformat ascii 1.0\nCreated by Blender3D 247\nelement vertex 3\n"
                                           "property float x\nproperty float y\nproperty float z\nend_header\n"
