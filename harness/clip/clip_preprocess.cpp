@@ -66,6 +66,20 @@ uint8_t clamp8(int32_t acc) {
 typedef int32_t Lanes __attribute__((vector_size(32)));
 typedef uint8_t Bytes __attribute__((vector_size(8)));
 
+/// 8 bytes as 8 lanes (written element by element, which the compiler turns into one widening
+/// load; a converted 8-byte vector is not).
+__attribute__((always_inline)) inline Lanes widen(const uint8_t* s) { return Lanes{s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]}; }
+
+/// The clamped bytes of 8 sums (lanes already shifted): byte 4i of lane i, by a shuffle rather than
+/// lane by lane.
+inline Bytes pack_bytes(Lanes a) {
+  a = a < 0 ? 0 : a;
+  a = a > 255 ? 255 : a;
+  typedef uint8_t Bytes32 __attribute__((vector_size(32)));
+  const Bytes32 b = reinterpret_cast<Bytes32&>(a);
+  return __builtin_shufflevector(b, b, 0, 4, 8, 12, 16, 20, 24, 28);
+}
+
 /// dst[i] = clamp8(rounding + sum_k src[k][i] * w[k]) for i < count: one output line of the
 /// resampler, 8 values at a time in registers; built also for AVX2 (whole numbers, so every build
 /// gives the same bytes).
@@ -73,17 +87,22 @@ __attribute__((target_clones("avx2", "default"))) void filter_line(const uint8_t
                                                                     size_t count, uint8_t* dst) {
   constexpr int32_t kHalf = 1 << (kPrecisionBits - 1);
   size_t i = 0;
-  for (; i + 8 <= count; i += 8) {
-    Lanes acc = {kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf};
+  for (; i + 32 <= count; i += 32) {  // four vectors per tap: one weight broadcast serves 32 values
+    Lanes acc[4];
+    for (Lanes& a : acc) a = Lanes{kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf};
     for (int k = 0; k < taps; ++k) {
       const uint8_t* s = src[k] + i;
-      const Lanes v = {s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]};
-      acc += v * w[k];
+      for (int q = 0; q < 4; ++q) acc[q] += widen(s + 8 * q) * w[k];
     }
-    acc >>= kPrecisionBits;  // arithmetic: floor
-    acc = acc < 0 ? 0 : acc;
-    acc = acc > 255 ? 255 : acc;
-    const Bytes out = __builtin_convertvector(acc, Bytes);
+    for (int q = 0; q < 4; ++q) {
+      const Bytes out = pack_bytes(acc[q] >> kPrecisionBits);  // arithmetic: floor
+      std::memcpy(dst + i + 8 * q, &out, sizeof out);
+    }
+  }
+  for (; i + 8 <= count; i += 8) {
+    Lanes acc = {kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf};
+    for (int k = 0; k < taps; ++k) acc += widen(src[k] + i) * w[k];
+    const Bytes out = pack_bytes(acc >> kPrecisionBits);  // arithmetic: floor
     std::memcpy(dst + i, &out, sizeof out);
   }
   for (; i < count; ++i) {
@@ -93,64 +112,159 @@ __attribute__((target_clones("avx2", "default"))) void filter_line(const uint8_t
   }
 }
 
-/// A pass across the lines of an array of lines of `length` pixels, stored line after line: each output line o is the weighted sum of input lines first[o], first[o] + 1, ...
-std::vector<uint8_t> filter_lines(const std::vector<uint8_t>& in, int length, int out_lines, const Taps& t) {
-  const size_t stride = size_t(length) * 3;
+/// Each output line o of a pass across lines of `stride` bytes: the weighted sum of input lines
+/// first[o], first[o] + 1, ...
+std::vector<uint8_t> filter_lines(const uint8_t* in, size_t stride, int out_lines, const Taps& t) {
   std::vector<uint8_t> out(stride * size_t(out_lines));
   std::vector<const uint8_t*> src(size_t(t.width));
   for (int o = 0; o < out_lines; ++o) {
     const int n = t.count[size_t(o)];
-    for (int k = 0; k < n; ++k) src[size_t(k)] = &in[size_t(t.first[size_t(o)] + k) * stride];
+    for (int k = 0; k < n; ++k) src[size_t(k)] = in + size_t(t.first[size_t(o)] + k) * stride;
     filter_line(src.data(), &t.weights[size_t(o) * size_t(t.width)], n, stride, &out[size_t(o) * stride]);
   }
   return out;
 }
 
-/// Resamples every row to `out_w` pixels, two rows at a time (they share the weights).
-Image8 horizontal(const Image8& in, int out_w, const Taps& t) {
-  constexpr int32_t kHalf = 1 << (kPrecisionBits - 1);
-  Image8 out{out_w, in.height, std::vector<uint8_t>(size_t(out_w) * in.height * 3)};
-  const size_t in_stride = size_t(in.width) * 3, out_stride = size_t(out_w) * 3;
-  for (int y = 0; y < in.height; y += 2) {
-    const bool pair = y + 1 < in.height;
-    const uint8_t* row0 = &in.rgb[size_t(y) * in_stride];
-    const uint8_t* row1 = pair ? row0 + in_stride : row0;
-    uint8_t* dst0 = &out.rgb[size_t(y) * out_stride];
-    uint8_t* dst1 = pair ? dst0 + out_stride : dst0;
-    for (int x = 0; x < out_w; ++x) {
-      const int32_t* w = &t.weights[size_t(x) * size_t(t.width)];
-      const size_t first = size_t(t.first[size_t(x)]) * 3;
-      const uint8_t* p = row0 + first;
-      const uint8_t* q = row1 + first;
-      int32_t r0 = kHalf, g0 = kHalf, b0 = kHalf, r1 = kHalf, g1 = kHalf, b1 = kHalf;
-      for (int k = 0, n = t.count[size_t(x)]; k < n; ++k, p += 3, q += 3) {
-        const int32_t wk = w[k];
-        r0 += int32_t(p[0]) * wk, g0 += int32_t(p[1]) * wk, b0 += int32_t(p[2]) * wk;
-        r1 += int32_t(q[0]) * wk, g1 += int32_t(q[1]) * wk, b1 += int32_t(q[2]) * wk;
-      }
-      dst1[3 * x] = clamp8(r1), dst1[3 * x + 1] = clamp8(g1), dst1[3 * x + 2] = clamp8(b1);
-      dst0[3 * x] = clamp8(r0), dst0[3 * x + 1] = clamp8(g0), dst0[3 * x + 2] = clamp8(b0);
-    }
+/// 16 bytes, and the same register read as 8 and 4 wider values.
+typedef uint8_t V16x8 __attribute__((vector_size(16)));
+typedef uint16_t V8x16 __attribute__((vector_size(16)));
+typedef uint32_t V4x32 __attribute__((vector_size(16)));
+
+/// Reads 8 rows of 8 bytes (row r at src + r * src_stride) and writes them transposed to `out`:
+/// byte 8c + r of it is byte c of row r. Three rounds of interleaving, bytes then pairs then
+/// quadruples, each a plain unpack instruction.
+__attribute__((always_inline)) inline void transpose_block(const uint8_t* src, size_t src_stride, uint8_t* out) {
+  typedef uint64_t V2x64 __attribute__((vector_size(16)));
+  V16x8 row[8];
+  for (int r = 0; r < 8; ++r) {  // one 8-byte load into the low half
+    uint64_t q;
+    std::memcpy(&q, src + size_t(r) * src_stride, 8);
+    const V2x64 wide{q, 0};
+    std::memcpy(&row[r], &wide, sizeof wide);
   }
-  return out;
+  V8x16 pairs[4];  // rows 2i and 2i + 1 interleaved byte by byte
+  for (int i = 0; i < 4; ++i) {
+    const V16x8 x = __builtin_shufflevector(row[2 * i], row[2 * i + 1], 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
+    std::memcpy(&pairs[i], &x, sizeof x);
+  }
+  V4x32 quads[4];  // rows 0-3 or 4-7, columns 0-3 or 4-7
+  for (int h = 0; h < 2; ++h) {
+    const V8x16 lo = __builtin_shufflevector(pairs[2 * h], pairs[2 * h + 1], 0, 8, 1, 9, 2, 10, 3, 11);
+    const V8x16 hi = __builtin_shufflevector(pairs[2 * h], pairs[2 * h + 1], 4, 12, 5, 13, 6, 14, 7, 15);
+    std::memcpy(&quads[2 * h], &lo, sizeof lo);
+    std::memcpy(&quads[2 * h + 1], &hi, sizeof hi);
+  }
+  const V4x32 cols[4] = {__builtin_shufflevector(quads[0], quads[2], 0, 4, 1, 5), __builtin_shufflevector(quads[0], quads[2], 2, 6, 3, 7),
+                         __builtin_shufflevector(quads[1], quads[3], 0, 4, 1, 5), __builtin_shufflevector(quads[1], quads[3], 2, 6, 3, 7)};
+  std::memcpy(out, cols, sizeof cols);
 }
 
-/// Resamples every column to `out_h` pixels.
-Image8 vertical(const Image8& in, int out_h, const Taps& t) {
-  return {in.width, out_h, filter_lines(in.rgb, in.width, out_h, t)};
+/// The horizontal pass over a group of up to 8 rows at once, row r of the group in lane r: the
+/// rows' pixels are first laid out channel value by channel value with the 8 rows side by side
+/// (`lanes`, 3 * in_w * 8 values), then each output pixel is the weighted sum of its taps' lane
+/// vectors. Writes the group's rows of the three planes (whole numbers, so every build gives the
+/// same bytes).
+__attribute__((target_clones("avx2", "default"))) void filter_row_group(const uint8_t* in, int in_w, int rows,
+                                                                         const Taps& t, int out_w, int32_t* lanes,
+                                                                         uint8_t* staging, uint8_t* const planes[3]) {
+  constexpr int32_t kHalf = 1 << (kPrecisionBits - 1);
+  const size_t in_stride = size_t(in_w) * 3;
+  if (rows == 8) {  // 8 x 8 blocks of bytes transposed, then widened
+    size_t x = 0;
+    for (; x + 8 <= in_stride; x += 8) {
+      uint8_t b[64];
+      transpose_block(in + x, in_stride, b);
+      for (int k = 0; k < 64; k += 8) {
+        const Lanes v = widen(b + k);
+        std::memcpy(&lanes[8 * x + size_t(k)], &v, sizeof v);
+      }
+    }
+    for (; x < in_stride; ++x)
+      for (int r = 0; r < 8; ++r) lanes[8 * x + size_t(r)] = in[size_t(r) * in_stride + x];
+  } else {
+    for (int r = 0; r < 8; ++r) {
+      const uint8_t* row = in + size_t(std::min(r, rows - 1)) * in_stride;  // a short group repeats its last row
+      for (size_t x = 0; x < in_stride; ++x) lanes[8 * x + size_t(r)] = row[x];
+    }
+  }
+  for (int o = 0; o < out_w; ++o) {
+    const int32_t* w = &t.weights[size_t(o) * size_t(t.width)];
+    const int32_t* src = &lanes[size_t(t.first[size_t(o)]) * 24];
+    Lanes acc[3];
+    for (Lanes& a : acc) a = Lanes{kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf};
+    for (int k = 0, n = t.count[size_t(o)]; k < n; ++k, src += 24)
+      for (int c = 0; c < 3; ++c) {
+        Lanes v;
+        std::memcpy(&v, src + 8 * c, sizeof v);
+        acc[c] += v * w[k];
+      }
+    for (int c = 0; c < 3; ++c) {
+      const Bytes b = pack_bytes(acc[c] >> kPrecisionBits);  // arithmetic: floor
+      std::memcpy(staging + (size_t(c) * out_w + size_t(o)) * 8, &b, sizeof b);
+    }
+  }
+  for (int c = 0; c < 3; ++c) {
+    const uint8_t* from = staging + size_t(c) * out_w * 8;
+    int o = 0;
+    if (rows == 8)
+      for (; o + 8 <= out_w; o += 8) {  // 8 outputs of 8 rows: one block transposed
+        uint8_t b[64];
+        transpose_block(from + 8 * size_t(o), 8, b);
+        for (int r = 0; r < 8; ++r) std::memcpy(planes[c] + size_t(r) * out_w + size_t(o), b + 8 * r, 8);
+      }
+    for (int r = 0; r < rows; ++r)
+      for (int q = o; q < out_w; ++q) planes[c][size_t(r) * out_w + size_t(q)] = from[8 * size_t(q) + size_t(r)];
+  }
+}
+
+/// An 8-bit RGB image as three planes of width x height bytes, red, green, blue.
+struct Planes {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgb;  // plane after plane
+  const uint8_t* plane(int c) const { return &rgb[size_t(c) * width * height]; }
+};
+
+/// Pillow's resize of `in` to width x height, in planes (the same size: only split into planes).
+Planes resize_planes(const Image8& in, int width, int height) {
+  if (in.width < 1 || in.height < 1 || in.rgb.size() != size_t(in.width) * in.height * 3)
+    throw std::invalid_argument("resize: the image is empty or its pixel count is wrong");
+  if (width < 1 || height < 1) throw std::invalid_argument("resize: the new size must be at least 1 x 1");
+  Planes rows{width, in.height, std::vector<uint8_t>(size_t(3) * width * in.height)};
+  const size_t in_plane = size_t(width) * in.height;
+  if (width == in.width) {
+    for (size_t p = 0; p < in_plane; ++p)
+      for (size_t c = 0; c < 3; ++c) rows.rgb[c * in_plane + p] = in.rgb[3 * p + c];
+  } else {
+    const Taps t = taps(in.width, width);
+    std::vector<int32_t> lanes(size_t(in.width) * 3 * 8);
+    std::vector<uint8_t> staging(size_t(width) * 3 * 8);
+    for (int y = 0; y < in.height; y += 8) {
+      const size_t at = size_t(y) * width;
+      uint8_t* const planes[3] = {&rows.rgb[at], &rows.rgb[in_plane + at], &rows.rgb[2 * in_plane + at]};
+      filter_row_group(&in.rgb[size_t(y) * in.width * 3], in.width, std::min(8, in.height - y), t, width, lanes.data(),
+                       staging.data(), planes);
+    }
+  }
+  if (height == in.height) return rows;
+  const Taps t = taps(in.height, height);
+  Planes out{width, height, {}};
+  out.rgb.reserve(size_t(3) * width * height);
+  for (int c = 0; c < 3; ++c) {
+    const std::vector<uint8_t> p = filter_lines(rows.plane(c), size_t(width), height, t);
+    out.rgb.insert(out.rgb.end(), p.begin(), p.end());
+  }
+  return out;
 }
 
 }  // namespace
 
 Image8 resize_bicubic(const Image8& in, int width, int height) {
-  if (in.width < 1 || in.height < 1 || in.rgb.size() != size_t(in.width) * in.height * 3)
-    throw std::invalid_argument("resize: the image is empty or its pixel count is wrong");
-  if (width < 1 || height < 1) throw std::invalid_argument("resize: the new size must be at least 1 x 1");
-  if (width == in.width && height == in.height) return in;
-  if (width == in.width) return vertical(in, height, taps(in.height, height));
-  const Image8 rows = horizontal(in, width, taps(in.width, width));
-  if (height == in.height) return rows;
-  return vertical(rows, height, taps(in.height, height));
+  const Planes p = resize_planes(in, width, height);
+  Image8 out{width, height, std::vector<uint8_t>(size_t(3) * width * height)};
+  const size_t plane = size_t(width) * height;
+  for (size_t i = 0; i < plane; ++i)
+    for (size_t c = 0; c < 3; ++c) out.rgb[3 * i + c] = p.rgb[c * plane + i];
+  return out;
 }
 
 std::array<int, 2> resized_size(int width, int height, int side) {
@@ -161,7 +275,7 @@ std::array<int, 2> resized_size(int width, int height, int side) {
 
 void clip_preprocess(const Image8& in, int side, float* out) {
   const auto [w, h] = resized_size(in.width, in.height, side);
-  const Image8 r = resize_bicubic(in, w, h);
+  const Planes r = resize_planes(in, w, h);
   const int top = int(std::nearbyint((h - side) / 2.0));  // rounds halves to even, as Python's round
   const int left = int(std::nearbyint((w - side) / 2.0));
   static const std::array<std::array<float, 256>, 3> normalised = [] {  // every 8-bit value, per channel
@@ -171,10 +285,13 @@ void clip_preprocess(const Image8& in, int side, float* out) {
     return t;
   }();
   const size_t plane = size_t(side) * side;
-  for (int y = 0; y < side; ++y) {
-    const uint8_t* src = &r.rgb[(size_t(y + top) * r.width + left) * 3];
-    for (int x = 0; x < side; ++x, src += 3)
-      for (size_t c = 0; c < 3; ++c) out[c * plane + size_t(y) * side + x] = normalised[c][src[c]];
+  for (int c = 0; c < 3; ++c) {
+    const std::array<float, 256>& lut = normalised[size_t(c)];
+    for (int y = 0; y < side; ++y) {
+      const uint8_t* src = r.plane(c) + size_t(y + top) * r.width + left;
+      float* dst = out + size_t(c) * plane + size_t(y) * side;
+      for (int x = 0; x < side; ++x) dst[x] = lut[src[x]];
+    }
   }
 }
 
