@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <embree3/rtcore.h>
+#include <xmmintrin.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,10 @@
 
 namespace atlas {
 namespace {
+
+/// Vertices and triangles stored row by row: a triangle's corners are read together.
+using RowsX3d = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using RowsX3i = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
 /// The process's Embree device. Builds run on the calling thread ("threads=1"), so the task pool
 /// stays the only scheduler and results do not depend on Embree's threads.
@@ -27,8 +32,8 @@ RTCDevice device() {
 
 /// What a point query carries through Embree's callback.
 struct Search {
-  const Eigen::MatrixX3d* V;
-  const Eigen::MatrixX3i* T;
+  const RowsX3d* V;
+  const RowsX3i* T;
   Eigen::Vector3d q;
   double margin;  ///< added to the culling radius: the float BVH may be off by this much
   ClosestPoint best;
@@ -36,7 +41,7 @@ struct Search {
 
 bool visit(RTCPointQueryFunctionArguments* args) {
   Search& s = *static_cast<Search*>(args->userPtr);
-  const Eigen::MatrixX3d& V = *s.V;
+  const RowsX3d& V = *s.V;
   const Eigen::Vector3i t = s.T->row(args->primID);
   const Eigen::Vector3d p = closest_on_triangle(s.q, V.row(t(0)), V.row(t(1)), V.row(t(2)));
   const double d = (p - s.q).norm();
@@ -52,8 +57,8 @@ bool visit(RTCPointQueryFunctionArguments* args) {
 }  // namespace
 
 struct EmbreeScene::Impl {
-  Eigen::MatrixX3d V;
-  Eigen::MatrixX3i T;
+  RowsX3d V;
+  RowsX3i T;
   RTCScene scene = nullptr;
   double margin = 0;
 };
@@ -111,39 +116,46 @@ ClosestPoint EmbreeScene::closest(const Eigen::Vector3d& q, double bound) const 
 
 void EmbreeScene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d* directions, int n,
                             RayHit* hits) const {
-  // Packets of 8 neighbouring rays (Embree's AVX2/AVX-512 packet traversal: about 1.5 times the
-  // single-ray rate for coherent primary rays here), the last one partly masked.
-  constexpr int kPacket = 8;
+  // Packets of 16 neighbouring rays (Embree's AVX-512 packet traversal, emulated where the CPU has
+  // none), the last one partly masked.
+  constexpr int kPacket = 16;
+  // Embree wants denormals flushed to zero while it traverses; every other computation here and
+  // in the caller keeps the mode it had.
+  const unsigned saved_csr = _mm_getcsr();
+  const unsigned flush_csr = saved_csr | 0x8040;  // flush to zero (bit 15), denormals are zero (bit 6)
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  const Eigen::MatrixX3d& V = impl_->V;
+  const RowsX3d& V = impl_->V;
   const float ox = float(origin.x()), oy = float(origin.y()), oz = float(origin.z());
+  alignas(64) int valid[kPacket];
+  alignas(64) RTCRayHit16 r;
+  for (int i = 0; i < kPacket; ++i) {  // what Embree leaves as it is, set once
+    r.ray.org_x[i] = ox;
+    r.ray.org_y[i] = oy;
+    r.ray.org_z[i] = oz;
+    r.ray.tnear[i] = 0;
+    r.ray.time[i] = 0;
+    r.ray.mask[i] = 0xFFFFFFFFu;
+    r.ray.id[i] = unsigned(i);
+    r.ray.flags[i] = 0;
+  }
   for (int start = 0; start < n; start += kPacket) {
     const int m = std::min(kPacket, n - start);
-    alignas(32) int valid[kPacket];
-    alignas(32) RTCRayHit8 r;
     for (int i = 0; i < kPacket; ++i) {
       const bool on = i < m;
       valid[i] = on ? -1 : 0;
       const Eigen::Vector3d& d = directions[start + (on ? i : 0)];
-      r.ray.org_x[i] = ox;
-      r.ray.org_y[i] = oy;
-      r.ray.org_z[i] = oz;
       r.ray.dir_x[i] = float(d.x());
       r.ray.dir_y[i] = float(d.y());
       r.ray.dir_z[i] = float(d.z());
-      r.ray.tnear[i] = 0;
       r.ray.tfar[i] = std::numeric_limits<float>::infinity();
-      r.ray.time[i] = 0;
-      r.ray.mask[i] = 0xFFFFFFFFu;
-      r.ray.id[i] = unsigned(i);
-      r.ray.flags[i] = 0;
       r.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-      r.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
       r.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
     }
-    rtcIntersect8(valid, impl_->scene, &context, &r);
+    _mm_setcsr(flush_csr);
+    rtcIntersect16(valid, impl_->scene, &context, &r);
+    _mm_setcsr(saved_csr);
     for (int i = 0; i < m; ++i) {
       RayHit& h = hits[start + i];
       h = RayHit{};

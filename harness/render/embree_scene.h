@@ -45,7 +45,7 @@ class EmbreeScene {
   ClosestPoint closest(const Eigen::Vector3d& q, double bound) const;
 
   /// The first hits of rays from `origin` along `directions` (n of them, any length): Embree's
-  /// 8-ray packets for coherent rays (neighbours in the array should be neighbours in the image),
+  /// 16-ray packets for coherent rays (neighbours in the array should be neighbours in the image),
   /// then t, u and v recomputed in double precision on the triangle it found. Safe to call from
   /// several threads at once.
   void intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d* directions, int n, RayHit* hits) const;

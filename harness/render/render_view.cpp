@@ -41,6 +41,30 @@ double hit_ground(const Ground& g, const Eigen::Vector3d& o, const Eigen::Vector
   return t;
 }
 
+/// The rectangle of the image (pixel coordinates, x0 <= x <= x1 and y0 <= y <= y1) outside which
+/// no ray can meet the box lo..hi: the bounds of its 8 corners as the camera projects them, a
+/// hundredth of a pixel wider. The whole plane when a corner is not in front of the camera.
+struct ImageBound {
+  double x0, y0, x1, y1;
+  bool contains(double x, double y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
+};
+
+ImageBound image_bound(const Camera& camera, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  ImageBound b{inf, inf, -inf, -inf};
+  const Eigen::Vector3d o = camera.position();
+  const Eigen::Vector3d right = camera.c2w.block<3, 1>(0, 0), up = camera.c2w.block<3, 1>(0, 1), back = camera.c2w.block<3, 1>(0, 2);
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d p((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z());
+    const double z = -back.dot(p - o);  // depth in front of the camera
+    if (!(z > 1e-9 * (1 + (p - o).norm()))) return {-inf, -inf, inf, inf};
+    const double x = 0.5 * camera.width + camera.focal * right.dot(p - o) / z;
+    const double y = 0.5 * camera.height - camera.focal * up.dot(p - o) / z;
+    b = {std::min(b.x0, x), std::min(b.y0, y), std::max(b.x1, x), std::max(b.y1, y)};
+  }
+  return {b.x0 - 0.01, b.y0 - 0.01, b.x1 + 0.01, b.y1 + 0.01};
+}
+
 /// A grey checkerboard over the ground's x and y.
 double ground_albedo(const Ground& g, const Eigen::Vector3d& p) {
   const long cell = long(std::floor(p.x() / g.checker)) + long(std::floor(p.y() / g.checker));
@@ -59,9 +83,8 @@ RenderScene::RenderScene(const Mesh& mesh, std::vector<std::string>* warnings, s
            mesh.F, build),
       look_(mesh, warnings),
       ground_(ground) {
-  const Eigen::Vector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
-  bound_centre_ = 0.5 * (lo + hi);
-  bound_radius_ = 0.5 * (hi - lo).norm() * (1 + 1e-9) + 1e-12;  // every vertex is inside
+  bound_lo_ = mesh.V.colwise().minCoeff().transpose();
+  bound_hi_ = mesh.V.colwise().maxCoeff().transpose();
 }
 
 Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSettings& settings) {
@@ -74,20 +97,24 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
   Frame out;
   out.width = W;
   out.height = H;
-  out.rgb.assign(size_t(3) * W * H, 0.f);
-  out.normal.assign(size_t(3) * W * H, 0.f);
+  // Every pixel starts as background (rgb and normal), uncovered and at infinite depth; the
+  // rays that meet something overwrite theirs.
+  const Eigen::Vector3d bg = settings.background;
+  std::vector<float> bg_row(size_t(3) * W);
+  for (size_t k = 0; k < bg_row.size(); ++k) bg_row[k] = float(bg(Eigen::Index(k % 3)));
+  out.rgb.resize(size_t(3) * W * H);
+  for (int j = 0; j < H; ++j) std::copy(bg_row.begin(), bg_row.end(), out.rgb.begin() + std::ptrdiff_t(3) * W * j);
+  out.normal = out.rgb;
   out.mask.assign(size_t(W) * H, 0.f);
   out.depth.assign(size_t(W) * H, std::numeric_limits<float>::infinity());
   out.rays = (long long)W * H * per_pixel;
   const Eigen::Vector3d origin = camera.position();
-  const Eigen::Vector3d bg = settings.background;
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
-  // The bounding sphere as the camera sees it: direction to its centre and angular radius.
-  const Eigen::Vector3d to_bound_vec = scene.bound_centre() - origin;
-  const double to_bound = to_bound_vec.norm();
-  const Eigen::Vector3d to_centre = to_bound > 0 ? Eigen::Vector3d(to_bound_vec / to_bound) : Eigen::Vector3d::UnitZ();
-  const double alpha = to_bound > scene.bound_radius() ? std::asin(scene.bound_radius() / to_bound) : 0.0;
+  const ImageBound box = image_bound(camera, scene.bound_lo(), scene.bound_hi());
   std::vector<long long> traced_in_tile(size_t(tiles_x) * tiles_y, 0);
+  // camera.direction(x, y) = d0 + dx x + dy y, without its divisions per ray.
+  const Eigen::Vector3d dx = camera.c2w.block<3, 1>(0, 0) / camera.focal, dy = -camera.c2w.block<3, 1>(0, 1) / camera.focal;
+  const Eigen::Vector3d d0 = -camera.c2w.block<3, 1>(0, 2) - dx * (0.5 * W) - dy * (0.5 * H);
   // Each pixel's sample points (offsets from its corner): the stratified grid, then the centre
   // when the depth pass needs it and the grid has none.
   std::vector<std::pair<double, double>> offsets;
@@ -97,112 +124,104 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
   parallel_for(size_t(tiles_x) * tiles_y, [&](size_t tile) {
     const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
     const int x1 = std::min(W, x0 + kTile), y1 = std::min(H, y0 + kTile);
-    // A tile whose rays all pass outside the mesh's bounding sphere is background: no ray is
-    // generated. Its rays lie within angle beta of its centre ray; the sphere is seen within
-    // alpha of the direction to its centre.
-    if (!scene.ground() && to_bound > scene.bound_radius()) {
-      const Eigen::Vector3d mid = camera.ray(0.5 * (x0 + x1), 0.5 * (y0 + y1));
-      double beta = 0;
-      for (const Eigen::Vector3d& corner : {camera.ray(x0, y0), camera.ray(x1, y0), camera.ray(x0, y1), camera.ray(x1, y1)})
-        beta = std::max(beta, std::acos(std::clamp(corner.dot(mid), -1.0, 1.0)));
-      const double theta = std::acos(std::clamp(mid.dot(to_centre), -1.0, 1.0));
-      if (theta > alpha + beta + 1e-9) {
-        for (int j = y0; j < y1; ++j)
-          for (int i = x0; i < x1; ++i) {
-            const size_t px = size_t(j) * W + i;
-            for (int c = 0; c < 3; ++c) out.rgb[3 * px + c] = out.normal[3 * px + c] = float(bg(c));
-          }
-        return;
-      }
-    }
-    // Directions without the normalisation Embree does not need.
+    // A tile outside the box's rectangle is background, and no ray is generated.
+    if (!scene.ground() && (x1 < box.x0 || x0 > box.x1 || y1 < box.y0 || y0 > box.y1)) return;
     struct Buffers {
-      std::vector<Eigen::Vector3d> dirs, traced;
-      std::vector<RayHit> hits, traced_hits;
+      std::vector<std::pair<int, int>> pixels;
+      std::vector<Eigen::Vector3d> traced;
+      std::vector<RayHit> traced_hits;
       std::vector<int> traced_index;
+      std::vector<const RayHit*> sample_hits;
     };
     thread_local Buffers buffers;
-    std::vector<Eigen::Vector3d>& dirs = buffers.dirs;
-    std::vector<RayHit>& hits = buffers.hits;
-    dirs.clear();
-    for (int j = y0; j < y1; ++j)
-      for (int i = x0; i < x1; ++i)
-        for (const auto& [ox, oy] : offsets) dirs.push_back(camera.direction(i + ox, j + oy));
-    // Rays that miss the mesh's bounding sphere are background without a traversal; the rest go
-    // to Embree in image order (neighbours are coherent).
+    // The tile's pixels in blocks of 4 x 4, so that at 1 spp a packet of 16 rays is one block.
+    std::vector<std::pair<int, int>>& pixels = buffers.pixels;
+    pixels.clear();
+    for (int by = y0; by < y1; by += 4)
+      for (int bx = x0; bx < x1; bx += 4)
+        for (int j = by; j < std::min(by + 4, y1); ++j)
+          for (int i = bx; i < std::min(bx + 4, x1); ++i) pixels.emplace_back(i, j);
+    // Rays outside the box's rectangle are background without a traversal; the rest go to Embree
+    // in that order (neighbours are coherent). Directions are not normalised: Embree does not
+    // need it.
     std::vector<Eigen::Vector3d>& traced = buffers.traced;
     std::vector<RayHit>& traced_hits = buffers.traced_hits;
     std::vector<int>& traced_index = buffers.traced_index;
     traced.clear();
     traced_index.clear();
-    hits.assign(dirs.size(), RayHit{});
-    const Eigen::Vector3d oc = origin - scene.bound_centre();
-    const double c = oc.squaredNorm() - scene.bound_radius() * scene.bound_radius();
-    for (size_t k = 0; k < dirs.size(); ++k) {
-      const double b = oc.dot(dirs[k]);
-      if (c > 0 && (b > 0 || b * b < c * dirs[k].squaredNorm())) continue;  // outside the sphere, not heading into it
-      traced.push_back(dirs[k]);
-      traced_index.push_back(int(k));
-    }
+    int ray = 0;
+    for (const auto& [i, j] : pixels)
+      for (const auto& [ox, oy] : offsets) {
+        if (box.contains(i + ox, j + oy)) {
+          traced.push_back(d0 + dx * (i + ox) + dy * (j + oy));
+          traced_index.push_back(ray);
+        }
+        ++ray;
+      }
     traced_hits.resize(traced.size());
     traced_in_tile[tile] = (long long)traced.size();
     scene.bvh().intersect(origin, traced.data(), int(traced.size()), traced_hits.data());
-    for (size_t k = 0; k < traced.size(); ++k) hits[size_t(traced_index[k])] = traced_hits[k];
-    size_t r = 0;
-    for (int j = y0; j < y1; ++j)
-      for (int i = x0; i < x1; ++i) {
-        Eigen::Vector3d rgb = Eigen::Vector3d::Zero(), nrm = Eigen::Vector3d::Zero();
-        int covered = 0;
-        double centre_t = std::numeric_limits<double>::infinity();
-        for (int k = 0; k < per_pixel; ++k, ++r) {
-          if (hits[r].triangle < 0 && !scene.ground()) {  // background: the common case, kept cheap
-            if (k < settings.spp) {
-              rgb += bg;
-              nrm += bg;
-            }
-            continue;  // a missed centre ray leaves depth at inf
-          }
-          const Eigen::Vector3d d = dirs[r].normalized();
-          double t = hits[r].triangle >= 0 ? hits[r].t : std::numeric_limits<double>::infinity();
-          Eigen::Vector3d n, albedo;
-          bool on_ground = false;
-          if (scene.ground()) {
-            Eigen::Vector3d gn;
-            const double tg = hit_ground(*scene.ground(), origin, d, &gn);
-            if (tg < t) {
-              t = tg;
-              n = gn;
-              albedo = Eigen::Vector3d::Constant(ground_albedo(*scene.ground(), origin + tg * d));
-              on_ground = true;
-            }
-          }
-          const bool is_centre = extra_centre ? k == settings.spp : (centre_in_grid && k == (rows / 2) * cols + cols / 2);
-          if (is_centre) centre_t = t;
-          if (k >= settings.spp) continue;  // the extra centre ray serves the depth pass only
-          if (!std::isfinite(t)) {
-            rgb += bg;
-            nrm += bg;
-            continue;
-          }
-          if (!on_ground) {
-            n = scene.look().normal(hits[r].triangle, hits[r].u, hits[r].v);
-            albedo = scene.look().albedo(hits[r].triangle, hits[r].u, hits[r].v);
-          }
-          if (n.dot(d) > 0) n = -n;  // the side the camera sees
-          const double light = settings.ambient + (1 - settings.ambient) * std::max(0.0, -n.dot(d));
-          rgb += albedo * light;
-          nrm += 0.5 * (n + Eigen::Vector3d::Ones());
-          ++covered;
-        }
-        const size_t px = size_t(j) * W + i;
-        const double inv = 1.0 / settings.spp;
-        for (int c = 0; c < 3; ++c) {
-          out.rgb[3 * px + c] = float(std::clamp(rgb(c) * inv, 0.0, 1.0));
-          out.normal[3 * px + c] = float(std::clamp(nrm(c) * inv, 0.0, 1.0));
-        }
-        out.mask[px] = float(covered * inv);
-        if (settings.depth) out.depth[px] = float(centre_t);
+    // The traced rays are a subsequence of the tile's rays: one cursor walks both.
+    std::vector<const RayHit*>& sample_hits = buffers.sample_hits;
+    sample_hits.resize(size_t(per_pixel));
+    size_t next = 0;
+    ray = 0;
+    const double inv = 1.0 / settings.spp;
+    for (const auto& [i, j] : pixels) {
+      bool any = false;
+      for (int k = 0; k < per_pixel; ++k, ++ray) {
+        const RayHit* h = nullptr;
+        if (next < traced_index.size() && traced_index[next] == ray) h = &traced_hits[next++];
+        if (h != nullptr && h->triangle < 0) h = nullptr;
+        sample_hits[size_t(k)] = h;
+        any = any || h != nullptr;
       }
+      if (!any && !scene.ground()) continue;  // background, as the frame starts: the common case
+      const size_t px = size_t(j) * W + i;
+      Eigen::Vector3d rgb = Eigen::Vector3d::Zero(), nrm = Eigen::Vector3d::Zero();
+      int covered = 0;
+      double centre_t = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < per_pixel; ++k) {
+        const RayHit* h = sample_hits[size_t(k)];
+        const Eigen::Vector3d d = (d0 + dx * (i + offsets[size_t(k)].first) + dy * (j + offsets[size_t(k)].second)).normalized();
+        double t = h != nullptr ? h->t : std::numeric_limits<double>::infinity();
+        Eigen::Vector3d n, albedo;
+        bool on_ground = false;
+        if (scene.ground()) {
+          Eigen::Vector3d gn;
+          const double tg = hit_ground(*scene.ground(), origin, d, &gn);
+          if (tg < t) {
+            t = tg;
+            n = gn;
+            albedo = Eigen::Vector3d::Constant(ground_albedo(*scene.ground(), origin + tg * d));
+            on_ground = true;
+          }
+        }
+        const bool is_centre = extra_centre ? k == settings.spp : (centre_in_grid && k == (rows / 2) * cols + cols / 2);
+        if (is_centre) centre_t = t;
+        if (k >= settings.spp) continue;  // the extra centre ray serves the depth pass only
+        if (!std::isfinite(t)) {
+          rgb += bg;
+          nrm += bg;
+          continue;
+        }
+        if (!on_ground) {
+          n = scene.look().normal(h->triangle, h->u, h->v);
+          albedo = scene.look().albedo(h->triangle, h->u, h->v);
+        }
+        if (n.dot(d) > 0) n = -n;  // the side the camera sees
+        const double light = settings.ambient + (1 - settings.ambient) * std::max(0.0, -n.dot(d));
+        rgb += albedo * light;
+        nrm += 0.5 * (n + Eigen::Vector3d::Ones());
+        ++covered;
+      }
+      for (int ch = 0; ch < 3; ++ch) {
+        out.rgb[3 * px + ch] = float(std::clamp(rgb(ch) * inv, 0.0, 1.0));
+        out.normal[3 * px + ch] = float(std::clamp(nrm(ch) * inv, 0.0, 1.0));
+      }
+      out.mask[px] = float(covered * inv);
+      if (settings.depth) out.depth[px] = float(centre_t);
+    }
   });
   for (long long n : traced_in_tile) out.traced += n;
   return out;

@@ -12,9 +12,9 @@
 namespace atlas {
 
 struct SurfaceLook::Impl {
-  Eigen::MatrixX3d V, C;
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> V, C;  // row by row: a face's corners are read together
   std::vector<Eigen::Vector3d> N;  // 3 per face: its corners' normals
-  Eigen::MatrixX3i F;
+  Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> F;
   Eigen::MatrixX2d UV;
   std::unique_ptr<OiioTexture> texture;  // read whole into memory, so lookups are const and thread-safe
 };
@@ -94,6 +94,7 @@ const char* SurfaceLook::albedo_source() const {
 
 Eigen::Vector3d SurfaceLook::albedo(int face, double u, double v) const {
   const Impl& m = *impl_;
+  if (!m.texture && m.C.rows() == 0) return Eigen::Vector3d::Constant(kNeutralAlbedo);
   const Eigen::Vector3i t = m.F.row(face);
   const double w = 1 - u - v;
   if (m.texture) {
