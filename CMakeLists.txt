@@ -172,6 +172,7 @@ atlas_floor(atlas_render
   harness/render/orbit_cameras.cpp
   harness/render/surface_look.cpp
   harness/render/render_view.cpp
+  harness/render/image_outline.cpp
   harness/render/render_views.cpp
   harness/render/fall_strip.cpp
 )

@@ -126,7 +126,6 @@ void EmbreeScene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  const RowsX3d& V = impl_->V;
   const float ox = float(origin.x()), oy = float(origin.y()), oz = float(origin.z());
   alignas(64) int valid[kPacket];
   alignas(64) RTCRayHit16 r;
@@ -160,24 +159,10 @@ void EmbreeScene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d
       RayHit& h = hits[start + i];
       h = RayHit{};
       if (r.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
-      const int f = int(r.hit.primID[i]);
-      const Eigen::Vector3i t = impl_->T.row(f);
-      // The same hit in double precision (Moller-Trumbore on the triangle Embree found).
-      const Eigen::Vector3d a = V.row(t(0)), e1 = V.row(t(1)) - V.row(t(0)), e2 = V.row(t(2)) - V.row(t(0));
-      const Eigen::Vector3d& d = directions[start + i];
-      const Eigen::Vector3d p = d.cross(e2);
-      const double det = e1.dot(p);
-      h.triangle = f;
-      if (det == 0) {  // grazing: keep Embree's float answer
-        h.t = r.ray.tfar[i] * d.norm();
-        h.u = r.hit.u[i];
-        h.v = r.hit.v[i];
-        continue;
-      }
-      const Eigen::Vector3d s = origin - a, q = s.cross(e1);
-      h.u = s.dot(p) / det;
-      h.v = d.dot(q) / det;
-      h.t = e2.dot(q) / det * d.norm();
+      h.triangle = int(r.hit.primID[i]);
+      h.t = double(r.ray.tfar[i]) * directions[start + i].norm();  // Embree's t is in units of the direction's length
+      h.u = r.hit.u[i];
+      h.v = r.hit.v[i];
     }
   }
 }

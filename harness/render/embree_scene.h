@@ -1,6 +1,6 @@
-// A triangle surface in an Embree BVH: exact closest-point queries (surface distances) and ray
-// casts (the renderer), answered in double precision (the float BVH only culls); one process-wide
-// Embree device. Every Embree call of the project is in this file's .cpp, so a move to Embree 4
+// A triangle surface in an Embree BVH: exact closest-point queries (surface distances, answered in
+// double precision: the float BVH only culls) and ray casts (the renderer, Embree's own float
+// answer: a few parts in 10^8 of the distance); one process-wide Embree device. Every Embree call of the project is in this file's .cpp, so a move to Embree 4
 // (whose rtcIntersect1 takes other arguments) is one edit.
 #pragma once
 
@@ -45,9 +45,8 @@ class EmbreeScene {
   ClosestPoint closest(const Eigen::Vector3d& q, double bound) const;
 
   /// The first hits of rays from `origin` along `directions` (n of them, any length): Embree's
-  /// 16-ray packets for coherent rays (neighbours in the array should be neighbours in the image),
-  /// then t, u and v recomputed in double precision on the triangle it found. Safe to call from
-  /// several threads at once.
+  /// 16-ray packets for coherent rays (neighbours in the array should be neighbours in the image;
+  /// best a 4 x 4 block of pixels per 16). Safe to call from several threads at once.
   void intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d* directions, int n, RayHit* hits) const;
 
  private:

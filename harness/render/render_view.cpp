@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "parallel/task_pool.h"
+#include "render/image_outline.h"
 
 namespace atlas {
 namespace {
@@ -41,30 +42,6 @@ double hit_ground(const Ground& g, const Eigen::Vector3d& o, const Eigen::Vector
   return t;
 }
 
-/// The rectangle of the image (pixel coordinates, x0 <= x <= x1 and y0 <= y <= y1) outside which
-/// no ray can meet the box lo..hi: the bounds of its 8 corners as the camera projects them, a
-/// hundredth of a pixel wider. The whole plane when a corner is not in front of the camera.
-struct ImageBound {
-  double x0, y0, x1, y1;
-  bool contains(double x, double y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
-};
-
-ImageBound image_bound(const Camera& camera, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  ImageBound b{inf, inf, -inf, -inf};
-  const Eigen::Vector3d o = camera.position();
-  const Eigen::Vector3d right = camera.c2w.block<3, 1>(0, 0), up = camera.c2w.block<3, 1>(0, 1), back = camera.c2w.block<3, 1>(0, 2);
-  for (int k = 0; k < 8; ++k) {
-    const Eigen::Vector3d p((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z());
-    const double z = -back.dot(p - o);  // depth in front of the camera
-    if (!(z > 1e-9 * (1 + (p - o).norm()))) return {-inf, -inf, inf, inf};
-    const double x = 0.5 * camera.width + camera.focal * right.dot(p - o) / z;
-    const double y = 0.5 * camera.height - camera.focal * up.dot(p - o) / z;
-    b = {std::min(b.x0, x), std::min(b.y0, y), std::max(b.x1, x), std::max(b.y1, y)};
-  }
-  return {b.x0 - 0.01, b.y0 - 0.01, b.x1 + 0.01, b.y1 + 0.01};
-}
-
 /// A grey checkerboard over the ground's x and y.
 double ground_albedo(const Ground& g, const Eigen::Vector3d& p) {
   const long cell = long(std::floor(p.x() / g.checker)) + long(std::floor(p.y() / g.checker));
@@ -83,8 +60,7 @@ RenderScene::RenderScene(const Mesh& mesh, std::vector<std::string>* warnings, s
            mesh.F, build),
       look_(mesh, warnings),
       ground_(ground) {
-  bound_lo_ = mesh.V.colwise().minCoeff().transpose();
-  bound_hi_ = mesh.V.colwise().maxCoeff().transpose();
+  outline_ = outline_points(mesh.V);
 }
 
 Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSettings& settings) {
@@ -110,7 +86,7 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
   out.rays = (long long)W * H * per_pixel;
   const Eigen::Vector3d origin = camera.position();
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
-  const ImageBound box = image_bound(camera, scene.bound_lo(), scene.bound_hi());
+  const ImageOutline outline(camera, scene.outline());
   std::vector<long long> traced_in_tile(size_t(tiles_x) * tiles_y, 0);
   // camera.direction(x, y) = d0 + dx x + dy y, without its divisions per ray.
   const Eigen::Vector3d dx = camera.c2w.block<3, 1>(0, 0) / camera.focal, dy = -camera.c2w.block<3, 1>(0, 1) / camera.focal;
@@ -121,11 +97,15 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
   for (int q = 0; q < rows; ++q)
     for (int p = 0; p < cols; ++p) offsets.emplace_back((p + 0.5) / cols, (q + 0.5) / rows);
   if (extra_centre) offsets.emplace_back(0.5, 0.5);
+  // Per sample row (pixel row j, sample k at j * per_pixel + k): where its rays can meet the mesh.
+  std::vector<std::pair<double, double>> spans(size_t(H) * size_t(per_pixel));
+  for (int j = 0; j < H; ++j)
+    for (int k = 0; k < per_pixel; ++k) spans[size_t(j * per_pixel + k)] = outline.span(j + offsets[size_t(k)].second);
   parallel_for(size_t(tiles_x) * tiles_y, [&](size_t tile) {
     const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
     const int x1 = std::min(W, x0 + kTile), y1 = std::min(H, y0 + kTile);
-    // A tile outside the box's rectangle is background, and no ray is generated.
-    if (!scene.ground() && (x1 < box.x0 || x0 > box.x1 || y1 < box.y0 || y0 > box.y1)) return;
+    // A tile outside the outline is background, and no ray is generated.
+    if (!scene.ground() && outline.misses(x0, y0, x1, y1)) return;
     struct Buffers {
       std::vector<std::pair<int, int>> pixels;
       std::vector<Eigen::Vector3d> traced;
@@ -141,7 +121,7 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
       for (int bx = x0; bx < x1; bx += 4)
         for (int j = by; j < std::min(by + 4, y1); ++j)
           for (int i = bx; i < std::min(bx + 4, x1); ++i) pixels.emplace_back(i, j);
-    // Rays outside the box's rectangle are background without a traversal; the rest go to Embree
+    // Rays outside the outline are background without a traversal; the rest go to Embree
     // in that order (neighbours are coherent). Directions are not normalised: Embree does not
     // need it.
     std::vector<Eigen::Vector3d>& traced = buffers.traced;
@@ -151,16 +131,19 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
     traced_index.clear();
     int ray = 0;
     for (const auto& [i, j] : pixels)
-      for (const auto& [ox, oy] : offsets) {
-        if (box.contains(i + ox, j + oy)) {
+      for (int k = 0; k < per_pixel; ++k, ++ray) {
+        const auto& [ox, oy] = offsets[size_t(k)];
+        const auto& [lo, hi] = spans[size_t(j * per_pixel + k)];
+        if (i + ox >= lo && i + ox <= hi) {
           traced.push_back(d0 + dx * (i + ox) + dy * (j + oy));
           traced_index.push_back(ray);
         }
-        ++ray;
       }
     traced_hits.resize(traced.size());
     traced_in_tile[tile] = (long long)traced.size();
     scene.bvh().intersect(origin, traced.data(), int(traced.size()), traced_hits.data());
+    for (const RayHit& h : traced_hits)
+      if (h.triangle >= 0) scene.look().prefetch(h.triangle);
     // The traced rays are a subsequence of the tile's rays: one cursor walks both.
     std::vector<const RayHit*>& sample_hits = buffers.sample_hits;
     sample_hits.resize(size_t(per_pixel));

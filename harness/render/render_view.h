@@ -38,12 +38,12 @@ class RenderScene {
   const EmbreeScene& bvh() const { return bvh_; }
   const SurfaceLook& look() const { return look_; }
   const std::optional<Ground>& ground() const { return ground_; }
-  /// The corners of a box holding every vertex: rays that miss it need no traversal.
-  const Eigen::Vector3d& bound_lo() const { return bound_lo_; }
-  const Eigen::Vector3d& bound_hi() const { return bound_hi_; }
+  /// Points whose convex hull holds the mesh (outline_points): rays that miss their projected
+  /// outline need no traversal.
+  const Eigen::MatrixX3d& outline() const { return outline_; }
 
  private:
-  Eigen::Vector3d bound_lo_, bound_hi_;
+  Eigen::MatrixX3d outline_;
   EmbreeScene bvh_;
   SurfaceLook look_;
   std::optional<Ground> ground_;
@@ -65,7 +65,7 @@ struct Frame {
   std::vector<float> mask;    ///< 1 per pixel: the share of the pixel's samples that hit the surface
   std::vector<float> depth;   ///< 1 per pixel: distance along the pixel-centre ray, metres; inf for background
   long long rays = 0;         ///< primary rays resolved: W * H * (samples per pixel, and the depth pass's centre ray)
-  long long traced = 0;       ///< of those, the rays given to Embree (the rest pass outside the mesh's bounding box as the view shows it: background)
+  long long traced = 0;       ///< of those, the rays given to Embree (the rest pass outside the mesh's projected convex hull: background)
 };
 
 /// Traces `camera`'s view of `scene`. Pixels are independent and split over the process's task

@@ -109,6 +109,12 @@ Eigen::Vector3d SurfaceLook::albedo(int face, double u, double v) const {
   return Eigen::Vector3d::Constant(kNeutralAlbedo);
 }
 
+void SurfaceLook::prefetch(int face) const {
+  const Eigen::Vector3d* corner = &impl_->N[size_t(3 * face)];
+  __builtin_prefetch(corner);
+  __builtin_prefetch(corner + 2);
+}
+
 Eigen::Vector3d SurfaceLook::normal(int face, double u, double v) const {
   const Impl& m = *impl_;
   const Eigen::Vector3d* corner = &m.N[size_t(3 * face)];

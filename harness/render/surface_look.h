@@ -38,6 +38,10 @@ class SurfaceLook {
   /// interpolated; the face's own normal where they cancel.
   Eigen::Vector3d normal(int face, double u, double v) const;
 
+  /// Asks the processor to fetch what normal() and albedo() of `face` will read (a hint that
+  /// changes no result: hits in an image are scattered over the mesh).
+  void prefetch(int face) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

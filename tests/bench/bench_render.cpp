@@ -1,9 +1,10 @@
 // The renderer's speed on the 54k-vertex figure, 120 views at 512 x 512 (threestudio's test
 // cameras), against BM_Trd of the same mesh in the same run:
 //   BM_RenderBvh    the BVH build (Embree, built for rays)
-//   BM_RenderTrace  tracing plus shading at 1 spp over the 120 views (rays cast by the
-//                   renderer's own loop; counter Mrays_per_s; Mtraced_per_s counts only the rays
-//                   inside the bounding sphere's view, given to Embree), every pool thread
+//   BM_RenderTrace  tracing plus shading at 1 spp over the 120 views, run as `render` runs them
+//                   (views two at a time on the pool, each split into tiles); rays cast by the
+//                   renderer's own loop: counter Mrays_per_s; Mtraced_per_s counts only the rays
+//                   inside the mesh's projected outline, given to Embree
 //   BM_RenderViews  the whole `atlas-bench render` job at 1 spp, four passes, written to a
 //                   temporary folder; counters split it into bvh_s, trace_s and encode_s (the
 //                   latter two summed over views, which run two at a time)
@@ -37,14 +38,20 @@ void BM_RenderTrace(benchmark::State& state, const Mesh* mesh) {
   shade.depth = false;
   long long rays = 0, traced = 0;
   double covered = 0;
-  for (auto _ : state)
-    for (const Camera& c : cams) {
-      const Frame f = render_view(scene, c, shade);
-      rays += f.rays;
-      traced += f.traced;
-      for (float m : f.mask) covered += m;
-      benchmark::DoNotOptimize(f.rgb.data());
-    }
+  std::vector<long long> view_rays(cams.size()), view_traced(cams.size());
+  std::vector<double> view_covered(cams.size());
+  for (auto _ : state) {
+    // As `render` runs them: views two at a time on the pool, each split into tiles.
+    parallel_for(cams.size(), [&](size_t k) {
+      const Frame f = render_view(scene, cams[k], shade);
+      view_rays[k] = f.rays;
+      view_traced[k] = f.traced;
+      double m = 0;
+      for (float v : f.mask) m += v;
+      view_covered[k] = m;
+    });
+    for (size_t k = 0; k < cams.size(); ++k) rays += view_rays[k], traced += view_traced[k], covered += view_covered[k];
+  }
   state.counters["coverage"] = covered / double(rays);  // the share of rays that hit the figure
   state.counters["Mrays_per_s"] = benchmark::Counter(1e-6 * double(rays), benchmark::Counter::kIsRate);
   state.counters["Mtraced_per_s"] = benchmark::Counter(1e-6 * double(traced), benchmark::Counter::kIsRate);

@@ -15,6 +15,7 @@
 #include "mesh/shapes.h"
 #include "parallel/task_pool.h"
 #include "render/fall_strip.h"
+#include "render/image_outline.h"
 #include "render/orbit_cameras.h"
 #include "render/render_view.h"
 #include "render/render_views.h"
@@ -101,6 +102,50 @@ TEST(Render, SphereSilhouetteCoversTheProjectedDisc) {
       const double R = 0.5 * size * std::tan(std::asin(r / d)) / std::tan(0.5 * fovy * kPi / 180);
       EXPECT_NEAR(covered / (kPi * R * R), 1.0, 0.01) << size << " px, azimuth " << azimuth;
     }
+}
+
+TEST(Render, OutlineCullingDropsNoHit) {
+  // A torus with a box beside it: concave, asymmetric, and much of the image is empty.
+  const Mesh m = test::merge(test::torus(0.35, 0.1, 48, 24), test::box(0.2, 0.2, 0.5, Eigen::Vector3d(0.6, 0, 0.1)), false);
+  const RenderScene scene(m, nullptr);
+  ShadeSettings shade;
+  shade.spp = 1;
+  shade.depth = false;
+  const int size = 96;
+  for (double azimuth : {0.0, 45.0, 200.0}) {
+    const Camera cam = orbit_camera(azimuth, 15, 2.0, 70, Eigen::Vector3d(0.1, 0, 0), size, size);
+    const Frame f = render_view(scene, cam, shade);
+    const ImageOutline outline(cam, scene.outline());  // as the render culls
+    // Every pixel-centre ray, given to Embree without any culling, as the reference.
+    std::vector<Eigen::Vector3d> dirs;
+    for (int j = 0; j < size; ++j)
+      for (int i = 0; i < size; ++i) dirs.push_back(cam.direction(i + 0.5, j + 0.5));
+    std::vector<RayHit> hits(dirs.size());
+    scene.bvh().intersect(cam.position(), dirs.data(), int(dirs.size()), hits.data());
+    int hit = 0, inside = 0, lost = 0, mismatched = 0;
+    for (int j = 0; j < size; ++j)
+      for (int i = 0; i < size; ++i) {
+        const size_t px = size_t(j) * size + i;
+        const auto [lo, hi] = outline.span(j + 0.5);
+        const bool in = i + 0.5 >= lo && i + 0.5 <= hi;
+        inside += in;
+        if (hits[px].triangle >= 0) {
+          ++hit;
+          lost += !in;
+        }
+        mismatched += (hits[px].triangle >= 0) != (f.mask[px] > 0);
+      }
+    EXPECT_EQ(lost, 0) << "azimuth " << azimuth;
+    EXPECT_EQ(mismatched, 0) << "azimuth " << azimuth;  // the render's mask is the unculled one
+    EXPECT_GT(hit, size * size / 40) << "azimuth " << azimuth;
+    EXPECT_LT(inside, 3 * hit) << "azimuth " << azimuth;  // the outline is tight: most of the empty image is culled
+    EXPECT_EQ(f.traced, inside) << "azimuth " << azimuth;
+  }
+  // A camera with points behind it culls nothing.
+  const Camera close = orbit_camera(0, 0, 0.3, 70, Eigen::Vector3d::Zero(), 16, 16);
+  const ImageOutline everywhere(close, m.V);
+  EXPECT_FALSE(everywhere.misses(0, 0, 16, 16));
+  EXPECT_LE(everywhere.span(8).first, -1e300);
 }
 
 TEST(Render, PlaneFacingTheCameraHasItsNormalColourAndRayDistance) {
