@@ -28,6 +28,7 @@ struct PlyProperty {
 
 struct PlyElement {
   std::string name;
+  int line = 0;  ///< of the header, where it is declared
   long double count = 0;
   std::vector<PlyProperty> properties;
 };
@@ -161,8 +162,15 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
     } else if (word == "element") {
       if (rest.size() != 2 || rest[1].find_first_not_of("0123456789") != std::string::npos)
         bad("'" + line + "' is not 'element NAME COUNT' with a whole-number count");
+      // A name declared twice: after a second 'vertex' element Assimp corrupted its heap and the
+      // process aborted (found by fuzzing, tests/fuzz/findings/ply-vertex-element-twice.ply).
+      for (const PlyElement& seen : elements)
+        if (seen.name == rest[0])
+          bad("element '" + rest[0] + "' is declared again (first on line " + std::to_string(seen.line) +
+              "); a PLY header declares each element once");
       PlyElement e;
       e.name = rest[0];
+      e.line = line_number;
       e.count = std::strtold(rest[1].c_str(), nullptr);
       elements.push_back(e);
     } else if (word == "property") {

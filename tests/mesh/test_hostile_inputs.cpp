@@ -119,6 +119,12 @@ TEST_F(HostileInput, PlyHeadersAreReadStrictly) {
   // A control byte in an ASCII body, after which Assimp's triangulation asserted and aborted.
   EXPECT_HAS(error_of((findings / "ply-ascii-body-with-control-bytes.ply").string()),
              "ASCII PLY body line 7 has the control byte 0x04");
+  // A second 'vertex' element, after which Assimp corrupted its heap and the process aborted.
+  EXPECT_HAS(error_of((findings / "ply-vertex-element-twice.ply").string()),
+             "PLY header line 16: element 'vertex' is declared again (first on line 3)");
+  EXPECT_HAS(error_of(write("twice.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                        "element vertex 1\nproperty float x\nend_header\n1\n1\n")),
+             "PLY header line 5: element 'vertex' is declared again (first on line 3)");
   // A line of text without its comment keyword after the format line, as Blender 2.47 wrote, is read.
   EXPECT_HAS(error_of(write("blender.ply", "ply\nformat ascii 1.0\nCreated by Blender3D 247\nelement vertex 3\n"
                                           "property float x\nproperty float y\nproperty float z\nend_header\n"
