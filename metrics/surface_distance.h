@@ -38,6 +38,12 @@ class SurfaceReference {
   /// surface_distance(a, b) for the prepared a: the same samples, the same result.
   SurfaceDistance distance_to(const Mesh& b) const;
 
+  /// An upper bound of distance_to(b).chamfer that costs no search, for a `b` with a's faces (the
+  /// refinement's iterates): each sample is measured to its counterpart on the other surface (the
+  /// same vertex, or the same face and barycentric coordinates) instead of to the nearest point.
+  /// Infinity when that does not bound it: other faces, a face without area, a vertex on no face.
+  double chamfer_bound(const Mesh& b) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -17,7 +17,7 @@ bash tests/reference/run_reference.sh ../bench/warp_timing.py --benchmark-binary
 # The full perturbation sweep (13 x 100 trials) on a 26k-vertex mesh, 1 and 2 threads, with the
 # 2 s TRD run of the same mesh as the anchor in the same run; and one L_stand gradient against one
 # forward evaluation of the loss (model built, 2 s simulated) and the bare simulation, per mesh;
-# and the refinement's heavy terms (centroid gradient, Chamfer pairs, fidelity budget) against the
+# and the refinement's heavy terms (centroid gradient, Chamfer pairs, fidelity budget and its bound) against the
 # forward centroid of the same mesh; and the renderer (120 views at 512² of the 54k figure) next to
 # its BM_Trd.
 # The CLIP harness's own cost per 512² view (preprocessing, packing, cosine, tokenizer) on one core,
@@ -25,5 +25,5 @@ bash tests/reference/run_reference.sh ../bench/warp_timing.py --benchmark-binary
 clip_model="$(bash tests/reference/run_reference.sh ../clip/clip_models.py --out "$work/clip" --size 336 |
   python3 -c 'import json, sys; print(json.load(sys.stdin)["combined"])')"
 ATLAS_CLIP_BENCH_MODEL="$clip_model" ATLAS_BENCH_MESHES="$(ls "$work"/*.obj | paste -sd, -)" ./build/tests/atlas_benchmarks \
-  --benchmark_filter='BM_PerturbationSweep/armadillo|BM_Trd/hull/armadillo|BM_Trd/hull/diplodocus|BM_Trd/hull/figure-54k|BM_Stand|BM_Centroid|BM_ChamferPairs|BM_FidelityBudget|BM_Normal|BM_Laplacian|BM_Stable|BM_Refine/diplodocus|BM_Render|BM_Clip' \
+  --benchmark_filter='BM_PerturbationSweep/armadillo|BM_Trd/hull/armadillo|BM_Trd/hull/diplodocus|BM_Trd/hull/figure-54k|BM_Stand|BM_Centroid|BM_ChamferPairs|BM_Fidelity|BM_Normal|BM_Laplacian|BM_Stable|BM_Refine/diplodocus|BM_Render|BM_Clip' \
   --benchmark_out=results/benchmark-sweep.json --benchmark_out_format=json

@@ -40,6 +40,7 @@ FidelityReference fidelity_reference(const Eigen::MatrixX3d& V0, const Eigen::Ma
     throw std::invalid_argument("fidelity_reference: F indexes a vertex outside V0");
   FidelityReference ref;
   ref.L = uniform_laplacian(F, V0.rows());
+  ref.L_rows = ref.L;
   ref.delta0 = ref.L * V0;
   ref.grid0 = PointGrid(V0);
   const double d = (V0.colwise().maxCoeff() - V0.colwise().minCoeff()).norm();
@@ -50,10 +51,43 @@ FidelityReference fidelity_reference(const Eigen::MatrixX3d& V0, const Eigen::Ma
 LossValue L_laplacian(const Eigen::MatrixX3d& V, const FidelityReference& ref) {
   check_rows(V, ref, "L_laplacian");
   const double scale = 1.0 / (double(V.rows()) * ref.diagonal * ref.diagonal);
-  const Eigen::MatrixX3d r = ref.L * V - ref.delta0;
+  // r = L V - L V0 and the gradient 2 scale L^T r, each in one pass over L's nonzeros for all three
+  // coordinates (L by rows, then by columns), vertices and residuals read row by row. Every sum
+  // runs in the order of Eigen's sparse products, so the result is theirs bit for bit.
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const Eigen::Index n = V.rows();
+  const Rows P = V;
+  Rows r(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double x = 0, y = 0, z = 0;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(ref.L_rows, i); it; ++it) {
+      const double w = it.value();
+      const Eigen::Index k = it.index();
+      x += w * P(k, 0);
+      y += w * P(k, 1);
+      z += w * P(k, 2);
+    }
+    r(i, 0) = x - ref.delta0(i, 0);
+    r(i, 1) = y - ref.delta0(i, 1);
+    r(i, 2) = z - ref.delta0(i, 2);
+  }
   LossValue out;
-  out.value = scale * r.squaredNorm();
-  out.gradient = (2 * scale) * (ref.L.transpose() * r);
+  out.value = scale * Eigen::MatrixX3d(r).squaredNorm();
+  out.gradient.resize(n, 3);
+  const double s = 2 * scale;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double x = 0, y = 0, z = 0;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(ref.L, i); it; ++it) {
+      const double w = s * it.value();
+      const Eigen::Index k = it.index();
+      x += w * r(k, 0);
+      y += w * r(k, 1);
+      z += w * r(k, 2);
+    }
+    out.gradient(i, 0) = x;
+    out.gradient(i, 1) = y;
+    out.gradient(i, 2) = z;
+  }
   return out;
 }
 

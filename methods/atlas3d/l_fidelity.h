@@ -20,6 +20,7 @@ namespace atlas {
 /// What the fidelity term compares against, built once from the input mesh.
 struct FidelityReference {
   Eigen::SparseMatrix<double> L;  ///< #V by #V uniform Laplacian: (L V)_i = mean of i's neighbours - x_i
+  Eigen::SparseMatrix<double, Eigen::RowMajor> L_rows;  ///< the same L stored row by row
   Eigen::MatrixX3d delta0;        ///< #V by 3 Laplacian coordinates L V0 of the input
   PointGrid grid0;                ///< the input's vertices V0, for nearest-vertex queries
   double diagonal = 1;            ///< bounding-box diagonal of V0 (the normaliser), m

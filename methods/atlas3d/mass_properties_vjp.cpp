@@ -50,13 +50,20 @@ void seed_face(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, Eigen::Inde
 
 void signed_volume_centroid_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::Vector3d& g_com,
                                 Eigen::MatrixX3d& grad, const Eigen::Vector3d& about) {
+  // Corners are read from, and the gradient gathered in, row-major copies (a vertex's three
+  // coordinates in one cache line); the arithmetic is the same, so is every bit of the result.
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const Rows P = V;
+  auto corner = [&](Eigen::Index f, int k) -> Eigen::Vector3d {
+    const Eigen::Index i = F(f, k);
+    return Eigen::Vector3d(P(i, 0), P(i, 1), P(i, 2)) - about;
+  };
   double S = 0;
   Eigen::Vector3d M = Eigen::Vector3d::Zero();
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     double s;
     Eigen::Vector3d m;
-    signed_volume_moment<double>(V.row(F(f, 0)).transpose() - about, V.row(F(f, 1)).transpose() - about,
-                                 V.row(F(f, 2)).transpose() - about, s, m);
+    signed_volume_moment<double>(corner(f, 0), corner(f, 1), corner(f, 2), s, m);
     S += s;
     M += m;
   }
@@ -68,17 +75,22 @@ void signed_volume_centroid_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
   // cyclically), and g . m = (s / 4) g . (a + b + c), so d(g . m)/da = (g . sigma / 4) ds/da + s g / 4.
   const Eigen::Vector3d c = M / S;
   const double gc = g_com.dot(c);
+  Rows G = grad;
+  auto add = [&](Eigen::Index i, const Eigen::Vector3d& v) {
+    G(i, 0) += v[0];
+    G(i, 1) += v[1];
+    G(i, 2) += v[2];
+  };
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = V.row(F(f, 0)).transpose() - about;
-    const Eigen::Vector3d b = V.row(F(f, 1)).transpose() - about;
-    const Eigen::Vector3d d = V.row(F(f, 2)).transpose() - about;
+    const Eigen::Vector3d a = corner(f, 0), b = corner(f, 1), d = corner(f, 2);
     const double s = a.cross(b).dot(d) / 6.0;
     const double k = (g_com.dot(a + b + d) / 4.0 - gc) / (6.0 * S);  // weight of each corner's cofactor
     const Eigen::Vector3d shared = (s / (4.0 * S)) * g_com;
-    grad.row(F(f, 0)) += (k * b.cross(d) + shared).transpose();
-    grad.row(F(f, 1)) += (k * d.cross(a) + shared).transpose();
-    grad.row(F(f, 2)) += (k * a.cross(b) + shared).transpose();
+    add(F(f, 0), k * b.cross(d) + shared);
+    add(F(f, 1), k * d.cross(a) + shared);
+    add(F(f, 2), k * a.cross(b) + shared);
   }
+  grad = G;
 }
 
 void exact_mass_properties_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double density,

@@ -95,6 +95,19 @@ Eigen::Index PointGrid::nearest(const Eigen::Vector3d& q, Eigen::Index hint) con
     // Cells beyond shell r lie at least r cell widths from q's projection onto the grid's box, and
     // projecting onto a convex box never lengthens a distance to a point inside it.
     if (best_i >= 0 && std::sqrt(best) <= r * cell_) break;
+    // After q's own cell: a point filed in any other cell lies beyond one of this cell's inner
+    // walls, widened by the slack. When the best so far is nearer than every such wall (by a
+    // margin over rounding), no other point can be as near, and the answer is already final.
+    if (r == 0 && best_i >= 0) {
+      double wall = std::numeric_limits<double>::infinity();
+      for (int a = 0; a < 3; ++a) {
+        const double low = lo_[a] + c[a] * cell_;
+        if (c[a] > 0) wall = std::min(wall, q[a] - low);
+        if (c[a] + 1 < dims_[a]) wall = std::min(wall, low + cell_ - q[a]);
+      }
+      wall -= 2 * slack;
+      if (wall > 0 && best < wall * wall * (1 - 1e-9)) break;
+    }
   }
   return best_i;
 }

@@ -59,6 +59,16 @@ Eigen::SparseMatrix<double> smoothing_operator(const Eigen::MatrixX3i& F, Eigen:
   return M;
 }
 
+/// The budget's Chamfer distance of `iterate` from the input over `diagonal`, where it decides
+/// anything: when the search-free bound already lies within `budget` (with a margin far above
+/// rounding), that bound is returned, and the comparison with the budget comes out as the exact
+/// value's would.
+double budget_measure(const SurfaceReference& input, const Mesh& iterate, double budget, double diagonal) {
+  const double bound = input.chamfer_bound(iterate) / diagonal;
+  if (bound <= budget * (1 - 1e-6)) return bound;
+  return input.distance_to(iterate).chamfer / diagonal;
+}
+
 }  // namespace
 
 Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidance, RefineLog* log) {
@@ -192,27 +202,28 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
       sds.samples = c.chamfer_budget_samples;
       budget_reference = timed(times, "budget", [&] { return std::make_unique<SurfaceReference>(upright, sds); });
     }
-    // The iteration's terms in two halves on the process's task pool: the budget's measure and
-    // L_stable in one, the rest in the other. Each is a function of V alone and they are summed below in
-    // a fixed order, so the result is the same as one after the other.
+    // The iteration's terms in two halves on the process's task pool, each a function of V alone,
+    // summed below in a fixed order, so the result is the same as one after the other. The two
+    // costly terms of every stand_every-th iteration (L_stand, the Chamfer pairs) go to different
+    // halves, as do the two costly ones of every iteration (L_stable, L_normal).
     Timings times_a;
     double budget_d = 0;
     LossValue stable, normal, b_lap, laplacian, chamfer, guided, s;
     parallel_for(2, [&](size_t half) {
       if (half == 0) {
-        if (budget_due) budget_d = timed(&times_a, "budget", [&] { return budget_reference->distance_to(cur).chamfer; }) / ref.diagonal;
+        if (budget_due) budget_d = timed(&times_a, "budget", [&] { return budget_measure(*budget_reference, cur, c.chamfer_budget, ref.diagonal); });
         stable = timed(&times_a, "stable", [&] { return L_stable(V, F, c.stable, upright.centroid_origin); });
+        b_lap = timed(&times_a, "b_lap", [&] { return L_b_lap(V, F, c.b_lap); });
+        if (stand_due) s = timed(&times_a, "stand", [&] { return stand_at(T); });
         return;
       }
       normal = timed(times, "normal", [&] { return L_normal(V, adjacency); });
-      b_lap = timed(times, "b_lap", [&] { return L_b_lap(V, F, c.b_lap); });
       laplacian = timed(times, "laplacian", [&] { return L_laplacian(V, ref); });
       if (it % c.chamfer_pairs_every == 0) {
         pairs = timed(times, "chamfer_pairs", [&] { return chamfer_pairs(V, ref); });
       }
       chamfer = timed(times, "chamfer", [&] { return L_chamfer(V, ref, pairs); });
       if (c.weights.guidance != 0) guided = timed(times, "guidance", [&] { return guidance.guidance(cur, it); });
-      if (stand_due) s = timed(times, "stand", [&] { return stand_at(T); });
     });
     if (times != nullptr)
       for (const auto& [stage, t] : times_a) (*times)[stage] += t;

@@ -4,7 +4,9 @@
 //   BM_CentroidVjp    its vertex gradient (the analytic cofactor form L_stable uses)
 //   BM_ChamferPairs   nearest-vertex pairs both ways (the Chamfer term, every 10 iterations)
 //   BM_FidelityBudget the symmetric surface distance of the budget check (Embree closest points,
-//                     4000 samples besides the vertices; every 20 iterations)
+//                     4000 samples besides the vertices; every 20 iterations, when the bound
+//                     below is over the budget)
+//   BM_FidelityBound  the search-free upper bound the budget check tries first
 //   BM_Normal, BM_Laplacian, BM_Stable  L_normal, L_laplacian and L_stable with their gradients
 //                     (every iteration)
 //   BM_Refine         the whole atlas3d method at its defaults (one run: issue 17's diplodocus target)
@@ -53,6 +55,17 @@ void BM_FidelityBudget(benchmark::State& state, const Mesh* mesh) {
   for (auto _ : state) benchmark::DoNotOptimize(ref.distance_to(moved).chamfer);
 }
 
+void BM_FidelityBound(benchmark::State& state, const Mesh* mesh) {
+  SurfaceDistanceSettings s;
+  s.samples = 4000;
+  const SurfaceReference ref(*mesh, s);
+  Mesh moved = *mesh;
+  moved.V = iterate_of(*mesh);
+  const double exact = ref.distance_to(moved).chamfer, bound = ref.chamfer_bound(moved);
+  for (auto _ : state) benchmark::DoNotOptimize(ref.chamfer_bound(moved));
+  state.counters["bound_over_exact"] = bound / exact;
+}
+
 void BM_Normal(benchmark::State& state, const Mesh* mesh) {
   const FaceAdjacency adjacency = face_adjacency(mesh->F);
   const Eigen::MatrixX3d V = iterate_of(*mesh);
@@ -88,6 +101,7 @@ void register_refine_term_benchmarks(const std::string& id, const Mesh* mesh) {
   benchmark::RegisterBenchmark(("BM_CentroidVjp/" + id).c_str(), BM_CentroidVjp, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark(("BM_ChamferPairs/" + id).c_str(), BM_ChamferPairs, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark(("BM_FidelityBudget/" + id).c_str(), BM_FidelityBudget, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_FidelityBound/" + id).c_str(), BM_FidelityBound, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark(("BM_Normal/" + id).c_str(), BM_Normal, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark(("BM_Laplacian/" + id).c_str(), BM_Laplacian, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark(("BM_Stable/" + id).c_str(), BM_Stable, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -41,6 +41,19 @@ TEST(Fidelity, LaplacianGradientMatchesCentralDifferences) {
   EXPECT_LT(err, 1e-6);
 }
 
+TEST(Fidelity, LaplacianEqualsEigensSparseProductsBitForBit) {
+  // The one-pass loops must keep the refinement's results as they were with Eigen's products.
+  const Pair p;
+  const FidelityReference ref = fidelity_reference(p.input.V, p.input.F);
+  const LossValue l = L_laplacian(p.moved, ref);
+  const double scale = 1.0 / (double(p.moved.rows()) * ref.diagonal * ref.diagonal);
+  const Eigen::MatrixX3d r = ref.L * p.moved - ref.delta0;
+  const Eigen::MatrixX3d gradient = (2 * scale) * (ref.L.transpose() * r);
+  EXPECT_EQ(l.value, scale * r.squaredNorm());
+  for (Eigen::Index i = 0; i < gradient.rows(); ++i)
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(l.gradient(i, k), gradient(i, k)) << "vertex " << i << " coordinate " << k;
+}
+
 TEST(Fidelity, ChamferGradientMatchesCentralDifferences) {
   const Pair p;
   const FidelityReference ref = fidelity_reference(p.input.V, p.input.F);
@@ -74,6 +87,37 @@ TEST(PointGrid, NearestMatchesBruteForce) {
     ASSERT_EQ(grid.nearest(q), best) << "query " << q.transpose();
     for (const Eigen::Index hint : {Eigen::Index(0), best, Eigen::Index(k % s.V.rows())})
       ASSERT_EQ(grid.nearest(q, hint), best) << "query " << q.transpose() << ", hint " << hint;
+  }
+}
+
+TEST(PointGrid, QueriesNearTheirHintMatchBruteForceTiesIncluded) {
+  // The refinement's queries: each vertex a little off its input copy, searched from its own
+  // index. On a lattice (points on cell walls, exact ties at midpoints) and on a sphere, the
+  // search that may stop after the query's own cell returns brute force's lowest nearest index.
+  Eigen::MatrixX3d lattice(6 * 6 * 3, 3);
+  int row = 0;
+  for (int x = 0; x < 6; ++x)
+    for (int y = 0; y < 6; ++y)
+      for (int z = 0; z < 3; ++z) lattice.row(row++) << 0.25 * x, 0.25 * y, 0.25 * z;
+  const Mesh sphere = test::perturbed(test::sphere(1.0, 3), 0.05, 2);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const Eigen::MatrixX3d* P : {static_cast<const Eigen::MatrixX3d*>(&lattice), &sphere.V}) {
+    const PointGrid grid(*P);
+    for (Eigen::Index i = 0; i < P->rows(); ++i) {
+      for (const double step : {0.0, 1e-9, 1e-3, 0.02, 0.05, 0.08, 0.125})
+        for (int k = 0; k < 8; ++k) {
+          const Eigen::Vector3d q = P->row(i).transpose() + step * Eigen::Vector3d(u(rng), u(rng), u(rng));
+          Eigen::Index best = 0;
+          (P->rowwise() - q.transpose()).rowwise().squaredNorm().minCoeff(&best);
+          ASSERT_EQ(grid.nearest(q, i), best) << "point " << i << ", step " << step;
+        }
+      // Half-way to a lattice neighbour: an exact tie between two points.
+      const Eigen::Vector3d mid = P->row(i).transpose() + Eigen::Vector3d(0.125, 0, 0);
+      Eigen::Index best = 0;
+      (P->rowwise() - mid.transpose()).rowwise().squaredNorm().minCoeff(&best);
+      ASSERT_EQ(grid.nearest(mid, i), best) << "midpoint of point " << i;
+    }
   }
 }
 

@@ -84,6 +84,35 @@ TEST(EmbreeScene, RefusesTrianglesOutsideTheVertices) {
 namespace atlas {
 namespace {
 
+TEST(SurfaceDistance, TheCounterpartBoundIsAboveTheChamferDistance) {
+  // Iterates with the input's faces: moved along the normal the bound is tight (a sphere's radius
+  // change), moved along the surface it is loose but still above; never below the searched value.
+  const Mesh a = test::sphere(1.0, 3);
+  SurfaceDistanceSettings s;
+  s.samples = 2000;
+  const SurfaceReference ref(a, s);
+  EXPECT_EQ(ref.chamfer_bound(a), 0.0);
+  Mesh grown = a;
+  grown.V *= 1.01;
+  const double exact_grown = ref.distance_to(grown).chamfer, bound_grown = ref.chamfer_bound(grown);
+  EXPECT_GE(bound_grown, exact_grown);
+  EXPECT_LT(bound_grown, 1.05 * exact_grown);  // nearly normal motion: the counterpart is nearly the nearest point
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 0.01);
+  for (int trial = 0; trial < 5; ++trial) {
+    Mesh b = a;
+    for (Eigen::Index i = 0; i < b.V.rows(); ++i) b.V.row(i) += Eigen::RowVector3d(n(rng), n(rng), n(rng));
+    const double exact = ref.distance_to(b).chamfer, bound = ref.chamfer_bound(b);
+    EXPECT_GE(bound, exact) << "trial " << trial;
+    EXPECT_LT(bound, 3 * exact) << "trial " << trial;
+  }
+  // Another mesh, or one face without area: no bound.
+  EXPECT_EQ(ref.chamfer_bound(test::sphere(1.0, 2)), std::numeric_limits<double>::infinity());
+  Mesh flat = a;
+  flat.V.row(flat.F(0, 1)) = flat.V.row(flat.F(0, 0));
+  EXPECT_EQ(ref.chamfer_bound(flat), std::numeric_limits<double>::infinity());
+}
+
 TEST(SurfaceDistance, APreparedReferenceGivesTheSameDistances) {
   // The refinement measures every iterate against its input prepared once: same samples, same values.
   const Mesh a = test::sphere(1.0, 3), b = test::sphere(1.05, 3), c = test::box(1, 1, 1, Eigen::Vector3d::Zero(), 4);
