@@ -8,10 +8,11 @@
 #
 #   ATLAS_FUZZ_RUNS     inputs per target (default: OBJ 20000, OFF 5000, PLY 10000, STL 1500, about
 #                       10 to 30 s each here: Assimp reads OFF and STL inputs slowest)
-#   ATLAS_FUZZ_FORMATS  which targets (default: obj off ply stl)
+#   ATLAS_FUZZ_FORMATS  which targets, started in this order, one per core at a time (default:
+#                       stl obj off ply, the slowest first)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-formats="${ATLAS_FUZZ_FORMATS:-obj off ply stl}"
+formats="${ATLAS_FUZZ_FORMATS:-stl obj off ply}"
 cache="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}"
 
 cmake --preset asan >/dev/null
@@ -23,7 +24,9 @@ export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp"
 export UBSAN_OPTIONS=print_stacktrace=1
 ASAN_OPTIONS=detect_leaks=1 ./build-asan/tests/atlas_sanitized_tests --gtest_brief=1
 
-for format in $formats; do
+# One fuzz target: seeds, a fixed number of runs, and its report lines in build-asan/fuzz/<format>.report.
+fuzz() {
+  local format=$1 default runs corpus start
   case "$format" in obj) default=20000 ;; off) default=5000 ;; ply) default=10000 ;; *) default=1500 ;; esac
   runs="${ATLAS_FUZZ_RUNS:-$default}"
   corpus="build-asan/fuzz/corpus-$format"
@@ -34,15 +37,32 @@ for format in $formats; do
       [ -f "$f" ] && [ "$(stat -c %s "$f")" -le 65536 ] && cp "$f" "$corpus/" || true
     done
   start=$SECONDS
-  ASAN_OPTIONS=detect_leaks=1 "./build-asan/tests/atlas_fuzz_$format" \
-    -seed=1 -runs="$runs" -max_len=65536 -rss_limit_mb=2048 -timeout=25 \
-    -artifact_prefix="build-asan/fuzz/findings-$format-" "$corpus" > "build-asan/fuzz/$format.log" 2>&1 || {
-      # Reported, not fatal: most findings so far are Assimp's own faults, and a fuzzer's path moves
-      # with every change, so a new one must not turn an unrelated commit red. Each finding becomes a
-      # test under tests/ (and a check before Assimp) in the session that reads this line.
-      # (|| true: a report without these words, e.g. ASan's own "CHECK failed", must not end the script)
-      grep -E "ERROR|SUMMARY|ai_assert|CHECK failed" "build-asan/fuzz/$format.log" | head -n 5 || true
-      echo "sanitize: FINDING: the $format fuzz target found a failing input: $(ls build-asan/fuzz/findings-$format-* 2>/dev/null | head -n 1)"
-    }
-  echo "sanitize: fuzz $format: $(grep -o 'Done [0-9]* runs in [0-9]* second(s)' "build-asan/fuzz/$format.log"), $(ls "$corpus" | wc -l) corpus files after, $((SECONDS - start)) s"
+  {
+    ASAN_OPTIONS=detect_leaks=1 "./build-asan/tests/atlas_fuzz_$format" \
+      -seed=1 -runs="$runs" -max_len=65536 -rss_limit_mb=2048 -timeout=25 \
+      -artifact_prefix="build-asan/fuzz/findings-$format-" "$corpus" > "build-asan/fuzz/$format.log" 2>&1 || {
+        # Reported, not fatal: most findings so far are Assimp's own faults, and a fuzzer's path moves
+        # with every change, so a new one must not turn an unrelated commit red. Each finding becomes a
+        # test under tests/ (and a check before Assimp) in the session that reads this line.
+        # (|| true: a report without these words, e.g. ASan's own "CHECK failed", must not end the script)
+        grep -E "ERROR|SUMMARY|ai_assert|CHECK failed" "build-asan/fuzz/$format.log" | head -n 5 || true
+        echo "sanitize: FINDING: the $format fuzz target found a failing input: $(ls build-asan/fuzz/findings-$format-* 2>/dev/null | head -n 1)"
+      }
+    echo "sanitize: fuzz $format: $(grep -o 'Done [0-9]* runs in [0-9]* second(s)' "build-asan/fuzz/$format.log"), $(ls "$corpus" | wc -l) corpus files after, $((SECONDS - start)) s"
+  } > "build-asan/fuzz/$format.report"
+}
+
+# The targets run side by side, one per core (each is one process with a fixed seed and run count,
+# so running them together changes none of their paths); the reports print in format order.
+mkdir -p build-asan/fuzz
+lanes=$(nproc)
+for format in $formats; do
+  while [ "$(jobs -rp | wc -l)" -ge "$lanes" ]; do wait -n || true; done
+  fuzz "$format" &
+done
+wait
+for format in $formats; do
+  cat "build-asan/fuzz/$format.report" 2>/dev/null || true
+  grep -q "^sanitize: fuzz $format:" "build-asan/fuzz/$format.report" 2>/dev/null ||
+    { echo "sanitize: the $format fuzz target did not finish"; exit 1; }
 done
