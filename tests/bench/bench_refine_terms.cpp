@@ -46,23 +46,27 @@ void BM_ChamferPairs(benchmark::State& state, const Mesh* mesh) {
   for (auto _ : state) benchmark::DoNotOptimize(chamfer_pairs(V, ref).to_input.data());
 }
 
+/// The input prepared as the budget check prepares it (4000 samples a side), and a moved iterate.
+struct BudgetCase {
+  static SurfaceDistanceSettings settings() {
+    SurfaceDistanceSettings s;
+    s.samples = 4000;
+    return s;
+  }
+  explicit BudgetCase(const Mesh& mesh) : ref(mesh, settings()), moved(mesh) { moved.V = iterate_of(mesh); }
+  SurfaceReference ref;
+  Mesh moved;
+};
+
 void BM_FidelityBudget(benchmark::State& state, const Mesh* mesh) {
-  SurfaceDistanceSettings s;
-  s.samples = 4000;
-  const SurfaceReference ref(*mesh, s);
-  Mesh moved = *mesh;
-  moved.V = iterate_of(*mesh);
-  for (auto _ : state) benchmark::DoNotOptimize(ref.distance_to(moved).chamfer);
+  const BudgetCase b(*mesh);
+  for (auto _ : state) benchmark::DoNotOptimize(b.ref.distance_to(b.moved).chamfer);
 }
 
 void BM_FidelityBound(benchmark::State& state, const Mesh* mesh) {
-  SurfaceDistanceSettings s;
-  s.samples = 4000;
-  const SurfaceReference ref(*mesh, s);
-  Mesh moved = *mesh;
-  moved.V = iterate_of(*mesh);
-  const double exact = ref.distance_to(moved).chamfer, bound = ref.chamfer_bound(moved);
-  for (auto _ : state) benchmark::DoNotOptimize(ref.chamfer_bound(moved));
+  const BudgetCase b(*mesh);
+  const double exact = b.ref.distance_to(b.moved).chamfer, bound = b.ref.chamfer_bound(b.moved);
+  for (auto _ : state) benchmark::DoNotOptimize(b.ref.chamfer_bound(b.moved));
   state.counters["bound_over_exact"] = bound / exact;
 }
 
