@@ -55,6 +55,7 @@ fuzz() {
 # The targets run side by side, one per core (each is one process with a fixed seed and run count,
 # so running them together changes none of their paths); the reports print in format order.
 mkdir -p build-asan/fuzz
+rm -f build-asan/fuzz/*.report  # an earlier run's report must not stand in for a target that did not finish
 lanes=$(nproc)
 for format in $formats; do
   while [ "$(jobs -rp | wc -l)" -ge "$lanes" ]; do wait -n || true; done
