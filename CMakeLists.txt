@@ -10,13 +10,24 @@ endif()
 
 option(ATLAS_BUILD_TESTS "Build the tests" ON)
 option(ATLAS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
-# The sanitizer build (preset asan, scripts/sanitize.sh): ASan and UBSan on everything compiled, and
-# with clang the libFuzzer targets of the mesh readers.
+# The sanitizer build (preset asan, scripts/sanitize.sh): ASan and UBSan compiled into the floors
+# that read files and step the simulator, the metrics and the command line (atlas_sanitized below),
+# with clang the libFuzzer targets of the mesh readers. The floors between the metrics and the
+# command line (render, CLIP, methods, run, reports) are compiled without the checks, to keep the
+# build within CI's time; every executable still links the sanitizer runtimes, so their heap
+# blocks are ASan's too (double and mismatched frees are caught everywhere).
 option(ATLAS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(ATLAS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+# Compiles `target` with ASan and UBSan checks in the sanitizer build (no-op otherwise).
+function(atlas_sanitized target)
+  if(ATLAS_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all
+                                             -fno-omit-frame-pointer)
+  endif()
+endfunction()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED)
@@ -108,11 +119,13 @@ endfunction()
 # Files: written whole (temporary name, then rename), and content hashes.
 atlas_floor(atlas_io harness/io/write_atomic.cpp harness/io/append_lines.cpp harness/io/sha256.cpp harness/io/read_json.cpp)
 target_link_libraries(atlas_io PUBLIC nlohmann_json::nlohmann_json)
+atlas_sanitized(atlas_io)
 target_link_libraries(atlas_io PRIVATE OpenSSL::Crypto)
 
 # The process's one scheduler.
 atlas_floor(atlas_parallel harness/parallel/task_pool.cpp)
 target_link_libraries(atlas_parallel PUBLIC Threads::Threads)
+atlas_sanitized(atlas_parallel)
 
 # Meshes: load, orient, validate, mass properties, hulls, placement, writers.
 atlas_floor(atlas_mesh
@@ -141,6 +154,7 @@ atlas_floor(atlas_mesh
 )
 target_link_libraries(atlas_mesh PUBLIC atlas_io Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE assimp::assimp
                                         Qhull::qhull_r CGAL::CGAL)
+atlas_sanitized(atlas_mesh)
 
 # The simulator: profiles, models, contacts, the one stepping loop, platforms.
 atlas_floor(atlas_sim
@@ -152,6 +166,7 @@ atlas_floor(atlas_sim
   harness/sim/place_on_platform.cpp
 )
 target_link_libraries(atlas_sim PUBLIC atlas_mesh)
+atlas_sanitized(atlas_sim)
 
 # Images: OpenImageIO in a module loaded on first use (render/oiio_module.cpp says why), files
 # written whole and read back as 8-bit RGB, and images laid out on a grid. The renderer writes through it; the judging
@@ -210,6 +225,7 @@ atlas_floor(atlas_metrics
   metrics/clip_metric.cpp
 )
 target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_render atlas_clip atlas_parallel)
+atlas_sanitized(atlas_metrics)
 if(TARGET atlas_mujoco)
   target_link_libraries(atlas_metrics PRIVATE atlas_mujoco)
   target_compile_definitions(atlas_metrics PRIVATE ATLAS_WITH_MUJOCO)
@@ -270,6 +286,10 @@ add_executable(atlas-bench
 )
 target_link_libraries(atlas-bench PRIVATE atlas_run atlas_reports atlas_judging CLI11::CLI11)
 target_compile_options(atlas-bench PRIVATE -Wall -Wextra)
+atlas_sanitized(atlas-bench)
+# The commands compile as two unity sources: each command file spends most of its time in CLI11's
+# and nlohmann-json's headers, so sixteen separate files cost about four times as much to build.
+set_target_properties(atlas-bench PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 
 if(ATLAS_BUILD_TESTS)
   enable_testing()

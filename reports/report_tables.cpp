@@ -85,7 +85,8 @@ std::vector<TargetCount> refinement_target_counts(const ReportData& d) {
   std::vector<TargetCount> out;
   for (const GroupSummary& g : d.groups) {
     if (g.method == "baseline") continue;
-    TargetCount t{g.label};
+    TargetCount t;
+    t.label = g.label;
     for (const ReportRow& r : d.store.rows) {
       if (r.source != g.source || r.method != g.method) continue;
       const auto b = baseline.find(r.source + "/" + r.id);

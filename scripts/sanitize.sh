@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# The sanitizer job: the mesh readers, mesh validation and the simulator step under AddressSanitizer
-# and UndefinedBehaviorSanitizer (clang, preset asan, build-asan/), then one libFuzzer target per
-# format (OBJ, OFF, PLY, STL: our checks and readers, then Assimp) for a fixed number of runs from a
-# fixed seed, seeded with the test packages' files. A failing unit test fails the job; a fuzz finding
+# The sanitizer job, under AddressSanitizer and UndefinedBehaviorSanitizer (clang, preset asan,
+# build-asan/; CMakeLists.txt names the floors compiled with the checks):
+#   1. the unit tests of the mesh readers, mesh validation and the simulator step;
+#   2. the command-line tests labelled sanitized-cli (ctest), on the sanitizer build's atlas-bench:
+#      evaluate over CGAL's meshes and the hostile files, the commands' checks, a whole `run`;
+#   3. one libFuzzer target per format (OBJ, OFF, PLY, STL: our checks and readers, then Assimp)
+#      for a fixed number of runs from a fixed seed, seeded with the test packages' files.
+# A failing test fails the job (a sanitizer report exits 86, which no test expects); a fuzz finding
 # is printed as a FINDING line and kept in build-asan/fuzz/findings-* (see below). Prints each
 # target's runs and time.
 #
@@ -16,13 +20,15 @@ formats="${ATLAS_FUZZ_FORMATS:-stl obj off ply}"
 cache="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}"
 
 cmake --preset asan >/dev/null
-targets=(atlas_sanitized_tests atlas_fuzz_obj atlas_fuzz_off atlas_fuzz_ply atlas_fuzz_stl)
+targets=(atlas_sanitized_tests atlas-bench atlas_fuzz_obj atlas_fuzz_off atlas_fuzz_ply atlas_fuzz_stl)
 cmake --build build-asan --target "${targets[@]}" -- -j"$(nproc)"
 
 # Leaks inside Assimp (a Debian library, kept in its static state) are suppressed; ours are findings.
+# A report exits 86: the command-line tests expect 0, 1 or 2, so none can mistake one for a verdict.
 export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp"
-export UBSAN_OPTIONS=print_stacktrace=1
-ASAN_OPTIONS=detect_leaks=1 ./build-asan/tests/atlas_sanitized_tests --gtest_brief=1
+export UBSAN_OPTIONS=print_stacktrace=1:exitcode=86
+ASAN_OPTIONS=detect_leaks=1:exitcode=86 ./build-asan/tests/atlas_sanitized_tests --gtest_brief=1
+ASAN_OPTIONS=detect_leaks=1:exitcode=86 ctest --test-dir build-asan -L sanitized-cli -j"$(nproc)" --output-on-failure
 
 # One fuzz target: seeds, a fixed number of runs, and its report lines in build-asan/fuzz/<format>.report.
 fuzz() {

@@ -122,7 +122,8 @@ set_tests_properties(clip_tokenizer_parity clip_preprocess_parity clip_end_to_en
                      SKIP_RETURN_CODE 77)
 
 # Under the sanitizers (preset asan): the loader, validation and simulator-step tests on their own
-# (they link only the mesh and sim floors), and one libFuzzer target per text or binary format.
+# (they link only the mesh and sim floors), and one libFuzzer target per text or binary format; the
+# command-line tests labelled sanitized-cli run there too, on that build's atlas-bench.
 if(ATLAS_SANITIZE)
   add_executable(atlas_sanitized_tests mesh/shapes.cpp mesh/test_load_mesh.cpp mesh/test_hostile_inputs.cpp
                  mesh/test_validate_mesh.cpp mesh/test_mass_properties.cpp sim/test_free_fall.cpp
@@ -130,6 +131,7 @@ if(ATLAS_SANITIZE)
   target_include_directories(atlas_sanitized_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(atlas_sanitized_tests PRIVATE ATLAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_link_libraries(atlas_sanitized_tests PRIVATE atlas_sim GTest::gtest GTest::gtest_main assimp::assimp)
+  atlas_sanitized(atlas_sanitized_tests)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     foreach(format obj off ply stl)
       add_executable(atlas_fuzz_${format} fuzz/fuzz_load_mesh.cpp)
@@ -137,6 +139,7 @@ if(ATLAS_SANITIZE)
       target_compile_options(atlas_fuzz_${format} PRIVATE -fsanitize=fuzzer)
       target_link_options(atlas_fuzz_${format} PRIVATE -fsanitize=fuzzer)
       target_link_libraries(atlas_fuzz_${format} PRIVATE atlas_mesh)
+      atlas_sanitized(atlas_fuzz_${format})
     endforeach()
   endif()
 endif()
@@ -187,6 +190,10 @@ add_test(NAME hostile_files COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE
 # `atlas-bench run` end to end: store layout, error records, caching by key, shards, kill -9 resume.
 add_test(NAME run_store COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run/test_run_store.py $<TARGET_FILE:atlas-bench>)
 set_tests_properties(run_store PROPERTIES TIMEOUT 900)
+# The command-line tests that scripts/sanitize.sh also runs on the sanitizer build's atlas-bench
+# (ctest -L sanitized-cli in build-asan/): every reader on CGAL's meshes and the hostile files, the
+# commands' checks, and a whole `run`.
+set_tests_properties(cli_evaluate record_schema hostile_files run_store PROPERTIES LABELS sanitized-cli)
 
 # Shards on a real Slurm: a private single-node cluster (munge, slurmctld, slurmd) started by the test;
 # a 4-task array job must give the store of one process. Exits 77 (skipped) only when Slurm is not installed.

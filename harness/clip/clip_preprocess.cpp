@@ -66,18 +66,24 @@ uint8_t clamp8(int32_t acc) {
 typedef int32_t Lanes __attribute__((vector_size(32)));
 typedef uint8_t Bytes __attribute__((vector_size(8)));
 
-/// 8 bytes as 8 lanes (written element by element, which the compiler turns into one widening
-/// load; a converted 8-byte vector is not).
-__attribute__((always_inline)) inline Lanes widen(const uint8_t* s) { return Lanes{s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]}; }
+// The two helpers take and give vectors through references: a 32-byte vector passed by value
+// has another ABI with AVX than without, which clang refuses in the default clone.
 
-/// The clamped bytes of 8 sums (lanes already shifted): byte 4i of lane i, by a shuffle rather than
-/// lane by lane.
-inline Bytes pack_bytes(Lanes a) {
-  a = a < 0 ? 0 : a;
+/// 8 bytes as 8 lanes into `out` (written element by element, which the compiler turns into one
+/// widening load; a converted 8-byte vector is not).
+__attribute__((always_inline)) inline void widen(const uint8_t* s, Lanes& out) {
+  out = Lanes{s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]};
+}
+
+/// Writes to dst the clamped bytes of 8 sums (lanes already shifted): byte 4i of lane i, by a
+/// shuffle rather than lane by lane.
+__attribute__((always_inline)) inline void pack_bytes(const Lanes& sums, uint8_t* dst) {
+  Lanes a = sums < 0 ? 0 : sums;
   a = a > 255 ? 255 : a;
   typedef uint8_t Bytes32 __attribute__((vector_size(32)));
   const Bytes32 b = reinterpret_cast<Bytes32&>(a);
-  return __builtin_shufflevector(b, b, 0, 4, 8, 12, 16, 20, 24, 28);
+  const Bytes out = __builtin_shufflevector(b, b, 0, 4, 8, 12, 16, 20, 24, 28);
+  std::memcpy(dst, &out, sizeof out);
 }
 
 /// dst[i] = clamp8(rounding + sum_k src[k][i] * w[k]) for i < count: one output line of the
@@ -92,18 +98,22 @@ __attribute__((target_clones("avx2", "default"))) void filter_line(const uint8_t
     for (Lanes& a : acc) a = Lanes{kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf};
     for (int k = 0; k < taps; ++k) {
       const uint8_t* s = src[k] + i;
-      for (int q = 0; q < 4; ++q) acc[q] += widen(s + 8 * q) * w[k];
+      for (int q = 0; q < 4; ++q) {
+        Lanes v;
+        widen(s + 8 * q, v);
+        acc[q] += v * w[k];
+      }
     }
-    for (int q = 0; q < 4; ++q) {
-      const Bytes out = pack_bytes(acc[q] >> kPrecisionBits);  // arithmetic: floor
-      std::memcpy(dst + i + 8 * q, &out, sizeof out);
-    }
+    for (int q = 0; q < 4; ++q) pack_bytes(acc[q] >> kPrecisionBits, dst + i + 8 * q);  // arithmetic: floor
   }
   for (; i + 8 <= count; i += 8) {
     Lanes acc = {kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf, kHalf};
-    for (int k = 0; k < taps; ++k) acc += widen(src[k] + i) * w[k];
-    const Bytes out = pack_bytes(acc >> kPrecisionBits);  // arithmetic: floor
-    std::memcpy(dst + i, &out, sizeof out);
+    for (int k = 0; k < taps; ++k) {
+      Lanes v;
+      widen(src[k] + i, v);
+      acc += v * w[k];
+    }
+    pack_bytes(acc >> kPrecisionBits, dst + i);  // arithmetic: floor
   }
   for (; i < count; ++i) {
     int32_t a = kHalf;
@@ -175,7 +185,8 @@ __attribute__((target_clones("avx2", "default"))) void filter_row_group(const ui
       uint8_t b[64];
       transpose_block(in + x, in_stride, b);
       for (int k = 0; k < 64; k += 8) {
-        const Lanes v = widen(b + k);
+        Lanes v;
+        widen(b + k, v);
         std::memcpy(&lanes[8 * x + size_t(k)], &v, sizeof v);
       }
     }
@@ -199,8 +210,7 @@ __attribute__((target_clones("avx2", "default"))) void filter_row_group(const ui
         acc[c] += v * w[k];
       }
     for (int c = 0; c < 3; ++c) {
-      const Bytes b = pack_bytes(acc[c] >> kPrecisionBits);  // arithmetic: floor
-      std::memcpy(staging + (size_t(c) * out_w + size_t(o)) * 8, &b, sizeof b);
+      pack_bytes(acc[c] >> kPrecisionBits, staging + (size_t(c) * out_w + size_t(o)) * 8);  // arithmetic: floor
     }
   }
   for (int c = 0; c < 3; ++c) {

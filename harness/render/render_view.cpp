@@ -66,7 +66,8 @@ RenderScene::RenderScene(const Mesh& mesh, std::vector<std::string>* warnings, s
 Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSettings& settings) {
   if (settings.spp < 1) throw std::invalid_argument("render: spp must be at least 1");
   const int W = camera.width, H = camera.height;
-  const auto [rows, cols] = sample_grid(settings.spp);
+  const auto grid = sample_grid(settings.spp);
+  const int rows = grid.first, cols = grid.second;  // named, not bound: clang 14 lambdas cannot capture bindings
   const bool centre_in_grid = rows % 2 == 1 && cols % 2 == 1;
   const bool extra_centre = settings.depth && !centre_in_grid;
   const int per_pixel = settings.spp + (extra_centre ? 1 : 0);
