@@ -187,6 +187,11 @@ set_tests_properties(record_schema PROPERTIES TIMEOUT 600)
 add_test(NAME hostile_files COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hostile_files.py
                                     $<TARGET_FILE:atlas-bench>)
 
+# Durable writes seen through strace: each written file is flushed before its rename into place,
+# and its directory after it (evaluate's JSON, refine's mesh and log).
+add_test(NAME durable_writes COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_durable_writes.py
+                                     $<TARGET_FILE:atlas-bench>)
+
 # `atlas-bench run` end to end: store layout, error records, caching by key, shards, kill -9 resume.
 add_test(NAME run_store COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run/test_run_store.py $<TARGET_FILE:atlas-bench>)
 set_tests_properties(run_store PROPERTIES TIMEOUT 900)
