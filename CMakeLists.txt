@@ -11,12 +11,13 @@ endif()
 option(ATLAS_BUILD_TESTS "Build the tests" ON)
 option(ATLAS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 # The sanitizer build (preset asan, scripts/sanitize.sh): ASan and UBSan compiled into the floors
-# that read files and step the simulator, the metrics and the command line (atlas_sanitized below),
-# with clang the libFuzzer targets of the mesh readers. The floors between the metrics and the
-# command line (render, CLIP, methods, run, reports) are compiled without the checks, to keep the
-# build within CI's time; every executable still links the sanitizer runtimes, so their heap
-# blocks are ASan's too (double and mismatched frees are caught everywhere).
+# that read files and step the simulator and into the command line (atlas_sanitized below), and
+# with clang the libFuzzer targets of the mesh readers. With ATLAS_PLAIN_FLOORS_FROM (the preset
+# names build/), atlas-bench links the release build's archives of the floors from the metrics up,
+# without the checks, which keeps the job within CI's time; the sanitizer runtimes are still
+# linked, so their heap blocks are ASan's too (double and mismatched frees are caught everywhere).
 option(ATLAS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(ATLAS_PLAIN_FLOORS_FROM "" CACHE PATH "sanitizer build: the release build whose archives atlas-bench links for the floors from the metrics up")
 if(ATLAS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -225,7 +226,6 @@ atlas_floor(atlas_metrics
   metrics/clip_metric.cpp
 )
 target_link_libraries(atlas_metrics PUBLIC atlas_sim atlas_render atlas_clip atlas_parallel)
-atlas_sanitized(atlas_metrics)
 if(TARGET atlas_mujoco)
   target_link_libraries(atlas_metrics PRIVATE atlas_mujoco)
   target_compile_definitions(atlas_metrics PRIVATE ATLAS_WITH_MUJOCO)
@@ -284,9 +284,31 @@ add_executable(atlas-bench
   harness/cli/judge_command.cpp
   harness/cli/elo_command.cpp
 )
-target_link_libraries(atlas-bench PRIVATE atlas_run atlas_reports atlas_judging CLI11::CLI11)
 target_compile_options(atlas-bench PRIVATE -Wall -Wextra)
 atlas_sanitized(atlas-bench)
+if(ATLAS_SANITIZE AND ATLAS_PLAIN_FLOORS_FROM)
+  # The sanitizer build's command line: its own code and the floors below the metrics (io, parallel,
+  # mesh, sim) are compiled here with the checks; the floors from the metrics up are the release
+  # build's archives as they are (built plain, so compiling them again here would only cost CI
+  # time). Their private dependencies are named here, in link order.
+  set(_plain harness/run/libatlas_run.a methods/libatlas_methods.a libatlas_judging.a libatlas_reports.a
+             libatlas_metrics.a libatlas_clip.a libatlas_render.a libatlas_image.a)
+  list(TRANSFORM _plain PREPEND ${ATLAS_PLAIN_FLOORS_FROM}/)
+  foreach(_archive ${_plain})
+    if(NOT EXISTS ${_archive})
+      message(FATAL_ERROR "${_archive} is missing: build the release tree first (scripts/build.sh)")
+    endif()
+  endforeach()
+  target_link_libraries(atlas-bench PRIVATE ${_plain} atlas_sim atlas_parallel yaml-cpp embree ICU::uc ZLIB::ZLIB
+                                            ${CMAKE_DL_LIBS} CLI11::CLI11)
+  foreach(_lib atlas_onnxruntime atlas_mujoco)
+    if(TARGET ${_lib})
+      target_link_libraries(atlas-bench PRIVATE ${_lib})
+    endif()
+  endforeach()
+else()
+  target_link_libraries(atlas-bench PRIVATE atlas_run atlas_reports atlas_judging CLI11::CLI11)
+endif()
 # The commands compile as two unity sources: each command file spends most of its time in CLI11's
 # and nlohmann-json's headers, so sixteen separate files cost about four times as much to build.
 set_target_properties(atlas-bench PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)

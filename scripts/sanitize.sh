@@ -3,7 +3,8 @@
 # build-asan/; CMakeLists.txt names the floors compiled with the checks):
 #   1. the unit tests of the mesh readers, mesh validation and the simulator step;
 #   2. the command-line tests labelled sanitized-cli (ctest), on the sanitizer build's atlas-bench:
-#      evaluate over CGAL's meshes and the hostile files, the commands' checks, a whole `run`;
+#      evaluate over CGAL's meshes and the hostile files, the commands' checks, durable writes, a
+#      whole `run`;
 #   3. one libFuzzer target per format (OBJ, OFF, PLY, STL: our checks and readers, then Assimp)
 #      for a fixed number of runs from a fixed seed, seeded with the test packages' files.
 # A failing test fails the job (a sanitizer report exits 86, which no test expects); a fuzz finding
@@ -19,6 +20,10 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 formats="${ATLAS_FUZZ_FORMATS:-stl obj off ply}"
 cache="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}"
 
+# atlas-bench here links the release build's archives of the floors from the metrics up (CMakeLists.txt:
+# ATLAS_PLAIN_FLOORS_FROM); they are brought up to date first (a no-op after scripts/build.sh).
+cmake --preset release >/dev/null
+cmake --build build --target atlas_run atlas_reports atlas_judging -- -j"$(nproc)" >/dev/null
 cmake --preset asan >/dev/null
 targets=(atlas_sanitized_tests atlas-bench atlas_fuzz_obj atlas_fuzz_off atlas_fuzz_ply atlas_fuzz_stl)
 cmake --build build-asan --target "${targets[@]}" -- -j"$(nproc)"

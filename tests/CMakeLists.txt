@@ -197,8 +197,8 @@ add_test(NAME run_store COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR
 set_tests_properties(run_store PROPERTIES TIMEOUT 900)
 # The command-line tests that scripts/sanitize.sh also runs on the sanitizer build's atlas-bench
 # (ctest -L sanitized-cli in build-asan/): every reader on CGAL's meshes and the hostile files, the
-# commands' checks, and a whole `run`.
-set_tests_properties(cli_evaluate record_schema hostile_files run_store PROPERTIES LABELS sanitized-cli)
+# commands' checks, durable writes, and a whole `run`.
+set_tests_properties(cli_evaluate record_schema hostile_files durable_writes run_store PROPERTIES LABELS sanitized-cli)
 
 # Shards on a real Slurm: a private single-node cluster (munge, slurmctld, slurmd) started by the test;
 # a 4-task array job must give the store of one process. Exits 77 (skipped) only when Slurm is not installed.

@@ -17,10 +17,13 @@ CALL = re.compile(r"^(\d+) +(\w+)\((.*)\) += (-?\d+)")
 
 
 def trace(binary, args, log):
-    """Runs BIN ARGS under strace (every thread), returning the exit status."""
+    """Runs BIN ARGS under strace (every thread); returns the exit status and the end of stderr.
+    In the sanitizer build LeakSanitizer is turned off for it: it cannot run under ptrace."""
     cmd = ["strace", "-f", "-qq", "-e", "trace=openat,fsync,fdatasync,close,rename,renameat,renameat2",
            "-o", log, binary, *args]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=300).returncode
+    env = dict(os.environ, ASAN_OPTIONS=os.environ.get("ASAN_OPTIONS", "") + ":detect_leaks=0")
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env)
+    return r.returncode, r.stderr.strip()[-400:]
 
 
 def calls(log):
@@ -93,9 +96,9 @@ def main():
              [os.path.join(tmp, "ref", "tetra.obj"), os.path.join(tmp, "ref", "tetra.log.json")]),
         ]
         for args, targets in cases:
-            status = trace(binary, args, log)
+            status, err = trace(binary, args, log)
             if status != 0:
-                failures.append(f"{args[0]} exited {status} under strace")
+                failures.append(f"{args[0]} exited {status} under strace: {err}")
                 continue
             for target in targets:
                 problems = durable(log, target)
