@@ -83,7 +83,9 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
     // An input that already stands is returned by the loop's own test, without a check.
     const bool skipped = attempt.iterations.empty();
     StandCheck check = skipped ? StandCheck{0, 1, 0, true} : check_standing(out, profile, base.check);
-    if (!skipped && check.passed && base.check.chamfer_at_most > 0) {
+    // The Chamfer part is measured only for a result that stands; the log says null otherwise.
+    const bool chamfer_measured = !skipped && check.passed && base.check.chamfer_at_most > 0;
+    if (chamfer_measured) {
       // The benchmark's own fidelity measure (20000 samples a side): the loop's budget samples
       // fewer, and a result can pass it and still cost more than the target.
       const SurfaceDistance d = surface_distance(upright, out);
@@ -100,7 +102,10 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
       nlohmann::json entry = {{"attempt", a}, {"input", on_subdivision ? "subdivided" : "as given"},
                               {"stop_reason", attempt.stop_reason},
                               {"iterations", attempt.iterations.size()}, {"seconds", attempt.seconds}};
-      if (!skipped) entry["check"] = {{"trd", check.trd}, {"success", check.success}, {"chamfer", check.chamfer}, {"passed", check.passed}};
+      if (!skipped)
+        entry["check"] = {{"trd", check.trd}, {"success", check.success},
+                          {"chamfer", chamfer_measured ? nlohmann::json(check.chamfer) : nlohmann::json(nullptr)},
+                          {"passed", check.passed}};
       if (k > 0) entry["config"] = base.restarts[static_cast<size_t>(k - 1)];
       log->attempts.push_back(entry);
     }

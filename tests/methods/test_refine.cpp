@@ -390,6 +390,9 @@ TEST(Atlas3d, AResultThatFailsTheCheckIsRefinedAgain) {
   ASSERT_EQ(log.attempts.size(), 2u) << log.attempts.dump();
   EXPECT_FALSE(log.attempts[0]["check"]["passed"].get<bool>());  // 5 iterations do not make it stand
   EXPECT_TRUE(log.attempts[1]["check"]["passed"].get<bool>()) << log.attempts.dump();
+  // Neither Chamfer distance was measured (chamfer_at_most 0; the first does not stand): null, not 0.
+  EXPECT_TRUE(log.attempts[0]["check"]["chamfer"].is_null()) << log.attempts.dump();
+  EXPECT_TRUE(log.attempts[1]["check"]["chamfer"].is_null()) << log.attempts.dump();
   EXPECT_EQ(log.returned_attempt, 1);
   EXPECT_EQ(log.iterations.front().attempt, 0);
   EXPECT_EQ(log.iterations.back().attempt, 1);
