@@ -120,8 +120,8 @@ endfunction()
 # Files: written whole (temporary name, then rename), and content hashes.
 atlas_floor(atlas_io harness/io/write_atomic.cpp harness/io/append_lines.cpp harness/io/sha256.cpp harness/io/read_json.cpp)
 target_link_libraries(atlas_io PUBLIC nlohmann_json::nlohmann_json)
-atlas_sanitized(atlas_io)
 target_link_libraries(atlas_io PRIVATE OpenSSL::Crypto)
+atlas_sanitized(atlas_io)
 
 # The process's one scheduler.
 atlas_floor(atlas_parallel harness/parallel/task_pool.cpp)

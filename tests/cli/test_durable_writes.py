@@ -21,7 +21,8 @@ def trace(binary, args, log):
     In the sanitizer build LeakSanitizer is turned off for it: it cannot run under ptrace."""
     cmd = ["strace", "-f", "-qq", "-e", "trace=openat,fsync,fdatasync,close,rename,renameat,renameat2",
            "-o", log, binary, *args]
-    env = dict(os.environ, ASAN_OPTIONS=os.environ.get("ASAN_OPTIONS", "") + ":detect_leaks=0")
+    options = [o for o in os.environ.get("ASAN_OPTIONS", "").split(":") if o] + ["detect_leaks=0"]
+    env = dict(os.environ, ASAN_OPTIONS=":".join(options))
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env)
     return r.returncode, r.stderr.strip()[-400:]
 
