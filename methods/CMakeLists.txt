@@ -10,6 +10,7 @@ target_link_libraries(atlas_jet INTERFACE Eigen3::Eigen)
 
 atlas_floor(atlas_methods
   atlas3d/l_stable.cpp
+  atlas3d/l_margin.cpp
   atlas3d/l_normal.cpp
   atlas3d/l_b_lap.cpp
   atlas3d/l_stand.cpp

@@ -30,6 +30,7 @@ add_executable(atlas_method_tests
   mesh/shapes.cpp
   methods/test_shapes.cpp
   methods/test_losses.cpp
+  methods/test_l_margin.cpp
   methods/test_l_stand.cpp
 )
 # The refinement machinery: fidelity term, Adam, config, methods, Atlas3D's loop, mesh export,

@@ -17,6 +17,7 @@
 
 #include "methods/atlas3d/adam.h"
 #include "methods/atlas3d/l_fidelity.h"
+#include "methods/atlas3d/l_margin.h"
 #include "methods/atlas3d/l_normal.h"
 #include "methods/atlas3d/l_stand.h"
 #include "metrics/static_stability.h"
@@ -203,30 +204,48 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
       budget_reference = timed(times, "budget", [&] { return std::make_unique<SurfaceReference>(upright, sds); });
     }
     // The iteration's terms in two halves on the process's task pool, each a function of V alone,
-    // summed below in a fixed order, so the result is the same as one after the other. The two
-    // costly terms of every stand_every-th iteration (L_stand, the Chamfer pairs) go to different
-    // halves, as do the two costly ones of every iteration (L_stable, L_normal).
-    Timings times_a;
+    // summed below in a fixed order, so the result is the same as one after the other whichever
+    // half evaluates what. On an L_stand iteration L_stand, by far the costliest term, has a half
+    // to itself (with the budget's measure, which falls on some of those iterations); on the
+    // others the terms are split into two halves of about equal cost (measured on diplodocus).
+    Timings half_times[2];
     double budget_d = 0;
-    LossValue stable, normal, b_lap, laplacian, chamfer, guided, s;
+    LossValue stable, margin, normal, b_lap, laplacian, chamfer, guided, s;
+    auto budget_and_stand = [&](Timings* t) {
+      if (budget_due) budget_d = timed(t, "budget", [&] { return budget_measure(*budget_reference, cur, c.chamfer_budget, ref.diagonal); });
+      if (stand_due) s = timed(t, "stand", [&] { return stand_at(T); });
+    };
+    auto stability_terms = [&](Timings* t) {
+      stable = timed(t, "stable", [&] { return L_stable(V, F, c.stable, upright.centroid_origin); });
+      if (c.weights.margin != 0) margin = timed(t, "margin", [&] { return L_margin(V, F, c.margin, upright.centroid_origin); });
+      b_lap = timed(t, "b_lap", [&] { return L_b_lap(V, F, c.b_lap); });
+    };
+    auto laplacian_term = [&](Timings* t) { laplacian = timed(t, "laplacian", [&] { return L_laplacian(V, ref); }); };
+    auto surface_terms = [&](Timings* t) {
+      normal = timed(t, "normal", [&] { return L_normal(V, adjacency); });
+      if (it % c.chamfer_pairs_every == 0) pairs = timed(t, "chamfer_pairs", [&] { return chamfer_pairs(V, ref); });
+      chamfer = timed(t, "chamfer", [&] { return L_chamfer(V, ref, pairs); });
+      if (c.weights.guidance != 0) guided = timed(t, "guidance", [&] { return guidance.guidance(cur, it); });
+    };
     parallel_for(2, [&](size_t half) {
+      Timings* t = &half_times[half];
       if (half == 0) {
-        if (budget_due) budget_d = timed(&times_a, "budget", [&] { return budget_measure(*budget_reference, cur, c.chamfer_budget, ref.diagonal); });
-        stable = timed(&times_a, "stable", [&] { return L_stable(V, F, c.stable, upright.centroid_origin); });
-        b_lap = timed(&times_a, "b_lap", [&] { return L_b_lap(V, F, c.b_lap); });
-        if (stand_due) s = timed(&times_a, "stand", [&] { return stand_at(T); });
+        budget_and_stand(t);
+        if (!stand_due) {
+          stability_terms(t);
+          laplacian_term(t);
+        }
         return;
       }
-      normal = timed(times, "normal", [&] { return L_normal(V, adjacency); });
-      laplacian = timed(times, "laplacian", [&] { return L_laplacian(V, ref); });
-      if (it % c.chamfer_pairs_every == 0) {
-        pairs = timed(times, "chamfer_pairs", [&] { return chamfer_pairs(V, ref); });
+      if (stand_due) {
+        stability_terms(t);
+        laplacian_term(t);
       }
-      chamfer = timed(times, "chamfer", [&] { return L_chamfer(V, ref, pairs); });
-      if (c.weights.guidance != 0) guided = timed(times, "guidance", [&] { return guidance.guidance(cur, it); });
+      surface_terms(t);
     });
     if (times != nullptr)
-      for (const auto& [stage, t] : times_a) (*times)[stage] += t;
+      for (const Timings& half : half_times)
+        for (const auto& [stage, t] : half) (*times)[stage] += t;
     if (budget_due) {
       if (budget_d > c.chamfer_budget && backoffs < c.budget_backoffs) {
         // Back to the last iterate within the budget, with a shorter step and more weight on
@@ -256,6 +275,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
       within_budget_iteration = it;
     }
     add("stable", c.weights.stable, stable);
+    if (c.weights.margin != 0) add("margin", c.weights.margin, margin);
     add("normal", c.weights.normal, normal);
     add("b_lap", c.weights.b_lap, b_lap);
     add("laplacian", c.weights.laplacian * fidelity, laplacian);
@@ -293,7 +313,8 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
         best.stand_gradient = stand_gradient;
       }
       if (!c.stand_reuse_gradient) G += stand_gradient;
-      passed = (at_max && s.value < c.stop_stand_below && stable.value == 0) ? passed + 1 : 0;
+      const bool margin_met = c.weights.margin == 0 || margin.value == 0;
+      passed = (at_max && s.value < c.stop_stand_below && stable.value == 0 && margin_met) ? passed + 1 : 0;
       if (s.value < c.T_adapt_below && !at_max) {
         T = std::min(T + c.T_step, c.T_max);
         lr_scale = 1;  // a new T is a new problem: backtracking starts over
@@ -306,8 +327,8 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     emit(rec);
     if (passed >= c.stop_checks) {
       char why[160];
-      std::snprintf(why, sizeof why, "stands: L_stand(T_max) < %g and L_stable = 0 on %d check(s), iteration %d",
-                    c.stop_stand_below, c.stop_checks, it);
+      std::snprintf(why, sizeof why, "stands: L_stand(T_max) < %g and L_stable = 0%s on %d check(s), iteration %d",
+                    c.stop_stand_below, c.weights.margin != 0 ? " and L_margin = 0" : "", c.stop_checks, it);
       finish(why);
       return cur;
     }

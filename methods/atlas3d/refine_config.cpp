@@ -30,6 +30,7 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     r.number("laplacian", c.weights.laplacian, 0, kBig);
     r.number("chamfer", c.weights.chamfer, 0, kBig);
     r.number("guidance", c.weights.guidance, 0, kBig);
+    r.number("margin", c.weights.margin, 0, kBig);
   });
   top.object("adam", [&](ConfigReader& r) {
     r.number("lr_fraction", c.lr_fraction, 0, 1);
@@ -74,6 +75,11 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     r.integer("azimuths", c.stable.azimuths, 1, 100000);
     r.integer("tilts", c.stable.tilts, 1, 100000);
     r.number("max_tilt", c.stable.max_tilt, 0, 1.5);
+  });
+  top.object("margin", [&](ConfigReader& r) {
+    r.number("target_rad", c.margin.target_rad, 0, 1.5);
+    r.number("band", c.margin.band, 0, 1);
+    r.boolean("move_corners", c.margin.move_corners);
   });
   top.object("b_lap", [&](ConfigReader& r) {
     std::string form = c.b_lap.form == BLapForm::abs_z ? "abs_z" : "norm";
@@ -120,7 +126,7 @@ nlohmann::json to_json(const RefineConfig& c) {
       {"subdivide_below", c.subdivide_below},
       {"chamfer_pairs_every", c.chamfer_pairs_every},
       {"weights", {{"normal", w.normal}, {"stand", w.stand}, {"stable", w.stable}, {"b_lap", w.b_lap},
-                   {"laplacian", w.laplacian}, {"chamfer", w.chamfer}, {"guidance", w.guidance}}},
+                   {"laplacian", w.laplacian}, {"chamfer", w.chamfer}, {"guidance", w.guidance}, {"margin", w.margin}}},
       {"adam", {{"lr_fraction", c.lr_fraction}, {"beta1", c.beta1}, {"beta2", c.beta2}, {"eps", c.eps}, {"eps_relative", c.eps_relative},
                 {"smoothing", c.smoothing}, {"lr_decay", c.lr_decay}}},
       {"stand", {{"every", c.stand_every}, {"reuse_gradient", c.stand_reuse_gradient},
@@ -132,6 +138,7 @@ nlohmann::json to_json(const RefineConfig& c) {
                 {"budget_backoffs", c.budget_backoffs}, {"budget_backoff_lr", c.budget_backoff_lr},
                 {"budget_backoff_fidelity", c.budget_backoff_fidelity}}},
       {"stable", {{"azimuths", c.stable.azimuths}, {"tilts", c.stable.tilts}, {"max_tilt", c.stable.max_tilt}}},
+      {"margin", {{"target_rad", c.margin.target_rad}, {"band", c.margin.band}, {"move_corners", c.margin.move_corners}}},
       {"b_lap", {{"form", c.b_lap.form == BLapForm::abs_z ? "abs_z" : "norm"}, {"bottom_fraction", c.b_lap.bottom_fraction}}},
       {"restarts", c.restarts},
       {"check", {{"trd_below", c.check.trd_below}, {"phi_max", c.check.phi_max}, {"trials", c.check.trials}, {"chamfer_at_most", c.check.chamfer_at_most},

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "methods/atlas3d/l_b_lap.h"
+#include "methods/atlas3d/l_margin.h"
 #include "methods/atlas3d/l_stable.h"
 #include "methods/atlas3d/stand_check.h"
 
@@ -17,7 +18,7 @@ namespace atlas {
 /// paper's range 1e5 to 5e5) against the paper's normal and b-lap: tuned on the corpus's falling
 /// meshes, where at the paper's ratios the smoothness and fidelity terms win before they stand.
 /// guidance stands for SDS (weight 1 in the paper). laplacian and chamfer are the fidelity term's
-/// (ours; chamfer 6e5, three times laplacian).
+/// (ours; chamfer 6e5, three times laplacian). margin is L_margin's (ours; 0: not evaluated).
 struct RefineWeights {
   double normal = 2e3;
   double stand = 1e5;
@@ -26,6 +27,7 @@ struct RefineWeights {
   double laplacian = 2e5;
   double chamfer = 6e5;
   double guidance = 1;
+  double margin = 0;
 };
 
 /// Everything the loop uses; every field has a default, and to_json writes all of them.
@@ -89,6 +91,8 @@ struct RefineConfig {
   double budget_backoff_lr = 0.5;
   double budget_backoff_fidelity = 4;
   StableSettings stable;
+  /// L_margin's target and support band; with weights.margin > 0 the stop rule also asks L_margin = 0.
+  MarginSettings margin;
   BLapSettings b_lap;
   /// Restarts (ours): a result that fails `check` is refined again from the input under the next
   /// of `restarts`, each a partial config over this one (it may not hold "restarts" itself). The

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -16,14 +17,26 @@
 #error "define ATLAS_FUZZ_EXTENSION"
 #endif
 
+namespace {
+
+/// The file every input is written to (the readers take paths), removed when the fuzzer exits.
+char input_path[64];
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  std::snprintf(input_path, sizeof input_path, "/tmp/atlas-fuzz-%d%s", int(::getpid()), ATLAS_FUZZ_EXTENSION);
+  std::atexit([] { std::remove(input_path); });
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::string path = "/tmp/atlas-fuzz-" + std::to_string(::getpid()) + ATLAS_FUZZ_EXTENSION;
-  std::FILE* f = std::fopen(path.c_str(), "wb");
+  std::FILE* f = std::fopen(input_path, "wb");
   if (f == nullptr) return 0;
   std::fwrite(data, 1, size, f);
   std::fclose(f);
   try {
-    const atlas::Mesh m = atlas::load_mesh(path);
+    const atlas::Mesh m = atlas::load_mesh(input_path);
     (void)atlas::validate_mesh(m);
   } catch (const std::exception&) {
   }

@@ -13,6 +13,7 @@
 #include "mesh/save_ply.h"
 #include "mesh/shapes.h"
 #include "methods/test_shapes.h"
+#include "scratch_dir.h"
 
 namespace atlas {
 namespace {
@@ -30,9 +31,9 @@ class MeshExport : public ::testing::TestWithParam<const char*> {};
 TEST_P(MeshExport, RoundTripKeepsVerticesFacesAndUVs) {
   const Mesh m = textured();
   // One folder per format: ctest runs the formats as parallel processes, and each empties its own.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / (std::string("atlas_mesh_export") + GetParam());
-  std::filesystem::remove_all(dir);
-  const std::string path = (dir / (std::string("m") + GetParam())).string();
+  const test::ScratchDir scratch(std::string("mesh-export") + GetParam());
+  const std::filesystem::path& dir = scratch.path();
+  const std::string path = scratch.file(std::string("m") + GetParam());
   save_mesh(m, path);
   const Mesh back = load_mesh(path);
   // PLY and GLB come back through Assimp, which reads float32 (ai_real) and emits vertices in the
@@ -56,15 +57,13 @@ TEST_P(MeshExport, RoundTripKeepsVerticesFacesAndUVs) {
 TEST(MeshExportObj, ReadsBackBitwiseInTheSameOrder) {
   // OBJ goes through our own reader: the round trip is exact, vertex by vertex, UVs and faces too.
   const Mesh m = textured();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "atlas_mesh_export_obj";
-  std::filesystem::remove_all(dir);
-  const std::string path = (dir / "m.obj").string();
+  const test::ScratchDir scratch("mesh-export-obj");
+  const std::string path = scratch.file("m.obj");
   save_mesh(m, path);
   const Mesh back = load_mesh(path);
   EXPECT_EQ(back.V, m.V);
   EXPECT_EQ(back.UV, m.UV);
   EXPECT_EQ(back.F, m.F);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(MeshExportText, ObjAndPlyWriteVerticesInOrderAtFullPrecision) {

@@ -26,8 +26,10 @@
 #include "methods/atlas3d/refine_config.h"
 #include "methods/make_method.h"
 #include "metrics/perturbation_success.h"
+#include "metrics/static_stability.h"
 #include "metrics/surface_distance.h"
 #include "parallel/task_pool.h"
+#include "scratch_dir.h"
 
 namespace atlas {
 namespace {
@@ -84,7 +86,8 @@ TEST(Adam, EpsDampsOnlyCoordinatesWithSmallGradients) {
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  static const test::ScratchDir dir("refine-config");
+  const std::string path = dir.file(name);
   std::ofstream(path) << text;
   return path;
 }
@@ -97,7 +100,8 @@ TEST(RefineConfig, DefaultsAreDocumented) {
   // check and the restart are ours (the origin of each is in those tables).
   const nlohmann::json documented = nlohmann::json::parse(R"({
     "iterations": 1000, "chamfer_pairs_every": 10, "subdivide_below": 300,
-    "weights": {"stand": 1e5, "stable": 1e5, "normal": 2e3, "b_lap": 2e6, "laplacian": 2e5, "chamfer": 6e5, "guidance": 1},
+    "weights": {"stand": 1e5, "stable": 1e5, "normal": 2e3, "b_lap": 2e6, "laplacian": 2e5, "chamfer": 6e5, "guidance": 1, "margin": 0},
+    "margin": {"target_rad": 0.1, "band": 0.005, "move_corners": true},
     "adam": {"beta1": 0.9, "beta2": 0.99, "eps": 1e-15, "lr_fraction": 1e-3, "eps_relative": 5e-3, "lr_decay": 1, "smoothing": 0},
     "stand": {"every": 10, "T_min": 0.5, "T_max": 2.0, "T_step": 0.1, "T_adapt_below": 1e-3, "reuse_gradient": true,
               "backtrack": 0, "backtrack_lr": 0.5, "dt": 1e-3, "profile": "atlas3d"},
@@ -400,6 +404,38 @@ TEST(Atlas3d, AResultThatFailsTheCheckIsRefinedAgain) {
   EXPECT_GE(success_at(out, 0.02), 0.95);  // under other tilts than the check's
   EXPECT_EQ(out.F, m.F);
   EXPECT_EQ(out.UV, m.UV);
+}
+
+/// The static margin of `m` as evaluate measures it (support band 0.5 % of the height).
+double static_margin(const Mesh& m) {
+  const double height = m.V.col(2).maxCoeff() - m.V.col(2).minCoeff();
+  return static_stability(m.V, signed_volume_centroid(m.V, m.F), 0.005 * height).margin_rad;
+}
+
+TEST(Atlas3d, TheMarginTermGivesTheMarginItAsksFor) {
+  // Without L_margin the loop leaves the overhanging box's centre of mass outside the base as
+  // evaluate's support band sees it; asked for 0.25 rad, it ends with at least that margin, and
+  // the stop rule waits for it.
+  const Mesh m = overhanging_box();
+  ASSERT_LT(static_margin(m), 0);
+  RefineConfig c;
+  c.chamfer_budget = 0;
+  c.restarts.clear();
+  Guidance none;
+  RefineLog plain_log, margin_log;
+  const Mesh plain = refine_atlas3d(m, c, none, &plain_log);
+  c.weights.margin = 1e5;
+  c.margin.target_rad = 0.25;
+  const Mesh widened = refine_atlas3d(m, c, none, &margin_log);
+  std::printf("[ refine   ] overhanging box: static margin %.3f rad -> %.3f without L_margin (%s), %.3f with it (%s)\n",
+              static_margin(m), static_margin(plain), plain_log.stop_reason.c_str(), static_margin(widened),
+              margin_log.stop_reason.c_str());
+  EXPECT_LT(static_margin(plain), c.margin.target_rad);
+  EXPECT_GE(static_margin(widened), c.margin.target_rad);
+  EXPECT_NE(margin_log.stop_reason.find("and L_margin = 0"), std::string::npos) << margin_log.stop_reason;
+  EXPECT_EQ(plain_log.stop_reason.find("L_margin"), std::string::npos) << plain_log.stop_reason;
+  EXPECT_EQ(widened.F, m.F);
+  EXPECT_EQ(widened.UV, m.UV);
 }
 
 TEST(Atlas3d, AMeshThatOnlySettlesIsRefinedNotSkipped) {

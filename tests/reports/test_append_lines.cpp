@@ -6,17 +6,18 @@
 #include <iterator>
 
 #include "io/append_lines.h"
+#include "scratch_dir.h"
 #include "reports/judging/judgments.h"
 
 namespace atlas {
 namespace {
 
+/// `name` in the test program's scratch folder, not yet there.
 std::string fresh_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("atlas_append_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const auto p = dir / name;
+  static const test::ScratchDir dir("append");
+  const std::string p = dir.file(name);
   std::filesystem::remove(p);
-  return p.string();
+  return p;
 }
 
 TEST(AppendLines, CutOffLineIsNeverJoinedToTheNextRecord) {
