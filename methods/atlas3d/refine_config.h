@@ -98,14 +98,15 @@ struct RefineConfig {
   /// of `restarts`, each a partial config over this one (it may not hold "restarts" itself). The
   /// first attempt that passes is returned; when none does, the one that stands best (success,
   /// then TRD). An attempt whose iterate the simulation cannot step (integration_unstable) fails
-  /// with that reason. The second attempt backtracks on L_stand, weighs L_stable 5e5 and may take
-  /// 2000 iterations; the third weighs L_stable 5e5, may take 4000 iterations and backs off from
-  /// the fidelity budget 8 times (lr x 0.7, fidelity x 2 each time) instead of stopping at it.
+  /// with that reason. The second attempt backtracks on L_stand, weighs L_stable 5e5 and L_margin
+  /// 1e5 and may take 2000 iterations; the third weighs L_stable 5e5 and L_margin 1e5, may take
+  /// 4000 iterations and backs off from the fidelity budget 8 times (lr x 0.7, fidelity x 2 each
+  /// time) instead of stopping at it. (L_margin's weight: tuned on the tuning part, README.)
   std::vector<nlohmann::json> restarts = {
-      nlohmann::json{{"iterations", 2000}, {"stand", {{"backtrack", 10.0}}}, {"weights", {{"stable", 5e5}}}},
+      nlohmann::json{{"iterations", 2000}, {"stand", {{"backtrack", 10.0}}}, {"weights", {{"stable", 5e5}, {"margin", 1e5}}}},
       nlohmann::json{{"iterations", 4000},
                      {"stop", {{"budget_backoffs", 8}, {"budget_backoff_lr", 0.7}, {"budget_backoff_fidelity", 2.0}}},
-                     {"weights", {{"stable", 5e5}}}}};
+                     {"weights", {{"stable", 5e5}, {"margin", 1e5}}}}};
   StandCheckSettings check;
 };
 

@@ -111,8 +111,8 @@ TEST(RefineConfig, DefaultsAreDocumented) {
              "chamfer_budget_every": 20, "chamfer_budget_samples": 4000, "chamfer_budget": 0.009,
              "budget_backoffs": 0, "budget_backoff_lr": 0.5, "budget_backoff_fidelity": 4},
     "check": {"trd_below": 0.02, "phi_max": 0.02, "trials": 20, "success_at_least": 0.95, "chamfer_at_most": 0.01},
-    "restarts": [{"iterations": 2000, "stand": {"backtrack": 10}, "weights": {"stable": 5e5}},
-                 {"iterations": 4000, "stop": {"budget_backoffs": 8, "budget_backoff_lr": 0.7, "budget_backoff_fidelity": 2}, "weights": {"stable": 5e5}}]})");
+    "restarts": [{"iterations": 2000, "stand": {"backtrack": 10}, "weights": {"stable": 5e5, "margin": 1e5}},
+                 {"iterations": 4000, "stop": {"budget_backoffs": 8, "budget_backoff_lr": 0.7, "budget_backoff_fidelity": 2}, "weights": {"stable": 5e5, "margin": 1e5}}]})");
   const RefineConfig c = refine_config_from_json(nlohmann::json::object(), "none");
   EXPECT_EQ(to_json(RefineConfig{}), to_json(c));  // the struct's defaults are the file's
   // Key by key, both ways: a default that changes, or a new setting nobody documented, fails here.
@@ -140,6 +140,8 @@ TEST(RefineConfig, DefaultsAreDocumented) {
   EXPECT_EQ(r2.budget_backoff_fidelity, 2);
   EXPECT_EQ(r2.stand_backtrack, 0);
   EXPECT_EQ(r2.weights.stable, 5e5);
+  EXPECT_EQ(r2.weights.margin, 1e5);
+  EXPECT_EQ(r2.margin.target_rad, 0.1);
   EXPECT_EQ(c.subdivide_below, 300);
   EXPECT_EQ(c.check.chamfer_at_most, 0.01);
   const RefineConfig r = restart_config(c, 0);
@@ -147,6 +149,8 @@ TEST(RefineConfig, DefaultsAreDocumented) {
   EXPECT_EQ(r.stand_backtrack, 10);
   EXPECT_EQ(r.stand_backtrack_lr, 0.5);
   EXPECT_EQ(r.weights.stable, 5e5);
+  EXPECT_EQ(r.weights.margin, 1e5);
+  EXPECT_EQ(c.weights.margin, 0);   // the first attempt is the loop without L_margin
   EXPECT_EQ(r.weights.stand, 1e5);  // the rest is the base's
   EXPECT_TRUE(r.restarts.empty());
 }

@@ -17,7 +17,7 @@ ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 # The coarse shapes of the validation part, and those of them that met all three targets with the
 # defaults when they were chosen (README: tuning and validation).
 SMALL = ["table-b-coarse", "tee-b-coarse", "cyl-lean-b-coarse", "bust-b-coarse"]
-MET = {"table-b-coarse"}
+MET = {"table-b-coarse", "tee-b-coarse"}
 
 
 def main():
