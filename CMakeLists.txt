@@ -153,7 +153,7 @@ atlas_floor(atlas_mesh
   harness/mesh/save_glb.cpp
   harness/mesh/save_mesh.cpp
 )
-target_link_libraries(atlas_mesh PUBLIC atlas_io Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE assimp::assimp
+target_link_libraries(atlas_mesh PUBLIC atlas_io Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE atlas_parallel assimp::assimp
                                         Qhull::qhull_r CGAL::CGAL)
 atlas_sanitized(atlas_mesh)
 

@@ -1,6 +1,7 @@
 #include "mesh/convex_hull.h"
 
 #include "mesh/point_clusters.h"
+#include "parallel/task_pool.h"
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -62,25 +63,32 @@ std::vector<int> points_near_hull(const Eigen::MatrixX3d& P, const ConvexHull& h
   std::iota(all.begin(), all.end(), 0);
   const ClusterHierarchy h = cluster_hierarchy(P, std::move(all), 1024, 32);
   const std::vector<int>& ids = h.order;
-  std::vector<char> near(static_cast<size_t>(P.rows()), 0);
-  for (Eigen::Index f = 0; f < hull.normals.rows(); ++f) {
-    const Eigen::Vector3d n = hull.normals.row(f).transpose();
-    const double off = hull.offsets(f) + band;  // test n . p + off >= 0
-    for (size_t c = 0; c < h.coarse.size(); ++c) {
-      if (n.dot(h.coarse[c].center) + off + h.coarse[c].radius < 0) continue;
-      for (int k = h.fine_range[c].first; k < h.fine_range[c].second; ++k) {
-        const PointCluster& leaf = h.fine[static_cast<size_t>(k)];
-        if (n.dot(leaf.center) + off + leaf.radius < 0) continue;
-        for (int i = leaf.begin; i < leaf.end; ++i) {
-          const int id = ids[static_cast<size_t>(i)];
-          if (!near[static_cast<size_t>(id)] && n.dot(P.row(id).transpose()) + off >= 0) near[static_cast<size_t>(id)] = 1;
+  // The facets in two halves on the task pool, each marking its own flags (a flag is only ever
+  // set, so the union does not depend on the split).
+  const Eigen::Index facets = hull.normals.rows();
+  std::vector<char> near[2];
+  parallel_for(2, [&](size_t half) {
+    std::vector<char>& mark = near[half];
+    mark.assign(static_cast<size_t>(P.rows()), 0);
+    for (Eigen::Index f = half == 0 ? 0 : facets / 2; f < (half == 0 ? facets / 2 : facets); ++f) {
+      const Eigen::Vector3d n = hull.normals.row(f).transpose();
+      const double off = hull.offsets(f) + band;  // test n . p + off >= 0
+      for (size_t c = 0; c < h.coarse.size(); ++c) {
+        if (n.dot(h.coarse[c].center) + off + h.coarse[c].radius < 0) continue;
+        for (int k = h.fine_range[c].first; k < h.fine_range[c].second; ++k) {
+          const PointCluster& leaf = h.fine[static_cast<size_t>(k)];
+          if (n.dot(leaf.center) + off + leaf.radius < 0) continue;
+          for (int i = leaf.begin; i < leaf.end; ++i) {
+            const int id = ids[static_cast<size_t>(i)];
+            if (!mark[static_cast<size_t>(id)] && n.dot(P.row(id).transpose()) + off >= 0) mark[static_cast<size_t>(id)] = 1;
+          }
         }
       }
     }
-  }
+  });
   std::vector<int> out;
-  for (size_t i = 0; i < near.size(); ++i)
-    if (near[i]) out.push_back(static_cast<int>(i));
+  for (size_t i = 0; i < near[0].size(); ++i)
+    if (near[0][i] || near[1][i]) out.push_back(static_cast<int>(i));
   return out;
 }
 

@@ -3,7 +3,16 @@
 #include <algorithm>
 #include <limits>
 
+#include "parallel/task_pool.h"
+
 namespace atlas {
+namespace {
+
+/// Ranges at least this long split their two halves across the task pool (each half then holds
+/// thousands of points, well above the cost of handing it over).
+constexpr int kParallelRange = 8192;
+
+}  // namespace
 
 void cluster_points(const Eigen::MatrixX3d& P, std::vector<int>& ids, int begin, int end, int leaf_size,
                     std::vector<PointCluster>& out) {
@@ -31,8 +40,19 @@ void cluster_points(const Eigen::MatrixX3d& P, std::vector<int>& ids, int begin,
   std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end, [&](int a, int b) {
     return P(a, axis) < P(b, axis) || (P(a, axis) == P(b, axis) && a < b);
   });
-  cluster_points(P, ids, begin, mid, leaf_size, out);
-  cluster_points(P, ids, mid, end, leaf_size, out);
+  if (end - begin < kParallelRange) {
+    cluster_points(P, ids, begin, mid, leaf_size, out);
+    cluster_points(P, ids, mid, end, leaf_size, out);
+    return;
+  }
+  // The halves reorder disjoint ranges of ids; their clusters are appended in range order, as the
+  // sequential recursion appends them.
+  std::vector<PointCluster> halves[2];
+  parallel_for(2, [&](size_t k) {
+    if (k == 0) cluster_points(P, ids, begin, mid, leaf_size, halves[0]);
+    else cluster_points(P, ids, mid, end, leaf_size, halves[1]);
+  });
+  for (const std::vector<PointCluster>& h : halves) out.insert(out.end(), h.begin(), h.end());
 }
 
 ClusterHierarchy cluster_hierarchy(const Eigen::MatrixX3d& P, std::vector<int> ids, int coarse_size, int fine_size) {
