@@ -10,6 +10,7 @@
 #include "io/write_atomic.h"
 #include "reports/judging/criteria.h"
 #include "reports/judging/elo_board.h"
+#include "reports/judging/judge_plan.h"
 #include "reports/judging/judgments.h"
 #include "run/provenance.h"
 
@@ -70,6 +71,18 @@ std::function<int()> add_elo_command(CLI::App& app) {
       }
       s.judge = a->judge == "all" ? "" : a->judge;
       if (!s.judge.empty() && !judges.count(s.judge)) throw std::invalid_argument("--judge: no records by '" + s.judge + "'");
+      // The rated judge's judgments of results the store has recomputed since are out of date.
+      if (!a->store.empty() && fs::is_regular_file(fs::path(a->store) / "judging" / "plan.json")) {
+        std::vector<Judgment> rated;
+        for (const Judgment& j : js)
+          if (s.judge.empty() || j.judge == s.judge) rated.push_back(j);
+        int stale = 0;
+        js = current_judgments(rated, read_bundles(a->store), &stale);
+        if (stale > 0)
+          std::fprintf(stderr, "atlas-bench elo: left out %d judgment(s) of results the store has recomputed since "
+                               "(`atlas-bench judge run` judges the new ones)\n", stale);
+        if (js.empty()) throw std::invalid_argument(source + ": every judgment is of results the store has recomputed since");
+      }
       for (const std::string& an : a->anchors) {
         const size_t eq = an.rfind('=');
         double v = 0;

@@ -104,7 +104,7 @@ function exportLines(){
     const a = answers(b)[c.id];
     if (!a) continue;
     lines.push(JSON.stringify({prompt: b.prompt_id, left: b.left, right: b.right, criterion: c.id, winner: a.winner,
-                               judge: 'human:' + state.judge, bundle: b.bundle, time: a.time}));
+                               judge: 'human:' + state.judge, bundle: b.bundle, time: a.time, rows: b.rows || ''}));
   }
   return lines.length ? lines.join('\n') + '\n' : '';
 }

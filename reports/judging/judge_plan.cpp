@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "io/read_json.h"
 #include "io/write_atomic.h"
@@ -104,6 +105,10 @@ std::vector<std::pair<std::string, std::string>> resolve_pairs(const std::string
   return out;
 }
 
+std::string bundle_rows(const ReportRow& left, const ReportRow& right) {
+  return left.key.substr(0, 16) + "+" + right.key.substr(0, 16);
+}
+
 Plan write_plan(const std::string& store, const PlanSettings& s) {
   const std::vector<Criterion> criteria = parse_criteria(s.criteria);
   if (s.views.size() != 4) throw std::invalid_argument("--views: GPTEval3D's 2 x 2 grid needs exactly four views");
@@ -119,7 +124,7 @@ Plan write_plan(const std::string& store, const PlanSettings& s) {
   }
   const auto pairs = resolve_pairs(s.pairs, labels);
   struct Item {
-    std::string name, prompt_id, prompt, left, right, left_dir, right_dir;
+    std::string name, prompt_id, prompt, left, right, left_dir, right_dir, rows;
   };
   std::vector<Item> items;
   Plan plan;
@@ -141,9 +146,10 @@ Plan write_plan(const std::string& store, const PlanSettings& s) {
         continue;
       }
       const bool a_left = unit_interval(splitmix64(splitmix64(s.seed) ^ fnv1a(id + '\0' + a + '\0' + b))) < 0.5;
-      Item item{id + "__" + file_safe(a) + "__" + file_safe(b), id, ra->prompt, a_left ? a : b, a_left ? b : a, "", ""};
+      Item item{id + "__" + file_safe(a) + "__" + file_safe(b), id, ra->prompt, a_left ? a : b, a_left ? b : a, "", "", ""};
       item.left_dir = (fs::path(store) / (a_left ? ra : rb)->render_dir).string();
       item.right_dir = (fs::path(store) / (a_left ? rb : ra)->render_dir).string();
+      item.rows = bundle_rows(*(a_left ? ra : rb), *(a_left ? rb : ra));
       items.push_back(item);
     }
   const fs::path dir = fs::path(store) / "judging";
@@ -160,6 +166,7 @@ Plan write_plan(const std::string& store, const PlanSettings& s) {
     doc["prompt"] = it.prompt;
     doc["left"] = it.left;
     doc["right"] = it.right;
+    doc["rows"] = it.rows;
     doc["views"] = s.views;
     doc["layout"] = "left object | right object; each: RGB views in a 2 x 2 grid above the normal maps of the same views";
     doc["criteria"] = questions;
@@ -199,6 +206,25 @@ std::vector<nlohmann::json> read_bundles(const std::string& store) {
   std::vector<nlohmann::json> out;
   for (const auto& b : plan["bundles"])
     out.push_back(read_json_object((fs::path(store) / "judging" / b.get<std::string>()).string(), "judging bundle"));
+  return out;
+}
+
+std::vector<Judgment> current_judgments(const std::vector<Judgment>& js, const std::vector<nlohmann::json>& bundles,
+                                        int* dropped) {
+  std::map<std::tuple<std::string, std::string, std::string>, std::string> rows;  // (prompt, left, right) -> rows
+  for (const nlohmann::json& b : bundles)
+    rows[{b.value("prompt_id", ""), b.value("left", ""), b.value("right", "")}] = b.value("rows", "");
+  std::vector<Judgment> out;
+  int n = 0;
+  for (const Judgment& j : js) {
+    const auto it = rows.find({j.prompt, j.left, j.right});
+    if (!j.rows.empty() && it != rows.end() && it->second != j.rows) {
+      ++n;
+      continue;
+    }
+    out.push_back(j);
+  }
+  if (dropped != nullptr) *dropped = n;
   return out;
 }
 

@@ -10,6 +10,9 @@
 #include <utility>
 #include <vector>
 
+#include "reports/judging/judgments.h"
+#include "reports/store_rows.h"
+
 namespace atlas {
 
 /// What to plan.
@@ -32,6 +35,18 @@ struct Plan {
 /// source. Throws std::invalid_argument naming what matches nothing.
 std::vector<std::pair<std::string, std::string>> resolve_pairs(const std::string& pairs,
                                                                const std::vector<std::string>& labels);
+
+/// A bundle's `rows`: which results it shows, the first 16 hex digits of each side's record key
+/// ("left+right"). A judgment recorded with other rows judged other results (the store's rows were
+/// recomputed since): it does not count for this bundle.
+std::string bundle_rows(const ReportRow& left, const ReportRow& right);
+
+/// Judgments `js` without those made on results the store no longer holds: a judgment whose
+/// `rows` is set and differs from the rows of the current bundle of the same prompt and sides.
+/// Judgments without rows (imported, or from before rows were recorded) are kept. `dropped` gets
+/// how many were left out.
+std::vector<Judgment> current_judgments(const std::vector<Judgment>& js, const std::vector<nlohmann::json>& bundles,
+                                        int* dropped);
 
 /// Writes STORE/judging/plan.json and STORE/judging/bundles/<name>.{png,json} from the store's
 /// records and render folders (the render metric's views; views the run did not render are an

@@ -69,9 +69,10 @@ JudgeRunResult run_judge(const std::string& store, const JudgeRunSettings& s) {
   result.bundles = int(bundles.size());
   const fs::path dir = fs::path(store) / "judging";
   const std::string judgments = (dir / "judgments.jsonl").string(), errors = (dir / "judge_errors.jsonl").string();
-  std::set<std::tuple<std::string, std::string, std::string, std::string>> done;  // bundle, left, right, criterion
+  // bundle, left, right, criterion, rows: a judgment of other rows (recomputed since) is not done
+  std::set<std::tuple<std::string, std::string, std::string, std::string, std::string>> done;
   for (const Judgment& j : read_judgments(judgments).judgments)
-    if (j.judge == result.judge) done.insert({j.bundle, j.left, j.right, j.criterion});
+    if (j.judge == result.judge) done.insert({j.bundle, j.left, j.right, j.criterion, j.rows});
   std::map<std::string, const ReportRow*> rows;  // "source/method/id" -> row (proxies read the records)
   StoreView view;
   if (!s.proxy.empty()) {
@@ -91,7 +92,7 @@ JudgeRunResult run_judge(const std::string& store, const JudgeRunSettings& s) {
       for (const auto& c : b["criteria"]) asked.push_back(c["id"].get<std::string>());
     }
     bool all = true;
-    for (const std::string& c : asked) all = all && done.count({b["bundle"], b["left"], b["right"], c});
+    for (const std::string& c : asked) all = all && done.count({b["bundle"], b["left"], b["right"], c, b.value("rows", "")});
     if (all) {
       ++result.already;
       continue;
@@ -121,7 +122,7 @@ JudgeRunResult run_judge(const std::string& store, const JudgeRunSettings& s) {
       std::vector<Judgment> js;
       const std::string now = utc_now();
       for (const std::string& c : pending[k].criteria)
-        js.push_back({b["prompt_id"], b["left"], b["right"], c, verdicts.at(c), result.judge, name, now});
+        js.push_back({b["prompt_id"], b["left"], b["right"], c, verdicts.at(c), result.judge, name, now, b.value("rows", "")});
       append_judgments(judgments, js);
       std::lock_guard<std::mutex> g(lock);
       ++result.judged;

@@ -28,6 +28,7 @@ std::string judgment_line(const Judgment& j) {
   o["judge"] = j.judge;
   o["bundle"] = j.bundle;
   o["time"] = j.time;
+  if (!j.rows.empty()) o["rows"] = j.rows;
   return o.dump();
 }
 
@@ -43,6 +44,7 @@ Judgment parse_judgment(const std::string& line) {
   r.judge = text_field(j, "judge");
   r.bundle = j.contains("bundle") && j["bundle"].is_string() ? j["bundle"].get<std::string>() : "";
   r.time = j.contains("time") && j["time"].is_string() ? j["time"].get<std::string>() : "";
+  r.rows = j.contains("rows") && j["rows"].is_string() ? j["rows"].get<std::string>() : "";
   criterion(r.criterion);
   if (r.winner != "left" && r.winner != "right" && r.winner != "tie")
     throw std::invalid_argument("winner '" + r.winner + "' is none of left, right, tie");

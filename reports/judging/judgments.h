@@ -18,6 +18,7 @@ struct Judgment {
   std::string judge;      ///< who judged: "proxy:physics", "human:NAME", "command:NAME", ...
   std::string bundle;     ///< the bundle shown, relative to judging/ (empty when imported from elsewhere)
   std::string time;       ///< when, ISO 8601 UTC
+  std::string rows;       ///< the bundle's `rows`: which results were shown (empty when unknown)
 };
 
 /// `j` as its one-line JSON object (keys in the record's order).

@@ -22,7 +22,7 @@ std::string fresh_path(const std::string& name) {
 
 TEST(AppendLines, CutOffLineIsNeverJoinedToTheNextRecord) {
   const std::string path = fresh_path("judgments.jsonl");
-  const Judgment j{"p1", "a/m", "b/m", "overall", "left", "test", "", "2026-12-17T00:00:00Z"};
+  const Judgment j{"p1", "a/m", "b/m", "overall", "left", "test", "", "2026-12-17T00:00:00Z", ""};
   append_judgments(path, {j});
   {  // a writer killed mid-line: half a record, no newline
     std::ofstream out(path, std::ios::app | std::ios::binary);
@@ -53,7 +53,7 @@ TEST(AppendLines, WholeLinesFollowOneAnotherWithoutBlankLines) {
 
 TEST(AppendLines, LaterRecordReplacesTheSameKey) {
   const std::string path = fresh_path("replace.jsonl");
-  Judgment j{"p1", "a/m", "b/m", "overall", "left", "test", "", ""};
+  Judgment j{"p1", "a/m", "b/m", "overall", "left", "test", "", "", ""};
   append_judgments(path, {j});
   j.winner = "right";
   append_judgments(path, {j});

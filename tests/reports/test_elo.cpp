@@ -90,14 +90,14 @@ TEST(Elo, FrozenBoardUnchangedWhenAMethodJoins) {
   const std::map<std::string, double> truth = {{"a", 1100}, {"b", 1000}, {"c", 900}};
   std::vector<Game> games = tournament(truth, 30, 7);
   std::vector<Judgment> js;
-  for (const Game& g : games) js.push_back({g.prompt, g.a, g.b, "overall", g.result == 1 ? "left" : "right", "test", "", ""});
+  for (const Game& g : games) js.push_back({g.prompt, g.a, g.b, "overall", g.result == 1 ? "left" : "right", "test", "", "", ""});
   BoardSettings s;
   s.resamples = 50;
   const nlohmann::json first = elo_board(js, s);
   // a new method plays a and c on new prompts
   for (int k = 0; k < 10; ++k) {
-    js.push_back({"n" + std::to_string(k), "new", "a", "overall", k % 3 == 0 ? "left" : "right", "test", "", ""});
-    js.push_back({"m" + std::to_string(k), "c", "new", "overall", k % 2 == 0 ? "left" : "right", "test", "", ""});
+    js.push_back({"n" + std::to_string(k), "new", "a", "overall", k % 3 == 0 ? "left" : "right", "test", "", "", ""});
+    js.push_back({"m" + std::to_string(k), "c", "new", "overall", k % 2 == 0 ? "left" : "right", "test", "", "", ""});
   }
   s.frozen = first;
   const nlohmann::json second = elo_board(js, s);
@@ -142,9 +142,9 @@ TEST(Elo, SameSeedSameInterval) {
 
 TEST(Judgments, GptEval3dRoundTrip) {
   std::vector<Judgment> js = {
-      {"p1", "given/baseline", "given/atlas3d", "overall", "right", "human:a", "b1.json", "2026-12-17T00:00:00Z"},
-      {"p2", "given/atlas3d", "given/baseline", "overall", "tie", "human:a", "b2.json", "2026-12-17T00:00:00Z"},
-      {"p1", "given/baseline", "given/atlas3d", "3d-plausibility", "left", "human:a", "b1.json", "2026-12-17T00:00:00Z"},
+      {"p1", "given/baseline", "given/atlas3d", "overall", "right", "human:a", "b1.json", "2026-12-17T00:00:00Z", ""},
+      {"p2", "given/atlas3d", "given/baseline", "overall", "tie", "human:a", "b2.json", "2026-12-17T00:00:00Z", ""},
+      {"p1", "given/baseline", "given/atlas3d", "3d-plausibility", "left", "human:a", "b1.json", "2026-12-17T00:00:00Z", ""},
   };
   const nlohmann::json doc = to_gpteval3d(js);
   EXPECT_EQ(doc["overall"][0]["result"], 1);
@@ -167,7 +167,7 @@ TEST(Judgments, GptEval3dRoundTrip) {
 }
 
 TEST(Judgments, LineRoundTripAndRejects) {
-  const Judgment j{"p1", "a/m", "b/m", "overall", "left", "proxy:physics", "bundles/x.json", "2026-12-17T01:02:03Z"};
+  const Judgment j{"p1", "a/m", "b/m", "overall", "left", "proxy:physics", "bundles/x.json", "2026-12-17T01:02:03Z", ""};
   const Judgment back = parse_judgment(judgment_line(j));
   EXPECT_EQ(judgment_line(back), judgment_line(j));
   EXPECT_THROW(parse_judgment(R"({"prompt":"p","left":"a","right":"b","criterion":"overall","winner":"both","judge":"x"})"),

@@ -263,7 +263,7 @@ def main():
             expect = [(bundles[0], "overall", "left"), (bundles[0], "3d-plausibility", "right"),
                       (bundles[1], "overall", "right"), (bundles[1], "3d-plausibility", "tie")]
             want = [{"prompt": b["prompt_id"], "left": b["left"], "right": b["right"], "criterion": c, "winner": w,
-                     "judge": "human:tester", "bundle": b["path"]} for b, c, w in expect]
+                     "judge": "human:tester", "bundle": b["path"], "rows": b["rows"]} for b, c, w in expect]
             got_records = [{k: v for k, v in rec.items() if k != "time"} for rec in records]
             check(got_records == want, "the records: winners, judge human:tester, the plan's bundle, prompt and sides",
                   json.dumps(got_records, indent=1))

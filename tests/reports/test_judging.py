@@ -2,8 +2,8 @@
 judge that answers well and one that misbehaves in each way (malformed output, a bad winner, a
 missing verdict, a non-zero exit, a timeout: each recorded as an error, never a tie, and tried
 again next run), a run killed with kill -9 and resumed, threads that change nothing, the automatic
-proxies, ratings with anchors and judge filters, the report's Elo column, and GPTEval3D's file
-through export, import and elo."""
+proxies, ratings with anchors and judge filters, the report's Elo column, GPTEval3D's file
+through export, import and elo, and judgments of a row recomputed since (left out and judged again)."""
 import glob
 import hashlib
 import json
@@ -98,8 +98,11 @@ def main():
         right = all((g["winner"] == "tie") if (g["criterion"] == "overall" and g["prompt"] == "squat")
                     else (g[g["winner"]] == "given/atlas3d") for g in got)
         check(right, "records carry the judge's verdicts with the sides as shown", got[:3])
-        check(all(set(g) == {"prompt", "left", "right", "criterion", "winner", "judge", "bundle", "time"} and g["time"].endswith("Z")
+        check(all(set(g) == {"prompt", "left", "right", "criterion", "winner", "judge", "bundle", "time", "rows"} and g["time"].endswith("Z")
                   for g in got), "records have the documented keys and an ISO 8601 time")
+        shown = {b["bundle"]: b["rows"] for b in bundles}
+        check(all(g["rows"] == shown[g["bundle"]] and len(g["rows"]) == 33 for g in got),
+              "each record names the rows its bundle showed (16 hex digits of each side's record key)", got[:1])
         r = run(binary, "judge", "run", S, "--judge-command", JUDGE + " good", "--name", "script")
         check(r.returncode == 0 and "4 judged before, 0 judged now" in r.stdout and len(records(S, "script")) == 4 * CRITERIA,
               "a second run judges nothing again", r.stdout)
@@ -222,6 +225,24 @@ def main():
         open(bad, "w").write('{"prompt": "x"}\n')
         r = run(binary, "judge", "import", T, bad)
         check(r.returncode == 2 and "bad.jsonl:1" in r.stderr, "a bad judgments file exits 2 naming its line", r.stderr)
+
+        # A row recomputed since it was judged: its old judgments are out of date. elo leaves them
+        # out, and judge run judges that bundle again (and only it).
+        U = os.path.join(tmp, "recomputed")
+        shutil.copytree(S, U)
+        item = sorted(glob.glob(os.path.join(U, "items", "given", "atlas3d", "*.json")))[0]
+        rec = json.load(open(item))
+        rec["key"] = "f" * 64
+        json.dump(rec, open(item, "w"))
+        r = run(binary, "judge", "plan", U, "--pairs", "baseline:atlas3d", "--seed", "1")
+        check(r.returncode == 0, "the store is planned again", r.stderr)
+        r = run(binary, "elo", U, "--judge", "script", "--bootstrap", "0")
+        check(r.returncode == 0 and "left out %d judgment(s)" % CRITERIA in r.stderr,
+              "elo leaves out the judgments of the recomputed row and says so", r.stderr)
+        r = run(binary, "judge", "run", U, "--judge-command", JUDGE + " good", "--name", "script")
+        check(r.returncode == 0 and "3 judged before, 1 judged now" in r.stdout, "judge run judges the recomputed row's bundle again", r.stdout)
+        r = run(binary, "elo", U, "--judge", "script", "--bootstrap", "0")
+        check(r.returncode == 0 and "left out" not in r.stderr, "then every judgment is current", r.stderr)
 
     return check.status()
 
