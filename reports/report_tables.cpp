@@ -71,7 +71,8 @@ std::string success_rule_text(const ReportData& d) {
 
 /// Issue 17's measure of a refinement, per refined source and method: of the prompts whose
 /// baseline row falls (TRD >= 0.02, or not standable as placed), how many have a refined row with
-/// TRD < 0.02, success >= 0.95 at phi_max = 0.02 and Chamfer <= 1 % of the diagonal.
+/// TRD < 0.02, success >= 0.95 at phi_max = 0.02 and Chamfer <= 1 % of the diagonal. When the
+/// suite gives its entries a "kind" (run.json's "kinds"), each group is counted per kind too.
 struct TargetCount {
   std::string label;
   int fallers = 0, all = 0, trd_ok = 0, success_ok = 0, chamfer_ok = 0;
@@ -82,13 +83,18 @@ std::vector<TargetCount> refinement_target_counts(const ReportData& d) {
   std::map<std::string, const ReportRow*> baseline;  // "source/id" -> the baseline row
   for (const ReportRow& r : d.store.rows)
     if (r.method == "baseline" && r.error.empty()) baseline[r.source + "/" + r.id] = &r;
-  std::vector<TargetCount> out;
-  for (const GroupSummary& g : d.groups) {
-    if (g.method == "baseline") continue;
+  std::map<std::string, std::string> kind_of;  // prompt id -> kind
+  std::set<std::string> kinds;
+  if (d.store.run.contains("kinds") && d.store.run["kinds"].is_object())
+    for (const auto& [id, k] : d.store.run["kinds"].items())
+      if (k.is_string()) kinds.insert(kind_of[id] = k.get<std::string>());
+  // The count of group g over the prompts of `kind` (empty: every prompt).
+  auto count = [&](const GroupSummary& g, const std::string& kind) {
     TargetCount t;
-    t.label = g.label;
+    t.label = kind.empty() ? g.label : g.label + " (kind " + kind + ")";
     for (const ReportRow& r : d.store.rows) {
       if (r.source != g.source || r.method != g.method) continue;
+      if (!kind.empty() && (kind_of.count(r.id) == 0 || kind_of.at(r.id) != kind)) continue;
       const auto b = baseline.find(r.source + "/" + r.id);
       if (b == baseline.end() || !b->second->trd) continue;
       if (!(*b->second->trd >= 0.02 || !b->second->standable_static.value_or(true))) continue;
@@ -103,7 +109,18 @@ std::vector<TargetCount> refinement_target_counts(const ReportData& d) {
       if (a && s && c) ++t.all;
       else t.missed += (t.missed.empty() ? "" : ", ") + r.id;
     }
-    if (t.fallers > 0) out.push_back(t);
+    return t;
+  };
+  std::vector<TargetCount> out;
+  for (const GroupSummary& g : d.groups) {
+    if (g.method == "baseline") continue;
+    const TargetCount all = count(g, "");
+    if (all.fallers == 0) continue;
+    out.push_back(all);
+    for (const std::string& kind : kinds) {
+      const TargetCount k = count(g, kind);
+      if (k.fallers > 0) out.push_back(k);
+    }
   }
   return out;
 }
@@ -112,7 +129,8 @@ ReportTable refinement_targets(const ReportData& d) {
   ReportTable t{"Refinement targets: fallers meeting TRD < 0.02, success >= 0.95 at phi_max = 0.02 and Chamfer <= 1 % of the diagonal",
                 {"source/method", "fallers", "meet all three", "share", "TRD < 0.02", "success >= 0.95", "Chamfer <= 1 %", "not met"},
                 {},
-                "A faller: its baseline row has TRD >= 0.02 or is not standable as placed. 'not met' lists the prompts that miss a target.",
+                "A faller: its baseline row has TRD >= 0.02 or is not standable as placed. 'not met' lists the prompts that miss a target. "
+                "'(kind K)': the prompts the suite marks with that kind.",
                 {}};
   for (const TargetCount& c : refinement_target_counts(d))
     t.rows.push_back({c.label, std::to_string(c.fallers), std::to_string(c.all), fmt(double(c.all) / c.fallers, 2),

@@ -82,10 +82,14 @@ nlohmann::json run_document(const Suite& suite, size_t rows, const RunOptions& o
   for (const auto& [name, config] : plan.resolved_configs) methods[name] = config;
   nlohmann::json metric_names_used = nlohmann::json::array();
   for (const auto& m : plan.metrics) metric_names_used.push_back(m->name());
+  nlohmann::json kinds = nlohmann::json::object();  // the entries' kinds, for the report's counts per kind
+  for (const SuiteEntry& e : suite.entries)
+    if (!e.kind.empty()) kinds[e.id] = e.kind;
   nlohmann::json doc = provenance("run");
   doc.update({{"suite", {{"name", suite.name}, {"path", suite.path}, {"sha256", suite.sha256},
                          {"entries", suite.entries.size()}}},
               {"rows", rows},
+              {"kinds", kinds},
               {"row_order", "entries in suite order, each entry's sources by label, methods in the order given"},
               {"methods", methods},
               {"method_order", o.methods},

@@ -125,6 +125,10 @@ Suite load_suite(const std::string& path, const std::string& corpus_dir, PathBas
       }
       ids.insert(entry.id);
       if (e.contains("prompt") && e["prompt"].is_string()) entry.prompt = e["prompt"];
+      if (e.contains("kind")) {
+        if (!e["kind"].is_string() || e["kind"].get<std::string>().empty()) throw std::runtime_error("\"kind\" must be a non-empty string");
+        entry.kind = e["kind"];
+      }
       const std::string up = e.contains("up") && e["up"].is_string() ? e["up"].get<std::string>() : "+z";
       // An entry may resolve its paths against the other base than the suite's (a suite of corpus
       // meshes and of shapes kept beside it).

@@ -22,6 +22,7 @@ struct SuiteEntry {
   std::string id;
   std::string prompt;
   std::vector<SuiteSource> sources;  ///< sorted by label
+  std::string kind;                  ///< the entry's "kind" (e.g. figure or shape; empty: none), for the report's counts
   std::string error;                 ///< set when the entry itself is unusable (no mesh, bad id)
 };
 

@@ -58,6 +58,14 @@ def main():
                       "%s misses a target and its log says why: %s" % (e, log["stop_reason"][:160]))
         check(MET <= met, "the shapes that met the targets still do (%s of %s)" % (sorted(met), sorted(MET)))
         check(targets.get("meet_all") == len(met), "the report counts %d meeting all three" % len(met), targets)
+        # Per kind: the report's rows "(kind K)" count the suite's kinds.
+        kinds = {e["id"]: e["kind"] for e in entries}
+        for kind in sorted(set(kinds.values())):
+            group = "given/atlas3d (kind %s)" % kind
+            per = {x["column"]: float(x["value"]) for x in rows if x["table"] == "targets" and x["group"] == group}
+            ids = [i for i in SMALL if kinds[i] == kind]
+            check(per.get("fallers") == len(ids) and per.get("meet_all") == len(met & set(ids)),
+                  "the report counts kind %s apart: %d fallers, %d meeting all three" % (kind, len(ids), len(met & set(ids))), per)
         print("validation (small): %d of %d fallers meet all three targets: %s" % (len(met), len(SMALL), ", ".join(sorted(met))))
     return check.status()
 

@@ -79,7 +79,9 @@ TEST(Suite, CorpusPathsAndBadEntries) {
   EXPECT_NE(s.entries[5].error.find("not an object"), std::string::npos);
   for (const SuiteEntry& e : s.entries) {
     EXPECT_TRUE(is_store_name(e.id)) << e.id;
-    if (!e.error.empty()) EXPECT_EQ(e.error.find(path), 0u) << e.error;
+    if (!e.error.empty()) {
+      EXPECT_EQ(e.error.find(path), 0u) << e.error;
+    }
   }
   EXPECT_THROW(load_suite((dir / "none.json").string(), "/corpus"), std::invalid_argument);
   EXPECT_THROW(load_suite(write_file(dir, "t.json", R"({"meshes": {}})"), "/corpus"), std::invalid_argument);
@@ -98,6 +100,21 @@ TEST(Suite, AnEntryMayResolveItsPathsAgainstTheOtherBase) {
   EXPECT_EQ(s.entries[0].sources[0].path, "/corpus/m/c.off");
   EXPECT_EQ(s.entries[1].sources[0].path, (dir / "shapes/s.obj").string());
   EXPECT_NE(s.entries[2].error.find("entry 'x' \"paths_relative_to\" must be"), std::string::npos) << s.entries[2].error;
+  fs::remove_all(dir);
+}
+
+TEST(Suite, AnEntrysKindIsKeptAndABadOneIsTheEntrysError) {
+  const fs::path dir = temp_dir("kind");
+  const Suite s = load_suite(write_file(dir, "s.json", R"({"meshes": [
+      {"id": "f", "path": "f.obj", "kind": "figure"},
+      {"id": "n", "path": "n.obj"},
+      {"id": "b", "path": "b.obj", "kind": 3}]})"),
+                             "/corpus");
+  ASSERT_EQ(s.entries.size(), 3u);
+  EXPECT_EQ(s.entries[0].kind, "figure");
+  EXPECT_TRUE(s.entries[1].kind.empty());
+  EXPECT_TRUE(s.entries[1].error.empty());
+  EXPECT_NE(s.entries[2].error.find("entry 'b' \"kind\" must be a non-empty string"), std::string::npos) << s.entries[2].error;
   fs::remove_all(dir);
 }
 
