@@ -57,7 +57,6 @@ ReportRow row_of(const nlohmann::json& j) {
       if (file.is_string()) r.render_sheets[pass] = file.get<std::string>();
   r.render_fall = text(j, "render_fall");
   r.render_dir = text(j, "render_dir");
-  r.key = text(j, "key");
   if (j.contains("refine") && j["refine"].is_object()) {
     r.iterations = number(j["refine"], "iterations");
     r.refine_seconds = number(j["refine"], "seconds");

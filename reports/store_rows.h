@@ -28,7 +28,6 @@ struct ReportRow {
   std::map<std::string, std::string> render_sheets;  ///< render metric: pass -> contact sheet, relative to the store
   std::string render_fall;                    ///< render metric: the TRD run's filmstrip, relative to the store
   std::string render_dir;                     ///< render metric: the folder of its views, relative to the store
-  std::string key;                            ///< the record's key (what its result was computed from); empty in a summary
 };
 
 /// The store as the reports see it.

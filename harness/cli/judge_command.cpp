@@ -40,16 +40,16 @@ std::vector<int> parse_views(const std::string& list) {
 }
 
 // Merges `incoming` into STORE/judging/judgments.jsonl: records already there with the same
-// verdict are skipped; prints what happened.
+// verdict on the same pictures (rows) are skipped; prints what happened.
 int merge_judgments(const std::string& store, const std::vector<Judgment>& incoming, const std::string& from) {
   const std::string path = (fs::path(store) / "judging" / "judgments.jsonl").string();
-  std::map<std::tuple<std::string, std::string, std::string, std::string, std::string>, std::string> have;
-  for (const Judgment& j : read_judgments(path).judgments) have[{j.prompt, j.left, j.right, j.criterion, j.judge}] = j.winner;
+  std::map<std::tuple<std::string, std::string, std::string, std::string, std::string>, std::pair<std::string, std::string>> have;
+  for (const Judgment& j : read_judgments(path).judgments) have[{j.prompt, j.left, j.right, j.criterion, j.judge}] = {j.winner, j.rows};
   std::vector<Judgment> fresh;
   int same = 0;
   for (const Judgment& j : incoming) {
     const auto it = have.find({j.prompt, j.left, j.right, j.criterion, j.judge});
-    if (it != have.end() && it->second == j.winner) {
+    if (it != have.end() && it->second == std::make_pair(j.winner, j.rows)) {
       ++same;
       continue;
     }

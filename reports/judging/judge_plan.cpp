@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "io/read_json.h"
+#include "io/sha256.h"
 #include "io/write_atomic.h"
 #include "parallel/task_pool.h"
 #include "random/counter_rng.h"
@@ -105,8 +106,13 @@ std::vector<std::pair<std::string, std::string>> resolve_pairs(const std::string
   return out;
 }
 
-std::string bundle_rows(const ReportRow& left, const ReportRow& right) {
-  return left.key.substr(0, 16) + "+" + right.key.substr(0, 16);
+std::string bundle_rows(const Image& left, const Image& right) {
+  auto digest = [](const Image& im) {
+    const std::string shape = std::to_string(im.width) + "x" + std::to_string(im.height) + "x" + std::to_string(im.channels) + ":";
+    return sha256_hex(shape + std::string(reinterpret_cast<const char*>(im.pixels.data()), im.pixels.size() * sizeof(float)))
+        .substr(0, 16);
+  };
+  return digest(left) + "+" + digest(right);
 }
 
 Plan write_plan(const std::string& store, const PlanSettings& s) {
@@ -124,7 +130,7 @@ Plan write_plan(const std::string& store, const PlanSettings& s) {
   }
   const auto pairs = resolve_pairs(s.pairs, labels);
   struct Item {
-    std::string name, prompt_id, prompt, left, right, left_dir, right_dir, rows;
+    std::string name, prompt_id, prompt, left, right, left_dir, right_dir;
   };
   std::vector<Item> items;
   Plan plan;
@@ -146,10 +152,9 @@ Plan write_plan(const std::string& store, const PlanSettings& s) {
         continue;
       }
       const bool a_left = unit_interval(splitmix64(splitmix64(s.seed) ^ fnv1a(id + '\0' + a + '\0' + b))) < 0.5;
-      Item item{id + "__" + file_safe(a) + "__" + file_safe(b), id, ra->prompt, a_left ? a : b, a_left ? b : a, "", "", ""};
+      Item item{id + "__" + file_safe(a) + "__" + file_safe(b), id, ra->prompt, a_left ? a : b, a_left ? b : a, "", ""};
       item.left_dir = (fs::path(store) / (a_left ? ra : rb)->render_dir).string();
       item.right_dir = (fs::path(store) / (a_left ? rb : ra)->render_dir).string();
-      item.rows = bundle_rows(*(a_left ? ra : rb), *(a_left ? rb : ra));
       items.push_back(item);
     }
   const fs::path dir = fs::path(store) / "judging";
@@ -166,7 +171,7 @@ Plan write_plan(const std::string& store, const PlanSettings& s) {
     doc["prompt"] = it.prompt;
     doc["left"] = it.left;
     doc["right"] = it.right;
-    doc["rows"] = it.rows;
+    doc["rows"] = bundle_rows(left, right);
     doc["views"] = s.views;
     doc["layout"] = "left object | right object; each: RGB views in a 2 x 2 grid above the normal maps of the same views";
     doc["criteria"] = questions;
@@ -211,9 +216,14 @@ std::vector<nlohmann::json> read_bundles(const std::string& store) {
 
 std::vector<Judgment> current_judgments(const std::vector<Judgment>& js, const std::vector<nlohmann::json>& bundles,
                                         int* dropped) {
-  std::map<std::tuple<std::string, std::string, std::string>, std::string> rows;  // (prompt, left, right) -> rows
-  for (const nlohmann::json& b : bundles)
-    rows[{b.value("prompt_id", ""), b.value("left", ""), b.value("right", "")}] = b.value("rows", "");
+  // (prompt, left, right) -> rows, with each bundle also under its sides swapped (and its rows' halves)
+  std::map<std::tuple<std::string, std::string, std::string>, std::string> rows;
+  for (const nlohmann::json& b : bundles) {
+    const std::string r = b.value("rows", ""), id = b.value("prompt_id", ""), l = b.value("left", ""), rt = b.value("right", "");
+    const size_t plus = r.find('+');
+    rows[{id, l, rt}] = r;
+    rows[{id, rt, l}] = plus == std::string::npos ? r : r.substr(plus + 1) + "+" + r.substr(0, plus);
+  }
   std::vector<Judgment> out;
   int n = 0;
   for (const Judgment& j : js) {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "reports/judging/judgments.h"
-#include "reports/store_rows.h"
+#include "render/image.h"
 
 namespace atlas {
 
@@ -36,15 +36,17 @@ struct Plan {
 std::vector<std::pair<std::string, std::string>> resolve_pairs(const std::string& pairs,
                                                                const std::vector<std::string>& labels);
 
-/// A bundle's `rows`: which results it shows, the first 16 hex digits of each side's record key
-/// ("left+right"). A judgment recorded with other rows judged other results (the store's rows were
-/// recomputed since): it does not count for this bundle.
-std::string bundle_rows(const ReportRow& left, const ReportRow& right);
+/// A bundle's `rows`: what it shows, the first 16 hex digits of the SHA-256 of each side's
+/// pixels as the judge sees them ("left+right"). A judgment recorded with other rows judged other
+/// pictures (the store's results changed since): it does not count for this bundle. A rerun that
+/// reproduces its results bit for bit keeps the rows, and so its judgments.
+std::string bundle_rows(const Image& left, const Image& right);
 
-/// Judgments `js` without those made on results the store no longer holds: a judgment whose
-/// `rows` is set and differs from the rows of the current bundle of the same prompt and sides.
-/// Judgments without rows (imported, or from before rows were recorded) are kept. `dropped` gets
-/// how many were left out.
+/// Judgments `js` without those made on pictures the current plan no longer shows: a judgment
+/// whose `rows` is set and differs from those of the current bundle of the same prompt and pair
+/// (its sides in either order). Judgments without rows (imported, or from before rows were
+/// recorded), and those of pairs the plan no longer has, are kept. `dropped` gets how many were
+/// left out.
 std::vector<Judgment> current_judgments(const std::vector<Judgment>& js, const std::vector<nlohmann::json>& bundles,
                                         int* dropped);
 

@@ -69,7 +69,8 @@ JudgeRunResult run_judge(const std::string& store, const JudgeRunSettings& s) {
   result.bundles = int(bundles.size());
   const fs::path dir = fs::path(store) / "judging";
   const std::string judgments = (dir / "judgments.jsonl").string(), errors = (dir / "judge_errors.jsonl").string();
-  // bundle, left, right, criterion, rows: a judgment of other rows (recomputed since) is not done
+  // bundle, left, right, criterion, rows: a judgment of other pictures (results changed since) is
+  // not done; one without rows (from before they were recorded) is, as elo keeps it
   std::set<std::tuple<std::string, std::string, std::string, std::string, std::string>> done;
   for (const Judgment& j : read_judgments(judgments).judgments)
     if (j.judge == result.judge) done.insert({j.bundle, j.left, j.right, j.criterion, j.rows});
@@ -92,7 +93,9 @@ JudgeRunResult run_judge(const std::string& store, const JudgeRunSettings& s) {
       for (const auto& c : b["criteria"]) asked.push_back(c["id"].get<std::string>());
     }
     bool all = true;
-    for (const std::string& c : asked) all = all && done.count({b["bundle"], b["left"], b["right"], c, b.value("rows", "")});
+    for (const std::string& c : asked)
+      all = all && (done.count({b["bundle"], b["left"], b["right"], c, b.value("rows", "")}) ||
+                    done.count({b["bundle"], b["left"], b["right"], c, ""}));
     if (all) {
       ++result.already;
       continue;

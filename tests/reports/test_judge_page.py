@@ -221,9 +221,13 @@ def main():
             box.send_keys(Keys.BACKSPACE)
             box.send_keys(Keys.TAB)
 
-            # 5. Reload: progress and name come back from localStorage.
+            # 5. Reload: progress and name come back from localStorage. Chromium commits a page's
+            # localStorage writes to its store in batches, after a short delay; a reload within
+            # that delay can start from the last commit (about 1 run in 5 here reloaded with
+            # nothing). A person does not reload within a second of an answer: wait past it.
+            time.sleep(2.0)
             driver.refresh()
-            wait_for(lambda: driver.find_element(By.ID, "progress").text)
+            wait_for(lambda: progress() == "bundle 3 of 4; 4 of 8 answers")
             check(progress() == "bundle 3 of 4; 4 of 8 answers", "after a reload: still 4 of 8 answers", progress())
             check(driver.find_element(By.ID, "judge-name").get_attribute("value") == "tester",
                   "after a reload: the judge name is still tester",

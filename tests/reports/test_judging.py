@@ -3,7 +3,8 @@ judge that answers well and one that misbehaves in each way (malformed output, a
 missing verdict, a non-zero exit, a timeout: each recorded as an error, never a tie, and tried
 again next run), a run killed with kill -9 and resumed, threads that change nothing, the automatic
 proxies, ratings with anchors and judge filters, the report's Elo column, GPTEval3D's file
-through export, import and elo, and judgments of a row recomputed since (left out and judged again)."""
+through export, import and elo, and judgments of a row whose pictures changed since (left out and
+judged again)."""
 import glob
 import hashlib
 import json
@@ -102,7 +103,7 @@ def main():
                   for g in got), "records have the documented keys and an ISO 8601 time")
         shown = {b["bundle"]: b["rows"] for b in bundles}
         check(all(g["rows"] == shown[g["bundle"]] and len(g["rows"]) == 33 for g in got),
-              "each record names the rows its bundle showed (16 hex digits of each side's record key)", got[:1])
+              "each record names the rows its bundle showed (16 hex digits of each side's picture digest)", got[:1])
         r = run(binary, "judge", "run", S, "--judge-command", JUDGE + " good", "--name", "script")
         check(r.returncode == 0 and "4 judged before, 0 judged now" in r.stdout and len(records(S, "script")) == 4 * CRITERIA,
               "a second run judges nothing again", r.stdout)
@@ -226,14 +227,18 @@ def main():
         r = run(binary, "judge", "import", T, bad)
         check(r.returncode == 2 and "bad.jsonl:1" in r.stderr, "a bad judgments file exits 2 naming its line", r.stderr)
 
-        # A row recomputed since it was judged: its old judgments are out of date. elo leaves them
-        # out, and judge run judges that bundle again (and only it).
+        # A row whose result changed since it was judged (here: its renders replaced by another
+        # prompt's): its old judgments are out of date. elo leaves them out, and judge run judges
+        # that bundle again (and only it). Planning again with nothing changed keeps every rows.
         U = os.path.join(tmp, "recomputed")
         shutil.copytree(S, U)
-        item = sorted(glob.glob(os.path.join(U, "items", "given", "atlas3d", "*.json")))[0]
-        rec = json.load(open(item))
-        rec["key"] = "f" * 64
-        json.dump(rec, open(item, "w"))
+        run(binary, "judge", "plan", U, "--pairs", "baseline:atlas3d", "--seed", "1")
+        r = run(binary, "elo", U, "--judge", "script", "--bootstrap", "0")
+        check(r.returncode == 0 and "left out" not in r.stderr, "a plan of the same results keeps every judgment current", r.stderr)
+        items = sorted(glob.glob(os.path.join(U, "items", "given", "atlas3d", "*.json")))
+        dirs = [os.path.join(U, json.load(open(i))["render_dir"]) for i in items[:2]]
+        for png in glob.glob(os.path.join(dirs[1], "*.png")):
+            shutil.copy(png, os.path.join(dirs[0], os.path.basename(png)))
         r = run(binary, "judge", "plan", U, "--pairs", "baseline:atlas3d", "--seed", "1")
         check(r.returncode == 0, "the store is planned again", r.stderr)
         r = run(binary, "elo", U, "--judge", "script", "--bootstrap", "0")
