@@ -18,6 +18,7 @@ LossValue L_margin(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const M
   LossValue out;
   out.gradient = Eigen::MatrixX3d::Zero(n, 3);
   if (n == 0 || F.rows() == 0) return out;
+  if (!V.allFinite()) throw std::invalid_argument("L_margin: a vertex coordinate is not finite");
 
   const Eigen::Vector3d c = signed_volume_centroid(V, F, about);
   const double zmin = V.col(2).minCoeff();

@@ -83,11 +83,14 @@ TEST(LMargin, TranslationInvariant) {
   EXPECT_LT(L.gradient.colwise().sum().cwiseAbs().maxCoeff(), 1e-12 * scale);
 }
 
-TEST(LMargin, RejectsATargetOfARightAngle) {
+TEST(LMargin, RejectsATargetOfARightAngleAndANonFiniteVertex) {
   const Mesh m = tall_box();
   MarginSettings s;
   s.target_rad = M_PI / 2;
   EXPECT_THROW(L_margin(m.V, m.F, s), std::invalid_argument);
+  Mesh bad = m;
+  bad.V(0, 2) = std::nan("");
+  EXPECT_THROW(L_margin(bad.V, bad.F, MarginSettings{}), std::invalid_argument);
 }
 
 }  // namespace
