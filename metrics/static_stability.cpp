@@ -19,16 +19,22 @@ double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, cons
 
 }  // namespace
 
-StaticStability static_stability(const Eigen::MatrixX3d& V, const Eigen::Vector3d& com, double tolerance) {
-  StaticStability out;
+std::vector<Eigen::Index> support_corners(const Eigen::MatrixX3d& V, double tolerance) {
   const double zmin = V.col(2).minCoeff();
-  out.com_height = com.z() - zmin;
   std::vector<Eigen::Index> low;
   for (Eigen::Index i = 0; i < V.rows(); ++i)
     if (V(i, 2) <= zmin + tolerance) low.push_back(i);
   Eigen::MatrixX2d Q(static_cast<Eigen::Index>(low.size()), 2);
   for (size_t k = 0; k < low.size(); ++k) Q.row(static_cast<Eigen::Index>(k)) = V.row(low[k]).head<2>();
-  for (int idx : convex_hull_2d(Q)) out.support_polygon.push_back(Q.row(idx).transpose());
+  std::vector<Eigen::Index> corners;
+  for (int idx : convex_hull_2d(Q)) corners.push_back(low[static_cast<size_t>(idx)]);
+  return corners;
+}
+
+StaticStability static_stability(const Eigen::MatrixX3d& V, const Eigen::Vector3d& com, double tolerance) {
+  StaticStability out;
+  out.com_height = com.z() - V.col(2).minCoeff();
+  for (Eigen::Index i : support_corners(V, tolerance)) out.support_polygon.push_back(V.row(i).head<2>().transpose());
 
   const Eigen::Vector2d c = com.head<2>();
   const auto& P = out.support_polygon;

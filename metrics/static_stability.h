@@ -17,6 +17,10 @@ struct StaticStability {
   std::vector<Eigen::Vector2d> support_polygon; ///< counter-clockwise, x y
 };
 
+/// The support polygon's corners: the indices of the vertices of `V` (#V by 3, z up) within
+/// `tolerance` metres of the lowest one that lie on their 2-D hull, counter-clockwise.
+std::vector<Eigen::Index> support_corners(const Eigen::MatrixX3d& V, double tolerance);
+
 /// Support polygon = 2-D hull of the vertices of `V` (#V by 3, z up) within `tolerance` metres of
 /// the lowest one; `com` is the centre of mass in the same frame.
 StaticStability static_stability(const Eigen::MatrixX3d& V, const Eigen::Vector3d& com, double tolerance);

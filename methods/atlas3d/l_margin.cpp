@@ -4,9 +4,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "mesh/convex_hull.h"
 #include "mesh/mass_properties.h"
 #include "methods/atlas3d/mass_properties_vjp.h"
+#include "metrics/static_stability.h"
 
 namespace atlas {
 
@@ -24,15 +24,11 @@ LossValue L_margin(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const M
   const double zmin = V.col(2).minCoeff();
   const double height = V.col(2).maxCoeff() - zmin;
   const double extent = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
-  std::vector<Eigen::Index> support, lowest;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (V(i, 2) <= zmin + settings.band * height) support.push_back(i);
+  std::vector<Eigen::Index> lowest;
+  for (Eigen::Index i = 0; i < n; ++i)
     if (V(i, 2) <= zmin + 1e-12 * extent) lowest.push_back(i);
-  }
-  Eigen::MatrixX2d Q(static_cast<Eigen::Index>(support.size()), 2);
-  for (size_t k = 0; k < support.size(); ++k) Q.row(static_cast<Eigen::Index>(k)) = V.row(support[k]).head<2>();
-  std::vector<Eigen::Index> corner;  // the polygon's corners as vertex indices, counter-clockwise
-  for (int q : convex_hull_2d(Q)) corner.push_back(support[static_cast<size_t>(q)]);
+  // The polygon's corners as vertex indices, counter-clockwise (the static metric's polygon).
+  std::vector<Eigen::Index> corner = support_corners(V, settings.band * height);
   if (corner.empty()) corner.push_back(lowest.front());
 
   const double tan_t = std::tan(settings.target_rad);
