@@ -31,6 +31,7 @@ target_sources(atlas_methods PRIVATE
   atlas3d/refine_config.cpp
   atlas3d/refine_atlas3d.cpp
   atlas3d/stand_check.cpp
+  atlas3d/pull_back.cpp
   atlas3d/atlas3d_method.cpp
   cut_plane/cut_plane_method.cpp
   make_it_stand/make_it_stand_method.cpp

@@ -38,6 +38,7 @@ add_executable(atlas_method_tests
 target_sources(atlas_method_tests PRIVATE
   methods/test_fidelity.cpp
   methods/test_refine.cpp
+  methods/test_pull_back.cpp
   methods/test_mesh_export.cpp
   methods/test_surface_distance.cpp
   methods/test_cut_plane.cpp

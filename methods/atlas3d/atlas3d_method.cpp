@@ -4,10 +4,13 @@
 #include <cstdio>
 #include <tuple>
 
+#include "mesh/mass_properties.h"
 #include "mesh/subdivide_midpoint.h"
+#include "metrics/static_stability.h"
 #include "metrics/surface_distance.h"
 #include "sim/step_loop.h"
 #include "methods/atlas3d/refine_atlas3d.h"
+#include "methods/atlas3d/pull_back.h"
 #include "methods/atlas3d/refine_config.h"
 #include "methods/atlas3d/stand_check.h"
 
@@ -92,6 +95,28 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
       check.chamfer = d.chamfer / d.diagonal;
       check.passed = check.chamfer <= base.check.chamfer_at_most;
     }
+    // A result that passes is pulled back toward its input as far as it still passes.
+    PullBack pb;
+    if (!skipped && check.passed && c.pull_back.steps > 0) {
+      const double min_margin = c.pull_back.margin_at_least;
+      pb = pull_back(input, &out, check, c.pull_back, [&](const Mesh& b) {
+        StandCheck k = check_standing(b, profile, base.check);
+        if (!k.passed) return k;
+        const double height = b.V.col(2).maxCoeff() - b.V.col(2).minCoeff();
+        const Eigen::Vector3d com = mass_properties(b, profile.mass, profile.density).com;
+        if (static_stability(b.V, com, 0.005 * height).margin_rad < min_margin) {
+          k.passed = false;
+          return k;
+        }
+        if (base.check.chamfer_at_most > 0) {
+          const SurfaceDistance d = surface_distance(upright, b);
+          k.chamfer = d.chamfer / d.diagonal;
+          k.passed = k.chamfer <= base.check.chamfer_at_most;
+        }
+        return k;
+      });
+      check = pb.check;
+    }
     if (log != nullptr) {
       for (IterationRecord r : attempt.iterations) {
         r.attempt = a;
@@ -106,6 +131,10 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
         entry["check"] = {{"trd", check.trd}, {"success", check.success},
                           {"chamfer", chamfer_measured ? nlohmann::json(check.chamfer) : nlohmann::json(nullptr)},
                           {"passed", check.passed}};
+      if (pb.blends > 0)
+        entry["pull_back"] = {{"alpha", pb.alpha}, {"blends", pb.blends}, {"margin_at_least", c.pull_back.margin_at_least},
+                              {"note", pb.alpha < 1 ? "the result was moved back toward the attempt's input: input + alpha (result - input)"
+                                                    : "no blend closer to the input passed; the result is returned as it ended"}};
       if (k > 0) entry["config"] = base.restarts[static_cast<size_t>(k - 1)];
       log->attempts.push_back(entry);
     }
@@ -121,6 +150,11 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
       if (log != nullptr) {
         log->returned_attempt = a;
         log->stop_reason = attempt.stop_reason;
+        if (pb.alpha < 1) {
+          char why[120];
+          std::snprintf(why, sizeof why, "; pulled back to alpha %.4g of the way from its input", pb.alpha);
+          log->stop_reason += why;
+        }
       }
     }
     if (check.passed) break;

@@ -8,6 +8,7 @@
 #include "methods/atlas3d/l_b_lap.h"
 #include "methods/atlas3d/l_margin.h"
 #include "methods/atlas3d/l_stable.h"
+#include "methods/atlas3d/pull_back.h"
 #include "methods/atlas3d/stand_check.h"
 
 namespace atlas {
@@ -103,11 +104,18 @@ struct RefineConfig {
   /// 4000 iterations and backs off from the fidelity budget 8 times (lr x 0.7, fidelity x 2 each
   /// time) instead of stopping at it. (L_margin's weight: tuned on the tuning part, README.)
   std::vector<nlohmann::json> restarts = {
-      nlohmann::json{{"iterations", 2000}, {"stand", {{"backtrack", 10.0}}}, {"weights", {{"stable", 5e5}, {"margin", 1e5}}}},
+      nlohmann::json{{"iterations", 2000}, {"stand", {{"backtrack", 10.0}}}, {"weights", {{"stable", 5e5}, {"margin", 1e5}}},
+                     {"pull_back", {{"steps", 4}}}},
       nlohmann::json{{"iterations", 4000},
                      {"stop", {{"budget_backoffs", 8}, {"budget_backoff_lr", 0.7}, {"budget_backoff_fidelity", 2.0}}},
-                     {"weights", {{"stable", 5e5}, {"margin", 1e5}}}}};
+                     {"weights", {{"stable", 5e5}, {"margin", 1e5}}},
+                     {"pull_back", {{"steps", 4}}}}};
   StandCheckSettings check;
+  /// Pull-back (ours): an attempt whose result passes `check` is moved back toward its input,
+  /// input + alpha (result - input), to the smallest alpha found by `pull_back.steps` bisection
+  /// halvings whose blend still passes the check and keeps a static margin of at least
+  /// `pull_back.margin_at_least` rad (0 steps: off).
+  PullBackSettings pull_back;
 };
 
 /// The config of restart `k` (0-based) of `base`: base with restarts[k] over it and no restarts of

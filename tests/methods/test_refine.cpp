@@ -22,6 +22,7 @@
 #include "methods/atlas3d/adam.h"
 #include "methods/atlas3d/l_stable.h"
 #include "methods/atlas3d/l_stand.h"
+#include "methods/atlas3d/pull_back.h"
 #include "methods/atlas3d/refine_atlas3d.h"
 #include "methods/atlas3d/refine_config.h"
 #include "methods/make_method.h"
@@ -111,8 +112,10 @@ TEST(RefineConfig, DefaultsAreDocumented) {
              "chamfer_budget_every": 20, "chamfer_budget_samples": 4000, "chamfer_budget": 0.009,
              "budget_backoffs": 0, "budget_backoff_lr": 0.5, "budget_backoff_fidelity": 4},
     "check": {"trd_below": 0.02, "phi_max": 0.02, "trials": 20, "success_at_least": 0.95, "chamfer_at_most": 0.01},
-    "restarts": [{"iterations": 2000, "stand": {"backtrack": 10}, "weights": {"stable": 5e5, "margin": 1e5}},
-                 {"iterations": 4000, "stop": {"budget_backoffs": 8, "budget_backoff_lr": 0.7, "budget_backoff_fidelity": 2}, "weights": {"stable": 5e5, "margin": 1e5}}]})");
+    "pull_back": {"steps": 0, "margin_at_least": 0.05},
+    "restarts": [{"iterations": 2000, "stand": {"backtrack": 10}, "weights": {"stable": 5e5, "margin": 1e5}, "pull_back": {"steps": 4}},
+                 {"iterations": 4000, "stop": {"budget_backoffs": 8, "budget_backoff_lr": 0.7, "budget_backoff_fidelity": 2}, "weights": {"stable": 5e5, "margin": 1e5},
+                  "pull_back": {"steps": 4}}]})");
   const RefineConfig c = refine_config_from_json(nlohmann::json::object(), "none");
   EXPECT_EQ(to_json(RefineConfig{}), to_json(c));  // the struct's defaults are the file's
   // Key by key, both ways: a default that changes, or a new setting nobody documented, fails here.
@@ -142,6 +145,8 @@ TEST(RefineConfig, DefaultsAreDocumented) {
   EXPECT_EQ(r2.weights.stable, 5e5);
   EXPECT_EQ(r2.weights.margin, 1e5);
   EXPECT_EQ(r2.margin.target_rad, 0.1);
+  EXPECT_EQ(r2.pull_back.steps, 4);
+  EXPECT_EQ(c.pull_back.steps, 0);  // the first attempt's result is returned as it ends
   EXPECT_EQ(c.subdivide_below, 300);
   EXPECT_EQ(c.check.chamfer_at_most, 0.01);
   const RefineConfig r = restart_config(c, 0);
@@ -440,6 +445,42 @@ TEST(Atlas3d, TheMarginTermGivesTheMarginItAsksFor) {
   EXPECT_EQ(plain_log.stop_reason.find("L_margin"), std::string::npos) << plain_log.stop_reason;
   EXPECT_EQ(widened.F, m.F);
   EXPECT_EQ(widened.UV, m.UV);
+}
+
+TEST(Atlas3d, APassingResultIsPulledBackTowardItsInput) {
+  // Asked for a 0.25 rad margin, the loop leaves the box more room than the check needs; the
+  // pull-back returns the blend closest to the input that still passes the check and keeps a
+  // 0.05 rad margin, and it stands under other tilts than the check's.
+  const Mesh m = overhanging_box();
+  MethodConfig mc;
+  const char* config = R"({"stop": {"chamfer_budget": 0}, "restarts": [], "weights": {"margin": 1e5},
+                           "margin": {"target_rad": 0.25}, "check": {"trials": 10, "trd_below": 0.1, "chamfer_at_most": 0},
+                           "pull_back": {"steps": %d, "margin_at_least": 0.05}})";
+  char text[400];
+  std::snprintf(text, sizeof text, config, 0);
+  mc.values = nlohmann::json::parse(text);
+  RefineLog plain_log, pulled_log;
+  const Mesh plain = make_method("atlas3d")->refine(m, mc, &plain_log);
+  std::snprintf(text, sizeof text, config, 4);
+  mc.values = nlohmann::json::parse(text);
+  const Mesh pulled = make_method("atlas3d")->refine(m, mc, &pulled_log);
+  ASSERT_TRUE(pulled_log.attempts[0]["check"]["passed"].get<bool>()) << pulled_log.attempts.dump();
+  EXPECT_FALSE(plain_log.attempts[0].contains("pull_back"));
+  const nlohmann::json& pb = pulled_log.attempts[0]["pull_back"];
+  const double alpha = pb["alpha"].get<double>();
+  const double d_plain = surface_distance(m, plain).chamfer, d_pulled = surface_distance(m, pulled).chamfer;
+  std::printf("[ refine   ] overhanging box: pulled back to alpha %.4f; margin %.3f -> %.3f rad, Chamfer %.3g -> %.3g (%s)\n",
+              alpha, static_margin(plain), static_margin(pulled), d_plain, d_pulled, pulled_log.stop_reason.c_str());
+  EXPECT_LT(alpha, 1);
+  EXPECT_EQ(pb["blends"].get<int>(), 4);
+  EXPECT_EQ(pulled.V, blend(m, plain, alpha).V);  // the line from the input to the same result
+  EXPECT_GE(static_margin(pulled), 0.05);
+  EXPECT_LT(static_margin(pulled), static_margin(plain));
+  EXPECT_LT(d_pulled, d_plain);
+  EXPECT_GE(success_at(pulled, 0.02), 0.95);
+  EXPECT_NE(pulled_log.stop_reason.find("pulled back to alpha"), std::string::npos) << pulled_log.stop_reason;
+  EXPECT_EQ(pulled.F, m.F);
+  EXPECT_EQ(pulled.UV, m.UV);
 }
 
 TEST(Atlas3d, AMeshThatOnlySettlesIsRefinedNotSkipped) {

@@ -1,0 +1,38 @@
+// The pull-back (ours): a refinement result that stands is moved back toward its input along the
+// straight line between them, as far as it still stands, so that it changes no more of the shape
+// than it has to.
+#pragma once
+
+#include <functional>
+
+#include "mesh/mesh.h"
+#include "methods/atlas3d/stand_check.h"
+
+namespace atlas {
+
+/// How far back a result is pulled.
+struct PullBackSettings {
+  int steps = 0;                 ///< bisection halvings of alpha's interval (0: off)
+  double margin_at_least = 0.05; ///< rad, the static margin a pulled-back blend must keep
+};
+
+/// Where the pull-back ended, and what it measured there.
+struct PullBack {
+  double alpha = 1;   ///< the blend returned: input + alpha (result - input); 1: the result itself
+  int blends = 0;     ///< blends judged
+  StandCheck check;   ///< the judge's measurements of the blend returned (of the result when alpha = 1)
+};
+
+/// Judges a blend: its check, with `passed` false when it must not be returned.
+using BlendJudge = std::function<StandCheck(const Mesh& blend)>;
+
+/// The blend input.V + alpha (result.V - input.V) (same faces, the result's other fields).
+Mesh blend(const Mesh& input, const Mesh& result, double alpha);
+
+/// Bisects alpha over (0, 1] `settings.steps` times between the input (taken as failing) and
+/// `result` (passing, measured as `result_check`), keeping the smallest alpha `judge` passes, and
+/// writes that blend to *result. input and *result must have the same faces.
+PullBack pull_back(const Mesh& input, Mesh* result, const StandCheck& result_check, const PullBackSettings& settings,
+                   const BlendJudge& judge);
+
+}  // namespace atlas
