@@ -98,13 +98,16 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
     // A result that passes is pulled back toward its input as far as it still passes.
     PullBack pb;
     if (!skipped && check.passed && c.pull_back.steps > 0) {
-      const double min_margin = c.pull_back.margin_at_least;
+      const PullBackSettings& room = c.pull_back;
       pb = pull_back(input, &out, check, c.pull_back, [&](const Mesh& b) {
         StandCheck k = check_standing(b, profile, base.check);
-        if (!k.passed) return k;
+        if (!k.passed || k.success < room.success_at_least) {
+          k.passed = false;
+          return k;
+        }
         const double height = b.V.col(2).maxCoeff() - b.V.col(2).minCoeff();
         const Eigen::Vector3d com = mass_properties(b, profile.mass, profile.density).com;
-        if (static_stability(b.V, com, 0.005 * height).margin_rad < min_margin) {
+        if (static_stability(b.V, com, 0.005 * height).margin_rad < room.margin_at_least) {
           k.passed = false;
           return k;
         }

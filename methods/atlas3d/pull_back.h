@@ -14,6 +14,9 @@ namespace atlas {
 struct PullBackSettings {
   int steps = 0;                 ///< bisection halvings of alpha's interval (0: off)
   double margin_at_least = 0.05; ///< rad, the static margin a pulled-back blend must keep
+  /// A blend must also pass the check's perturbation trials with room: a success rate of at least
+  /// this (the check asks 0.95 of its 20 trials; the benchmark draws 100 others).
+  double success_at_least = 1.0;
 };
 
 /// Where the pull-back ended, and what it measured there.

@@ -84,6 +84,7 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
   top.object("pull_back", [&](ConfigReader& r) {
     r.integer("steps", c.pull_back.steps, 0, 30);
     r.number("margin_at_least", c.pull_back.margin_at_least, -1.5, 1.5);
+    r.number("success_at_least", c.pull_back.success_at_least, 0, 1);
   });
   top.object("b_lap", [&](ConfigReader& r) {
     std::string form = c.b_lap.form == BLapForm::abs_z ? "abs_z" : "norm";
@@ -144,7 +145,7 @@ nlohmann::json to_json(const RefineConfig& c) {
       {"stable", {{"azimuths", c.stable.azimuths}, {"tilts", c.stable.tilts}, {"max_tilt", c.stable.max_tilt}}},
       {"margin", {{"target_rad", c.margin.target_rad}, {"band", c.margin.band}, {"move_corners", c.margin.move_corners}}},
       {"b_lap", {{"form", c.b_lap.form == BLapForm::abs_z ? "abs_z" : "norm"}, {"bottom_fraction", c.b_lap.bottom_fraction}}},
-      {"pull_back", {{"steps", c.pull_back.steps}, {"margin_at_least", c.pull_back.margin_at_least}}},
+      {"pull_back", {{"steps", c.pull_back.steps}, {"margin_at_least", c.pull_back.margin_at_least}, {"success_at_least", c.pull_back.success_at_least}}},
       {"restarts", c.restarts},
       {"check", {{"trd_below", c.check.trd_below}, {"phi_max", c.check.phi_max}, {"trials", c.check.trials}, {"chamfer_at_most", c.check.chamfer_at_most},
                  {"success_at_least", c.check.success_at_least}}},

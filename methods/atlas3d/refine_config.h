@@ -113,7 +113,8 @@ struct RefineConfig {
   StandCheckSettings check;
   /// Pull-back (ours): an attempt whose result passes `check` is moved back toward its input,
   /// input + alpha (result - input), to the smallest alpha found by `pull_back.steps` bisection
-  /// halvings whose blend still passes the check and keeps a static margin of at least
+  /// halvings whose blend still passes the check, with a perturbation success of at least
+  /// `pull_back.success_at_least`, and keeps a static margin of at least
   /// `pull_back.margin_at_least` rad (0 steps: off).
   PullBackSettings pull_back;
 };

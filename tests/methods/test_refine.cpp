@@ -112,7 +112,7 @@ TEST(RefineConfig, DefaultsAreDocumented) {
              "chamfer_budget_every": 20, "chamfer_budget_samples": 4000, "chamfer_budget": 0.009,
              "budget_backoffs": 0, "budget_backoff_lr": 0.5, "budget_backoff_fidelity": 4},
     "check": {"trd_below": 0.02, "phi_max": 0.02, "trials": 20, "success_at_least": 0.95, "chamfer_at_most": 0.01},
-    "pull_back": {"steps": 0, "margin_at_least": 0.05},
+    "pull_back": {"steps": 0, "margin_at_least": 0.05, "success_at_least": 1},
     "restarts": [{"iterations": 2000, "stand": {"backtrack": 10}, "weights": {"stable": 5e5, "margin": 1e5}, "pull_back": {"steps": 4}},
                  {"iterations": 4000, "stop": {"budget_backoffs": 8, "budget_backoff_lr": 0.7, "budget_backoff_fidelity": 2}, "weights": {"stable": 5e5, "margin": 1e5},
                   "pull_back": {"steps": 4}}]})");
@@ -473,6 +473,8 @@ TEST(Atlas3d, APassingResultIsPulledBackTowardItsInput) {
               alpha, static_margin(plain), static_margin(pulled), d_plain, d_pulled, pulled_log.stop_reason.c_str());
   EXPECT_LT(alpha, 1);
   EXPECT_EQ(pb["blends"].get<int>(), 4);
+  // The returned blend's check: every one of its trials succeeded (pull_back.success_at_least 1).
+  EXPECT_EQ(pulled_log.attempts[0]["check"]["success"].get<double>(), 1.0) << pulled_log.attempts.dump();
   EXPECT_EQ(pulled.V, blend(m, plain, alpha).V);  // the line from the input to the same result
   EXPECT_GE(static_margin(pulled), 0.05);
   EXPECT_LT(static_margin(pulled), static_margin(plain));
