@@ -9,6 +9,7 @@ add_executable(atlas_tests
   mesh/test_hostile_inputs.cpp
   mesh/test_plane_cut.cpp
   mesh/test_subdivide.cpp
+  mesh/test_point_clusters.cpp
   sim/test_free_fall.cpp
   sim/test_rigid_rotation.cpp
   sim/test_contacts.cpp

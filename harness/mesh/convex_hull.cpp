@@ -55,13 +55,21 @@ ConvexHull convex_hull(const Eigen::MatrixX3d& P) {
   return hull;
 }
 
-std::vector<int> points_near_hull(const Eigen::MatrixX3d& P, const ConvexHull& hull, double band) {
+std::vector<int> points_near_hull(const Eigen::MatrixX3d& P, const ConvexHull& hull, double band, ClusterHierarchy* layout) {
   // A point inside the hull is within `band` of its surface iff some facet plane has
   // n . p + offset >= -band. Two levels of point clusters let each facet skip every ball that lies
   // wholly deeper than that, so the work is about (#facets x #coarse balls) plus the near points.
-  std::vector<int> all(static_cast<size_t>(P.rows()));
-  std::iota(all.begin(), all.end(), 0);
-  const ClusterHierarchy h = cluster_hierarchy(P, std::move(all), 1024, 32);
+  // A layout of the same points (from earlier positions) is refit, not rebuilt: the median cuts
+  // cost several passes over the points, the refit two.
+  ClusterHierarchy own;
+  ClusterHierarchy& h = layout != nullptr ? *layout : own;
+  if (layout != nullptr && h.order.size() == static_cast<size_t>(P.rows()) && !h.coarse.empty()) {
+    refit_clusters(P, h);
+  } else {
+    std::vector<int> all(static_cast<size_t>(P.rows()));
+    std::iota(all.begin(), all.end(), 0);
+    h = cluster_hierarchy(P, std::move(all), 1024, 32);
+  }
   const std::vector<int>& ids = h.order;
   // The facets in two halves on the task pool, each marking its own flags (a flag is only ever
   // set, so the union does not depend on the split).

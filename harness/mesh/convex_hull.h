@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "mesh/point_clusters.h"
+
 namespace atlas {
 
 /// Facet planes n . x + offset = 0 (outward unit normals) and the points that are hull vertices.
@@ -20,8 +22,11 @@ ConvexHull convex_hull(const Eigen::MatrixX3d& P);
 
 /// Indices, ascending, of the rows of `P` within distance `band` of the hull's surface. A point
 /// farther inside than `band` is at least `band` above any supporting plane, so it cannot touch a
-/// plane the body penetrates by less than `band`.
-std::vector<int> points_near_hull(const Eigen::MatrixX3d& P, const ConvexHull& hull, double band);
+/// plane the body penetrates by less than `band`. `layout`, when given, is the clustering of P's
+/// rows the test culls with: one of as many points (from an earlier call on moved points) is
+/// refit and used, anything else is replaced by a new one. The result does not depend on it.
+std::vector<int> points_near_hull(const Eigen::MatrixX3d& P, const ConvexHull& hull, double band,
+                                  ClusterHierarchy* layout = nullptr);
 
 /// The 2-D convex hull of the rows of `Q` (#Q by 2), counter-clockwise, collinear points dropped.
 std::vector<int> convex_hull_2d(const Eigen::MatrixX2d& Q);

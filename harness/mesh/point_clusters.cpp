@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "parallel/task_pool.h"
 
@@ -12,26 +14,38 @@ namespace {
 /// thousands of points, well above the cost of handing it over).
 constexpr int kParallelRange = 8192;
 
-}  // namespace
-
-void cluster_points(const Eigen::MatrixX3d& P, std::vector<int>& ids, int begin, int end, int leaf_size,
-                    std::vector<PointCluster>& out) {
-  if (end <= begin) return;
+/// The corners of the bounding box of the points ids[begin, end).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds(const Eigen::MatrixX3d& P, const std::vector<int>& ids, int begin, int end) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   for (int i = begin; i < end; ++i) {
     lo = lo.cwiseMin(P.row(ids[static_cast<size_t>(i)]).transpose());
     hi = hi.cwiseMax(P.row(ids[static_cast<size_t>(i)]).transpose());
   }
+  return {lo, hi};
+}
+
+/// The ball of the points ids[begin, end) with the bounding box [lo, hi]: centred on the box.
+PointCluster ball(const Eigen::MatrixX3d& P, const std::vector<int>& ids, int begin, int end, const Eigen::Vector3d& lo,
+                  const Eigen::Vector3d& hi) {
+  PointCluster c;
+  c.center = 0.5 * (lo + hi);
+  for (int i = begin; i < end; ++i)
+    c.radius = std::max(c.radius, (P.row(ids[static_cast<size_t>(i)]).transpose() - c.center).norm());
+  c.radius *= 1.0 + 1e-12;  // rounding in the distance must never exclude a point
+  c.begin = begin;
+  c.end = end;
+  return c;
+}
+
+}  // namespace
+
+void cluster_points(const Eigen::MatrixX3d& P, std::vector<int>& ids, int begin, int end, int leaf_size,
+                    std::vector<PointCluster>& out) {
+  if (end <= begin) return;
+  const auto [lo, hi] = bounds(P, ids, begin, end);
   if (end - begin <= leaf_size) {
-    PointCluster c;
-    c.center = 0.5 * (lo + hi);
-    for (int i = begin; i < end; ++i)
-      c.radius = std::max(c.radius, (P.row(ids[static_cast<size_t>(i)]).transpose() - c.center).norm());
-    c.radius *= 1.0 + 1e-12;  // rounding in the distance must never exclude a point
-    c.begin = begin;
-    c.end = end;
-    out.push_back(c);
+    out.push_back(ball(P, ids, begin, end, lo, hi));
     return;
   }
   int axis = 0;
@@ -65,6 +79,14 @@ ClusterHierarchy cluster_hierarchy(const Eigen::MatrixX3d& P, std::vector<int> i
     h.fine_range.emplace_back(first, static_cast<int>(h.fine.size()));
   }
   return h;
+}
+
+void refit_clusters(const Eigen::MatrixX3d& P, ClusterHierarchy& h) {
+  for (std::vector<PointCluster>* level : {&h.coarse, &h.fine})
+    for (PointCluster& c : *level) {
+      const auto [lo, hi] = bounds(P, h.order, c.begin, c.end);
+      c = ball(P, h.order, c.begin, c.end, lo, hi);
+    }
 }
 
 }  // namespace atlas

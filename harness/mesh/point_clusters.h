@@ -34,4 +34,10 @@ struct ClusterHierarchy {
 /// Builds the two-level clustering of the points `ids` (rows of P).
 ClusterHierarchy cluster_hierarchy(const Eigen::MatrixX3d& P, std::vector<int> ids, int coarse_size, int fine_size);
 
+/// Recomputes every ball of `h` (built by cluster_hierarchy for earlier positions of the same
+/// points) around the points' positions in P, as cluster_hierarchy computes a ball, keeping the
+/// order and the ranges: the balls hold their points again, only less tightly once they have
+/// moved apart. For unmoved points the result is what cluster_hierarchy builds.
+void refit_clusters(const Eigen::MatrixX3d& P, ClusterHierarchy& h);
+
 }  // namespace atlas

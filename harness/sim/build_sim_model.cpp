@@ -27,7 +27,8 @@ ContactSet parse_contact_set(const std::string& text) {
 }
 
 SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
-                                 const Platform& platform, ContactSet contacts, double hull_band) {
+                                 const Platform& platform, ContactSet contacts, double hull_band,
+                                 ClusterHierarchy* hull_layout) {
   if (!(mp.mass > 0) || !std::isfinite(mp.mass)) throw MeshError(mesh.source, no_volume_reason(mesh) + "; the body has no mass");
   SimModel<double> m;
   m.mass = mp.mass;
@@ -49,7 +50,7 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
   m.contacts = "all";
   if (use_hull) {
     try {
-      ids = points_near_hull(mesh.V, convex_hull(mesh.V), hull_band);
+      ids = points_near_hull(mesh.V, convex_hull(mesh.V), hull_band, hull_layout);
       m.contacts = "hull";
     } catch (const std::runtime_error&) {
       ids.clear();  // no 3-D hull (flat point set): fall back to every vertex

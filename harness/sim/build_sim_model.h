@@ -5,6 +5,7 @@
 
 #include "mesh/mass_properties.h"
 #include "mesh/mesh.h"
+#include "mesh/point_clusters.h"
 #include "sim/physics_profile.h"
 #include "sim/platform.h"
 #include "sim/sim_model.h"
@@ -24,7 +25,10 @@ ContactSet parse_contact_set(const std::string& text);
 /// The model of `mesh` (in its placed pose: the body frame is the mesh frame) on `platform`.
 /// `hull_band` is how far inside the hull surface a vertex may lie and still be a candidate (m);
 /// SimModel::contacts records the set actually used. Throws MeshError for a body with no mass.
+/// `hull_layout` is handed to points_near_hull (a clustering of the vertices it may reuse from an
+/// earlier call on the same vertices); the model does not depend on it.
 SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
-                                 const Platform& platform, ContactSet contacts, double hull_band);
+                                 const Platform& platform, ContactSet contacts, double hull_band,
+                                 ClusterHierarchy* hull_layout = nullptr);
 
 }  // namespace atlas

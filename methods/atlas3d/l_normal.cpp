@@ -99,6 +99,17 @@ LossValue L_normal(const Eigen::MatrixX3d& V, const FaceAdjacency& adjacency) {
     squared[f] = normal[f].squaredNorm();
   }
 
+  // Each face's unit normal and weight / |n| once (a face is in about three pairs); the same
+  // operations on the same numbers as per pair, so the same bits.
+  std::vector<Eigen::Vector3d> unit(face_count, Eigen::Vector3d::Zero());
+  std::vector<double> scale(face_count, 0.0);
+  for (size_t f = 0; f < face_count; ++f) {
+    if (squared[f] == 0.0) continue;
+    const double len = std::sqrt(squared[f]);
+    unit[f] = normal[f] / len;
+    scale[f] = weight / len;
+  }
+
   // Per pair, 1 - n_f . n_g / (|n_f| |n_g|) and its derivative with respect to each raw normal:
   // d/dn_f = -(w - (u . w) u) / |n_f| with u, w the unit normals (and f, g swapped).
   std::vector<Eigen::Vector3d> dn(face_count, Eigen::Vector3d::Zero());
@@ -109,12 +120,12 @@ LossValue L_normal(const Eigen::MatrixX3d& V, const FaceAdjacency& adjacency) {
       out.value += weight;
       continue;
     }
-    const double nf_len = std::sqrt(ff), ng_len = std::sqrt(gg);
     const double cosine = normal[f].dot(normal[g]) / std::sqrt(ff * gg);
     out.value += weight * (1.0 - cosine);
-    const Eigen::Vector3d u = normal[f] / nf_len, w = normal[g] / ng_len;
-    dn[f] -= (weight / nf_len) * (w - cosine * u);
-    dn[g] -= (weight / ng_len) * (u - cosine * w);
+    const Eigen::Vector3d& u = unit[f];
+    const Eigen::Vector3d& w = unit[g];
+    dn[f] -= scale[f] * (w - cosine * u);
+    dn[g] -= scale[g] * (u - cosine * w);
   }
 
   // Through n = (b - a) x (c - a): dL/d(b - a) = (c - a) x G, dL/d(c - a) = G x (b - a).

@@ -54,8 +54,9 @@ struct Recorder : StepObserver {
 
 // The recorded run of `placed` from rest for `steps` steps, on the hull-band candidates where the
 // platform allows it, falling back to every vertex (the one stepping loop's rule).
-Recording forward(const Mesh& placed, const MassProperties& mp, const StandSettings& st, double band, long steps) {
-  Recording r{build_sim_model(placed, mp, st.profile, st.platform, ContactSet::kAuto, band), {}, {}, {0}, {}, 0.0};
+Recording forward(const Mesh& placed, const MassProperties& mp, const StandSettings& st, double band, long steps,
+                  ClusterHierarchy* hull_layout) {
+  Recording r{build_sim_model(placed, mp, st.profile, st.platform, ContactSet::kAuto, band, hull_layout), {}, {}, {0}, {}, 0.0};
   r.wrenches.reserve(static_cast<size_t>(steps));
   r.states.reserve(static_cast<size_t>(steps) + 1);
   r.offsets.reserve(static_cast<size_t>(steps) + 1);
@@ -129,7 +130,7 @@ LawJacobian law_jacobian(const ContactMaterial& mat, const Eigen::Vector3d& vel,
 
 }  // namespace
 
-LossValue L_stand(const Mesh& placed, const StandSettings& st) {
+LossValue L_stand(const Mesh& placed, const StandSettings& st, ClusterHierarchy* hull_layout) {
   const long steps = std::lround(st.T / st.dt);
   if (!(st.dt > 0) || steps < 1 || std::abs(steps * st.dt - st.T) > 1e-9 * st.T)
     throw std::invalid_argument("L_stand: T = " + std::to_string(st.T) + " s is not a positive whole number of dt = " +
@@ -143,7 +144,7 @@ LossValue L_stand(const Mesh& placed, const StandSettings& st) {
     mp.inertia = st.held_mass_inertia->inertia;
   }
   const double band = default_hull_band(placed);
-  const Recording rec = forward(placed, mp, st, band, steps);
+  const Recording rec = forward(placed, mp, st, band, steps, hull_layout);
   const SimModel<double>& m = rec.model;
 
   LossValue out;

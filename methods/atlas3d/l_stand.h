@@ -7,6 +7,7 @@
 
 #include "mesh/mass_properties.h"
 #include "mesh/mesh.h"
+#include "mesh/point_clusters.h"
 #include "methods/atlas3d/loss_value.h"
 #include "sim/physics_profile.h"
 #include "sim/platform.h"
@@ -32,6 +33,9 @@ struct StandSettings {
 /// "exact" also through mass and inertia (in "atlas3d" they are constants, as in the authors' run).
 /// The contact set of each step is the one the forward run found (switching is not differentiated).
 /// The mesh is not re-placed inside: moving the lowest vertex moves where the body starts.
-LossValue L_stand(const Mesh& placed, const StandSettings& settings = {});
+/// `hull_layout` (optional) is a clustering of the vertices the contact set's hull-band test keeps
+/// from call to call on iterates of one mesh (build_sim_model); the value and gradient do not
+/// depend on it.
+LossValue L_stand(const Mesh& placed, const StandSettings& settings = {}, ClusterHierarchy* hull_layout = nullptr);
 
 }  // namespace atlas

@@ -86,6 +86,9 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
   StandSettings stand;
   stand.dt = c.dt;
   stand.profile = physics_profile(c.profile);
+  // The hull-band test's clustering of the vertices, built on the first L_stand and refit on the
+  // next ones (L_stand's result does not depend on it).
+  ClusterHierarchy hull_layout;
   // L_stand of V: a copy with its lowest vertex on the ground, simulated for a whole number of dt.
   auto stand_of = [&](const Eigen::MatrixX3d& X, double T) {
     Mesh placed = cur;
@@ -94,7 +97,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     placed.V.col(2).array() -= lowest;
     placed.centroid_origin.z() -= lowest;
     stand.T = std::max(1.0, std::round(T / c.dt)) * c.dt;
-    return L_stand(placed, stand);
+    return L_stand(placed, stand, &hull_layout);
   };
   auto stand_at = [&](double T) { return stand_of(V, T); };
   auto finish = [&](const std::string& reason) {
@@ -207,7 +210,8 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     // summed below in a fixed order, so the result is the same as one after the other whichever
     // half evaluates what. On an L_stand iteration L_stand, by far the costliest term, has a half
     // to itself (with the budget's measure, which falls on some of those iterations); on the
-    // others the terms are split into two halves of about equal cost (measured on diplodocus).
+    // others the terms are split into two halves of about equal cost (measured on diplodocus:
+    // L_stable, L_margin and L_laplacian against L_b_lap, L_normal and the Chamfer terms).
     Timings half_times[2];
     double budget_d = 0;
     LossValue stable, margin, normal, b_lap, laplacian, chamfer, guided, s;
@@ -218,8 +222,8 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     auto stability_terms = [&](Timings* t) {
       stable = timed(t, "stable", [&] { return L_stable(V, F, c.stable, upright.centroid_origin); });
       if (c.weights.margin != 0) margin = timed(t, "margin", [&] { return L_margin(V, F, c.margin, upright.centroid_origin); });
-      b_lap = timed(t, "b_lap", [&] { return L_b_lap(V, F, c.b_lap); });
     };
+    auto b_lap_term = [&](Timings* t) { b_lap = timed(t, "b_lap", [&] { return L_b_lap(V, F, c.b_lap); }); };
     auto laplacian_term = [&](Timings* t) { laplacian = timed(t, "laplacian", [&] { return L_laplacian(V, ref); }); };
     auto surface_terms = [&](Timings* t) {
       normal = timed(t, "normal", [&] { return L_normal(V, adjacency); });
@@ -241,6 +245,7 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
         stability_terms(t);
         laplacian_term(t);
       }
+      b_lap_term(t);
       surface_terms(t);
     });
     if (times != nullptr)

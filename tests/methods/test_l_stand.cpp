@@ -90,6 +90,29 @@ TEST(StandGradient, ZeroForABoxThatStands) {
   EXPECT_LT(lv.gradient.cwiseAbs().maxCoeff(), 1e-8);
 }
 
+TEST(StandGradient, AReusedHullLayoutChangesNoBit) {
+  // The refinement keeps the hull-band test's clustering from one iterate to the next: the value
+  // and gradient on a moved iterate are the same, bit for bit, as with a clustering built anew.
+  // A tipping cylinder of 2 x 64 wall vertices and a cap fan: hull contacts on the ground.
+  Mesh m = test::cylinder(0.1, 1.0, 64, 0.21, 12);
+  place_upright(m, exact_mass_properties(m.V, m.F, 1000).com);
+  StandSettings st;
+  st.T = 0.3;
+  ClusterHierarchy layout;
+  const LossValue first = L_stand(m, st, &layout);
+  ASSERT_EQ(layout.order.size(), size_t(m.V.rows()));
+  EXPECT_GT(first.value, 0.0);
+  Mesh moved = m;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2e-3, 2e-3);
+  for (Eigen::Index i = 0; i < moved.V.rows(); ++i)
+    for (int k = 0; k < 2; ++k) moved.V(i, k) += u(rng);
+  const LossValue reused = L_stand(moved, st, &layout), fresh = L_stand(moved, st);
+  EXPECT_EQ(reused.value, fresh.value);
+  EXPECT_EQ(reused.gradient, fresh.gradient);
+  EXPECT_NE(reused.value, first.value);
+}
+
 TEST(StandGradient, CorpusMeshAlongRandomDirections) {
   // elk (1645 vertices) tips onto a fourth foot; along seeded random directions of all vertices
   // the directional derivative matches central differences.
