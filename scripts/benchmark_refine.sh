@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Issue 17 §4: the whole atlas3d refinement of the placed 24k-vertex diplodocus (BM_Refine) against
+# its 2 s TRD run (BM_Trd/hull/diplodocus, the anchor), each pair in one process, PAIRS times
+# (this machine's speed drifts within minutes, so one pair says little). Prints every pair and the
+# median ratio, and writes results/benchmark-refine.json.
+#   bash scripts/benchmark_refine.sh [PAIRS] [BENCHMARK_BINARY]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+pairs="${1:-5}"
+binary="${2:-build/tests/atlas_benchmarks}"
+[ -x "$binary" ] || bash scripts/build.sh
+corpus="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}/cgal/data/meshes"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+./build/atlas-bench place "$corpus/diplodocus.off" --up=+y --extent 1 --out "$work/diplodocus.obj" > /dev/null
+for k in $(seq 1 "$pairs"); do
+  ATLAS_BENCH_MESHES="$work/diplodocus.obj" "$binary" --benchmark_filter='BM_Trd/hull/diplodocus/|BM_Refine/diplodocus' \
+    --benchmark_out="$work/pair-$k.json" --benchmark_out_format=json > /dev/null
+done
+mkdir -p results
+python3 - "$work" "$pairs" "$binary" results/benchmark-refine.json <<'PY'
+import json, statistics, sys, os
+work, pairs, binary, out = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4]
+unit = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+rows = []
+for k in range(1, pairs + 1):
+    with open(os.path.join(work, f"pair-{k}.json")) as f:
+        bench = json.load(f)["benchmarks"]
+    t = {("refine" if b["name"].startswith("BM_Refine") else "anchor"): b["real_time"] * unit[b["time_unit"]] for b in bench}
+    rows.append({"pair": k, "refine_s": t["refine"], "anchor_s": t["anchor"], "ratio": t["refine"] / t["anchor"]})
+    print(f"pair {k}: BM_Refine/diplodocus {t['refine']:.2f} s, BM_Trd/hull/diplodocus {t['anchor'] * 1e3:.2f} ms, ratio {rows[-1]['ratio']:.0f}")
+summary = {
+    "benchmark": "BM_Refine/diplodocus against BM_Trd/hull/diplodocus, each pair in one process",
+    "binary": binary,
+    "pairs": rows,
+    "median_refine_s": statistics.median(r["refine_s"] for r in rows),
+    "median_ratio": statistics.median(r["ratio"] for r in rows),
+}
+tmp = out + ".tmp"
+with open(tmp, "w") as f:
+    json.dump(summary, f, indent=1)
+os.replace(tmp, out)
+print(f"median over {pairs} pairs: BM_Refine/diplodocus {summary['median_refine_s']:.2f} s, "
+      f"{summary['median_ratio']:.0f} times BM_Trd/hull/diplodocus; wrote {out}")
+PY
