@@ -6,8 +6,19 @@
 #   bash scripts/benchmark_refine.sh [PAIRS] [BENCHMARK_BINARY]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then
+  sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'
+  exit 0
+fi
 pairs="${1:-5}"
 binary="${2:-build/tests/atlas_benchmarks}"
+case "$pairs" in
+  ''|*[!0-9]*|0) echo "benchmark_refine.sh: PAIRS must be a positive whole number, got '$pairs' (--help)" >&2; exit 2 ;;
+esac
+if [ -n "${2:-}" ] && [ ! -x "$binary" ]; then
+  echo "benchmark_refine.sh: $binary is not an executable benchmark binary" >&2
+  exit 2
+fi
 [ -x "$binary" ] || bash scripts/build.sh
 corpus="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}/cgal/data/meshes"
 work="$(mktemp -d)"
@@ -18,9 +29,10 @@ for k in $(seq 1 "$pairs"); do
     --benchmark_out="$work/pair-$k.json" --benchmark_out_format=json > /dev/null
 done
 mkdir -p results
-python3 - "$work" "$pairs" "$binary" results/benchmark-refine.json <<'PY'
+version="$(./build/atlas-bench --version)"
+python3 - "$work" "$pairs" "$binary" results/benchmark-refine.json "$version" <<'PY'
 import json, statistics, sys, os
-work, pairs, binary, out = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4]
+work, pairs, binary, out, version = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4], sys.argv[5]
 unit = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 rows = []
 for k in range(1, pairs + 1):
@@ -32,6 +44,8 @@ for k in range(1, pairs + 1):
 summary = {
     "benchmark": "BM_Refine/diplodocus against BM_Trd/hull/diplodocus, each pair in one process",
     "binary": binary,
+    "version": version,
+    "mesh": "CGAL's diplodocus.off, placed with --up=+y --extent 1",
     "pairs": rows,
     "median_refine_s": statistics.median(r["refine_s"] for r in rows),
     "median_ratio": statistics.median(r["ratio"] for r in rows),
