@@ -60,7 +60,7 @@ std::vector<int> points_near_hull(const Eigen::MatrixX3d& P, const ConvexHull& h
   // n . p + offset >= -band. Two levels of point clusters let each facet skip every ball that lies
   // wholly deeper than that, so the work is about (#facets x #coarse balls) plus the near points.
   // A layout of the same points (from earlier positions) is refit, not rebuilt: the median cuts
-  // cost several passes over the points, the refit two.
+  // cost a pass over the points per level of the cuts, the refit four passes in all.
   ClusterHierarchy own;
   ClusterHierarchy& h = layout != nullptr ? *layout : own;
   if (layout != nullptr && h.order.size() == static_cast<size_t>(P.rows()) && !h.coarse.empty()) {

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 #include <tuple>
 
 #include "mesh/mass_properties.h"
@@ -9,12 +10,45 @@
 #include "metrics/static_stability.h"
 #include "metrics/surface_distance.h"
 #include "sim/step_loop.h"
-#include "methods/atlas3d/refine_atlas3d.h"
 #include "methods/atlas3d/pull_back.h"
+#include "methods/atlas3d/refine_atlas3d.h"
 #include "methods/atlas3d/refine_config.h"
 #include "methods/atlas3d/stand_check.h"
 
 namespace atlas {
+namespace {
+
+/// The pull-back's judge of a blend `b` of a refinement of `upright`: the check, with a
+/// perturbation success of at least room.success_at_least, a static margin of at least
+/// room.margin_at_least (evaluate's support band) and the check's Chamfer bound. A blend the
+/// simulation cannot step, or one with no mass, fails.
+StandCheck judge_blend(const Mesh& upright, const Mesh& b, const PhysicsProfile& profile, const StandCheckSettings& check,
+                       const PullBackSettings& room) {
+  StandCheck out;
+  try {
+    out = check_standing(b, profile, check);
+  } catch (const std::runtime_error&) {  // IntegrationUnstable, MeshError
+    return StandCheck{};
+  }
+  if (!out.passed || out.success < room.success_at_least) {
+    out.passed = false;
+    return out;
+  }
+  const double height = b.V.col(2).maxCoeff() - b.V.col(2).minCoeff();
+  const Eigen::Vector3d com = mass_properties(b, profile.mass, profile.density).com;
+  if (static_stability(b.V, com, 0.005 * height).margin_rad < room.margin_at_least) {
+    out.passed = false;
+    return out;
+  }
+  if (check.chamfer_at_most > 0) {
+    const SurfaceDistance d = surface_distance(upright, b);
+    out.chamfer = d.chamfer / d.diagonal;
+    out.passed = out.chamfer <= check.chamfer_at_most;
+  }
+  return out;
+}
+
+}  // namespace
 
 nlohmann::json Atlas3dMethod::resolved_config(const MethodConfig& config) const {
   return to_json(refine_config_from_json(config.values, config.source));
@@ -98,26 +132,8 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
     // A result that passes is pulled back toward its input as far as it still passes.
     PullBack pb;
     if (!skipped && check.passed && c.pull_back.steps > 0) {
-      const PullBackSettings& room = c.pull_back;
-      pb = pull_back(input, &out, check, c.pull_back, [&](const Mesh& b) {
-        StandCheck k = check_standing(b, profile, base.check);
-        if (!k.passed || k.success < room.success_at_least) {
-          k.passed = false;
-          return k;
-        }
-        const double height = b.V.col(2).maxCoeff() - b.V.col(2).minCoeff();
-        const Eigen::Vector3d com = mass_properties(b, profile.mass, profile.density).com;
-        if (static_stability(b.V, com, 0.005 * height).margin_rad < room.margin_at_least) {
-          k.passed = false;
-          return k;
-        }
-        if (base.check.chamfer_at_most > 0) {
-          const SurfaceDistance d = surface_distance(upright, b);
-          k.chamfer = d.chamfer / d.diagonal;
-          k.passed = k.chamfer <= base.check.chamfer_at_most;
-        }
-        return k;
-      });
+      pb = pull_back(input, &out, check, c.pull_back,
+                     [&](const Mesh& b) { return judge_blend(upright, b, profile, base.check, c.pull_back); });
       check = pb.check;
     }
     if (log != nullptr) {
@@ -135,7 +151,8 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
                           {"chamfer", chamfer_measured ? nlohmann::json(check.chamfer) : nlohmann::json(nullptr)},
                           {"passed", check.passed}};
       if (pb.blends > 0)
-        entry["pull_back"] = {{"alpha", pb.alpha}, {"blends", pb.blends}, {"margin_at_least", c.pull_back.margin_at_least},
+        entry["pull_back"] = {{"alpha", pb.alpha}, {"blends", pb.blends}, {"folded", pb.folded},
+                              {"margin_at_least", c.pull_back.margin_at_least}, {"success_at_least", c.pull_back.success_at_least},
                               {"note", pb.alpha < 1 ? "the result was moved back toward the attempt's input: input + alpha (result - input)"
                                                     : "no blend closer to the input passed; the result is returned as it ended"}};
       if (k > 0) entry["config"] = base.restarts[static_cast<size_t>(k - 1)];

@@ -57,23 +57,34 @@ LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const S
   // lowest vertex m, vertex i sits at least cos(t) (z_i - z_m) - sin(t) |xy_i - xy_m| higher, so
   // one with z_i - z_m > tan(max_tilt) |xy_i - xy_m| + 2 tol / cos(max_tilt) is never within tol
   // of a minimum. The heights below are taken over the rest only (the same minima and ties).
-  // (Tilts near a right angle or beyond keep every vertex.) The test is squared, without a root,
-  // and its slack (1e-9 relative, 1e-9 of the extent) is far above its rounding: it keeps every
-  // vertex the unsquared one keeps, and keeping more never changes a minimum.
+  // (Tilts near a right angle or beyond keep every vertex.) The kept set must be exactly this
+  // test's (a row's bits in B * d below depend on its place in B), so the test is first decided
+  // squared, without a root, where it is clear by far more than rounding, and evaluated as
+  // written only near its threshold.
   const Eigen::Index m = low0.front();
   const double t = std::abs(settings.max_tilt);
   const bool filter = t < 1.4;
   const double slope = filter ? std::tan(t) : 0.0, rise = filter ? 2 * tol / std::cos(t) : 0.0;
-  const double slope2 = slope * slope * (1 + 1e-9), above = rise + 1e-9 * extent;
+  const double slope2 = slope * slope, clear = 1e-9 * extent;
   std::vector<Eigen::Index> bottom;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double up = z[i] - z[m] - above;
-    if (!filter || up <= 0) {
+    if (!filter) {
+      bottom.push_back(i);
+      continue;
+    }
+    const double above = z[i] - z[m], up = above - rise;
+    if (up < -clear) {  // below the rise: kept whatever the distance across
       bottom.push_back(i);
       continue;
     }
     const double dx = V(i, 0) - V(m, 0), dy = V(i, 1) - V(m, 1);
-    if (up * up <= slope2 * (dx * dx + dy * dy)) bottom.push_back(i);
+    const double reach2 = slope2 * (dx * dx + dy * dy);
+    if (up > clear && up * up > reach2 * (1 + 1e-4)) continue;  // far too high
+    if (up > clear && up * up < reach2 * (1 - 1e-4)) {            // well within reach
+      bottom.push_back(i);
+      continue;
+    }
+    if (above <= slope * std::hypot(dx, dy) * (1 + 1e-12) + rise) bottom.push_back(i);
   }
   Eigen::MatrixX3d B(static_cast<Eigen::Index>(bottom.size()), 3);
   for (size_t r = 0; r < bottom.size(); ++r) B.row(static_cast<Eigen::Index>(r)) = V.row(bottom[r]);

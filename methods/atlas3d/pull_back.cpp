@@ -1,11 +1,32 @@
 #include "methods/atlas3d/pull_back.h"
 
+#include <Eigen/Geometry>
+
 #include <stdexcept>
 
 namespace atlas {
+namespace {
+
+/// The face's (unnormalised) normal in V.
+Eigen::Vector3d face_normal(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, Eigen::Index f) {
+  const Eigen::Vector3d a = V.row(F(f, 0)).transpose();
+  return (V.row(F(f, 1)).transpose() - a).cross(V.row(F(f, 2)).transpose() - a);
+}
+
+}  // namespace
+
+bool blend_folds_a_face(const Mesh& input, const Mesh& result, const Mesh& b) {
+  for (Eigen::Index f = 0; f < b.F.rows(); ++f) {
+    const Eigen::Vector3d from = face_normal(input.V, input.F, f), to = face_normal(result.V, result.F, f);
+    if (!(from.dot(to) > 0)) continue;  // the result turned it over (or an end is degenerate): not the blend's doing
+    const Eigen::Vector3d n = face_normal(b.V, b.F, f);
+    if (n.dot(from) <= 0 && n.dot(to) <= 0) return true;
+  }
+  return false;
+}
 
 Mesh blend(const Mesh& input, const Mesh& result, double alpha) {
-  if (input.V.rows() != result.V.rows() || input.F != result.F)
+  if (input.V.rows() != result.V.rows() || input.F.rows() != result.F.rows() || input.F != result.F)
     throw std::invalid_argument(result.source + ": a blend needs the input's vertices and faces");
   Mesh out = result;
   out.V = input.V + alpha * (result.V - input.V);
@@ -22,8 +43,13 @@ PullBack pull_back(const Mesh& input, Mesh* result, const StandCheck& result_che
   for (int s = 0; s < settings.steps; ++s) {
     const double mid = 0.5 * (lo + hi);
     Mesh candidate = blend(input, *result, mid);
-    const StandCheck c = judge(candidate);
     ++pb.blends;
+    if (blend_folds_a_face(input, *result, candidate)) {
+      ++pb.folded;
+      lo = mid;
+      continue;
+    }
+    const StandCheck c = judge(candidate);
     if (c.passed) {
       hi = mid;
       pb.check = c;

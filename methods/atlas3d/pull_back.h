@@ -22,7 +22,8 @@ struct PullBackSettings {
 /// Where the pull-back ended, and what it measured there.
 struct PullBack {
   double alpha = 1;   ///< the blend returned: input + alpha (result - input); 1: the result itself
-  int blends = 0;     ///< blends judged
+  int blends = 0;     ///< blends made
+  int folded = 0;     ///< of them, blends refused unjudged because a face folded over
   StandCheck check;   ///< the judge's measurements of the blend returned (of the result when alpha = 1)
 };
 
@@ -30,11 +31,20 @@ struct PullBack {
 using BlendJudge = std::function<StandCheck(const Mesh& blend)>;
 
 /// The blend input.V + alpha (result.V - input.V) (same faces, the result's other fields).
+/// Throws std::invalid_argument when the two do not have the same vertex count and faces.
 Mesh blend(const Mesh& input, const Mesh& result, double alpha);
 
+/// Whether some face that input and result both face the same way (their normals' dot product
+/// positive) has, in their blend `b`, a normal pointing against (or perpendicular to) both: the
+/// blend folds it over or flattens it, which neither end does (a face's normal is quadratic in
+/// alpha). A face the result itself turned over is not counted.
+bool blend_folds_a_face(const Mesh& input, const Mesh& result, const Mesh& b);
+
 /// Bisects alpha over (0, 1] `settings.steps` times between the input (taken as failing) and
-/// `result` (passing, measured as `result_check`), keeping the smallest alpha `judge` passes, and
-/// writes that blend to *result. input and *result must have the same faces.
+/// `result` (passing, measured as `result_check`), and writes to *result the smallest blend on
+/// the bisection's path that `judge` passes (the smallest passing alpha overall when passing is
+/// monotone in alpha). A blend that folds a face fails unjudged. input and *result must have the
+/// same faces.
 PullBack pull_back(const Mesh& input, Mesh* result, const StandCheck& result_check, const PullBackSettings& settings,
                    const BlendJudge& judge);
 

@@ -87,7 +87,8 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
   stand.dt = c.dt;
   stand.profile = physics_profile(c.profile);
   // The hull-band test's clustering of the vertices, built on the first L_stand and refit on the
-  // next ones (L_stand's result does not depend on it).
+  // next ones (L_stand's result does not depend on it). Not shared between threads: every
+  // L_stand of the loop runs on one half of an iteration, or between iterations.
   ClusterHierarchy hull_layout;
   // L_stand of V: a copy with its lowest vertex on the ground, simulated for a whole number of dt.
   auto stand_of = [&](const Eigen::MatrixX3d& X, double T) {

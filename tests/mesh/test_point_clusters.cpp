@@ -60,7 +60,10 @@ TEST(PointClusters, ARefitLayoutHoldsMovedPointsAndEqualsABuildForUnmovedOnes) {
     EXPECT_EQ(same.fine[c].center, built.fine[c].center);
     EXPECT_EQ(same.fine[c].radius, built.fine[c].radius);
   }
-  for (size_t c = 0; c < built.coarse.size(); ++c) EXPECT_EQ(same.coarse[c].radius, built.coarse[c].radius);
+  for (size_t c = 0; c < built.coarse.size(); ++c) {
+    EXPECT_EQ(same.coarse[c].center, built.coarse[c].center);
+    EXPECT_EQ(same.coarse[c].radius, built.coarse[c].radius);
+  }
   // Moved points: the old layout no longer holds them; refit, it does, in the same order.
   Eigen::MatrixX3d moved = P;
   std::mt19937 rng(3);
@@ -94,8 +97,11 @@ TEST(PointClusters, TheHullBandAnswerDoesNotDependOnTheLayout) {
   points_near_hull(earlier, convex_hull(earlier), band, &layout);
   ASSERT_EQ(layout.order.size(), size_t(P.rows()));
   const std::vector<PointCluster> before = layout.fine;
+  const std::vector<int> order = layout.order;
   EXPECT_EQ(points_near_hull(P, hull, band, &layout), expected);
-  EXPECT_NE(layout.fine.front().center, before.front().center);  // refit to P
+  EXPECT_EQ(layout.order, order);                                  // kept: refit, not rebuilt ...
+  EXPECT_NE(layout.fine.front().center, before.front().center);  // ... to P's positions
+  EXPECT_NE(cluster_hierarchy(P, order, 1024, 32).order, order);   // (a rebuild would reorder)
   // A layout of another point set is replaced by one of P's.
   ClusterHierarchy other;
   points_near_hull(P.topRows(100), convex_hull(P.topRows(100)), band, &other);

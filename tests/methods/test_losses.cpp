@@ -121,6 +121,24 @@ TEST(LStable, MatchesTheAuthorsRowVectorRotations) {
   EXPECT_NEAR(L_stable(e.V, e.F).value, stable_reference(e.V, e.F).value, 1e-14);
 }
 
+TEST(LStable, VerticesAtTheBottomFiltersThresholdCountAsTheyShould) {
+  // Only vertices near the bottom are searched for a tilt's lowest point. Points placed on the
+  // filter's threshold (z = tan(max_tilt) r from the lowest vertex, to within 1e-15 .. 1e-5 of it,
+  // on the side a 0.1 rad tilt lowers) tie with the tip under that tilt or just miss: the value
+  // must be the authors' search over every vertex, to rounding.
+  const Mesh egg = test::egg(0.06, 0.09, 3);
+  const double r = 0.03, t = 0.1;
+  const std::vector<double> offsets = {-1e-5, -1e-12, -1e-15, 0.0, 1e-15, 1e-12, 1e-5};
+  Eigen::MatrixX3d V(egg.V.rows() + Eigen::Index(offsets.size()), 3);
+  V.topRows(egg.V.rows()) = egg.V;
+  for (size_t k = 0; k < offsets.size(); ++k)
+    V.row(egg.V.rows() + Eigen::Index(k)) = Eigen::RowVector3d(-r, 1e-4 * double(k), r * std::tan(t) * (1 + offsets[k]));
+  const double value = L_stable(V, egg.F).value, reference = stable_reference(V, egg.F).value;
+  EXPECT_NEAR(value, reference, 1e-14);
+  // The points matter: without them the value differs by a thousand times that.
+  EXPECT_GT(std::abs(L_stable(egg.V, egg.F).value - value), 1e-11);
+}
+
 TEST(LStable, GradientMatchesCentralDifferences) {
   const Mesh m = generic_closed_mesh();
   const double h = 1e-7;

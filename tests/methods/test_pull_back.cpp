@@ -29,6 +29,41 @@ TEST(PullBack, ABlendMovesEveryVertexAlongTheLineToTheResult) {
   Mesh other = p.result;
   other.F.row(0).reverseInPlace();
   EXPECT_THROW(blend(p.input, other, 0.5), std::invalid_argument);
+  Mesh fewer = p.result;
+  fewer.F = p.result.F.topRows(2);
+  EXPECT_THROW(blend(p.input, fewer, 0.5), std::invalid_argument);
+}
+
+TEST(PullBack, ABlendThatFoldsAFaceFailsUnjudged) {
+  // One triangle whose two moving corners pass through its fixed one halfway: both ends face +z,
+  // the blend at alpha 0.5 has no area. It is refused without calling the judge.
+  Mesh input;
+  input.V.resize(3, 3);
+  input.V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  input.F.resize(1, 3);
+  input.F << 0, 1, 2;
+  Mesh result = input;
+  result.V << 0, 0, 0, -1, 0, 0, 0, -1, 0;
+  EXPECT_FALSE(blend_folds_a_face(input, result, blend(input, result, 0.25)));
+  EXPECT_TRUE(blend_folds_a_face(input, result, blend(input, result, 0.5)));
+  // A face the result itself turned over (its far corner moved across) is not the blend's fold.
+  Mesh turned = input;
+  turned.V.row(2) << 0, -1, 0;
+  EXPECT_FALSE(blend_folds_a_face(input, turned, blend(input, turned, 0.5)));
+  StandCheck given;
+  given.passed = true;
+  PullBackSettings s;
+  s.steps = 1;
+  int judged = 0;
+  const PullBack pb = pull_back(input, &result, given, s, [&](const Mesh&) {
+    ++judged;
+    StandCheck c;
+    c.passed = true;
+    return c;
+  });
+  EXPECT_EQ(judged, 0);
+  EXPECT_EQ(pb.folded, 1);
+  EXPECT_EQ(pb.alpha, 1);
 }
 
 TEST(PullBack, BisectsToTheSmallestBlendThatPasses) {
