@@ -37,8 +37,7 @@ std::vector<std::string> StaticMetric::keys() const {
 
 nlohmann::json StaticMetric::evaluate(const MetricInput& in) const {
   const Eigen::MatrixX3d& V = in.upright.V;
-  const double height = V.col(2).maxCoeff() - V.col(2).minCoeff();
-  const StaticStability st = static_stability(V, in.mass.com, tolerance_ * height);
+  const StaticStability st = static_stability_in_band(V, in.mass.com, tolerance_);
   nlohmann::json poly = nlohmann::json::array();
   for (const Eigen::Vector2d& p : st.support_polygon) poly.push_back({p.x(), p.y()});
   return {{"standable_static", st.standable}, {"stability_margin_rad", st.margin_rad},

@@ -62,4 +62,9 @@ StaticStability static_stability(const Eigen::MatrixX3d& V, const Eigen::Vector3
   return out;
 }
 
+StaticStability static_stability_in_band(const Eigen::MatrixX3d& V, const Eigen::Vector3d& com, double fraction) {
+  const double height = V.col(2).maxCoeff() - V.col(2).minCoeff();
+  return static_stability(V, com, fraction * height);
+}
+
 }  // namespace atlas

@@ -25,4 +25,8 @@ std::vector<Eigen::Index> support_corners(const Eigen::MatrixX3d& V, double tole
 /// the lowest one; `com` is the centre of mass in the same frame.
 StaticStability static_stability(const Eigen::MatrixX3d& V, const Eigen::Vector3d& com, double tolerance);
 
+/// static_stability with the support band `fraction` of the body's height (max z - min z of V);
+/// the static metric's default, which evaluate reports, is 0.005.
+StaticStability static_stability_in_band(const Eigen::MatrixX3d& V, const Eigen::Vector3d& com, double fraction);
+
 }  // namespace atlas

@@ -25,8 +25,7 @@ nlohmann::json stand_summary(Mesh m, const PhysicsProfile& profile) {
   const MassProperties mp0 = mass_properties(m, profile.mass, profile.density);
   place_upright(m, mp0.com);
   const MassProperties mp = mass_properties(m, profile.mass, profile.density);
-  const double height = m.V.col(2).maxCoeff() - m.V.col(2).minCoeff();
-  const StaticStability st = static_stability(m.V, mp.com, 0.005 * height);
+  const StaticStability st = static_stability_in_band(m.V, mp.com, 0.005);
   const BodyRun run = simulate_body(m, mp, profile, ground_plane(), ContactSet::kAuto, SimSettings{});
   return {{"trd", trd(run.trajectory)}, {"standable_static", st.standable},
           {"stability_margin_rad", st.margin_rad}, {"volume", enclosed_volume(m)}};

@@ -34,9 +34,8 @@ StandCheck judge_blend(const Mesh& upright, const Mesh& b, const PhysicsProfile&
     out.passed = false;
     return out;
   }
-  const double height = b.V.col(2).maxCoeff() - b.V.col(2).minCoeff();
   const Eigen::Vector3d com = mass_properties(b, profile.mass, profile.density).com;
-  if (static_stability(b.V, com, 0.005 * height).margin_rad < room.margin_at_least) {
+  if (static_stability_in_band(b.V, com, 0.005).margin_rad < room.margin_at_least) {
     out.passed = false;
     return out;
   }

@@ -58,9 +58,9 @@ LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const S
   // one with z_i - z_m > tan(max_tilt) |xy_i - xy_m| + 2 tol / cos(max_tilt) is never within tol
   // of a minimum. The heights below are taken over the rest only (the same minima and ties).
   // (Tilts near a right angle or beyond keep every vertex.) The kept set must be exactly this
-  // test's (a row's bits in B * d below depend on its place in B), so the test is first decided
-  // squared, without a root, where it is clear by far more than rounding, and evaluated as
-  // written only near its threshold.
+  // test's (a row's bits in B * d below depend on its place in B), so the vertices clearly below
+  // the rise or far too high (squared, without a root, by far more than rounding) are decided
+  // first, and the test is evaluated as written for the rest.
   const Eigen::Index m = low0.front();
   const double t = std::abs(settings.max_tilt);
   const bool filter = t < 1.4;
@@ -79,11 +79,7 @@ LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const S
     }
     const double dx = V(i, 0) - V(m, 0), dy = V(i, 1) - V(m, 1);
     const double reach2 = slope2 * (dx * dx + dy * dy);
-    if (up > clear && up * up > reach2 * (1 + 1e-4)) continue;  // far too high
-    if (up > clear && up * up < reach2 * (1 - 1e-4)) {            // well within reach
-      bottom.push_back(i);
-      continue;
-    }
+    if (up > clear && up * up > reach2 * (1 + 1e-4)) continue;  // far too high (most vertices)
     if (above <= slope * std::hypot(dx, dy) * (1 + 1e-12) + rise) bottom.push_back(i);
   }
   Eigen::MatrixX3d B(static_cast<Eigen::Index>(bottom.size()), 3);

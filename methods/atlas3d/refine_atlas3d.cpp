@@ -115,9 +115,8 @@ Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& c, Guidance& guidan
     stand_input = s.value;
     // A mesh that settles onto another foot barely turns but is not standable as placed (cow):
     // it is refined, not skipped. The support band is evaluate's, 0.5 % of the height.
-    const double height = V.col(2).maxCoeff() - V.col(2).minCoeff();
     const bool standable =
-        static_stability(V, mass_properties(upright, stand.profile.mass, stand.profile.density).com, 0.005 * height).standable;
+        static_stability_in_band(V, mass_properties(upright, stand.profile.mass, stand.profile.density).com, 0.005).standable;
     if (s.value < c.skip_stand_below && standable) {
       const LossValue st = timed(times, "stable", [&] { return L_stable(V, F, c.stable, upright.centroid_origin); });
       char why[200];

@@ -27,8 +27,7 @@ Candidate judge(Mesh m, const PhysicsProfile& profile, const CutPlaneConfig& c) 
   Candidate out;
   place_upright(m, mass_properties(m, profile.mass, profile.density).com);
   const MassProperties mp = mass_properties(m, profile.mass, profile.density);
-  const double height = m.V.col(2).maxCoeff() - m.V.col(2).minCoeff();
-  out.margin_rad = static_stability(m.V, mp.com, c.support_tolerance * height).margin_rad;
+  out.margin_rad = static_stability_in_band(m.V, mp.com, c.support_tolerance).margin_rad;
   if (out.margin_rad <= 0) return out;
   out.trd = trd(PlacedBody(m, mp, profile, ground_plane()).record(0, 0, SimSettings{}).trajectory);
   return out;

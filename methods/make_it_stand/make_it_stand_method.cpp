@@ -87,8 +87,8 @@ Mesh MakeItStandMethod::refine(const Mesh& upright, const MethodConfig& config, 
     L.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   const MassProperties mp = mass_properties(upright, profile.mass, profile.density);
-  const double zmin = upright.V.col(2).minCoeff(), height = upright.V.col(2).maxCoeff() - zmin;
-  const StaticStability st = static_stability(upright.V, mp.com, c.support_tolerance * height);
+  const double zmin = upright.V.col(2).minCoeff();
+  const StaticStability st = static_stability_in_band(upright.V, mp.com, c.support_tolerance);
   const std::vector<Eigen::Vector2d>& P = st.support_polygon;
   auto margin_of = [&](const Eigen::Vector3d& com) { return std::atan2(inside_distance(P, com.head<2>()), com.z() - zmin); };
   L.changes = {{"carved", false}, {"judge_under", "exact"},

@@ -5,6 +5,15 @@
 #include <vector>
 
 namespace atlas::test {
+
+Mesh unit_triangle() {
+  Mesh m;
+  m.V.resize(3, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  m.F.resize(1, 3);
+  m.F << 0, 1, 2;
+  return m;
+}
 namespace {
 
 Mesh from_lists(const std::vector<Eigen::Vector3d>& v, const std::vector<Eigen::Vector3i>& f) {

@@ -5,6 +5,9 @@
 
 namespace atlas::test {
 
+/// The one triangle (0, 0, 0), (1, 0, 0), (0, 1, 0), wound to face +z.
+Mesh unit_triangle();
+
 /// Axis-aligned box of size sx × sy × sz centred at `c`, each face split into n × n quads.
 Mesh box(double sx, double sy, double sz, const Eigen::Vector3d& c = Eigen::Vector3d::Zero(), int n = 1);
 

@@ -14,6 +14,7 @@
 #include "mesh/load_upright.h"
 #include "mesh/mass_properties.h"
 #include "mesh/mesh_error.h"
+#include "mesh/shapes.h"
 #include "mesh/validate_mesh.h"
 
 namespace atlas {
@@ -174,11 +175,7 @@ TEST_F(HostileInput, CgalInlineCommentsAreRead) {
 }
 
 TEST_F(HostileInput, NoVolumeSaysWhy) {
-  Mesh flat;
-  flat.V.resize(3, 3);
-  flat.V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
-  flat.F.resize(1, 3);
-  flat.F << 0, 1, 2;
+  const Mesh flat = test::unit_triangle();
   EXPECT_HAS(no_volume_reason(flat), "flat");
   Mesh cloud = flat;
   cloud.F.resize(0, 3);

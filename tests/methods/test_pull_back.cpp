@@ -37,11 +37,7 @@ TEST(PullBack, ABlendMovesEveryVertexAlongTheLineToTheResult) {
 TEST(PullBack, ABlendThatFoldsAFaceFailsUnjudged) {
   // One triangle whose two moving corners pass through its fixed one halfway: both ends face +z,
   // the blend at alpha 0.5 has no area. It is refused without calling the judge.
-  Mesh input;
-  input.V.resize(3, 3);
-  input.V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
-  input.F.resize(1, 3);
-  input.F << 0, 1, 2;
+  const Mesh input = test::unit_triangle();
   Mesh result = input;
   result.V << 0, 0, 0, -1, 0, 0, 0, -1, 0;
   EXPECT_FALSE(blend_folds_a_face(input, result, blend(input, result, 0.25)));
