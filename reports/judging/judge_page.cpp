@@ -42,7 +42,7 @@ textarea{width:100%;height:8em;font-family:monospace}
 <p class="keys">Each bundle shows two objects, <b>left</b> and <b>right</b>: four views in colour above the same
 views as normal maps. For each question choose left, right or tie. Keys: <b>&larr;</b> or <b>A</b> left,
 <b>&rarr;</b> or <b>L</b> right, <b>&darr;</b> or <b>T</b> tie (for the highlighted question); <b>N</b> / <b>P</b>
-next / previous bundle. Progress stays in this browser; <b>Export</b> saves judgments.jsonl for
+next / previous bundle. Progress stays in this browser (and in the page's address, so a reload keeps it); <b>Export</b> saves judgments.jsonl for
 <code>atlas-bench judge import</code>.</p>
 <p>Judge name: <input id="judge-name" value="human"> <span id="progress"></span></p>
 <div id="bundle"><div id="prompt"></div><div class="sides"><span>left</span><span>right</span></div><img id="image" alt="the two objects of this bundle"><div id="criteria"></div></div>
@@ -54,13 +54,23 @@ next / previous bundle. Progress stays in this browser; <b>Export</b> saves judg
 const plan = JSON.parse(document.getElementById('plan').textContent);
 const key = 'atlas-bench-judge:' + plan.id;
 let state = {judge: 'human', answers: {}, at: 0};
-try { const s = JSON.parse(localStorage.getItem(key)); if (s && s.answers) state = s; } catch (e) {}
+// Progress is kept twice: in localStorage (for reopening the page) and in the address's fragment (for a reload;
+// a file: page's localStorage is not reliably the same area from one load to the next in Chromium).
+function restore(text){ try { const s = JSON.parse(text); if (s && s.answers && (s.plan === undefined || s.plan === plan.id)) { state = s; return true; } } catch (e) {} return false; }
+const hashKey = '#progress=';
+if (!(location.hash.startsWith(hashKey) && restore(decodeURIComponent(location.hash.slice(hashKey.length)))))
+  try { restore(localStorage.getItem(key)); } catch (e) {}
+state.plan = plan.id;
 const nameBox = document.getElementById('judge-name');
 nameBox.value = state.judge;
 const setName = () => { state.judge = nameBox.value.trim().replace(/^human:/, '') || 'human'; save(); };
 nameBox.addEventListener('input', setName);
 nameBox.addEventListener('change', setName);
-function save(){ localStorage.setItem(key, JSON.stringify(state)); }
+function save(){
+  const text = JSON.stringify(state);
+  try { localStorage.setItem(key, text); } catch (e) {}
+  location.replace(hashKey + encodeURIComponent(text));  // same document: only the fragment changes
+}
 function answers(b){ return state.answers[b.bundle] || (state.answers[b.bundle] = {}); }
 function current(b){ const a = answers(b); return b.criteria.findIndex(c => !(c.id in a)); }
 function answered(){ let n = 0; for (const b of plan.bundles) for (const c of b.criteria) if (answers(b)[c.id]) n++; return n; }

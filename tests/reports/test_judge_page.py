@@ -1,10 +1,10 @@
 """`atlas-bench judge page` driven in headless Chromium (selenium): the bundle image loads, every
 prompt shows as literal text (the "odd" prompt's <b> markup is not HTML), the judge name, buttons and
-keys record answers and advance bundles, progress survives a reload (localStorage), Export downloads
+keys record answers and advance bundles, progress survives a reload (the address's fragment), Export downloads
 judgments.jsonl with the plan's bundles, sides and winners, `judge import` merges it once (a second
 import adds 0), `elo` rates it naming the judge, and a screenshot is a real PNG. A run with a failed
 check is run once more in a fresh store and browser profile, and that run's result counts (Chromium
-under CI load has lost a page's localStorage across a reload, and its downloads with it).
+under CI load has failed a download).
 
 Exits 77 (skipped) without Chromium, chromedriver or selenium, except under CI=true, where that is a
 failure."""
@@ -17,6 +17,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import traceback
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -75,14 +76,23 @@ def wait_for(predicate, timeout=10.0, step=0.1):
     return value
 
 
+def run_guarded():
+    """run_once(), with an exception it raises printed and counted as a failed run (so it is retried too)."""
+    try:
+        return run_once()
+    except Exception:  # a check that raised instead of failing: print it, and the run failed
+        traceback.print_exc()
+        print("FAIL the run raised an exception (above)")
+        return 1
+
+
 def main():
     """One run of the checks; a run with a failure is run once more, in a fresh store and profile."""
-    status = run_once()
+    status = run_guarded()
     if status == 1:
-        print("retrying once in a fresh store and browser profile: in CI, Chromium under load has lost a page's "
-              "localStorage across a reload together with its downloads (1 run of 3 on one day); a real fault "
-              "fails again")
-        status = run_once()
+        print("retrying once in a fresh store and browser profile (Chromium under CI load is not always steady); "
+              "a real fault fails again")
+        status = run_guarded()
     return status
 
 
@@ -234,11 +244,14 @@ def run_once():
             box.send_keys(Keys.BACKSPACE)
             box.send_keys(Keys.TAB)
 
-            # 5. Reload: progress and name come back from localStorage (written when the answer was
-            # given; checked there first, then the reload).
+            # 5. Reload: progress and name come back from the address's fragment (a file: page's
+            # localStorage in Chromium is not reliably the same area across loads; it is written too).
             stored = wait_for(lambda: driver.execute_script(
                 "return Object.keys(localStorage).filter(k => k.startsWith('atlas-bench-judge:')).length"))
             check(stored == 1, "the page keeps its progress in localStorage", stored)
+            fragment = driver.execute_script("return decodeURIComponent(location.hash);")
+            check(fragment.startswith("#progress=") and json.loads(fragment[len("#progress="):]).get("judge") == "tester",
+                  "the page keeps its progress in its address's fragment", fragment[:200])
             driver.refresh()
             wait_for(lambda: progress() == "bundle 3 of 4; 4 of 8 answers")
             check(progress() == "bundle 3 of 4; 4 of 8 answers", "after a reload: still 4 of 8 answers", progress())
@@ -307,14 +320,18 @@ def run_once():
         r = run(binary, "judge", "import", store, target)
         check(r.returncode == 0 and "4 added" in r.stdout, "judge import exits 0, 4 added", r.stdout + r.stderr)
         merged = os.path.join(judging, "judgments.jsonl")
-        with open(merged) as fh:
-            stored = [json.loads(line) for line in fh if line.strip()]
+        stored = []
+        if os.path.isfile(merged):
+            with open(merged) as fh:
+                stored = [json.loads(line) for line in fh if line.strip()]
         check([{k: v for k, v in rec.items() if k != "time"} for rec in stored] == want and
               [rec["time"] for rec in stored] == times, "judging/judgments.jsonl holds those 4 records", stored)
         r = run(binary, "judge", "import", store, target)
         check(r.returncode == 0 and "0 added" in r.stdout, "importing again adds 0", r.stdout + r.stderr)
-        with open(merged) as fh:
-            count = sum(1 for line in fh if line.strip())
+        count = 0
+        if os.path.isfile(merged):
+            with open(merged) as fh:
+                count = sum(1 for line in fh if line.strip())
         check(count == 4, "still 4 records after the second import", count)
         r = run(binary, "elo", store, "--bootstrap", "50")
         check(r.returncode == 0 and "human:tester" in r.stdout, "elo --bootstrap 50 exits 0 naming human:tester",
