@@ -35,6 +35,10 @@ std::optional<Estimate> board_rating(const nlohmann::json& board, const std::str
   return e;
 }
 
+// Whether a refined row's mesh differs from its input: a Hausdorff distance above rounding (1e-9 of
+// the diagonal; a mesh returned as is measures about 1e-15).
+bool row_changed(const ReportRow& r) { return r.hausdorff_pct && *r.hausdorff_pct > 1e-7; }
+
 int method_rank(const nlohmann::json& run, const std::string& method) {
   if (run.contains("method_order") && run["method_order"].is_array())
     for (size_t k = 0; k < run["method_order"].size(); ++k)
@@ -95,6 +99,12 @@ ReportData report_data(StoreView store, const BootstrapSettings& boot, const std
     g.chamfer_pct = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.chamfer_pct; }), g.label + "/chamfer", boot);
     g.hausdorff_pct = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.hausdorff_pct; }), g.label + "/hausdorff", boot);
     g.volume_change_pct = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.volume_change_pct; }), g.label + "/volume", boot);
+    std::vector<const ReportRow*> changed;
+    for (const ReportRow* r : ok)
+      if (row_changed(*r)) changed.push_back(r);
+    g.changed = changed.size();
+    g.chamfer_changed_pct =
+        bootstrap_mean(values(changed, [](const ReportRow& r) { return r.chamfer_pct; }), g.label + "/chamfer_changed", boot);
     g.iterations = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.iterations; }), g.label + "/iterations", boot);
     g.seconds = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.refine_seconds; }), g.label + "/seconds", boot);
     d.groups.push_back(std::move(g));

@@ -24,6 +24,10 @@ struct GroupSummary {
   std::vector<Estimate> success_curve;             ///< per phi_max
   // Refinement cost (refined rows only): means.
   std::optional<Estimate> chamfer_pct, hausdorff_pct, volume_change_pct, iterations, seconds;
+  /// Rows with a Hausdorff distance to their input (the method changed the mesh; a row returned
+  /// as is has 0), and the mean Chamfer over those rows only.
+  size_t changed = 0;
+  std::optional<Estimate> chamfer_changed_pct;
 };
 
 /// A refined group against the baseline of its source, over the prompts both evaluated.

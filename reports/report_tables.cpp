@@ -202,15 +202,18 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
   }
   Table cost{"Refinement cost (means over refined rows)",
              {"source/method", "Chamfer % of diagonal", "Hausdorff % of diagonal", "volume change %", "iterations",
-              "seconds"},
+              "seconds", "changed rows", "Chamfer % over changed rows"},
              {},
-             "",
+             "'changed rows': rows whose mesh differs from the input (a row returned as is counts 0 in the means "
+             "to the left); the last column is the mean over those rows only.",
              {}};
   for (const GroupSummary& g : d.groups) {
     if (!g.chamfer_pct) continue;
     auto m = [](const std::optional<Estimate>& e, int digits) { return e ? fmt(e->mean, digits) : std::string("-"); };
     cost.rows.push_back({g.label, with_ci(g.chamfer_pct, 2), with_ci(g.hausdorff_pct, 2), m(g.volume_change_pct, 2),
-                         m(g.iterations, 0), m(g.seconds, 1)});
+                         m(g.iterations, 0), m(g.seconds, 1),
+                         std::to_string(g.changed) + " of " + std::to_string(g.rows - g.failed),
+                         with_ci(g.chamfer_changed_pct, 2)});
   }
   if (!cost.rows.empty()) out.push_back(cost);
   const Table targets = refinement_targets(d);
@@ -340,6 +343,8 @@ std::string tables_csv(const ReportData& d) {
     put("cost", g.label, "", "volume_change_pct", g.volume_change_pct);
     put("cost", g.label, "", "iterations", g.iterations);
     put("cost", g.label, "", "seconds", g.seconds);
+    put("cost", g.label, "", "changed_rows", Estimate{double(g.changed), double(g.changed), double(g.changed), g.rows - g.failed});
+    put("cost", g.label, "", "chamfer_changed_pct", g.chamfer_changed_pct);
   }
   for (const TargetCount& c : refinement_target_counts(d)) {
     auto count = [](int n) { return std::optional<Estimate>(Estimate{double(n), double(n), double(n), 1}); };

@@ -66,7 +66,7 @@ target_compile_options(atlas_run_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(atlas_run_tests DISCOVERY_TIMEOUT 60)
 
 # The report floor on its own: the real-world tallies (CSV of trials, Wilson intervals, tables).
-add_executable(atlas_report_tests reports/test_tally.cpp)
+add_executable(atlas_report_tests reports/test_tally.cpp reports/test_report_cost.cpp)
 target_link_libraries(atlas_report_tests PRIVATE atlas_reports GTest::gtest GTest::gtest_main)
 target_compile_options(atlas_report_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(atlas_report_tests DISCOVERY_TIMEOUT 60)

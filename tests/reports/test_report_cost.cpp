@@ -1,0 +1,62 @@
+// The refinement cost table: a row returned as is counts in the means over refined rows but not in
+// the mean over changed rows, and the table says how many rows changed.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "reports/report_data.h"
+#include "reports/report_tables.h"
+
+namespace atlas {
+namespace {
+
+ReportRow refined_row(const std::string& id, double chamfer_pct, double hausdorff_pct) {
+  ReportRow r;
+  r.id = id;
+  r.source = "given";
+  r.method = "atlas3d";
+  r.refined = true;
+  r.trd = 0.01;
+  r.chamfer_pct = chamfer_pct;
+  r.hausdorff_pct = hausdorff_pct;
+  r.volume_change_pct = 0;
+  return r;
+}
+
+TEST(RefinementCost, ARowReturnedAsIsIsNotAChangedRow) {
+  StoreView store;
+  store.root = "store";
+  store.rows = {refined_row("a", 0.6, 5.0), refined_row("b", 0.2, 3.0), refined_row("c", 1e-14, 1e-13)};
+  const ReportData d = report_data(store, BootstrapSettings{});
+  ASSERT_EQ(d.groups.size(), 1u);
+  const GroupSummary& g = d.groups[0];
+  EXPECT_EQ(g.changed, 2u);
+  ASSERT_TRUE(g.chamfer_pct && g.chamfer_changed_pct);
+  EXPECT_NEAR(g.chamfer_pct->mean, 0.8 / 3, 1e-12);
+  EXPECT_NEAR(g.chamfer_changed_pct->mean, 0.4, 1e-12);
+  EXPECT_EQ(g.chamfer_changed_pct->n, 2u);
+  bool found = false;
+  for (const ReportTable& t : report_tables(d)) {
+    if (t.title.rfind("Refinement cost", 0) != 0) continue;
+    found = true;
+    ASSERT_EQ(t.rows.size(), 1u);
+    ASSERT_EQ(t.header.size(), t.rows[0].size());
+    EXPECT_EQ(t.header[6], "changed rows");
+    EXPECT_EQ(t.rows[0][6], "2 of 3");
+    EXPECT_EQ(t.rows[0][7].substr(0, 4), "0.40");
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(RefinementCost, NoChangedRowLeavesTheColumnEmpty) {
+  StoreView store;
+  store.root = "store";
+  store.rows = {refined_row("a", 0.0, 0.0)};
+  const ReportData d = report_data(store, BootstrapSettings{});
+  ASSERT_EQ(d.groups.size(), 1u);
+  EXPECT_EQ(d.groups[0].changed, 0u);
+  EXPECT_FALSE(d.groups[0].chamfer_changed_pct);
+}
+
+}  // namespace
+}  // namespace atlas
