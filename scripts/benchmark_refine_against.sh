@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# Issue 17 §4 against an earlier version: `atlas-bench refine --method atlas3d` of the placed 24k-vertex
+# diplodocus with this tree's binary and with OLD (an atlas-bench binary, or a git revision that is
+# built first, cached under the cache folder), PAIRS times in alternating order. Prints each pair's
+# seconds (the log's total_seconds) and the ratio this / OLD, checks that both wrote the same OBJ, and
+# writes results/benchmark-refine-against.json.
+#   bash scripts/benchmark_refine_against.sh OLD [PAIRS]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ] || [ -z "${1:-}" ]; then
+  sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
+  [ -n "${1:-}" ] && exit 0 || exit 2
+fi
+old="$1"
+pairs="${2:-5}"
+case "$pairs" in
+  ''|*[!0-9]*|0*) echo "benchmark_refine_against.sh: PAIRS must be a positive whole number, got '$pairs' (--help)" >&2; exit 2 ;;
+esac
+[ -x build/atlas-bench ] || bash scripts/build.sh
+cache="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}"
+if [ -f "$old" ] && [ -x "$old" ]; then
+  old_binary="$old"
+  old_label="$old"
+else
+  rev="$(git rev-parse --verify --quiet "$old^{commit}" || true)"
+  if [ -z "$rev" ]; then
+    echo "benchmark_refine_against.sh: '$old' is neither an executable atlas-bench nor a git revision of this repository" >&2
+    exit 2
+  fi
+  tree="$cache/old-builds/$rev"
+  if [ ! -x "$tree/build/atlas-bench" ]; then
+    echo "building atlas-bench at ${rev:0:12} in $tree (once; later runs reuse it)"
+    rm -rf "$tree"
+    mkdir -p "$cache/old-builds"
+    git clone --quiet --no-checkout . "$tree" && git -C "$tree" checkout --quiet --detach "$rev"
+    (cd "$tree" && cmake --preset release > /dev/null && cmake --build --preset release --target atlas-bench -- -j"$(nproc)" > "$tree/build.log" 2>&1) ||
+      { echo "benchmark_refine_against.sh: building ${rev:0:12} failed; see $tree/build.log" >&2; exit 1; }
+  fi
+  old_binary="$tree/build/atlas-bench"
+  old_label="git ${rev:0:12}"
+fi
+corpus="$cache/cgal/data/meshes"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+./build/atlas-bench place "$corpus/diplodocus.off" --up=+y --extent 1 --out "$work/diplodocus.obj" > /dev/null
+refine() {  # refine BINARY NAME: one refinement, its log and mesh in $work/NAME.*
+  "$1" refine "$work/diplodocus.obj" --method atlas3d --out "$work/$2.obj" --log "$work/$2.log.json" -q > /dev/null
+}
+for k in $(seq 1 "$pairs"); do
+  if [ $((k % 2)) -eq 1 ]; then refine "$old_binary" "old-$k"; refine build/atlas-bench "new-$k"
+  else refine build/atlas-bench "new-$k"; refine "$old_binary" "old-$k"; fi
+done
+mkdir -p results
+python3 - "$work" "$pairs" "$old_binary" "$old_label" "$(./build/atlas-bench --version)" "$("$old_binary" --version)" \
+  results/benchmark-refine-against.json <<'PY'
+import filecmp, hashlib, json, os, statistics, sys
+work, pairs, old_binary, old_label, new_version, old_version, out = sys.argv[1:8]
+pairs = int(pairs)
+rows = []
+for k in range(1, pairs + 1):
+    t = {}
+    for v in ("old", "new"):
+        with open(os.path.join(work, f"{v}-{k}.log.json")) as f:
+            t[v] = json.load(f)["total_seconds"]
+    same = filecmp.cmp(os.path.join(work, f"old-{k}.obj"), os.path.join(work, f"new-{k}.obj"), shallow=False)
+    rows.append({"pair": k, "first": "old" if k % 2 else "new", "old_s": t["old"], "new_s": t["new"],
+                 "ratio": t["new"] / t["old"], "same_obj": same})
+    print(f"pair {k}: old {t['old']:.2f} s, new {t['new']:.2f} s, new / old {rows[-1]['ratio']:.3f}"
+          f"{'' if same else ', the OBJs differ'}")
+digest = lambda p: hashlib.sha256(open(p, "rb").read()).hexdigest()
+summary = {
+    "benchmark": "atlas-bench refine --method atlas3d of the placed diplodocus, this tree against an earlier version, "
+                 "alternating order",
+    "mesh": "CGAL's diplodocus.off, placed with --up=+y --extent 1",
+    "old": {"binary": old_label, "version": old_version, "sha256": digest(old_binary)},
+    "new": {"binary": "build/atlas-bench", "version": new_version, "sha256": digest("build/atlas-bench")},
+    "pairs": rows,
+    "median_old_s": statistics.median(r["old_s"] for r in rows),
+    "median_new_s": statistics.median(r["new_s"] for r in rows),
+    "median_ratio": statistics.median(r["ratio"] for r in rows),
+    "same_obj_every_pair": all(r["same_obj"] for r in rows),
+}
+tmp = out + ".tmp"
+with open(tmp, "w") as f:
+    json.dump(summary, f, indent=1)
+os.replace(tmp, out)
+print(f"median over {pairs} pairs: old {summary['median_old_s']:.2f} s, new {summary['median_new_s']:.2f} s, "
+      f"new / old {summary['median_ratio']:.3f}; the same OBJ in every pair: {summary['same_obj_every_pair']}; wrote {out}")
+PY
