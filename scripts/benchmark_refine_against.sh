@@ -58,15 +58,21 @@ work, pairs, old_binary, old_label, new_version, old_version, out = sys.argv[1:8
 pairs = int(pairs)
 rows = []
 for k in range(1, pairs + 1):
-    t = {}
+    t, result = {}, {}
     for v in ("old", "new"):
         with open(os.path.join(work, f"{v}-{k}.log.json")) as f:
-            t[v] = json.load(f)["total_seconds"]
+            log = json.load(f)
+        t[v] = log["total_seconds"]
+        metrics = log.get("metrics", {})  # what the result is, for when the OBJs differ
+        result[v] = {"iterations": log.get("iteration_count", log.get("iterations")),
+                     "chamfer_fraction_of_diagonal": metrics.get("chamfer_fraction_of_diagonal"),
+                     "hausdorff_fraction_of_diagonal": metrics.get("hausdorff_fraction_of_diagonal"),
+                     "stop_reason": log.get("stop_reason")}
     same = filecmp.cmp(os.path.join(work, f"old-{k}.obj"), os.path.join(work, f"new-{k}.obj"), shallow=False)
     rows.append({"pair": k, "first": "old" if k % 2 else "new", "old_s": t["old"], "new_s": t["new"],
-                 "ratio": t["new"] / t["old"], "same_obj": same})
+                 "ratio": t["new"] / t["old"], "same_obj": same, "old_result": result["old"], "new_result": result["new"]})
     print(f"pair {k}: old {t['old']:.2f} s, new {t['new']:.2f} s, new / old {rows[-1]['ratio']:.3f}"
-          f"{'' if same else ', the OBJs differ'}")
+          f"{'' if same else ', the OBJs differ (Chamfer %.3g against %.3g of the diagonal)' % (result['old']['chamfer_fraction_of_diagonal'] or float('nan'), result['new']['chamfer_fraction_of_diagonal'] or float('nan'))}")
 digest = lambda p: hashlib.sha256(open(p, "rb").read()).hexdigest()
 summary = {
     "benchmark": "atlas-bench refine --method atlas3d of the placed diplodocus, this tree against an earlier version, "
