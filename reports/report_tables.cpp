@@ -165,13 +165,24 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
       t1.note += " CLIP: not built (this build has no ONNX Runtime): run scripts/setup.sh, then rebuild.";
   }
   if (elo) t1.header.push_back(d.elo_header);
+  // Fidelity beside stability: what each refinement cost (the cost table below has more).
+  bool refined = false;
+  for (const GroupSummary& g : d.groups) refined = refined || g.chamfer_pct.has_value();
+  if (refined)
+    for (const char* h : {"Chamfer % of diagonal", "Hausdorff % of diagonal", "volume change %"}) t1.header.push_back(h);
   for (const GroupSummary& g : d.groups) {
     std::vector<std::string> row = {g.label, std::to_string(g.rows), std::to_string(g.failed), with_ci(g.trd, 3),
                                     with_ci(g.standing, 2), with_ci(g.success, 2)};
     if (clip) row.push_back(with_ci(g.clip, 3));
     if (elo) row.push_back(with_ci(g.elo, 1));
+    if (refined) {
+      row.push_back(with_ci(g.chamfer_pct, 2));
+      row.push_back(with_ci(g.hausdorff_pct, 2));
+      row.push_back(g.volume_change_pct ? fmt(g.volume_change_pct->mean, 2) : std::string("-"));
+    }
     t1.rows.push_back(row);
   }
+  if (refined) t1.note += " Fidelity: means over each refinement's rows, against its input (the baseline changes nothing).";
   out.push_back(t1);
   if (!d.comparisons.empty()) {
     Table tc{"Differences against the baseline (paired over prompts; * marks an interval that excludes 0)",

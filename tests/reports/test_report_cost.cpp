@@ -1,7 +1,8 @@
 // The refinement cost table: a row returned as is counts in the means over refined rows but not in
-// the mean over changed rows, and the table says how many rows changed.
+// the mean over changed rows, and the table says how many rows changed; Table 1 shows the fidelity.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "reports/report_data.h"
@@ -35,8 +36,16 @@ TEST(RefinementCost, ARowReturnedAsIsIsNotAChangedRow) {
   EXPECT_NEAR(g.chamfer_pct->mean, 0.8 / 3, 1e-12);
   EXPECT_NEAR(g.chamfer_changed_pct->mean, 0.4, 1e-12);
   EXPECT_EQ(g.chamfer_changed_pct->n, 2u);
-  bool found = false;
+  bool found = false, table1 = false;
   for (const ReportTable& t : report_tables(d)) {
+    if (t.title.rfind("Table 1", 0) == 0) {  // fidelity beside stability
+      table1 = true;
+      ASSERT_EQ(t.rows.size(), 1u);
+      ASSERT_EQ(t.header.size(), t.rows[0].size());
+      const auto at = std::find(t.header.begin(), t.header.end(), "Chamfer % of diagonal");
+      ASSERT_NE(at, t.header.end());
+      EXPECT_EQ(t.rows[0][at - t.header.begin()].substr(0, 4), "0.27");
+    }
     if (t.title.rfind("Refinement cost", 0) != 0) continue;
     found = true;
     ASSERT_EQ(t.rows.size(), 1u);
@@ -46,6 +55,7 @@ TEST(RefinementCost, ARowReturnedAsIsIsNotAChangedRow) {
     EXPECT_EQ(t.rows[0][7].substr(0, 4), "0.40");
   }
   EXPECT_TRUE(found);
+  EXPECT_TRUE(table1);
 }
 
 TEST(RefinementCost, NoChangedRowLeavesTheColumnEmpty) {
