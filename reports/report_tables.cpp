@@ -145,7 +145,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
   using Table = ReportTable;
   std::vector<Table> out;
   const char phi_text[] = "0.02";
-  Table t1{"Table 1: stability per source and method (95 % bootstrap intervals over prompts, " +
+  Table t1{"Table 1: stability and fidelity per source and method (95 % bootstrap intervals over prompts, " +
                std::to_string(d.bootstrap.resamples) + " resamples, seed " + std::to_string(d.bootstrap.seed) + ")",
            {"source/method", "rows", "failed", "mean TRD", "share standing (TRD <= 0.1)",
             std::string("mean success at phi_max = ") + phi_text},
