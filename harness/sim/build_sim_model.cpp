@@ -2,9 +2,11 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 #include "mesh/convex_hull.h"
 #include "mesh/mesh_error.h"
@@ -37,6 +39,18 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
   const double det = mp.inertia.determinant();
   if (!(std::abs(det) > 0) || !mp.inertia.allFinite())
     throw MeshError(mesh.source, "has a singular inertia tensor (flat or degenerate solid)");
+  // A solid's principal moments are positive; an indefinite tensor is no body that can be stepped.
+  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(mp.inertia).eigenvalues();
+  if (!(moments.minCoeff() > 0)) {
+    char text[160];
+    std::snprintf(text, sizeof text, "has an inertia tensor that is not positive definite (principal moments %.4g, %.4g, %.4g kg m^2)",
+                  moments(0), moments(1), moments(2));
+    std::string why = text;
+    if (mp.capped_loops > 0)
+      why += ": profile exact weighs this open surface as the solid its " + std::to_string(mp.capped_loops) +
+             " boundary loops' caps close, and that is not a physical solid; close the surface, or judge it under profile atlas3d";
+    throw MeshError(mesh.source, why);
+  }
   m.inv_inertia_body = mp.inertia.inverse();
   m.material = profile.material;
   m.thickness = profile.thickness;

@@ -6,8 +6,10 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
+#include "mesh/mesh_error.h"
 #include "sim/sim_fixture.h"
 #include "sim/platform.h"
 #include "sim/placed_body.h"
@@ -146,6 +148,33 @@ TEST(Contacts, RememberedClearancesChangeNothing) {
       ASSERT_EQ(with[k].q.coeffs(), without[k].q.coeffs()) << m.platform.name << " step " << k;
     }
     EXPECT_GT((with.back().x_com - with.front().x_com).norm(), 0.02) << m.platform.name << ": it moved";
+  }
+}
+
+TEST(BodyModel, AnIndefiniteInertiaIsRefusedWithItsMoments) {
+  // What profile exact can make of an open surface with many small holes: caps whose solid has a
+  // negative principal moment. No body has one, and stepping it would only blow up later.
+  const Mesh box = test::placed(test::box(0.4, 0.4, 0.8));
+  const PhysicsProfile p = physics_profile("exact");
+  MassProperties mp = mass_properties(box, p.mass, p.density);
+  EXPECT_NO_THROW(build_sim_model(box, mp, p, ground_plane(), ContactSet::kAll, default_hull_band(box)));
+  mp.inertia = Eigen::Vector3d(-2.0, 5.0, 6.0).asDiagonal();
+  mp.capped_loops = 12;
+  try {
+    build_sim_model(box, mp, p, ground_plane(), ContactSet::kAll, default_hull_band(box));
+    FAIL() << "an indefinite inertia tensor was accepted";
+  } catch (const MeshError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("not positive definite"), std::string::npos) << what;
+    EXPECT_NE(what.find("-2"), std::string::npos) << what;
+    EXPECT_NE(what.find("12 boundary loops"), std::string::npos) << what;
+  }
+  mp.capped_loops = 0;  // a closed mesh: no word of caps
+  try {
+    build_sim_model(box, mp, p, ground_plane(), ContactSet::kAll, default_hull_band(box));
+    FAIL() << "an indefinite inertia tensor was accepted";
+  } catch (const MeshError& e) {
+    EXPECT_EQ(std::string(e.what()).find("boundary loops"), std::string::npos) << e.what();
   }
 }
 
