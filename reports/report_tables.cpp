@@ -25,6 +25,9 @@ std::string with_ci(const std::optional<Estimate>& e, int digits) {
   return fmt(e->mean, digits) + " [" + fmt(e->low, digits) + ", " + fmt(e->high, digits) + "]";
 }
 
+// An estimate's mean alone, or "-" without one.
+std::string mean_only(const std::optional<Estimate>& e, int digits) { return e ? fmt(e->mean, digits) : "-"; }
+
 std::string marked(const std::optional<Estimate>& e, int digits) {
   if (!e) return "-";
   std::string s = e->mean >= 0 ? "+" : "";
@@ -178,7 +181,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
     if (refined) {
       row.push_back(with_ci(g.chamfer_pct, 2));
       row.push_back(with_ci(g.hausdorff_pct, 2));
-      row.push_back(g.volume_change_pct ? fmt(g.volume_change_pct->mean, 2) : std::string("-"));
+      row.push_back(mean_only(g.volume_change_pct, 2));
     }
     t1.rows.push_back(row);
   }
@@ -205,7 +208,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
       std::vector<std::string> row = {g.label};
       for (double phi : phis) {
         const std::optional<Estimate> e = curve_at(g, phi);
-        row.push_back(e ? fmt(e->mean, 2) : "-");
+        row.push_back(mean_only(e, 2));
       }
       t2.rows.push_back(row);
     }
@@ -220,9 +223,8 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
              {}};
   for (const GroupSummary& g : d.groups) {
     if (!g.chamfer_pct) continue;
-    auto m = [](const std::optional<Estimate>& e, int digits) { return e ? fmt(e->mean, digits) : std::string("-"); };
-    cost.rows.push_back({g.label, with_ci(g.chamfer_pct, 2), with_ci(g.hausdorff_pct, 2), m(g.volume_change_pct, 2),
-                         m(g.iterations, 0), m(g.seconds, 1),
+    cost.rows.push_back({g.label, with_ci(g.chamfer_pct, 2), with_ci(g.hausdorff_pct, 2), mean_only(g.volume_change_pct, 2),
+                         mean_only(g.iterations, 0), mean_only(g.seconds, 1),
                          std::to_string(g.changed) + " of " + std::to_string(g.rows - g.failed),
                          with_ci(g.chamfer_changed_pct, 2)});
   }
