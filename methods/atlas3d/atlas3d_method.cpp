@@ -18,6 +18,15 @@
 namespace atlas {
 namespace {
 
+/// The check's Chamfer part: the benchmark's own fidelity measure of `m` against `upright` (20000
+/// samples a side; the loop's budget samples fewer, and a result can pass it and still cost more),
+/// written into `check`, which fails above `at_most`.
+void bound_chamfer(const Mesh& upright, const Mesh& m, double at_most, StandCheck& check) {
+  const SurfaceDistance d = surface_distance(upright, m);
+  check.chamfer = d.chamfer / d.diagonal;
+  check.passed = check.chamfer <= at_most;
+}
+
 /// The pull-back's judge of a blend `b` of a refinement of `upright`: the check, with a
 /// perturbation success of at least room.success_at_least, a static margin of at least
 /// room.margin_at_least (evaluate's support band) and the check's Chamfer bound. A blend the
@@ -39,11 +48,7 @@ StandCheck judge_blend(const Mesh& upright, const Mesh& b, const PhysicsProfile&
     out.passed = false;
     return out;
   }
-  if (check.chamfer_at_most > 0) {
-    const SurfaceDistance d = surface_distance(upright, b);
-    out.chamfer = d.chamfer / d.diagonal;
-    out.passed = out.chamfer <= check.chamfer_at_most;
-  }
+  if (check.chamfer_at_most > 0) bound_chamfer(upright, b, check.chamfer_at_most, out);
   return out;
 }
 
@@ -121,13 +126,7 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
     StandCheck check = skipped ? StandCheck{0, 1, 0, true} : check_standing(out, profile, base.check);
     // The Chamfer part is measured only for a result that stands; the log says null otherwise.
     const bool chamfer_measured = !skipped && check.passed && base.check.chamfer_at_most > 0;
-    if (chamfer_measured) {
-      // The benchmark's own fidelity measure (20000 samples a side): the loop's budget samples
-      // fewer, and a result can pass it and still cost more than the target.
-      const SurfaceDistance d = surface_distance(upright, out);
-      check.chamfer = d.chamfer / d.diagonal;
-      check.passed = check.chamfer <= base.check.chamfer_at_most;
-    }
+    if (chamfer_measured) bound_chamfer(upright, out, base.check.chamfer_at_most, check);
     // A result that passes is pulled back toward its input as far as it still passes.
     PullBack pb;
     if (!skipped && check.passed && c.pull_back.steps > 0) {
