@@ -117,8 +117,10 @@ function(atlas_floor name)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endfunction()
 
-# Files: written whole (temporary name, then rename), and content hashes.
-atlas_floor(atlas_io harness/io/write_atomic.cpp harness/io/append_lines.cpp harness/io/sha256.cpp harness/io/read_json.cpp)
+# Files: read only when regular and only inside their mesh's folder, written whole (temporary
+# name, then rename), content hashes, base64, and text made safe for messages.
+atlas_floor(atlas_io harness/io/write_atomic.cpp harness/io/append_lines.cpp harness/io/sha256.cpp harness/io/read_json.cpp
+            harness/io/regular_file.cpp harness/io/confined_path.cpp harness/io/text_excerpt.cpp harness/io/base64.cpp)
 target_link_libraries(atlas_io PUBLIC nlohmann_json::nlohmann_json)
 target_link_libraries(atlas_io PRIVATE OpenSSL::Crypto)
 atlas_sanitized(atlas_io)
@@ -131,7 +133,9 @@ atlas_sanitized(atlas_parallel)
 # Meshes: load, orient, validate, mass properties, hulls, placement, writers.
 atlas_floor(atlas_mesh
   harness/mesh/load_mesh.cpp
+  harness/mesh/confined_io_system.cpp
   harness/mesh/declared_sizes.cpp
+  harness/mesh/gltf_sizes.cpp
   harness/mesh/off_text.cpp
   harness/mesh/load_obj.cpp
   harness/mesh/load_upright.cpp

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "io/json_text.h"
+
 namespace atlas {
 
 /// Reads one JSON object against a table of known keys, naming the file and the key path on error.
@@ -90,7 +92,7 @@ class ConfigReader {
   [[noreturn]] void fail(const std::string& what) const {
     throw std::invalid_argument(source_ + ": " + (path_.empty() ? "" : "'" + path_ + "' ") + what);
   }
-  static std::string num(double x) { return nlohmann::json(x).dump(); }
+  static std::string num(double x) { return json_text(nlohmann::json(x), -1); }
 };
 
 }  // namespace atlas

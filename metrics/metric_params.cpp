@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "io/json_text.h"
+
 namespace atlas {
 
 MetricParams::MetricParams(const nlohmann::json& params, std::string where)
@@ -22,21 +24,21 @@ void MetricParams::bad(const std::string& key, const std::string& what) const {
 double MetricParams::number(const std::string& key, double fallback) {
   const nlohmann::json* v = find(key);
   if (v == nullptr) return fallback;
-  if (!v->is_number() || !std::isfinite(v->get<double>())) bad(key, "expected a finite number, got " + v->dump());
+  if (!v->is_number() || !std::isfinite(v->get<double>())) bad(key, "expected a finite number, got " + json_text(*v, -1));
   return v->get<double>();
 }
 
 long MetricParams::whole(const std::string& key, long fallback) {
   const nlohmann::json* v = find(key);
   if (v == nullptr) return fallback;
-  if (!v->is_number_integer() || v->get<long>() < 0) bad(key, "expected a non-negative whole number, got " + v->dump());
+  if (!v->is_number_integer() || v->get<long>() < 0) bad(key, "expected a non-negative whole number, got " + json_text(*v, -1));
   return v->get<long>();
 }
 
 bool MetricParams::flag(const std::string& key, bool fallback) {
   const nlohmann::json* v = find(key);
   if (v == nullptr) return fallback;
-  if (!v->is_boolean()) bad(key, "expected true or false, got " + v->dump());
+  if (!v->is_boolean()) bad(key, "expected true or false, got " + json_text(*v, -1));
   return v->get<bool>();
 }
 
@@ -44,24 +46,24 @@ double MetricParams::step(const std::string& key, double fallback) {
   const nlohmann::json* v = find(key);
   if (v == nullptr) return fallback;
   if (v->is_string() && v->get<std::string>() == "auto") return 0;
-  if (!v->is_number() || !(v->get<double>() > 0)) bad(key, "expected a positive number of seconds or \"auto\", got " + v->dump());
+  if (!v->is_number() || !(v->get<double>() > 0)) bad(key, "expected a positive number of seconds or \"auto\", got " + json_text(*v, -1));
   return v->get<double>();
 }
 
 std::string MetricParams::text(const std::string& key, const std::string& fallback) {
   const nlohmann::json* v = find(key);
   if (v == nullptr) return fallback;
-  if (!v->is_string()) bad(key, "expected a string, got " + v->dump());
+  if (!v->is_string()) bad(key, "expected a string, got " + json_text(*v, -1));
   return v->get<std::string>();
 }
 
 std::vector<double> MetricParams::numbers(const std::string& key, const std::vector<double>& fallback) {
   const nlohmann::json* v = find(key);
   if (v == nullptr) return fallback;
-  if (!v->is_array() || v->empty()) bad(key, "expected a non-empty array of numbers, got " + v->dump());
+  if (!v->is_array() || v->empty()) bad(key, "expected a non-empty array of numbers, got " + json_text(*v, -1));
   std::vector<double> out;
   for (const auto& x : *v) {
-    if (!x.is_number()) bad(key, "expected numbers only, got " + x.dump());
+    if (!x.is_number()) bad(key, "expected numbers only, got " + json_text(x, -1));
     out.push_back(x.get<double>());
   }
   return out;

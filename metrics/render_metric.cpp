@@ -4,6 +4,7 @@
 #include <fstream>
 #include <system_error>
 
+#include "io/json_text.h"
 #include "io/sha256.h"
 #include "io/write_atomic.h"
 #include "render/write_image.h"
@@ -51,7 +52,7 @@ nlohmann::json RenderMetric::evaluate(const MetricInput& in) const {
     return out;
   }
   const Mesh& m = in.upright;
-  std::string bytes = in.id + '\0' + m.texture + '\0' + parameters().dump() + '\0' + in.profile.name + '\0' +
+  std::string bytes = in.id + '\0' + m.texture + '\0' + json_text(parameters(), -1) + '\0' + in.profile.name + '\0' +
                       in.platform.name + '\0';
   append_bytes(bytes, m.V);
   append_bytes(bytes, m.F);
@@ -83,7 +84,7 @@ nlohmann::json RenderMetric::evaluate(const MetricInput& in) const {
           made["warnings"].push_back(std::string("no filmstrip: ") + e.what());
         }
       }
-      write_file_atomic(tmp + "/render.json", made.dump(2) + "\n");
+      write_file_atomic(tmp + "/render.json", json_text(made) + "\n");
       std::filesystem::rename(tmp, dir, ec);
       if (ec) {  // another process finished the same folder first: theirs is the same
         std::filesystem::remove_all(tmp, ec);

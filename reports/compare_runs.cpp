@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "io/json_text.h"
 #include "io/read_json.h"
 #include <fstream>
 #include <map>
@@ -95,8 +96,8 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
     return j;
   };
   if (field(base, "suite", "sha256") != field(fresh, "suite", "sha256"))
-    c.not_comparable.push_back("suite: sha256 " + field(base, "suite", "sha256").dump() + " vs " +
-                               field(fresh, "suite", "sha256").dump() + " (different suite files)");
+    c.not_comparable.push_back("suite: sha256 " + json_text(field(base, "suite", "sha256"), -1) + " vs " +
+                               json_text(field(fresh, "suite", "sha256"), -1) + " (different suite files)");
   for (const char* key : {"metric_parameters", "physics", "metrics"}) {
     const nlohmann::json a = field(base, key), b = field(fresh, key);
     if (a == b) continue;
@@ -107,9 +108,9 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
       for (const auto& [k, v] : b.items()) keys.insert(k);
       for (const std::string& k : keys)
         if (a.value(k, nlohmann::json()) != b.value(k, nlohmann::json()))
-          what += "; " + k + ": " + a.value(k, nlohmann::json()).dump() + " vs " + b.value(k, nlohmann::json()).dump();
+          what += "; " + k + ": " + json_text(a.value(k, nlohmann::json()), -1) + " vs " + json_text(b.value(k, nlohmann::json()), -1);
     } else {
-      what += ": " + a.dump() + " vs " + b.dump();
+      what += ": " + json_text(a, -1) + " vs " + json_text(b, -1);
     }
     c.not_comparable.push_back(what);
   }

@@ -5,12 +5,13 @@
 #include <cstdio>
 #include <sstream>
 
+#include "io/json_text.h"
 #include "reports/report_tables.h"
 
 namespace atlas {
 namespace {
 
-std::string text_of(const nlohmann::json& j) { return j.is_string() ? j.get<std::string>() : j.dump(); }
+std::string text_of(const nlohmann::json& j) { return j.is_string() ? j.get<std::string>() : json_text(j, -1); }
 
 const char kStyle[] = R"(body{font-family:sans-serif;margin:2em;max-width:1200px;color:#222}
 table{border-collapse:collapse;margin:0.5em 0 1.5em}caption{text-align:left;font-weight:bold;padding:0.3em 0}

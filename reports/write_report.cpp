@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "io/json_text.h"
 #include "io/write_atomic.h"
 #include "reports/report_data.h"
 #include "reports/report_html.h"
@@ -38,7 +39,7 @@ ReportFiles write_report(const std::string& store_dir, const ReportSettings& s) 
   put("tables.tex", tables_latex(d));
   put("tables.csv", tables_csv(d));
   const std::string summary = (fs::path(out.out_dir) / "summary.json").string();
-  put("summary.json", figure_summary(d).dump(2) + "\n");
+  put("summary.json", json_text(figure_summary(d)) + "\n");
   std::vector<std::string> figures;
   if (!s.figures_command.empty()) {
     const std::string cmd = s.figures_command + " " + shell_quote(summary) + " " + shell_quote(out.out_dir) + " >&2";

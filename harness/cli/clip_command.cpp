@@ -13,6 +13,7 @@
 #include "clip/clip_model.h"
 #include "clip/clip_score.h"
 #include "clip/clip_tokenizer.h"
+#include "io/json_text.h"
 #include "render/oiio_library.h"
 
 namespace atlas {
@@ -82,7 +83,7 @@ std::function<int()> add_clip_score_command(CLI::App& app) {
       nlohmann::json out = {{"prompt", a->prompt}, {"layout", model.layout()}, {"image_size", model.image_size()},
                             {"onnxruntime", clip_runtime_version()}, {"tokens", tokens}, {"mean", s.mean}};
       for (size_t i = 0; i < files.size(); ++i) out["views"].push_back({{"file", files[i]}, {"score", s.per_view[i]}});
-      std::cout << out.dump(2) << "\n";
+      std::cout << json_text(out) << "\n";
     });
   };
 }

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "cli/exit_status.h"
+#include "io/json_text.h"
 #include "io/read_json.h"
 #include "io/write_atomic.h"
 #include "reports/judging/criteria.h"
@@ -107,7 +108,7 @@ std::function<int()> add_elo_command(CLI::App& app) {
       board["provenance"] = provenance("elo");
       board["judgments"] = a->judgments.empty() ? "judging/judgments.jsonl" : a->judgments;
       std::printf("%s", elo_board_markdown(board).c_str());
-      const std::string text = board.dump(2) + "\n";
+      const std::string text = json_text(board) + "\n";
       if (!a->store.empty()) {
         const std::string out = (fs::path(a->store) / "judging" / "elo.json").string();
         write_file_atomic(out, text);

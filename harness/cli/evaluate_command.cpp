@@ -1,5 +1,6 @@
 #include "cli/evaluate_command.h"
 
+#include "io/json_text.h"
 #include "metrics/mujoco_dso.h"
 
 #include <atomic>
@@ -163,7 +164,7 @@ int run_evaluate(const EvaluateArgs& a) {
   std::cout << evaluate_table(doc);
   const std::string out = a.json.empty() ? "results/evaluate-" + run_name + ".json" : a.json;
   try {
-    write_file_atomic(out, doc.dump(2) + "\n");
+    write_file_atomic(out, json_text(doc) + "\n");
   } catch (const std::runtime_error& e) {
     std::cerr << "atlas-bench evaluate: " << e.what() << "\n";
     return 1;

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "cli/exit_status.h"
+#include "io/json_text.h"
 #include "io/read_json.h"
 #include "io/write_atomic.h"
 #include "parallel/task_pool.h"
@@ -190,7 +191,7 @@ std::function<int()> add_judge_command(CLI::App& app) {
       for (const Judgment& j : f.judgments)
         if (a->name.empty() || j.judge == a->name) js.push_back(j);
       if (js.empty()) throw std::invalid_argument(a->store + ": no judgments to export");
-      write_file_atomic(a->out, to_gpteval3d(js).dump(2) + "\n");
+      write_file_atomic(a->out, json_text(to_gpteval3d(js)) + "\n");
       std::printf("judge export: %zu judgments to %s\n", js.size(), a->out.c_str());
     });
   };

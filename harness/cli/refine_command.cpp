@@ -7,6 +7,7 @@
 
 #include "cli/argument_checks.h"
 #include "cli/exit_status.h"
+#include "io/json_text.h"
 #include "mesh/save_mesh.h"
 #include "methods/make_method.h"
 #include "run/provenance.h"
@@ -64,7 +65,7 @@ void run_refine(const RefineArgs& a) {
               {"vertices", refined.V.rows()}, {"faces", refined.F.rows()}, {"metrics", metrics},
               {"total_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}});
   const std::string log_path = a.log.empty() ? default_log_path(a.out) : a.log;
-  write_file_atomic(log_path, doc.dump(2) + "\n");
+  write_file_atomic(log_path, json_text(doc) + "\n");
   if (!a.quiet)
     std::fprintf(stderr,
                  "%s: %s; %zu iterations, %.1f s; TRD %.4f -> %.4f, Chamfer %.3g %% / Hausdorff %.3g %% of the diagonal; "

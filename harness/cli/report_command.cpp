@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/exit_status.h"
+#include "io/json_text.h"
 #include "io/write_atomic.h"
 #include "reports/compare_runs.h"
 #include "reports/write_report.h"
@@ -46,7 +47,7 @@ std::function<int()> add_report_command(CLI::App& app) {
       const ReportFiles files = write_report(a->store, s);
       if (!files.figures_error.empty()) std::fprintf(stderr, "atlas-bench report: %s\n", files.figures_error.c_str());
       if (!a->summary_out.empty())
-        write_file_atomic(a->summary_out, store_summary(read_store(a->store)).dump(2) + "\n");
+        write_file_atomic(a->summary_out, json_text(store_summary(read_store(a->store))) + "\n");
       std::fprintf(stderr, "atlas-bench report: wrote %zu files to %s; open %s/index.html\n", files.files.size(),
                    files.out_dir.c_str(), files.out_dir.c_str());
       if (!files.figures_error.empty()) throw std::runtime_error("figures missing: " + files.figures_error);

@@ -6,8 +6,10 @@
 #include <cstdint>
 #include <cstring>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
+#include "io/text_excerpt.h"
 #include "mesh/mesh_error.h"
 
 namespace atlas {
@@ -267,6 +269,107 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
       if (at > bytes.size()) return;  // truncated: Assimp reports it
     }
   }
+}
+
+}  // namespace atlas
+
+namespace atlas {
+namespace {
+
+/// The lines of `text` as Assimp's line reader returns them: a run of line ends (CR, LF, both, or
+/// several) separates two lines, so empty lines are skipped, while lines of only spaces count.
+std::vector<std::string_view> off_lines(std::string_view text) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  while (i < text.size() && (text[i] == '\n' || text[i] == '\r')) ++i;
+  while (i < text.size()) {
+    const size_t end = std::min(text.find_first_of("\r\n", i), text.size());
+    out.push_back(text.substr(i, end - i));
+    i = end;
+    while (i < text.size() && (text[i] == '\n' || text[i] == '\r')) ++i;
+  }
+  return out;
+}
+
+/// The whitespace-separated words of a line.
+std::vector<std::string_view> words(std::string_view line) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    const size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+    if (i > start) out.push_back(line.substr(start, i - start));
+  }
+  return out;
+}
+
+bool all_digits(std::string_view w) { return !w.empty() && w.find_first_not_of("0123456789") == std::string_view::npos; }
+
+}  // namespace
+
+void check_off_faces(const std::string& path, const std::string& text) {
+  const std::vector<std::string_view> lines = off_lines(text);
+  if (lines.empty()) return;
+  // The keyword ([ST][C][N][4][n]OFF), then the counts on its line or the next (after nOFF's dimension).
+  std::vector<std::string_view> head = words(lines[0]);
+  if (head.empty() || head[0].find("OFF") == std::string_view::npos || lines[0].find("BINARY") != std::string_view::npos)
+    return;
+  size_t at = 1;
+  if (head[0].find('n') != std::string_view::npos && head.size() > 1) head.erase(head.begin() + 1);
+  std::vector<std::string_view> counts(head.begin() + 1, head.end());
+  if (counts.size() < 2 && at < lines.size()) counts = words(lines[at++]);
+  if (counts.size() < 2 || !all_digits(counts[0]) || !all_digits(counts[1]) || counts[0].size() > 9 || counts[1].size() > 9)
+    return;  // no counts to walk by: check_off_counts and Assimp decide
+  const uint64_t vertices = std::stoull(std::string(counts[0])), faces = std::stoull(std::string(counts[1]));
+  const size_t first_face = at + static_cast<size_t>(vertices);
+  for (uint64_t f = 0; f < faces && first_face + f < lines.size(); ++f) {
+    const std::vector<std::string_view> w = words(lines[first_face + static_cast<size_t>(f)]);
+    const std::string face = "face " + std::to_string(f + 1);
+    if (w.empty() || !all_digits(w[0]))
+      throw MeshError(path, face + " does not start with its number of corners (" +
+                                quoted_excerpt(w.empty() ? std::string_view() : w[0]) + ")");
+    const uint64_t corners = w[0].size() > 9 ? UINT64_MAX : std::stoull(std::string(w[0]));
+    if (corners == 0 || corners > 9)
+      throw MeshError(path, face + " has " + (corners == UINT64_MAX ? std::string(w[0]) : std::to_string(corners)) +
+                                " corners; the OFF reader takes 1 to 9 and would drop it (triangulate the polygons)");
+    if (w.size() < corners + 1)
+      throw MeshError(path, face + " lists " + std::to_string(w.size() - 1) + " of its " + std::to_string(corners) + " corners");
+    for (uint64_t k = 1; k <= corners; ++k) {
+      const std::string_view c = w[static_cast<size_t>(k)];
+      if (!all_digits(c))
+        throw MeshError(path, face + ": corner " + std::to_string(k) + " (" + quoted_excerpt(c) + ") is not a vertex index");
+      if (c.size() > 9 || std::stoull(std::string(c)) >= vertices)
+        throw MeshError(path, face + " refers to vertex " + std::string(c.substr(0, 24)) + " but " +
+                                  std::to_string(vertices) + " are defined (indices count from 0)");
+    }
+  }
+}
+
+void check_stl_sizes(const std::string& path, const std::string& bytes) {
+  // Assimp reads a file as binary STL when its size is exactly an 84-byte header (with the triangle
+  // count at byte 80) and 50 bytes per triangle, else as ASCII STL when it starts with "solid".
+  uint64_t triangles = 0;
+  if (bytes.size() >= 84)
+    triangles = uint32_t(uint8_t(bytes[80])) | uint32_t(uint8_t(bytes[81])) << 8 | uint32_t(uint8_t(bytes[82])) << 16 |
+                uint32_t(uint8_t(bytes[83])) << 24;
+  const uint64_t need = 84 + 50 * triangles;
+  if (bytes.size() >= 84 && need == bytes.size()) {
+    if (triangles == 0) throw MeshError(path, "binary STL declares 0 triangles");
+    return;
+  }
+  const size_t start = bytes.find_first_not_of(" \t\r\n");
+  if (start != std::string::npos && bytes.compare(start, 5, "solid") == 0) {
+    if (bytes.find("facet", start) == std::string::npos)
+      throw MeshError(path, "starts with 'solid' as ASCII STL does, but holds no facet");
+    return;
+  }
+  if (bytes.size() < 84)
+    throw MeshError(path, "is neither ASCII STL (text starting with 'solid') nor binary STL (an 84-byte header with "
+                          "the triangle count, then 50 bytes per triangle): it has " + std::to_string(bytes.size()) + " bytes");
+  throw MeshError(path, "binary STL declares " + std::to_string(triangles) + " triangles, which take " +
+                            std::to_string(need) + " bytes, but the file has " + std::to_string(bytes.size()) +
+                            " (truncated or corrupt)");
 }
 
 }  // namespace atlas

@@ -4,37 +4,21 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <sstream>
-#include <system_error>
+#include <memory>
 #include <vector>
 
+#include "io/file_error.h"
+#include "io/regular_file.h"
+#include "mesh/confined_io_system.h"
 #include "mesh/declared_sizes.h"
 #include "mesh/file_extension.h"
 #include "mesh/load_obj.h"
 #include "mesh/mesh_error.h"
+#include "mesh/gltf_sizes.h"
 #include "mesh/off_text.h"
 
 namespace atlas {
 namespace {
-
-/// The whole file.
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw MeshError(path, "cannot be opened");
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-/// The first bytes of a file (to recognise its encoding).
-std::string head_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string head(512, '\0');
-  in.read(head.data(), std::streamsize(head.size()));
-  head.resize(size_t(in.gcount()));
-  return head;
-}
 
 /// Assimp's reason, in our words where its own misleads.
 std::string assimp_reason(const std::string& why) {
@@ -45,32 +29,43 @@ std::string assimp_reason(const std::string& why) {
   return why;
 }
 
-}  // namespace
+/// The file's bytes, read once: every check and reader sees the same bytes.
+std::string file_bytes(const std::string& path) {
+  try {
+    std::string bytes = open_regular_file(path).read_all();
+    if (bytes.empty()) throw MeshError(path, "empty file");
+    return bytes;
+  } catch (const MeshError&) {
+    throw;
+  } catch (const FileError& e) {
+    throw MeshError(path, e.problem());
+  }
+}
 
-Mesh load_mesh(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw MeshError(path, "no such file");
-  if (std::filesystem::is_directory(path, ec)) throw MeshError(path, "is a directory, not a mesh");
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw MeshError(path, "is not a regular file (a FIFO, device or socket), not a mesh");
-  const uintmax_t bytes = std::filesystem::file_size(path, ec);
-  if (ec) throw MeshError(path, "cannot read its size: " + ec.message());
-  if (bytes == 0) throw MeshError(path, "empty file");
-  const std::string ext = lowercase_extension(path);
-  check_text_encoding(path, head_of(path), ext == ".obj" || ext == ".off");
-  // OBJ is read by our own reader, which keeps the file's vertex order and double precision.
-  if (ext == ".obj") return load_obj(path);
-  // OFF and PLY declare their sizes up front; a file that declares more than it can hold would make
+/// The checks a format gets before Assimp reads it; returns the text Assimp is to read instead of
+/// the file's bytes (an OFF's geometry without its comments), or "" for the bytes as they are.
+std::string check_before_assimp(const std::string& path, const std::string& ext, const std::string& bytes) {
+  if (ext == ".ply") check_ply_sizes(path, bytes);
+  if (ext == ".stl") check_stl_sizes(path, bytes);
+  if (ext == ".gltf" || ext == ".glb") check_gltf_sizes(path, bytes, ext == ".glb");
+  if (ext != ".off") return "";
+  // OFF declares its sizes up front; a file that declares more than it can hold would make
   // Assimp allocate for the declared counts (gigabytes from a few bytes) before failing. An OFF
   // with comments (anywhere, as CGAL writes them; Assimp's reader stops at one after a value) is
   // given to Assimp as its plain geometry.
-  std::string off_text;
-  if (ext == ".ply") check_ply_sizes(path, read_bytes(path));
-  if (ext == ".off") {
-    const std::string text = read_bytes(path);
-    if (text.find('#') != std::string::npos) off_text = off_geometry(path, text);
-    check_off_counts(path, off_text.empty() ? text : off_text, bytes);
-  }
+  const std::string geometry = bytes.find('#') != std::string::npos ? off_geometry(path, bytes) : "";
+  check_off_counts(path, geometry.empty() ? bytes : geometry, bytes.size());
+  check_off_faces(path, geometry.empty() ? bytes : geometry);
+  return geometry;
+}
+
+Mesh load_checked(const std::string& path, const std::string& bytes) {
+  const std::string ext = lowercase_extension(path);
+  check_text_encoding(path, bytes.substr(0, 512), ext == ".obj" || ext == ".off");
+  // OBJ is read by our own reader, which keeps the file's vertex order and double precision.
+  if (ext == ".obj") return load_obj(path, bytes);
+  const std::string rewritten = check_before_assimp(path, ext, bytes);
+  const std::string& served = rewritten.empty() ? bytes : rewritten;
 
   Assimp::Importer importer;
   // Points and lines are dropped: only surfaces carry volume. Identical vertices are joined so that
@@ -80,8 +75,12 @@ Mesh load_mesh(const std::string& path) {
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                          aiProcess_SortByPType | aiProcess_PreTransformVertices |
                          aiProcess_ValidateDataStructure;
-  const aiScene* scene = off_text.empty() ? importer.ReadFile(path, flags)
-                                          : importer.ReadFileFromMemory(off_text.data(), off_text.size(), flags, "off");
+  // Every file Assimp opens goes through the confined system (the importer owns and deletes it).
+  auto io = std::make_unique<ConfinedIOSystem>(path, served);
+  const ConfinedIOSystem& files = *io;
+  importer.SetIOHandler(io.release());
+  const aiScene* scene = importer.ReadFile(path, flags);
+  if (const std::string* refused = files.first_refusal(scene == nullptr)) throw MeshError(path, "refers to " + *refused);
   if (scene == nullptr) {
     const std::string why = assimp_reason(importer.GetErrorString());
     throw MeshError(path, why.rfind("point cloud", 0) == 0 ? why : "unreadable: " + why);
@@ -133,6 +132,19 @@ Mesh load_mesh(const std::string& path) {
   if (fcount == 0) throw MeshError(path, "contains no triangles");
   if (!out.V.allFinite()) throw MeshError(path, "has non-finite (NaN or infinite) vertex coordinates");
   return out;
+}
+
+}  // namespace
+
+Mesh load_mesh(const std::string& path) {
+  const std::string bytes = file_bytes(path);
+  try {
+    return load_checked(path, bytes);
+  } catch (const MeshError&) {
+    throw;
+  } catch (const FileError& e) {  // a reference's check, which names the mesh as its owner
+    throw MeshError(path, e.file() == path ? e.problem() : e.what());
+  }
 }
 
 }  // namespace atlas

@@ -4,13 +4,17 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "io/confined_path.h"
+#include "io/file_error.h"
+#include "io/regular_file.h"
+#include "io/text_excerpt.h"
 #include "mesh/mesh_error.h"
 
 namespace atlas {
@@ -23,12 +27,6 @@ long resolve(long index, size_t count) {
   return -1;
 }
 
-/// The folder part of a path, with its trailing slash ("" for a bare file name).
-std::string folder_of(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-}
-
 /// The rest of a statement after its keyword, trimmed (file names may hold spaces).
 std::string rest_of(std::istringstream& ls) {
   std::string rest;
@@ -37,11 +35,40 @@ std::string rest_of(std::istringstream& ls) {
   return a == std::string::npos ? std::string() : rest.substr(a, b - a + 1);
 }
 
-/// The diffuse texture of material `name` (the first material when empty) in the MTL file
-/// `mtl`, as a path next to it; empty when the file or the map is not there (the renderer warns).
-std::string diffuse_map(const std::string& mtl, const std::string& name) {
-  std::ifstream in(mtl, std::ios::binary);
-  if (!in) return mtl;  // kept, so the renderer's warning names the missing file
+/// The path of `name` as written in `file`, relative to file's folder.
+std::string beside(const std::string& file, const std::string& name) {
+  return (std::filesystem::path(folder_of(file)) / name).lexically_normal().string();
+}
+
+/// A material's texture `map`, resolved inside the folder of its library `mtl` (itself inside the
+/// OBJ's); a missing one is kept as its path, so the renderer's warning names it.
+std::string texture_path(const std::string& obj, const std::string& mtl, const std::string& map) {
+  try {
+    const std::string found = resolve_reference(mtl, map, "map_Kd", IfMissing::kAllow);
+    return found.empty() ? beside(mtl, map) : found;
+  } catch (const FileError& e) {
+    throw MeshError(obj, e.what());
+  }
+}
+
+/// The diffuse texture of material `name` (the first material when empty) in the MTL file of
+/// `obj`'s `mtllib` statement, resolved inside the OBJ's folder; "" when the library or the map is
+/// missing (the renderer warns). Throws MeshError for a reference that leaves the folder or names
+/// something other than a regular file.
+std::string diffuse_map(const std::string& obj, const std::string& mtllib, const std::string& name) {
+  std::string mtl;
+  try {
+    mtl = resolve_reference(obj, mtllib, "mtllib", IfMissing::kAllow);
+  } catch (const FileError& e) {
+    throw MeshError(obj, e.problem());
+  }
+  if (mtl.empty()) return beside(obj, mtllib);  // kept, so the renderer's warning names the missing file
+  std::istringstream in;
+  try {
+    in.str(read_regular_file(mtl, 16 * kMegabyte, "material library"));
+  } catch (const FileError& e) {
+    throw MeshError(obj, e.what());
+  }
   std::string line, current, first_map;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -55,12 +82,11 @@ std::string diffuse_map(const std::string& mtl, const std::string& name) {
       // Options (-s, -o, -bm, ...) come before the file name; the name is the last word.
       if (map.find(' ') != std::string::npos && map[0] == '-') map = map.substr(map.find_last_of(' ') + 1);
       if (map.empty()) continue;
-      const std::string full = map[0] == '/' ? map : folder_of(mtl) + map;
-      if (!name.empty() && current == name) return full;
-      if (first_map.empty()) first_map = full;
+      if (!name.empty() && current == name) return texture_path(obj, mtl, map);
+      if (first_map.empty()) first_map = map;
     }
   }
-  return first_map;
+  return first_map.empty() ? std::string() : texture_path(obj, mtl, first_map);
 }
 
 /// One word of a statement and its 1-based column.
@@ -96,15 +122,8 @@ bool parse_number(std::string_view text, double& value) {
   return ec == std::errc() || ec == std::errc::result_out_of_range;
 }
 
-/// 'text', quoted for a message.
-std::string quoted(std::string_view text) {
-  std::string out;
-  out.reserve(text.size() + 2);
-  out += '\'';
-  out.append(text);
-  out += '\'';
-  return out;
-}
+/// 'text', quoted for a message: a short, printable excerpt (the file may be a link to any file).
+std::string quoted(std::string_view text) { return quoted_excerpt(text); }
 
 /// The whole text as a whole number, or nothing.
 bool parse_index(std::string_view text, long& value) {
@@ -116,9 +135,8 @@ bool parse_index(std::string_view text, long& value) {
 
 }  // namespace
 
-Mesh load_obj(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw MeshError(path, "cannot be opened");
+Mesh load_obj(const std::string& path, const std::string& bytes) {
+  std::istringstream in(bytes);
   std::vector<Eigen::Vector3d> positions;
   std::vector<Eigen::Vector2d> texcoords;
   std::vector<Eigen::Vector3d> colours;  // `v x y z r g b`: one per position when any vertex has one
@@ -254,7 +272,7 @@ Mesh load_obj(const std::string& path) {
     for (size_t i = 0; i < V.size(); ++i)
       out.C.row(static_cast<Eigen::Index>(i)) = colours[static_cast<size_t>(i < n ? long(i) : copy_of[i - n])].transpose();
   }
-  if (!mtllib.empty()) out.texture = diffuse_map(mtllib[0] == '/' ? mtllib : folder_of(path) + mtllib, material);
+  if (!mtllib.empty()) out.texture = diffuse_map(path, mtllib, material);
   if (!out.V.allFinite()) throw MeshError(path, "has non-finite (NaN or infinite) vertex coordinates");
   return out;
 }

@@ -23,6 +23,9 @@ inline constexpr size_t kMaxFaceCorners = 65536;
 /// ends a statement. Every number must be a whole word ("0xyz" and "3.1+e2" are refused). Throws
 /// MeshError naming the file, line and column for malformed statements, numbers that are not
 /// finite (nan, inf, 1e400), out-of-range indices, faces over kMaxFaceCorners, or no triangles.
-Mesh load_obj(const std::string& path);
+/// `bytes` is the file's content, already read. The `mtllib` and its `map_Kd` are resolved inside
+/// the file's folder (resolve_reference); one that points out of it or is not a regular file is
+/// refused, a missing one leaves the mesh untextured (the renderer warns).
+Mesh load_obj(const std::string& path, const std::string& bytes);
 
 }  // namespace atlas

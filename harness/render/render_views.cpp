@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/json_text.h"
 #include "io/write_atomic.h"
 #include "parallel/task_pool.h"
 #include "render/contact_sheet.h"
@@ -135,7 +136,7 @@ RenderedViews render_views(const Mesh& mesh, const ViewSettings& s, const std::s
     put("sheet_" + pass + ".png", contact_sheet(views, std::min<int>(int(views.size()), 6), 0, pass == "depth" ? 0.f : 1.f),
         pass == "depth" ? PixelFormat::kUint16 : PixelFormat::kUint8);
   }
-  write_file_atomic(dir + "/cameras.json", cameras_json(cameras).dump(2) + "\n");
+  write_file_atomic(dir + "/cameras.json", json_text(cameras_json(cameras)) + "\n");
   out.files.push_back("cameras.json");
   return out;
 }

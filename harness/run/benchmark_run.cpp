@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/json_text.h"
 #include "io/sha256.h"
 #include "io/write_atomic.h"
 #include "mesh/load_upright.h"
@@ -133,7 +134,7 @@ std::string row_key(const BenchmarkRow& row, const RunOptions& o, const RunPlan&
                                {"metrics", plan.metric_parameters},
                                {"physics", to_json(o.physics)},
                                {"tool", provenance("run")}};
-  return sha256_hex(what.dump());
+  return sha256_hex(json_text(what, -1));
 }
 
 // The record of one row, computed. Never throws: a failure is the record's "error".
@@ -196,7 +197,7 @@ nlohmann::json compute_row(const BenchmarkRow& row, const std::string& key, cons
       std::string message = e.what();
       if (message.find(path) == std::string::npos) message = path + ": " + message;
       r["error"] = message;
-      r["error_kind"] = dynamic_cast<const IntegrationUnstable*>(&e) != nullptr ? "integration_unstable" : "error";
+      r["error_kind"] = error_kind_of(e);
     }
   }
   r["stage_seconds"] = stages;

@@ -55,7 +55,7 @@ nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& o) {
     std::string message = e.what();
     if (message.find(item.path) == std::string::npos) message = item.path + ": " + message;
     r["error"] = message;
-    r["error_kind"] = dynamic_cast<const IntegrationUnstable*>(&e) != nullptr ? "integration_unstable" : "error";
+    r["error_kind"] = error_kind_of(e);
   }
   return r;
 }

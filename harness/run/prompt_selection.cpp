@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "io/json_text.h"
 #include "io/read_json.h"
 #include "io/write_atomic.h"
 #include "random/counter_rng.h"
@@ -129,7 +130,7 @@ PromptSelection select_prompts(const PromptSelectionRequest& request) {
 
 PromptSelection write_prompt_selection(const PromptSelectionRequest& request, const std::string& out_path) {
   PromptSelection selection = select_prompts(request);
-  write_file_atomic(out_path, selection.set.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
+  write_file_atomic(out_path, json_text(selection.set) + "\n");
   return selection;
 }
 

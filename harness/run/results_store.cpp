@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/json_text.h"
 #include "io/write_atomic.h"
 
 namespace atlas {
@@ -44,7 +45,7 @@ std::optional<nlohmann::json> ResultsStore::read(const std::string& name) const 
 }
 
 void ResultsStore::write(const std::string& name, const nlohmann::json& doc) const {
-  write_file_atomic(path_of(name), doc.dump(2) + "\n");
+  write_file_atomic(path_of(name), json_text(doc) + "\n");
 }
 
 int ResultsStore::remove_stale_temporaries() const {

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/json_text.h"
 #include "io/sha256.h"
 
 namespace atlas {
@@ -20,7 +21,7 @@ std::vector<std::string> string_list(const nlohmann::json& doc, const char* key,
   const nlohmann::json& v = doc[key];
   if (!v.is_array()) throw std::invalid_argument(where + ": \"" + key + "\" must be an array of names");
   for (const auto& x : v) {
-    if (!x.is_string()) throw std::invalid_argument(where + ": \"" + key + "\" must hold names (strings), got " + x.dump());
+    if (!x.is_string()) throw std::invalid_argument(where + ": \"" + key + "\" must hold names (strings), got " + json_text(x, -1));
     out.push_back(x.get<std::string>());
   }
   return out;

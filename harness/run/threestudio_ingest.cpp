@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "io/json_text.h"
 #include "io/write_atomic.h"
 #include "mesh/up_axis.h"
 #include "run/prompt_slug.h"
@@ -175,7 +176,7 @@ ThreestudioSuite ingest_threestudio(const ThreestudioIngestOptions& options) {
 ThreestudioSuite write_threestudio_suite(const ThreestudioIngestOptions& options) {
   ThreestudioSuite built = ingest_threestudio(options);
   write_file_atomic(options.suite_path,
-                    built.suite.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
+                    json_text(built.suite) + "\n");
   return built;
 }
 

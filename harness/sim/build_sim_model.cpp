@@ -12,6 +12,7 @@
 #include "mesh/mesh_error.h"
 #include "mesh/validate_mesh.h"
 #include "mesh/point_clusters.h"
+#include "sim/no_verdict.h"
 
 namespace atlas {
 namespace {
@@ -31,6 +32,15 @@ ContactSet parse_contact_set(const std::string& text) {
 SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
                                  const Platform& platform, ContactSet contacts, double hull_band,
                                  ClusterHierarchy* hull_layout) {
+  const double side = mesh.V.rows() > 0 ? (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).maxCoeff() : 0;
+  if (side > 0 && side < kSmallestSide) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "scale_error: is too small for the contact model (its largest side is %.3g m; the contact constants "
+                  "are set for objects about 1 m tall, and below %g m no step is stable); scale it with --extent 1",
+                  side, kSmallestSide);
+    throw ScaleError(mesh.source + ": " + text);
+  }
   if (!(mp.mass > 0) || !std::isfinite(mp.mass)) throw MeshError(mesh.source, no_volume_reason(mesh) + "; the body has no mass");
   SimModel<double> m;
   m.mass = mp.mass;

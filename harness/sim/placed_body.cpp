@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <tuple>
 #include <vector>
 
 #include "mesh/convex_hull.h"
+#include "sim/no_verdict.h"
 #include "sim/place_on_platform.h"
 
 namespace atlas {
@@ -37,6 +39,16 @@ PlacedBody::PlacedBody(const Mesh& upright, const MassProperties& mp, const Phys
   for (size_t i = 0; i < hull.size(); ++i)
     top_points_.col(static_cast<Eigen::Index>(i)) = upright.V.row(hull[i]).transpose() - mp.com;
   std::tie(sink_, contacts_) = settling();
+  const double height = upright.V.col(2).maxCoeff() - upright.V.col(2).minCoeff();
+  if (sink_ > kLargestSinkFraction * height) {
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "scale_error: the contact springs let this %.4g kg body sink %.3g m at rest, more than half its %.3g m "
+                  "height (ke = %g N/m per contact is set for objects about 1 m tall), so no simulated verdict would mean "
+                  "anything; scale it with --extent 1",
+                  mp.mass, sink_, height, profile.material.ke);
+    throw ScaleError(upright.source + ": " + text);
+  }
 }
 
 SimState<double> PlacedBody::start(double phi_x, double phi_y) const {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "sim/contact_forces.h"
+#include "sim/no_verdict.h"
 #include "sim/sim_model.h"
 #include "sim/sim_state.h"
 #include "sim/simulate.h"
@@ -57,11 +58,6 @@ double kinetic_energy(const SimModel<double>& m, const SimState<double>& s);
 
 /// E_kin + (work done against gravity) of state s relative to s0, in J.
 double energy_gain(const SimModel<double>& m, const SimState<double>& s0, const SimState<double>& s);
-
-/// Thrown by a metric when its run was flagged integration_unstable: the result has no verdict.
-struct IntegrationUnstable : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 /// The message of an integration_unstable run of a body of `mass` kg and `height` m at step dt:
 /// what happened, the likely cause (a body too light for the step) with the body's stable step

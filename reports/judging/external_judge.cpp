@@ -13,14 +13,16 @@
 #include <set>
 #include <sstream>
 
+#include "io/json_text.h"
+#include "io/text_excerpt.h"
+
 namespace atlas {
 namespace {
 
-// The first line of `text`, cut to 200 characters, for a message.
+// The first line of `text`, cut to 200 printable characters, for a message.
 std::string excerpt(const std::string& text) {
-  std::string s = text.substr(0, text.find('\n'));
-  if (s.size() > 200) s = s.substr(0, 200) + "...";
-  return s.empty() ? "(nothing)" : "'" + s + "'";
+  const std::string s = text.substr(0, text.find('\n'));
+  return s.empty() ? "(nothing)" : quoted_excerpt(s, 200);
 }
 
 struct Pipe {
@@ -58,7 +60,7 @@ std::map<std::string, std::string> parse_verdicts(const std::string& out, const 
   for (const nlohmann::json& j : items) {
     if (!j.is_object() || !j.contains("criterion") || !j["criterion"].is_string() || !j.contains("winner") ||
         !j["winner"].is_string())
-      throw JudgeFailure("malformed output: a verdict needs string \"criterion\" and \"winner\": " + excerpt(j.dump()));
+      throw JudgeFailure("malformed output: a verdict needs string \"criterion\" and \"winner\": " + excerpt(json_text(j, -1)));
     const std::string c = j["criterion"], w = j["winner"];
     if (!wanted.count(c)) throw JudgeFailure("malformed output: criterion '" + c + "' was not asked");
     if (w != "left" && w != "right" && w != "tie")

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "io/json_text.h"
 #include "io/sha256.h"
 #include "io/write_atomic.h"
 #include "reports/judging/judge_plan.h"
@@ -11,7 +12,7 @@ namespace {
 
 // JSON safe inside a <script> element: ASCII only, and no "</" that could close it.
 std::string script_json(const nlohmann::json& j) {
-  std::string s = j.dump(-1, ' ', true);
+  std::string s = json_ascii_text(j);
   std::string out;
   for (size_t k = 0; k < s.size(); ++k) {
     if (s[k] == '<') {
@@ -151,7 +152,7 @@ std::string write_judge_page(const std::string& store) {
   namespace fs = std::filesystem;
   const std::vector<nlohmann::json> bundles = read_bundles(store);
   nlohmann::json plan = {{"bundles", bundles}};
-  plan["id"] = sha256_hex(plan.dump()).substr(0, 16);
+  plan["id"] = sha256_hex(json_text(plan, -1)).substr(0, 16);
   std::string page = kPage;
   page.replace(page.find("@PLAN@"), 6, script_json(plan));
   const std::string path = (fs::path(store) / "judging" / "judge.html").string();

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "io/json_text.h"
 #include "io/read_json.h"
 #include "io/sha256.h"
 #include "io/write_atomic.h"
@@ -176,7 +177,7 @@ Plan write_plan(const std::string& store, const PlanSettings& s) {
     doc["layout"] = "left object | right object; each: RGB views in a 2 x 2 grid above the normal maps of the same views";
     doc["criteria"] = questions;
     doc["answer"] = "one JSON object per line and criterion: {\"criterion\": ID, \"winner\": \"left\" | \"right\" | \"tie\"}";
-    write_file_atomic((dir / "bundles" / (it.name + ".json")).string(), doc.dump(2) + "\n");
+    write_file_atomic((dir / "bundles" / (it.name + ".json")).string(), json_text(doc) + "\n");
   });
   nlohmann::ordered_json p;
   p["tool"] = "atlas-bench judge plan";
@@ -196,7 +197,7 @@ Plan write_plan(const std::string& store, const PlanSettings& s) {
     plan.bundles.push_back(it.name);
   }
   p["skipped"] = plan.skipped;
-  write_file_atomic((dir / "plan.json").string(), p.dump(2) + "\n");
+  write_file_atomic((dir / "plan.json").string(), json_text(p) + "\n");
   std::error_code ec;
   for (fs::directory_iterator e(dir / "bundles", ec), end; !ec && e != end; e.increment(ec))
     if (!keep.count(e->path().filename().string())) fs::remove(e->path(), ec);

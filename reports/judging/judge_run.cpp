@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "io/append_lines.h"
+#include "io/json_text.h"
 #include "parallel/task_pool.h"
 #include "reports/judging/external_judge.h"
 #include "reports/judging/judge_plan.h"
@@ -120,7 +121,7 @@ JudgeRunResult run_judge(const std::string& store, const JudgeRunSettings& s) {
         for (const auto& c : b["criteria"])
           for (const std::string& id : pending[k].criteria)
             if (c["id"] == id) input["criteria"].push_back(c);
-        verdicts = ask_external_judge(s.command, input.dump() + "\n", pending[k].criteria, s.timeout_seconds);
+        verdicts = ask_external_judge(s.command, json_text(input, -1) + "\n", pending[k].criteria, s.timeout_seconds);
       }
       std::vector<Judgment> js;
       const std::string now = utc_now();
@@ -136,7 +137,7 @@ JudgeRunResult run_judge(const std::string& store, const JudgeRunSettings& s) {
       rec["judge"] = result.judge;
       rec["error"] = e.what();
       rec["time"] = utc_now();
-      append_lines(errors, {rec.dump()});
+      append_lines(errors, {json_text(rec, -1)});
       std::lock_guard<std::mutex> g(lock);
       result.errors.push_back(name + ": " + e.what());
       if (s.progress) s.progress(result.judged + int(result.errors.size()), int(pending.size()), name, e.what());

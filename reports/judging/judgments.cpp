@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "io/append_lines.h"
+#include "io/json_text.h"
 #include "reports/judging/criteria.h"
 
 namespace atlas {
@@ -29,7 +30,7 @@ std::string judgment_line(const Judgment& j) {
   o["bundle"] = j.bundle;
   o["time"] = j.time;
   if (!j.rows.empty()) o["rows"] = j.rows;
-  return o.dump();
+  return json_text(o, -1);
 }
 
 Judgment parse_judgment(const std::string& line) {
@@ -104,7 +105,7 @@ nlohmann::json to_gpteval3d(const std::vector<Judgment>& js) {
     }
     if (!games.empty()) doc[c.id] = games;
   }
-  return nlohmann::json::parse(doc.dump());
+  return nlohmann::json::parse(json_text(doc, -1));
 }
 
 std::vector<Judgment> from_gpteval3d(const nlohmann::json& doc, const std::string& judge, const std::string& source) {
