@@ -41,6 +41,9 @@ find_package(CGAL 5.5 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(yaml-cpp REQUIRED)
+# valijson (header-only): the report's check of every item record against results/schema/.
+find_package(valijson REQUIRED)
+include(cmake/embed_text.cmake)
 find_package(embree 3.13 REQUIRED)
 # OpenImageIO through pkg-config: Debian's CMake config of 2.4 names /usr/include/opencv4 in its
 # include path, which does not exist unless OpenCV's headers are installed.
@@ -120,7 +123,7 @@ endfunction()
 # Files: read only when regular and only inside their mesh's folder, written whole (temporary
 # name, then rename), content hashes, base64, and text made safe for messages.
 atlas_floor(atlas_io harness/io/write_atomic.cpp harness/io/append_lines.cpp harness/io/sha256.cpp harness/io/read_json.cpp
-            harness/io/regular_file.cpp harness/io/confined_path.cpp harness/io/text_excerpt.cpp harness/io/base64.cpp)
+            harness/io/regular_file.cpp harness/io/confined_path.cpp harness/io/text_excerpt.cpp harness/io/base64.cpp harness/io/json_text.cpp)
 target_link_libraries(atlas_io PUBLIC nlohmann_json::nlohmann_json)
 target_link_libraries(atlas_io PRIVATE OpenSSL::Crypto)
 atlas_sanitized(atlas_io)
@@ -241,6 +244,7 @@ add_subdirectory(methods)
 atlas_floor(atlas_reports
   reports/evaluate_table.cpp
   reports/store_rows.cpp
+  reports/item_check.cpp
   reports/bootstrap.cpp
   reports/report_data.cpp
   reports/report_tables.cpp
@@ -254,7 +258,12 @@ atlas_floor(atlas_reports
   reports/judging/elo_fit.cpp
   reports/judging/elo_board.cpp
 )
-target_link_libraries(atlas_reports PUBLIC atlas_io nlohmann_json::nlohmann_json PRIVATE Eigen3::Eigen)
+target_link_libraries(atlas_reports PUBLIC atlas_io nlohmann_json::nlohmann_json PRIVATE Eigen3::Eigen valijson)
+# The store's schemas, carried by the binary (reports/item_check.cpp).
+atlas_embed_text(${CMAKE_BINARY_DIR}/generated/reports/store_schemas.h
+  kItemSchemaText ${CMAKE_SOURCE_DIR}/results/schema/item.schema.json
+  kRecordSchemaText ${CMAKE_SOURCE_DIR}/results/schema/record.schema.json)
+target_include_directories(atlas_reports PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(atlas_reports PRIVATE ATLAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Judging: pairings and bundles from the store's renders, external and automatic judges (reads the

@@ -118,11 +118,6 @@ std::string report_html(const ReportData& d, const std::vector<std::string>& fig
     o << "</td></tr>\n";
   }
   o << "</table>\n";
-  if (!d.store.bad_files.empty()) {
-    o << "<p class=\"note\">Unreadable records:</p><ul>";
-    for (const std::string& b : d.store.bad_files) o << "<li>" << html_escape(b) << "</li>";
-    o << "</ul>\n";
-  }
   if (!figures.empty()) {
     o << "<div class=\"figures\" id=\"figures\">\n";
     for (const std::string& f : figures)

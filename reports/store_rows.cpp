@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "io/read_json.h"
+#include "reports/item_check.h"
 
 namespace atlas {
 namespace {
@@ -109,25 +110,28 @@ StoreView read_store(const std::string& root) {
   view.run = read_json_object(run.string(), "run.json");
   const fs::path items = fs::path(root) / "items";
   std::error_code ec;
+  std::vector<fs::path> records;
   if (fs::is_directory(items, ec)) {
     for (auto it = fs::recursive_directory_iterator(items, ec); !ec && it != fs::recursive_directory_iterator();
          it.increment(ec)) {
       const fs::path& p = it->path();
-      if (!it->is_regular_file() || p.extension() != ".json" || p.filename().string().find(".tmp.") != std::string::npos)
-        continue;
-      try {
-        ReportRow r = row_of(read_json_object(p.string(), "item record"));
-        r.record = fs::relative(p, root).string();
-        view.rows.push_back(std::move(r));
-      } catch (const std::exception& e) {
-        view.bad_files.push_back(p.string() + ": " + e.what());
-      }
+      if (it->is_regular_file() && p.extension() == ".json" && p.filename().string().find(".tmp.") == std::string::npos)
+        records.push_back(p);
     }
+  }
+  std::sort(records.begin(), records.end());  // so that "the first bad item" is the same on every run
+  for (const fs::path& p : records) {
+    // One bad item refuses the store: a report without it would state a result the store does not hold.
+    const nlohmann::json item = read_json_object(p.string(), "item record");
+    if (const std::string problem = item_problem(item, view.run); !problem.empty())
+      throw std::invalid_argument(p.string() + ": " + problem);
+    ReportRow r = row_of(item);
+    r.record = fs::relative(p, root).string();
+    view.rows.push_back(std::move(r));
   }
   std::sort(view.rows.begin(), view.rows.end(), [](const ReportRow& a, const ReportRow& b) {
     return std::tie(a.source, a.method, a.id) < std::tie(b.source, b.method, b.id);
   });
-  std::sort(view.bad_files.begin(), view.bad_files.end());
   const fs::path elo = fs::path(root) / "judging" / "elo.json";
   if (fs::is_regular_file(elo, ec)) view.elo = read_json_object(elo.string(), "Elo board");
   const fs::path tally = fs::path(root) / "tally.csv";

@@ -35,7 +35,6 @@ struct StoreView {
   std::string root;
   nlohmann::json run;                 ///< run.json
   std::vector<ReportRow> rows;        ///< sorted by (source, method, id)
-  std::vector<std::string> bad_files; ///< records that could not be read, with the reason
   nlohmann::json elo;                 ///< judging/elo.json (`atlas-bench elo`), null without one
   std::string tally_csv;              ///< tally.csv, the run's real-world trials (empty: the store has none)
   std::string tally_path;             ///< where tally_csv was read (for messages)
@@ -44,7 +43,8 @@ struct StoreView {
 /// Reads the store at `root` (run.json, the item records and tally.csv when there is one), or a
 /// store summary file (see store_summary) when `root` is a file.
 /// Throws std::invalid_argument naming the file when run.json or the summary is missing or
-/// unreadable; an unreadable item is listed in bad_files.
+/// unreadable, and naming the item and the field when an item is unreadable, breaks the item
+/// schema, or was computed under another configuration than run.json's (reports/item_check.h).
 StoreView read_store(const std::string& root);
 
 /// `r` as the fields of an item record that read_store reads back.

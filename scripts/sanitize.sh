@@ -5,19 +5,20 @@
 #   2. the command-line tests labelled sanitized-cli (ctest), on the sanitizer build's atlas-bench:
 #      evaluate over CGAL's meshes and the hostile files, the commands' checks, durable writes, a
 #      whole `run`;
-#   3. one libFuzzer target per format (OBJ, OFF, PLY, STL: our checks and readers, then Assimp)
-#      for a fixed number of runs from a fixed seed, seeded with the test packages' files.
+#   3. one libFuzzer target per format (OBJ, OFF, PLY, STL, glTF, GLB: our checks and readers, then
+#      Assimp) for a fixed number of runs from a fixed seed, seeded with the test packages' files
+#      and the hostile files of tests/cli/hostile_cases.py.
 # A failing test fails the job (a sanitizer report exits 86, which no test expects); a fuzz finding
 # is printed as a FINDING line and kept in build-asan/fuzz/findings-* (see below). Prints each
 # target's runs and time.
 #
-#   ATLAS_FUZZ_RUNS     inputs per target (default: OBJ 20000, OFF 5000, PLY 10000, STL 1500, about
-#                       10 to 30 s each here: Assimp reads OFF and STL inputs slowest)
+#   ATLAS_FUZZ_RUNS     inputs per target (default: OBJ 20000, OFF 5000, PLY 10000, STL 1500, glTF
+#                       5000, GLB 5000, about 10 to 30 s each here: Assimp reads OFF and STL slowest)
 #   ATLAS_FUZZ_FORMATS  which targets, started in this order, one per core at a time (default:
-#                       stl obj off ply, the slowest first)
+#                       stl obj off ply gltf glb, the slowest first)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-formats="${ATLAS_FUZZ_FORMATS:-stl obj off ply}"
+formats="${ATLAS_FUZZ_FORMATS:-stl obj off ply gltf glb}"
 cache="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}"
 
 # atlas-bench here links the release build's archives of the floors from the metrics up (CMakeLists.txt:
@@ -25,7 +26,8 @@ cache="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}"
 cmake --preset release >/dev/null
 cmake --build build --target atlas_run atlas_reports atlas_judging -- -j"$(nproc)" >/dev/null
 cmake --preset asan >/dev/null
-targets=(atlas_sanitized_tests atlas-bench atlas_fuzz_obj atlas_fuzz_off atlas_fuzz_ply atlas_fuzz_stl)
+targets=(atlas_sanitized_tests atlas-bench atlas_fuzz_obj atlas_fuzz_off atlas_fuzz_ply atlas_fuzz_stl atlas_fuzz_gltf
+         atlas_fuzz_glb)
 cmake --build build-asan --target "${targets[@]}" -- -j"$(nproc)"
 
 # Leaks inside Assimp (a Debian library, kept in its static state) are suppressed; ours are findings.
@@ -38,15 +40,16 @@ ASAN_OPTIONS=detect_leaks=1:exitcode=86 ctest --test-dir build-asan -L sanitized
 # One fuzz target: seeds, a fixed number of runs, and its report lines in build-asan/fuzz/<format>.report.
 fuzz() {
   local format=$1 default runs corpus start
-  case "$format" in obj) default=20000 ;; off) default=5000 ;; ply) default=10000 ;; *) default=1500 ;; esac
+  case "$format" in obj) default=20000 ;; off | gltf | glb) default=5000 ;; ply) default=10000 ;; *) default=1500 ;; esac
   runs="${ATLAS_FUZZ_RUNS:-$default}"
   corpus="build-asan/fuzz/corpus-$format"
   rm -rf "$corpus" && mkdir -p "$corpus"
-  # Seeds: the test packages' files of this format, up to 64 kB each.
+  # Seeds: the test packages' files of this format, up to 64 kB each, and the hostile test files.
   { dpkg -L assimp-testmodels 2>/dev/null; ls -d "$cache"/cgal/data/meshes/* 2>/dev/null; } |
     grep -i "\.$format\$" | while read -r f; do
       [ -f "$f" ] && [ "$(stat -c %s "$f")" -le 65536 ] && cp "$f" "$corpus/" || true
     done
+  python3 tests/cli/hostile_cases.py --seeds "$corpus" ".$format" > /dev/null
   start=$SECONDS
   {
     ASAN_OPTIONS=detect_leaks=1 "./build-asan/tests/atlas_fuzz_$format" \

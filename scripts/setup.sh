@@ -9,7 +9,7 @@ cache="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}"
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcli11-dev libqhull-dev
-  libgtest-dev libbenchmark-dev libceres-dev libssl-dev libyaml-cpp-dev libembree-dev libcgal-dev
+  libgtest-dev libbenchmark-dev libceres-dev libssl-dev libyaml-cpp-dev libembree-dev libcgal-dev libvalijson-dev
   libopenimageio-dev openimageio-tools libicu-dev zlib1g-dev
   clang libclang-rt-14-dev
   slurm-wlm munge python3-matplotlib chromium chromium-driver

@@ -26,6 +26,13 @@ target_compile_definitions(atlas_tests PRIVATE ATLAS_SOURCE_DIR="${CMAKE_SOURCE_
 target_link_libraries(atlas_tests PRIVATE atlas_metrics GTest::gtest GTest::gtest_main)
 gtest_discover_tests(atlas_tests DISCOVERY_TIMEOUT 60)
 
+# The io floor: files opened without blocking, references kept in their folder, text safe for JSON.
+add_executable(atlas_io_tests io/test_text_excerpt.cpp io/test_regular_file.cpp io/test_confined_path.cpp)
+target_include_directories(atlas_io_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(atlas_io_tests PRIVATE atlas_io GTest::gtest GTest::gtest_main)
+target_compile_options(atlas_io_tests PRIVATE -Wall -Wextra)
+gtest_discover_tests(atlas_io_tests DISCOVERY_TIMEOUT 60)
+
 # Atlas3D's geometric losses and their vertex gradients (closed forms, finite differences, invariances).
 add_executable(atlas_method_tests
   mesh/shapes.cpp
@@ -136,7 +143,7 @@ if(ATLAS_SANITIZE)
   target_link_libraries(atlas_sanitized_tests PRIVATE atlas_sim GTest::gtest GTest::gtest_main assimp::assimp)
   atlas_sanitized(atlas_sanitized_tests)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    foreach(format obj off ply stl)
+    foreach(format obj off ply stl gltf glb)
       add_executable(atlas_fuzz_${format} fuzz/fuzz_load_mesh.cpp)
       target_compile_definitions(atlas_fuzz_${format} PRIVATE ATLAS_FUZZ_EXTENSION=".${format}")
       target_compile_options(atlas_fuzz_${format} PRIVATE -fsanitize=fuzzer)
@@ -195,13 +202,18 @@ add_test(NAME hostile_files COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE
 add_test(NAME durable_writes COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_durable_writes.py
                                      $<TARGET_FILE:atlas-bench>)
 
+# A store that hostile input and two runs cannot corrupt: non-UTF-8 bytes, the configuration lock,
+# items refused by the report (NaN, out of range, another configuration), suite names, ulimit -f.
+add_test(NAME store_guard COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run/test_store_guard.py $<TARGET_FILE:atlas-bench>)
+set_tests_properties(store_guard PROPERTIES TIMEOUT 600)
+
 # `atlas-bench run` end to end: store layout, error records, caching by key, shards, kill -9 resume.
 add_test(NAME run_store COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run/test_run_store.py $<TARGET_FILE:atlas-bench>)
 set_tests_properties(run_store PROPERTIES TIMEOUT 900)
 # The command-line tests that scripts/sanitize.sh also runs on the sanitizer build's atlas-bench
 # (ctest -L sanitized-cli in build-asan/): every reader on CGAL's meshes and the hostile files, the
 # commands' checks, durable writes, and a whole `run`.
-set_tests_properties(cli_evaluate record_schema hostile_files durable_writes run_store PROPERTIES LABELS sanitized-cli)
+set_tests_properties(cli_evaluate record_schema hostile_files durable_writes run_store store_guard PROPERTIES LABELS sanitized-cli)
 
 # Shards on a real Slurm: a private single-node cluster (munge, slurmctld, slurmd) started by the test;
 # a 4-task array job must give the store of one process. Exits 77 (skipped) only when Slurm is not installed.

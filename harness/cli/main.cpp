@@ -1,5 +1,6 @@
 // atlas-bench: does a generated 3-D model stand? The command-line entry point.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
 
 #include "cli/argument_checks.h"
@@ -20,6 +21,9 @@
 #include "run/provenance.h"
 
 int main(int argc, char** argv) {
+  // Past `ulimit -f` a write fails with EFBIG and its error names the file; the signal would end the
+  // process without a word.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"atlas-bench: physical self-support benchmark for text-to-3D meshes (Atlas3D's evaluation)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", atlas::version_line());

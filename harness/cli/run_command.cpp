@@ -85,6 +85,21 @@ void check_tally(const Suite& suite) {
   parse_trials(text.str(), suite.tally);
 }
 
+// Whether an argument is inline JSON (it starts with '{') rather than a file name.
+bool is_inline_json(const std::string& text) {
+  const size_t first = text.find_first_not_of(" \t\n");
+  return first != std::string::npos && text[first] == '{';
+}
+
+// --metric-params: inline JSON, or the path of a JSON file.
+nlohmann::json metric_params_argument(const std::string& text) {
+  if (!is_inline_json(text)) return read_json_object(text, "metric parameters");
+  nlohmann::json doc = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded() || !doc.is_object())
+    throw std::invalid_argument("--metric-params: not a JSON object {metric: {parameter: value}}: " + text.substr(0, 80));
+  return doc;
+}
+
 int run_run(const RunArgs& a) {
   Suite suite;
   RunOptions o;
@@ -99,10 +114,10 @@ int run_run(const RunArgs& a) {
     o.metric_params = suite.metric_params;
     o.params_source = a.suite + ": metric_params";
     if (!a.metric_params.empty()) {
-      // The file's parameters replace the suite's, metric by metric.
-      const nlohmann::json file = read_json_object(a.metric_params, "metric parameters");
-      for (const auto& [name, params] : file.items()) o.metric_params[name] = params;
-      o.params_source = a.metric_params;
+      // The given parameters (inline JSON, or a file of it) replace the suite's, metric by metric.
+      const nlohmann::json given = metric_params_argument(a.metric_params);
+      for (const auto& [name, params] : given.items()) o.metric_params[name] = params;
+      o.params_source = is_inline_json(a.metric_params) ? "--metric-params" : a.metric_params;
     }
     if (!a.dso_engine.empty() || !a.success_rule.empty())
       o.params_source += std::string(" with") + (a.dso_engine.empty() ? "" : " --dso-engine " + a.dso_engine) +
@@ -199,7 +214,8 @@ std::function<int()> add_run_command(CLI::App& app) {
       ->delimiter(',');
   cmd->add_option("--config", a->configs, "METHOD=FILE: a method's JSON config (repeatable)");
   cmd->add_option("--metric-params", a->metric_params,
-                  "JSON {metric: {parameter: value}}, e.g. {\"perturbation\": {\"trials\": 20}}; replaces the suite's per metric");
+                  "JSON {metric: {parameter: value}}, inline (e.g. '{\"perturbation\": {\"trials\": 20}}') or a file "
+                  "of it; replaces the suite's per metric");
   cmd->add_option("--profile", a->profile, "physics: atlas3d, atlas3d-paper-params, exact")->capture_default_str();
   cmd->add_option("--platform", a->platform, "plane, incline:DEG or sphere:RADIUS")->capture_default_str();
   cmd->add_option("--contacts", a->contacts, "contact candidates: auto, all or hull")->capture_default_str();
@@ -216,7 +232,9 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("--clip-text-model", a->clip_text_model, "CLIP text encoder (.onnx) for the clip metric");
   cmd->add_option("-j,--jobs", a->jobs, "threads shared by rows, trials and the refinement (default: all cores)")
       ->check(CLI::Range(0, 4096));
-  cmd->add_flag("--force", a->force, "recompute every row, even those the store already holds");
+  cmd->add_flag("--force", a->force,
+                "recompute every row, even those the store already holds; in a store of another configuration "
+                "(run.json), first remove its items and refined meshes");
   cmd->add_flag("--any-profile", a->any_profile,
                 "run methods under a profile other than the one they must be judged under (make-it-stand outside exact)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");

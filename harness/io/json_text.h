@@ -22,4 +22,8 @@ std::string json_ascii_text(const Json& doc) {
   return doc.dump(-1, ' ', /*ensure_ascii=*/true, Json::error_handler_t::replace);
 }
 
+/// The SHA-256 of `doc` as one line of json_text: the hash of a configuration, as the results
+/// store records it (run writes it into each item, report recomputes it from run.json).
+std::string json_sha256(const nlohmann::json& doc);
+
 }  // namespace atlas

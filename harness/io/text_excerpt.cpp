@@ -51,6 +51,15 @@ std::string valid_utf8(std::string_view text) {
   return out;
 }
 
+bool is_valid_utf8(std::string_view text) {
+  for (size_t i = 0; i < text.size();) {
+    const size_t n = utf8_length(text, i);
+    if (n == 0) return false;
+    i += n;
+  }
+  return true;
+}
+
 std::string quoted_excerpt(std::string_view text, size_t limit) {
   std::string out = "'";
   size_t shown = 0, i = 0;

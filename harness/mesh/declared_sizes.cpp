@@ -125,8 +125,8 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
   body = body == std::string::npos ? bytes.size() : body + 1;
   const std::string end_line = bytes.substr(header_end, body - header_end);
   if (end_line.find_first_not_of(" \t\r\n", 10) != std::string::npos)
-    throw MeshError(path, "PLY header ends in '" + end_line.substr(0, end_line.find_last_not_of(" \t\r\n") + 1) +
-                              "', not 'end_header'");
+    throw MeshError(path, "PLY header ends in " + quoted_excerpt(end_line.substr(0, end_line.find_last_not_of(" \t\r\n") + 1), 40) +
+                              ", not 'end_header'");
   // The header, read strictly: Assimp's reader loops forever on some malformed lines (an element
   // without a count, found by fuzzing), so every line must be one the PLY grammar allows.
   std::istringstream header(bytes.substr(0, header_end));
@@ -155,20 +155,20 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
     for (std::string w; ls >> w;) rest.push_back(w);
     if (word == "comment" || word == "obj_info") continue;
     if (word != "format" && word != "comment" && word != "obj_info" && !has_format)
-      bad("'" + line + "' comes before the format line; a PLY header's second line is 'format ...'");
+      bad(quoted_excerpt(line, 40) + " comes before the format line; a PLY header's second line is 'format ...'");
     if (word == "format") {
       has_format = true;
       if (rest.size() != 2 || (rest[0] != "ascii" && rest[0] != "binary_little_endian" && rest[0] != "binary_big_endian"))
-        bad("'" + line + "' is not 'format ascii|binary_little_endian|binary_big_endian VERSION'");
+        bad(quoted_excerpt(line, 40) + " is not 'format ascii|binary_little_endian|binary_big_endian VERSION'");
       format = rest[0];
     } else if (word == "element") {
       if (rest.size() != 2 || rest[1].find_first_not_of("0123456789") != std::string::npos)
-        bad("'" + line + "' is not 'element NAME COUNT' with a whole-number count");
+        bad(quoted_excerpt(line, 40) + " is not 'element NAME COUNT' with a whole-number count");
       // A name declared twice: after a second 'vertex' element Assimp corrupted its heap and the
       // process aborted (found by fuzzing, tests/fuzz/findings/ply-vertex-element-twice.ply).
       for (const PlyElement& seen : elements)
         if (seen.name == rest[0])
-          bad("element '" + rest[0] + "' is declared again (first on line " + std::to_string(seen.line) +
+          bad("element " + quoted_excerpt(rest[0]) + " is declared again (first on line " + std::to_string(seen.line) +
               "); a PLY header declares each element once");
       PlyElement e;
       e.name = rest[0];
@@ -179,17 +179,17 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
       if (elements.empty()) bad("a property before any element");
       PlyProperty p;
       if (!rest.empty() && rest[0] == "list") {
-        if (rest.size() != 4) bad("'" + line + "' is not 'property list COUNT_TYPE ITEM_TYPE NAME'");
+        if (rest.size() != 4) bad(quoted_excerpt(line, 40) + " is not 'property list COUNT_TYPE ITEM_TYPE NAME'");
         p.list = true;
         p.count_size = ply_type_size(rest[1]);
         p.size = ply_type_size(rest[2]);
-        if (p.count_size == 0 || p.size == 0) bad("unknown type in '" + line + "'");
+        if (p.count_size == 0 || p.size == 0) bad("unknown type in " + quoted_excerpt(line, 40));
         if (rest[1] == "float" || rest[1] == "float32" || rest[1] == "double" || rest[1] == "float64")
-          bad("a list count of floating type in '" + line + "'");
+          bad("a list count of floating type in " + quoted_excerpt(line, 40));
       } else {
-        if (rest.size() != 2) bad("'" + line + "' is not 'property TYPE NAME'");
+        if (rest.size() != 2) bad(quoted_excerpt(line, 40) + " is not 'property TYPE NAME'");
         p.size = ply_type_size(rest[0]);
-        if (p.size == 0) bad("unknown type '" + rest[0] + "'");
+        if (p.size == 0) bad("unknown type " + quoted_excerpt(rest[0]));
       }
       elements.back().properties.push_back(p);
     }  // other lines (e.g. a comment without its keyword, as some exporters write) are skipped, as Assimp skips them
@@ -219,7 +219,7 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
     size_t min_each = 0;
     for (const PlyProperty& p : e.properties) min_each += binary ? size_t(p.list ? p.count_size : p.size) : 2;
     if (e.count < 0 || e.count * std::max<size_t>(min_each, 1) > static_cast<long double>(available))
-      throw MeshError(path, "header declares " + count_text(e.count) + " '" + e.name + "' elements but the body has only " +
+      throw MeshError(path, "header declares " + count_text(e.count) + " " + quoted_excerpt(e.name) + " elements but the body has only " +
                                 std::to_string(available) + " bytes (truncated or corrupt)");
   }
   // Walk the body: each list's length against what remains. ASCII is read as Assimp reads it, one
@@ -261,7 +261,7 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
         const size_t remain = at < bytes.size() ? bytes.size() - at : 0;
         const long double need = n * (binary ? p.size : 2);
         if (n < 0 || need > static_cast<long double>(remain) + (binary ? 0 : 1))
-          throw MeshError(path, "'" + e.name + "' element " + std::to_string(i) + " declares a list of " + count_text(n) +
+          throw MeshError(path, quoted_excerpt(e.name) + " element " + std::to_string(i) + " declares a list of " + count_text(n) +
                                     " items but only " + std::to_string(remain) + " bytes remain (corrupt)");
         if (binary) at += size_t(n) * size_t(p.size); else for (long long k = 0; k < static_cast<long long>(n); ++k) skip_token();
       }

@@ -375,6 +375,8 @@ void check_gltf_sizes(const std::string& path, const std::string& bytes, bool gl
   } catch (const Json::parse_error& e) {
     throw MeshError(path, std::string(glb ? "its JSON chunk" : "it") + " is not valid JSON (at byte " +
                               std::to_string(e.byte) + ")");
+  } catch (const Json::exception&) {  // out_of_range: a number past double (1e400)
+    throw MeshError(path, std::string(glb ? "its JSON chunk" : "it") + " holds a number too large for a double");
   }
   GltfCheck(path, doc, c.bin, bytes.size()).run();
 }

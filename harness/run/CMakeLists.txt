@@ -5,6 +5,7 @@ atlas_floor(atlas_run
   record.cpp
   shared_measures.cpp
   provenance.cpp
+  store_claim.cpp
   refine_measures.cpp
   suite.cpp
   results_store.cpp

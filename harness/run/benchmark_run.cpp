@@ -12,6 +12,7 @@
 
 #include "io/json_text.h"
 #include "io/sha256.h"
+#include "io/text_excerpt.h"
 #include "io/write_atomic.h"
 #include "mesh/load_upright.h"
 #include "mesh/place_upright.h"
@@ -23,6 +24,7 @@
 #include "run/refine_measures.h"
 #include "run/results_store.h"
 #include "run/shared_measures.h"
+#include "run/store_claim.h"
 #include "sim/step_loop.h"
 
 namespace atlas {
@@ -137,14 +139,31 @@ std::string row_key(const BenchmarkRow& row, const RunOptions& o, const RunPlan&
   return sha256_hex(json_text(what, -1));
 }
 
-// The record of one row, computed. Never throws: a failure is the record's "error".
-nlohmann::json compute_row(const BenchmarkRow& row, const std::string& key, const RunOptions& o, const RunPlan& plan,
-                           const ResultsStore& store, SharedMeasures& shared) {
-  const auto t0 = Clock::now();
+// The hashes of the configuration a row is computed under, from run.json's parts: `report` recomputes
+// them from run.json and refuses an item whose hashes differ.
+nlohmann::json row_config_sha256(const BenchmarkRow& row, const nlohmann::json& run_doc) {
+  return {{"suite", run_doc.at("suite").at("sha256")},
+          {"metric_parameters", json_sha256(run_doc.at("metric_parameters"))},
+          {"physics", json_sha256(run_doc.at("physics"))},
+          {"method", json_sha256(run_doc.at("methods").at(row.method))}};
+}
+
+// The fields every record of a row starts with: who it is, and the configuration it was computed under.
+nlohmann::json row_header(const BenchmarkRow& row, const std::string& key, const RunOptions& o,
+                          const nlohmann::json& run_doc) {
   nlohmann::json r = provenance("run");
   r.update({{"id", row.entry->id}, {"prompt", row.entry->prompt}, {"source", row.source_label}, {"method", row.method},
             {"profile", o.physics.profile.name}, {"key", key}, {"refined_mesh", nullptr}, {"refine", nullptr},
             {"refine_cost", nullptr}});
+  r["config_sha256"] = row_config_sha256(row, run_doc);
+  return r;
+}
+
+// The record of one row, computed. Never throws: a failure is the record's "error".
+nlohmann::json compute_row(const BenchmarkRow& row, const std::string& key, const RunOptions& o, const RunPlan& plan,
+                           const ResultsStore& store, SharedMeasures& shared, const nlohmann::json& run_doc) {
+  const auto t0 = Clock::now();
+  nlohmann::json r = row_header(row, key, o, run_doc);
   r["mesh"] = row.source != nullptr ? nlohmann::json(row.source->path) : nlohmann::json(nullptr);
   r["up"] = row.source != nullptr ? nlohmann::json(row.source->up) : nlohmann::json(nullptr);
   r["normalize_extent"] =
@@ -220,16 +239,17 @@ RunSummary run_benchmark(const Suite& suite, const std::string& store_dir, const
   summary.stale_temporaries_removed = store.remove_stale_temporaries();
   nlohmann::json run_doc = run_document(suite, all.size(), o, plan);
   run_doc["tally"] = nullptr;
+  const std::string trials = suite.tally.empty() ? "" : tally_bytes(suite);
+  if (!suite.tally.empty()) run_doc["tally"] = {{"file", kTallyName}, {"source", suite.tally}, {"sha256", sha256_hex(trials)}};
+  // Held until the last row is written: another configuration cannot take the store meanwhile.
+  const StoreClaim claim = claim_store(store.root(), run_doc, o.force);
   if (!suite.tally.empty()) {
     // The suite's real-world trials, copied so the report reads them from the store alone.
-    const std::string trials = tally_bytes(suite);
     write_file_atomic(store.path_of(kTallyName), trials);
-    run_doc["tally"] = {{"file", kTallyName}, {"source", suite.tally}, {"sha256", sha256_hex(trials)}};
   } else {
     std::error_code ec;
     fs::remove(store.path_of(kTallyName), ec);  // an earlier run's trials are not this suite's
   }
-  store.write("run.json", run_doc);
 
   std::mutex lock;
   size_t finished = 0;
@@ -274,11 +294,19 @@ RunSummary run_benchmark(const Suite& suite, const std::string& store_dir, const
       }
     }
     report(row, RowEvent::Kind::kStarted, 0, "");
-    nlohmann::json record = compute_row(row, key, o, plan, store, shared);
-    std::string error = record["error"].is_null() ? "" : record["error"].get<std::string>();
+    nlohmann::json record;
+    try {
+      record = compute_row(row, key, o, plan, store, shared, run_doc);
+    } catch (const std::exception& e) {  // compute_row records its failures; this is the last guard
+      record = row_header(row, key, o, run_doc);
+      null_record_keys(plan.metrics, record);
+      record.update({{"error", std::string(e.what())}, {"error_kind", "error"}, {"stage_seconds", nlohmann::json::object()},
+                     {"seconds", 0.0}});
+    }
+    std::string error = record["error"].is_null() ? "" : valid_utf8(record["error"].get<std::string>());
     try {
       store.write(name, record);
-    } catch (const std::runtime_error& e) {
+    } catch (const std::exception& e) {
       error = e.what();
     }
     {

@@ -1,9 +1,14 @@
 #include "run/prompt_exclusions.h"
 
 #include <filesystem>
-#include <fstream>
+#include <istream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
+
+#include "io/file_error.h"
+#include "io/read_json.h"
+#include "io/regular_file.h"
 
 namespace atlas {
 namespace {
@@ -16,11 +21,11 @@ bool is_json_file(const std::string& path) {
 }
 
 /// The prompts of a JSON exclusion list.
-std::vector<std::string> json_exclusions(const std::string& path, std::ifstream& in) {
+std::vector<std::string> json_exclusions(const std::string& path, std::istream& in) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number past double (1e400)
     throw std::runtime_error(path + ": not valid JSON: " + e.what());
   }
   std::string where = path;
@@ -45,7 +50,7 @@ std::vector<std::string> json_exclusions(const std::string& path, std::ifstream&
 }
 
 /// The prompts of a text exclusion list, one a line.
-std::vector<std::string> text_exclusions(std::ifstream& in) {
+std::vector<std::string> text_exclusions(std::istream& in) {
   std::vector<std::string> prompts;
   std::string line;
   for (bool first = true; std::getline(in, line); first = false) {
@@ -60,8 +65,12 @@ std::vector<std::string> text_exclusions(std::ifstream& in) {
 }  // namespace
 
 std::vector<std::string> load_prompt_exclusions(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open exclusion list");
+  std::istringstream in;
+  try {
+    in.str(read_regular_file(path, kLargestPromptFile, "exclusion list"));
+  } catch (const FileError& e) {
+    throw std::runtime_error(path + ": cannot read the exclusion list: " + e.problem());
+  }
   return is_json_file(path) ? json_exclusions(path, in) : text_exclusions(in);
 }
 

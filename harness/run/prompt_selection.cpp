@@ -54,7 +54,7 @@ std::vector<size_t> draw_prompt_indices(size_t library_size, size_t count, uint6
 }
 
 std::vector<std::string> load_prompt_library(const std::string& path, const std::string& key) {
-  const nlohmann::json doc = read_json_file(path, "prompt library");
+  const nlohmann::json doc = read_json_file(path, "prompt library", kLargestPromptFile);
   if (!doc.is_object()) throw std::runtime_error(path + ": expected an object of prompt lists (key -> array)");
   if (!doc.contains(key)) {
     std::string keys;

@@ -32,7 +32,7 @@ std::string normalized_prompt(const std::string& text) {
 }
 
 PromptSet load_prompt_set(const std::string& path) {
-  const nlohmann::json doc = read_json_file(path, "prompt set");
+  const nlohmann::json doc = read_json_file(path, "prompt set", kLargestPromptFile);
   if (!doc.is_object() || !doc.contains("prompts") || !doc["prompts"].is_array())
     throw std::runtime_error(path + ": expected a prompt set, an object with a \"prompts\" array");
   PromptSet set;

@@ -7,13 +7,19 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/file_error.h"
 #include "io/json_text.h"
+#include "io/regular_file.h"
 #include "io/sha256.h"
+#include "io/text_excerpt.h"
 
 namespace atlas {
 namespace {
 
 namespace fs = std::filesystem;
+
+// A suite of a hundred thousand entries takes about 20 MB; a file past this is not a suite.
+constexpr uintmax_t kLargestSuite = 64 * kMegabyte;
 
 std::vector<std::string> string_list(const nlohmann::json& doc, const char* key, const std::string& where) {
   std::vector<std::string> out;
@@ -65,23 +71,32 @@ bool is_store_name(const std::string& name) {
 }
 
 Suite load_suite(const std::string& path, const std::string& corpus_dir, PathBase default_base) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open suite");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
+  std::string bytes;
+  try {
+    bytes = read_regular_file(path, kLargestSuite, "suite file");
+  } catch (const FileError& e) {
+    throw std::invalid_argument(path + ": cannot read the suite: " + e.problem());
+  }
   Suite suite;
   suite.path = path;
-  suite.sha256 = sha256_hex(bytes.str());
+  suite.sha256 = sha256_hex(bytes);
   nlohmann::json doc;
   try {
-    doc = nlohmann::json::parse(bytes.str());
-  } catch (const nlohmann::json::parse_error& e) {
+    doc = nlohmann::json::parse(bytes);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number past double (1e400)
     throw std::invalid_argument(path + ": not valid JSON: " + e.what());
   }
   if (!doc.is_object() || !doc.contains("meshes") || !doc["meshes"].is_array())
     throw std::invalid_argument(path + ": expected an object with a \"meshes\" array");
-  suite.name = doc.contains("name") && doc["name"].is_string() ? doc["name"].get<std::string>()
-                                                                : fs::path(path).stem().string();
+  suite.name = fs::path(path).stem().string();
+  if (doc.contains("name")) {
+    // The name is the store's folder under results/: it must be one folder name, not a path.
+    if (!doc["name"].is_string() || !is_store_name(doc["name"].get<std::string>()))
+      throw std::invalid_argument(path + ": \"name\" " + quoted_excerpt(json_text(doc["name"], -1), 40) +
+                                  " must be 1-100 characters of letters, digits, '.', '_' or '-', not starting with '.' "
+                                  "(it names the results store's folder)");
+    suite.name = doc["name"];
+  }
   suite.methods = string_list(doc, "methods", path);
   suite.metrics = string_list(doc, "metrics", path);
   if (doc.contains("metric_params")) {
@@ -108,11 +123,16 @@ Suite load_suite(const std::string& path, const std::string& corpus_dir, PathBas
     base = doc["paths_relative_to"] == "corpus" ? fs::path(corpus_dir) : fs::path(path).parent_path();
   }
 
+  // Every id the file gives, so that an unusable entry's placeholder name can never be one of them.
+  std::set<std::string> given;
+  for (const auto& e : doc["meshes"])
+    if (e.is_object() && e.contains("id") && e["id"].is_string()) given.insert(e["id"].get<std::string>());
   std::set<std::string> ids;
   int index = 0;
   for (const auto& e : doc["meshes"]) {
     SuiteEntry entry;
     entry.id = "entry-" + std::to_string(index++);
+    for (int k = 2; given.count(entry.id) != 0; ++k) entry.id = "entry-" + std::to_string(index - 1) + "-" + std::to_string(k);
     try {
       if (!e.is_object()) throw std::runtime_error("is not an object");
       // An id that cannot name a file, or that an earlier entry took, leaves the entry-N name.

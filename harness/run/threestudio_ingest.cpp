@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "io/json_text.h"
+#include "io/text_excerpt.h"
 #include "io/write_atomic.h"
 #include "mesh/up_axis.h"
 #include "run/prompt_slug.h"
@@ -59,6 +60,12 @@ std::map<std::string, PromptTrials> collect_trials(const fs::path& outputs, std:
       continue;
     }
     for (const fs::path& dir : subfolders(experiment)) {
+      // A suite is UTF-8 text: a name of other bytes could not be written into it as it is.
+      if (!is_valid_utf8(dir.filename().string())) {
+        warnings.push_back(valid_utf8(dir.string()) + ": the folder name is not valid UTF-8, so a suite cannot name it "
+                                                     "exactly; rename it; skipped");
+        continue;
+      }
       ThreestudioTrial trial = read_threestudio_trial(dir);
       if (!trial.skip_reason.empty()) {
         warnings.push_back(dir.string() + ": " + trial.skip_reason + "; skipped");
@@ -167,8 +174,12 @@ ThreestudioSuite ingest_threestudio(const ThreestudioIngestOptions& options) {
     for (const IngestedSource& s : e.sources) labels.insert(s.label);
   built.experiments.assign(labels.begin(), labels.end());
 
-  const std::string name =
-      !options.name.empty() ? options.name : fs::weakly_canonical(fs::absolute(outputs), ec).filename().string();
+  // The suite's name names its results store's folder: the outputs folder's name, made one if need be.
+  if (!options.name.empty() && !is_store_name(options.name))
+    throw std::invalid_argument("--name '" + options.name + "': a suite name must be 1-100 letters, digits, '.', '_' or '-', "
+                                "not starting with '.'");
+  std::string name = !options.name.empty() ? options.name : fs::weakly_canonical(fs::absolute(outputs), ec).filename().string();
+  if (!is_store_name(name)) name = prompt_slug(name);
   built.suite = suite_document(built, options, name);
   return built;
 }

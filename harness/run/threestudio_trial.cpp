@@ -5,6 +5,10 @@
 #include <charconv>
 #include <system_error>
 
+#include "io/file_error.h"
+#include "io/read_json.h"
+#include "io/regular_file.h"
+
 namespace atlas {
 namespace {
 
@@ -38,7 +42,10 @@ int64_t export_iteration(const std::string& name) {
 void read_prompt(const fs::path& yaml_path, ThreestudioTrial& trial) {
   YAML::Node node;
   try {
-    node = YAML::LoadFile(yaml_path.string());
+    node = YAML::Load(read_regular_file(yaml_path.string(), kLargestPromptFile, "threestudio config"));
+  } catch (const FileError& e) {
+    trial.skip_reason = "configs/parsed.yaml " + e.problem();
+    return;
   } catch (const YAML::Exception& e) {
     trial.skip_reason = "configs/parsed.yaml is not valid YAML: " + std::string(e.what());
     return;
@@ -94,7 +101,7 @@ ThreestudioTrial read_threestudio_trial(const std::filesystem::path& dir) {
   trial.timestamp = trial_timestamp(trial.folder);
   const fs::path yaml_path = dir / "configs" / "parsed.yaml";
   std::error_code ec;
-  if (!fs::is_regular_file(yaml_path, ec)) {
+  if (fs::symlink_status(yaml_path, ec).type() == fs::file_type::not_found) {
     trial.skip_reason = "no configs/parsed.yaml";
     return trial;
   }

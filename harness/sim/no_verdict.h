@@ -9,14 +9,14 @@
 namespace atlas {
 
 /// Thrown when a run was flagged integration_unstable: the explicit step gained energy no force
-/// supplies (docs/protocol.md §2.6).
+/// supplies (docs/protocol.md §2.9).
 struct IntegrationUnstable : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
 /// Thrown when a body is off the contact model's scale, so that no simulated verdict means anything:
 /// smaller than kSmallestSide, or sinking at rest more than kLargestSinkFraction of its height into
-/// the absolute contact springs (docs/protocol.md §2.7).
+/// the absolute contact springs (docs/protocol.md §2.10).
 struct ScaleError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

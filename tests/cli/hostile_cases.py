@@ -169,6 +169,7 @@ ROUND_TWO = [
     ("obj-mtllib-out", obj_with_mtllib("../outside.mtl", mtl_outside), (1, "mtllib '../outside.mtl' points outside")),
     ("obj-mtllib-abs", obj_with_mtllib("/etc/passwd"), (1, "points outside the mesh's folder")),
     # 3. Declared sizes that would make the reader allocate gigabytes.
+    ("glb-ok.glb", data("glb-ok.glb", glb_bytes(gltf_doc(), TETRA_POSITIONS + tetra_indices())), (0, "")),
     ("glb-json-4g.glb", data("glb-json-4g.glb", glb_bytes(gltf_doc(), TETRA_POSITIONS + tetra_indices(), json_length=0xFFFFFFF0)),
      (1, "its JSON chunk declares 4294967280 bytes")),
     ("glb-json-1g.glb", data("glb-json-1g.glb", glb_bytes(gltf_doc(), TETRA_POSITIONS + tetra_indices(), json_length=1 << 30)),
@@ -202,3 +203,35 @@ ROUND_TWO = [
     ("tiny-1e-9.obj", scaled_tetra(1e-9, "tiny-1e-9.obj"), (1, "scale_error: is too small for the contact model")),
     ("huge-1e6.obj", scaled_tetra(1e6, "huge-1e6.obj"), (1, "scale_error")),
 ]
+
+
+def write_seeds(out, extensions=(".gltf", ".glb")):
+    """Writes every case's files with one of `extensions` into `out` (fuzzing seeds); returns how many."""
+    import shutil
+    import tempfile
+    os.makedirs(out, exist_ok=True)
+    n = 0
+    with tempfile.TemporaryDirectory() as tmp:
+        for k, (name, make, _) in enumerate(ROUND_TWO):
+            folder = os.path.join(tmp, str(k))
+            os.makedirs(folder)
+            try:
+                make(folder)
+            except OSError:
+                continue
+            for root, _, files in os.walk(folder):
+                for f in files:
+                    path = os.path.join(root, f)
+                    if f.endswith(extensions) and os.path.isfile(path) and not os.path.islink(path):
+                        shutil.copy(path, os.path.join(out, "case-%d-%s" % (k, f)))
+                        n += 1
+    return n
+
+
+if __name__ == "__main__":
+    # hostile_cases.py --seeds DIR EXT: the cases' files of extension EXT, as fuzzing seeds.
+    import sys
+    if len(sys.argv) == 4 and sys.argv[1] == "--seeds":
+        print(write_seeds(sys.argv[2], (sys.argv[3],)))
+    else:
+        sys.exit("usage: hostile_cases.py --seeds DIR EXT")

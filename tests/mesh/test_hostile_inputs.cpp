@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "mesh/load_mesh.h"
@@ -213,6 +214,97 @@ TEST_F(HostileInput, ExtentScalesHugeAndTinyMeshesWithoutCollapse) {
     EXPECT_NEAR(size.z(), 1.0, 1e-12) << scale;
     EXPECT_NEAR(mass_properties(m, MassConvention::kExact, 1.0).volume, 1.0, 1e-9) << scale;
   }
+}
+
+// Issue 31 §2-§5: glTF and GLB, STL and OFF declarations, and references, before Assimp.
+
+/// 48 bytes of float32 positions (a tetrahedron) and 24 of uint16 indices (its 4 faces).
+std::string tetra_buffer(uint16_t first_index = 0) {
+  const float p[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const uint16_t f[12] = {first_index, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+  return std::string(reinterpret_cast<const char*>(p), 48) + std::string(reinterpret_cast<const char*>(f), 24);
+}
+
+/// The tetrahedron's glTF document with its one buffer at `buffer` (a JSON object's text).
+std::string tetra_gltf(const std::string& buffer, const std::string& images = "[]") {
+  return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+    "buffers": [)" + buffer + R"(],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 24}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 1]},
+                  {"bufferView": 1, "componentType": 5123, "count": 12, "type": "SCALAR"}],
+    "images": )" + images + "}";
+}
+
+/// A GLB of `json` and `bin`, with its JSON chunk's length given as `json_length` (0: the truth).
+std::string glb(std::string json, const std::string& bin, uint32_t json_length = 0) {
+  json.append((4 - json.size() % 4) % 4, ' ');
+  auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const std::string body = u32(json_length ? json_length : uint32_t(json.size())) + "JSON" + json + u32(uint32_t(bin.size())) +
+                           std::string("BIN\0", 4) + bin;
+  return "glTF" + u32(2) + u32(uint32_t(12 + body.size())) + body;
+}
+
+TEST_F(HostileInput, GlbAndGltfSizesAreCheckedBeforeAssimp) {
+  const std::string ok = tetra_gltf(R"({"byteLength": 72})");
+  EXPECT_EQ(load_mesh(write("ok.glb", glb(ok, tetra_buffer()))).F.rows(), 4);
+  EXPECT_HAS(error_of(write("json.glb", glb(ok, tetra_buffer(), 0xFFFFFFF0u))), "its JSON chunk declares 4294967280 bytes");
+  EXPECT_HAS(error_of(write("bin.glb", glb(tetra_gltf(R"({"byteLength": 1000000000})"), tetra_buffer()))),
+             "buffer 0 declares 1000000000 bytes but the BIN chunk holds 72");
+  std::string counted = ok;
+  counted.replace(counted.find("\"count\": 4"), 10, "\"count\": 400000000");
+  EXPECT_HAS(error_of(write("count.glb", glb(counted, tetra_buffer()))), "accessor 0 declares 400000000 elements");
+  EXPECT_HAS(error_of(write("index.glb", glb(ok, tetra_buffer(9)))), "face 1 (index 0) refers to vertex 9 but 4 are defined");
+  EXPECT_HAS(error_of(write("short.glb", "glTF")), "too short for a GLB");
+}
+
+TEST_F(HostileInput, GltfReferencesStayInTheMeshsFolder) {
+  fs::create_directories(dir_ / "mesh");
+  write("secret.bin", tetra_buffer());
+  write("mesh/own.bin", tetra_buffer());
+  fs::create_symlink(dir_ / "secret.bin", dir_ / "mesh" / "link.bin");
+  auto gltf = [&](const std::string& uri) {
+    return write("mesh/m.gltf", tetra_gltf(R"({"byteLength": 72, "uri": ")" + uri + "\"}"));
+  };
+  EXPECT_EQ(load_mesh(gltf("own.bin")).F.rows(), 4);
+  for (const std::string uri : {"/etc/passwd", "../secret.bin", "../../../../../etc/passwd", "link.bin", "/dev/zero"})
+    EXPECT_HAS(error_of(gltf(uri)), "points outside the mesh's folder");
+  ASSERT_EQ(::mkfifo((dir_ / "mesh" / "fifo.bin").c_str(), 0600), 0);
+  EXPECT_HAS(error_of(gltf("fifo.bin")), "buffer 0's uri 'fifo.bin': is a FIFO");
+  const std::string inline_buffer = "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/AAACAAEAAAABAAMAAAADAAIAAQACAAMA";
+  EXPECT_EQ(load_mesh(gltf(inline_buffer)).F.rows(), 4);  // a data URI is no reference
+  EXPECT_HAS(error_of(write("mesh/img.gltf", tetra_gltf(R"({"byteLength": 72, "uri": "own.bin"})", R"([{"uri": "../x.png"}])"))),
+             "image 0's uri '../x.png' points outside");
+}
+
+TEST_F(HostileInput, ObjMaterialLibrariesStayInTheFolder) {
+  fs::create_directories(dir_ / "mesh");
+  write("outside.mtl", "newmtl a\nmap_Kd t.png\n");
+  EXPECT_HAS(error_of(write("mesh/a.obj", std::string("mtllib ../outside.mtl\n") + kTetra)), "mtllib '../outside.mtl' points outside");
+  ASSERT_EQ(::mkfifo((dir_ / "mesh" / "fifo.mtl").c_str(), 0600), 0);
+  EXPECT_HAS(error_of(write("mesh/b.obj", std::string("mtllib fifo.mtl\n") + kTetra)), "is a FIFO");
+  write("mesh/own.mtl", "newmtl a\nmap_Kd /etc/passwd\n");
+  EXPECT_HAS(error_of(write("mesh/c.obj", std::string("mtllib own.mtl\n") + kTetra)), "map_Kd '/etc/passwd' points outside");
+  EXPECT_EQ(load_mesh(write("mesh/d.obj", std::string("mtllib missing.mtl\n") + kTetra)).F.rows(), 4);  // renders grey
+}
+
+TEST_F(HostileInput, StlAndOffDeclarationsAreChecked) {
+  std::string stl(80, '\0');
+  const uint32_t count = 1000000000u;
+  stl.append(reinterpret_cast<const char*>(&count), 4);
+  stl.append(50, '\0');
+  EXPECT_HAS(error_of(write("count.stl", stl)), "binary STL declares 1000000000 triangles");
+  EXPECT_HAS(error_of(write("short.stl", "abc")), "is neither ASCII STL");
+  EXPECT_HAS(error_of(write("empty-solid.stl", "solid x\nendsolid x\n")), "holds no facet");
+  const std::string off = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 ";
+  EXPECT_EQ(load_mesh(write("ok.off", off + "3\n")).F.rows(), 4);
+  EXPECT_HAS(error_of(write("i99.off", off + "99\n")), "face 4 refers to vertex 99 but 4 are defined");
+  EXPECT_HAS(error_of(write("neg.off", off + "-1\n")), "face 4: corner 3 ('-1') is not a vertex index");
+  EXPECT_HAS(error_of(write("commented.off", "# CGAL\nOFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 7 # c\n")),
+             "refers to vertex 7");
+  std::string decagon = "OFF\n12 1 0\n";
+  for (int i = 0; i < 12; ++i) decagon += std::to_string(i % 3) + " " + std::to_string(i / 3) + " " + std::to_string(i % 2) + "\n";
+  EXPECT_HAS(error_of(write("many.off", decagon + "10 0 1 2 3 4 5 6 7 8 9\n")), "has 10 corners; the OFF reader takes 1 to 9");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 good       prefers atlas3d on every criterion, except a tie on "overall" for the prompt "squat"
 slow       good, after 0.4 s
 malformed  prints something that is not JSON
+badbytes   prints bytes that are not UTF-8
 partial    leaves out the last criterion
 badwinner  answers "both"
 nonzero    answers well, then exits with status 3
@@ -38,6 +39,9 @@ def main():
         time.sleep(0.4)
     if mode == "malformed":
         print("I think the left one is nicer")
+        return 0
+    if mode == "badbytes":
+        sys.stdout.buffer.write(b"\xff\xfe left \xc3\n")
         return 0
     if mode == "flaky" and bundle["prompt_id"] == "pillar":
         marker = os.path.join(sys.argv[2], "pillar-seen")

@@ -113,7 +113,8 @@ def main():
         check(strip(records(S, "script1")) == strip(records(S, "script")), "1 thread and 2 give the same judgments")
 
         # Misbehaving judges: errors, never ties; nothing recorded.
-        for mode, words, extra in [("malformed", "not JSON", []), ("badwinner", "'both'", []), ("partial", "no verdict for overall", []),
+        for mode, words, extra in [("malformed", "not JSON", []), ("badbytes", "not JSON: '\\xFF\\xFE left \\xC3'", []),
+                                   ("badwinner", "'both'", []), ("partial", "no verdict for overall", []),
                                    ("nonzero", "status 3", []), ("timeout", "timeout", ["--timeout", "1"])]:
             t0 = time.time()
             r = run(binary, "judge", "run", S, "--judge-command", JUDGE + " " + mode, "--name", mode, *extra)

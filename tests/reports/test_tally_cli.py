@@ -114,7 +114,7 @@ def main():
         # The suite without its tally: the store's old copy goes, and so does the section.
         del suite["tally"]
         json.dump(suite, open(suite_path, "w"))
-        r = run(binary, "run", suite_path, "--out", store, "-q")
+        r = run(binary, "run", suite_path, "--out", store, "-q", "--force")  # another suite file: the old store goes
         run_doc = json.load(open(os.path.join(store, "run.json")))
         check(r.returncode == 0 and not os.path.exists(stored) and run_doc.get("tally") is None,
               "a run of the suite without a tally removes the store's old tally.csv", r.stderr)

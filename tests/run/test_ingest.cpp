@@ -2,6 +2,7 @@
 // skipped, prompts grouped across experiments, ids from a prompt set, relative paths, same bytes
 // twice; prompt set loading and the slug rule.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/text_excerpt.h"
 #include "run/prompt_set.h"
 #include "run/prompt_slug.h"
 #include "run/suite.h"
@@ -202,6 +204,25 @@ TEST_F(IngestThreestudio, ExperimentWhoseNameCannotBeALabelIsSkipped) {
   bool warned = false;
   for (const std::string& w : s.warnings) warned |= w.find("my method") != std::string::npos;
   EXPECT_TRUE(warned);
+}
+
+// Issue 31 §8: a folder name that is not UTF-8 cannot be written into a suite exactly; a config
+// that is a FIFO, or too large to be one, is named as such.
+TEST_F(IngestThreestudio, HostileTrialFoldersAreSkippedWithTheirRealReason) {
+  trial("magic3d-coarse", "a_plum\xff@20240101-000000", "    prompt: a plum\n", {"it1"});
+  trial("magic3d-coarse", "a_pear@20240101-000000", "", {"it1"});
+  const fs::path pear = outputs_ / "magic3d-coarse" / "a_pear@20240101-000000" / "configs";
+  fs::create_directories(pear);
+  ASSERT_EQ(::mkfifo((pear / "parsed.yaml").c_str(), 0600), 0);
+  trial("magic3d-coarse", "a_fig@20240101-000000", "    prompt: a fig\n" + std::string(2 * 1024 * 1024, '#') + "\n", {"it1"});
+  const ThreestudioSuite s = ingest_threestudio(options());
+  EXPECT_EQ(s.entries.size(), 3u);  // none of the three
+  std::string all;
+  for (const std::string& w : s.warnings) all += w + "\n";
+  EXPECT_NE(all.find("is not valid UTF-8, so a suite cannot name it exactly"), std::string::npos) << all;
+  EXPECT_NE(all.find("configs/parsed.yaml is a FIFO (named pipe), not a regular file"), std::string::npos) << all;
+  EXPECT_NE(all.find("a threestudio config may be at most 1048576 bytes"), std::string::npos) << all;
+  EXPECT_TRUE(is_valid_utf8(all));
 }
 
 TEST_F(IngestThreestudio, TwoRunsWriteTheSameBytes) {

@@ -95,9 +95,10 @@ def main():
             json.dump(dict(CONFIG, iterations=30), fh)
         before = json.load(open(os.path.join(store, "items/given/baseline/pillar.json")))
         r = run(binary, *args, "--out", store)
-        check("3 computed, 3 cached, 6 failed" in r.stderr, "a changed atlas3d config recomputes the atlas3d rows only", r.stderr)
+        check(r.returncode == 2 and "methods.atlas3d.iterations: the store's '40', this run's '30'" in r.stderr,
+              "a changed atlas3d config is refused in a store of the old one, naming the key", r.stderr)
         after = json.load(open(os.path.join(store, "items/given/baseline/pillar.json")))
-        check(before == after, "the cached baseline record is untouched")
+        check(before == after, "the refused run touched no record")
         with open(config, "w") as fh:
             json.dump(CONFIG, fh)
         r = run(binary, *args, "--out", store, "--force", "-q")
