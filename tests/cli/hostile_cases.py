@@ -155,8 +155,8 @@ def data_uri(images=None):
 ROUND_TWO = [
     # 1. Bytes that are not UTF-8: a clear error and a JSON file, never an abort.
     ("utf8-vertex.obj", data("utf8-vertex.obj", b"v 0 0 \xff\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), (1, "'\\xFF' is not a number")),
-    ("random-bytes.off", data("random-bytes.off", b"OFF\n4 1 0\n\xff\xfe\x80 1 2\n\x81\n\x82\n\x83\n3 0 1 2\n"),
-     (1, "")),
+    ("random-bytes.off", data("random-bytes.off", b"OFF\n# c\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n\xff\xfe\x80 0 1 2\n"),
+     (1, "a face starts with its corner count, not '\\xFF\\xFE\\x80'")),
     ("name-\\xff.obj", bad_name, (1, "is not a finite number")),
     # 2. References that leave the mesh's folder, or name a device.
     ("gltf-absolute", gltf_case("/etc/passwd"), (1, "points outside the mesh's folder")),

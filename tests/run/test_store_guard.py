@@ -79,7 +79,7 @@ def bad_bytes(binary, tmp):
     with open(os.path.join(folder, "badbyte.obj"), "wb") as f:
         f.write(b"v 0 0 \xff\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
     with open(os.path.join(folder, "randombytes.off"), "wb") as f:
-        f.write(b"OFF\n4 1 0\n\xff\xfe\x80 1 2\n\x81\n\x82\n\x83\n3 0 1 2\n")
+        f.write(b"OFF\n# c\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n\xff\xfe\x80 0 1 2\n")
     store = os.path.join(tmp, "utf8-store")
     for attempt in ("first", "again"):
         r = run(binary, "run", suite, "--out", store, "--metrics", "static,trd", "-q")
@@ -106,12 +106,17 @@ def configurations(binary, tmp):
     long_cfg = write_json(os.path.join(tmp, "long.json"), LONG_CONFIG)
     store = os.path.join(tmp, "conf-store")
     base = ["run", suite, "--out", store, "--metrics", METRICS, "-q"]
-    r = run(binary, *base, "--config", "atlas3d=" + cfg, "--metric-params", json.dumps(PARAMS))
-    check(r.returncode == 0 and len(items(store)) == 6, "--metric-params takes inline JSON", r.text)
-    with open(os.path.join(store, "run.json")) as f:
-        check(json.load(f)["metric_parameters"]["perturbation"]["trials"] == 4, "inline parameters reach run.json")
-    other = {"perturbation": dict(PARAMS["perturbation"], trials=7)}
-    r = run(binary, *base, "--config", "atlas3d=" + cfg, "--metric-params", json.dumps(other))
+    params_file = write_json(os.path.join(tmp, "params.json"), PARAMS)
+    r = run(binary, *base, "--config", "atlas3d=" + cfg, "--metric-params", params_file)
+    check(r.returncode == 0 and len(items(store)) == 6, "a first run fills the store", r.text)
+    inline = os.path.join(tmp, "inline")
+    r = run(binary, "run", suite, "--out", inline, "--metrics", "static", "-q", "--methods", "baseline", "--metric-params",
+            json.dumps({"static": {"support_tolerance_fraction_of_height": 0.01}}))
+    doc = json.load(open(os.path.join(inline, "run.json"))) if r.returncode == 0 else {}
+    check(r.returncode == 0 and doc["metric_parameters"]["static"]["support_tolerance_fraction_of_height"] == 0.01,
+          "--metric-params takes inline JSON too, and it reaches run.json", r.text)
+    other = write_json(os.path.join(tmp, "other.json"), {"perturbation": dict(PARAMS["perturbation"], trials=7)})
+    r = run(binary, *base, "--config", "atlas3d=" + cfg, "--metric-params", other)
     check(r.returncode == 2 and "metric_parameters.perturbation.trials: the store's '4', this run's '7'" in r.text,
           "a run of other metric parameters is refused with exit 2, naming the parameter", r.text)
     r = run(binary, "report", store, "--no-figures")
@@ -120,7 +125,7 @@ def configurations(binary, tmp):
     # Two runs of one configuration at once (the shards of an array job) share the store.
     fresh = os.path.join(tmp, "shards")
     procs = [subprocess.Popen([binary, "run", suite, "--out", fresh, "--metrics", METRICS, "-q", "--config", "atlas3d=" + cfg,
-                               "--metric-params", json.dumps(PARAMS), "--shard", s], stdout=subprocess.PIPE,
+                               "--metric-params", params_file, "--shard", s], stdout=subprocess.PIPE,
                               stderr=subprocess.STDOUT) for s in ("1/2", "2/2")]
     outs = [p.communicate(timeout=600)[0].decode() for p in procs]
     check(all(p.returncode == 0 for p in procs) and len(items(fresh)) == 6, "two shards of one run fill one store at once",
@@ -129,24 +134,24 @@ def configurations(binary, tmp):
     # While a long run writes the store, a run of another configuration is refused even with --force.
     busy = os.path.join(tmp, "busy")
     long_run = subprocess.Popen([binary, "run", suite, "--out", busy, "--metrics", METRICS, "-q", "--methods", "atlas3d",
-                                 "--config", "atlas3d=" + long_cfg, "--metric-params", json.dumps(PARAMS), "-j", "1"],
+                                 "--config", "atlas3d=" + long_cfg, "--metric-params", params_file, "-j", "1"],
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     deadline = time.time() + 60
     while not os.path.exists(os.path.join(busy, "run.json")) and time.time() < deadline:
         time.sleep(0.05)
     r = run(binary, "run", suite, "--out", busy, "--metrics", METRICS, "-q", "--methods", "atlas3d", "--config",
-            "atlas3d=" + cfg, "--metric-params", json.dumps(PARAMS), "--force")
+            "atlas3d=" + cfg, "--metric-params", params_file, "--force")
     still = long_run.poll() is None
     check(r.returncode == 2 and "another run of a different configuration is writing this store now" in r.text and still,
           "a run of another configuration is refused while one writes the store, --force or not", r.text)
     long_run.send_signal(signal.SIGKILL)
     long_run.wait()
     r = run(binary, "run", suite, "--out", busy, "--metrics", METRICS, "-q", "--methods", "atlas3d", "--config",
-            "atlas3d=" + cfg, "--metric-params", json.dumps(PARAMS))
+            "atlas3d=" + cfg, "--metric-params", params_file)
     check(r.returncode in (0, 2) and "is writing this store now" not in r.text,
           "a killed run's lock goes with it", r.text)
     r = run(binary, "run", suite, "--out", busy, "--metrics", METRICS, "-q", "--methods", "atlas3d", "--config",
-            "atlas3d=" + cfg, "--metric-params", json.dumps(PARAMS), "--force")
+            "atlas3d=" + cfg, "--metric-params", params_file, "--force")
     check(r.returncode == 0 and len(items(busy)) == 3, "--force removes the other configuration's items and runs", r.text)
     r = run(binary, "report", busy, "--no-figures")
     check(r.returncode == 0, "the store --force rebuilt reports", r.text)
@@ -184,14 +189,17 @@ def refused_items(binary, store, tmp):
 
 def suite_names(binary, tmp):
     folder = os.path.join(tmp, "names")
+    cwd = os.path.join(tmp, "work", "deep")  # results/../../x from here is work/x, still inside tmp
+    os.makedirs(cwd)
     for name, shown in (("../../x", "'\"../../x\"'"), ("", "'\"\"'")):
         suite = write_suite(folder, name="n")
         with open(suite) as f:
             doc = json.load(f)
         doc["name"] = name
         write_json(suite, doc)
-        r = run(binary, "run", suite, "--metrics", "static", "-q", cwd=tmp)
-        check(r.returncode == 2 and '"name"' in r.text and shown in r.text and not os.path.exists(os.path.join(tmp, "x")),
+        r = run(binary, "run", suite, "--metrics", "static", "-q", cwd=cwd)
+        check(r.returncode == 2 and '"name"' in r.text and shown in r.text and not os.path.exists(os.path.join(tmp, "work", "x"))
+              and not os.path.exists(os.path.join(cwd, "results")),
               f"a suite named {name!r} is refused with exit 2", r.text)
 
 
@@ -244,13 +252,20 @@ def newline_prompt(binary, tmp):
 def main():
     binary = os.path.abspath(sys.argv[1])
     with tempfile.TemporaryDirectory() as tmp:
-        bad_bytes(binary, tmp)
-        store = configurations(binary, tmp)
-        refused_items(binary, store, tmp)
-        suite_names(binary, tmp)
-        placeholder_ids(binary, tmp)
-        file_size_limit(binary, tmp)
-        newline_prompt(binary, tmp)
+        # Each part on its own: one that raises is a failure, and the others still run.
+        def part(f, *args):
+            try:
+                return f(binary, *args)
+            except Exception as e:  # noqa: BLE001
+                check(False, f"{f.__name__} ran to its end", repr(e))
+        part(bad_bytes, tmp)
+        store = part(configurations, tmp)
+        if store:
+            part(refused_items, store, tmp)
+        part(suite_names, tmp)
+        part(placeholder_ids, tmp)
+        part(file_size_limit, tmp)
+        part(newline_prompt, tmp)
     print(f"\n{len(failures)} failed" if failures else "\nall passed")
     return 1 if failures else 0
 
