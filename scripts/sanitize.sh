@@ -13,7 +13,7 @@
 # target's runs and time.
 #
 #   ATLAS_FUZZ_RUNS     inputs per target (default: OBJ 20000, OFF 5000, PLY 10000, STL 1500, glTF
-#                       5000, GLB 5000, about 10 to 30 s each here: Assimp reads OFF and STL slowest)
+#                       20000, GLB 20000, about 10 to 30 s each here: Assimp reads OFF and STL slowest)
 #   ATLAS_FUZZ_FORMATS  which targets, started in this order, one per core at a time (default:
 #                       stl obj off ply gltf glb, the slowest first)
 set -euo pipefail
@@ -40,7 +40,7 @@ ASAN_OPTIONS=detect_leaks=1:exitcode=86 ctest --test-dir build-asan -L sanitized
 # One fuzz target: seeds, a fixed number of runs, and its report lines in build-asan/fuzz/<format>.report.
 fuzz() {
   local format=$1 default runs corpus start
-  case "$format" in obj) default=20000 ;; off | gltf | glb) default=5000 ;; ply) default=10000 ;; *) default=1500 ;; esac
+  case "$format" in obj | gltf | glb) default=20000 ;; off) default=5000 ;; ply) default=10000 ;; *) default=1500 ;; esac
   runs="${ATLAS_FUZZ_RUNS:-$default}"
   corpus="build-asan/fuzz/corpus-$format"
   rm -rf "$corpus" && mkdir -p "$corpus"
