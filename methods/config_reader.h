@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "io/json_text.h"
+#include "engine/io/json_text.h"
 
 namespace atlas {
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "mesh/mesh.h"
+#include "engine/mesh/mesh.h"
 #include "methods/refine_log.h"
 
 namespace atlas {

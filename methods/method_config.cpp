@@ -2,7 +2,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "io/read_json.h"
+#include "engine/io/read_json.h"
 #include "methods/method.h"
 
 namespace atlas {

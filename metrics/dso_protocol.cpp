@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "metrics/tilt.h"
-#include "sim/placed_body.h"
+#include "engine/sim/tilt.h"
+#include "engine/sim/placed_body.h"
 
 namespace atlas {
 

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "mesh/mass_properties.h"
-#include "mesh/mesh.h"
-#include "sim/build_sim_model.h"
-#include "sim/physics_profile.h"
-#include "sim/platform.h"
+#include "engine/mesh/mass_properties.h"
+#include "engine/mesh/mesh.h"
+#include "engine/sim/build_sim_model.h"
+#include "engine/sim/physics_profile.h"
+#include "engine/sim/platform.h"
 
 namespace atlas {
 

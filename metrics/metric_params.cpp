@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "io/json_text.h"
+#include "engine/io/json_text.h"
 
 namespace atlas {
 

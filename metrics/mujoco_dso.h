@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "mesh/mesh.h"
+#include "engine/mesh/mesh.h"
 #include "metrics/dso_protocol.h"
 
 namespace atlas {

@@ -8,13 +8,13 @@
 #include <map>
 #include <stdexcept>
 
-#include "mesh/convex_hull.h"
-#include "parallel/task_pool.h"
-#include "random/counter_rng.h"
-#include "metrics/tilt.h"
-#include "sim/build_sim_model.h"
-#include "sim/place_on_platform.h"
-#include "sim/step_loop.h"
+#include "engine/mesh/convex_hull.h"
+#include "engine/parallel/task_pool.h"
+#include "engine/random/counter_rng.h"
+#include "engine/sim/tilt.h"
+#include "engine/sim/build_sim_model.h"
+#include "engine/sim/place_on_platform.h"
+#include "engine/sim/step_loop.h"
 
 namespace atlas {
 namespace {

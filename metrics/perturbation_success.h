@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "mesh/mass_properties.h"
-#include "mesh/mesh.h"
-#include "sim/physics_profile.h"
-#include "sim/placed_body.h"
-#include "sim/platform.h"
-#include "sim/simulate.h"
+#include "engine/mesh/mass_properties.h"
+#include "engine/mesh/mesh.h"
+#include "engine/sim/physics_profile.h"
+#include "engine/sim/placed_body.h"
+#include "engine/sim/platform.h"
+#include "engine/sim/simulate.h"
 
 namespace atlas {
 

@@ -8,9 +8,9 @@
 #include "metrics/mujoco_dso.h"
 
 #include "metrics/static_stability.h"
-#include "metrics/tilt.h"
+#include "engine/sim/tilt.h"
 #include "metrics/trd.h"
-#include "sim/placed_body.h"
+#include "engine/sim/placed_body.h"
 
 namespace atlas {
 namespace {

@@ -5,7 +5,7 @@
 #include "metrics/dso_protocol.h"
 #include "metrics/metric.h"
 #include "metrics/perturbation_success.h"
-#include "sim/simulate.h"
+#include "engine/sim/simulate.h"
 
 namespace atlas {
 

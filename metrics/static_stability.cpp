@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "mesh/convex_hull.h"
+#include "engine/mesh/convex_hull.h"
 
 namespace atlas {
 namespace {

@@ -1,6 +1,6 @@
 #include "metrics/surface_distance.h"
 
-#include "render/embree_scene.h"
+#include "engine/query/embree_scene.h"
 
 #include <Eigen/Geometry>
 

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "mesh/mesh.h"
+#include "engine/mesh/mesh.h"
 
 namespace atlas {
 

@@ -1,7 +1,7 @@
 // Time-averaged rotation deviation, Atlas3D eq. (8) (docs/protocol.md §3.1).
 #pragma once
 
-#include "sim/simulate.h"
+#include "engine/sim/simulate.h"
 
 namespace atlas {
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "random/counter_rng.h"
+#include "engine/random/counter_rng.h"
 
 namespace atlas {
 

@@ -2,8 +2,8 @@
 
 #include <cstdio>
 
-#include "io/json_text.h"
-#include "io/read_json.h"
+#include "engine/io/json_text.h"
+#include "engine/io/read_json.h"
 #include <fstream>
 #include <map>
 #include <set>

@@ -10,8 +10,8 @@
 #include <memory>
 #include <stdexcept>
 
-#include "io/json_text.h"
-#include "io/text_excerpt.h"
+#include "engine/io/json_text.h"
+#include "engine/io/text_excerpt.h"
 #include "reports/store_schemas.h"
 
 namespace atlas {

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "io/json_text.h"
+#include "engine/io/json_text.h"
 #include "reports/report_tables.h"
 
 namespace atlas {

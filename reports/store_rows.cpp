@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/read_json.h"
+#include "engine/io/read_json.h"
 #include "reports/item_check.h"
 
 namespace atlas {

@@ -3,8 +3,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "io/json_text.h"
-#include "io/write_atomic.h"
+#include "engine/io/json_text.h"
+#include "engine/io/write_atomic.h"
 #include "reports/report_data.h"
 #include "reports/report_html.h"
 #include "reports/report_tables.h"

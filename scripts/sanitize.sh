@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # The sanitizer job, under AddressSanitizer and UndefinedBehaviorSanitizer (clang, preset asan,
-# build-asan/; CMakeLists.txt names the floors compiled with the checks):
+# build-asan/; harness/cli/CMakeLists.txt names the libraries compiled with the checks):
 #   1. the unit tests of the mesh readers, mesh validation and the simulator step;
 #   2. the command-line tests labelled sanitized-cli (ctest), on the sanitizer build's atlas-bench:
 #      evaluate over CGAL's meshes and the hostile files, the commands' checks, durable writes, a
 #      whole `run`;
 #   3. one libFuzzer target per format (OBJ, OFF, PLY, STL, glTF, GLB: our checks and readers, then
 #      Assimp) for a fixed number of runs from a fixed seed, seeded with the test packages' files
-#      and the hostile files of tests/cli/hostile_cases.py.
+#      and the hostile files of tests/harness/cli/hostile_cases.py.
 # A failing test fails the job (a sanitizer report exits 86, which no test expects); a fuzz finding
 # is printed as a FINDING line and kept in build-asan/fuzz/findings-* (see below). Prints each
 # target's runs and time.
@@ -21,10 +21,10 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 formats="${ATLAS_FUZZ_FORMATS:-stl obj off ply gltf glb}"
 cache="${ATLAS_BENCH_CACHE:-$HOME/.cache/atlas-bench}"
 
-# atlas-bench here links the release build's archives of the floors from the metrics up (CMakeLists.txt:
-# ATLAS_PLAIN_FLOORS_FROM); they are brought up to date first (a no-op after scripts/build.sh).
+# atlas-bench here links the release build's archives of the libraries above the simulator
+# (ATLAS_PLAIN_LAYERS_FROM); they are brought up to date first (a no-op after scripts/build.sh).
 cmake --preset release >/dev/null
-cmake --build build --target atlas_run atlas_reports atlas_judging -- -j"$(nproc)" >/dev/null
+cmake --build build --target atlas_ingest atlas_run atlas_reports atlas_judging -- -j"$(nproc)" >/dev/null
 cmake --preset asan >/dev/null
 targets=(atlas_sanitized_tests atlas-bench atlas_fuzz_obj atlas_fuzz_off atlas_fuzz_ply atlas_fuzz_stl atlas_fuzz_gltf
          atlas_fuzz_glb)
@@ -49,7 +49,7 @@ fuzz() {
     grep -i "\.$format\$" | while read -r f; do
       [ -f "$f" ] && [ "$(stat -c %s "$f")" -le 65536 ] && cp "$f" "$corpus/" || true
     done
-  python3 tests/cli/hostile_cases.py --seeds "$corpus" ".$format" > /dev/null
+  python3 tests/harness/cli/hostile_cases.py --seeds "$corpus" ".$format" > /dev/null
   start=$SECONDS
   {
     ASAN_OPTIONS=detect_leaks=1 "./build-asan/tests/atlas_fuzz_$format" \

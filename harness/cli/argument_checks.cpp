@@ -1,12 +1,12 @@
-#include "cli/argument_checks.h"
+#include "harness/cli/argument_checks.h"
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 
-#include "mesh/up_axis.h"
-#include "sim/step_loop.h"
+#include "engine/mesh/up_axis.h"
+#include "engine/sim/step_loop.h"
 
 namespace atlas {
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/simulate.h"
+#include "engine/sim/simulate.h"
 
 namespace atlas {
 

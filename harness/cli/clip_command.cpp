@@ -1,4 +1,4 @@
-#include "cli/clip_command.h"
+#include "harness/cli/clip_command.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -8,13 +8,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/argument_checks.h"
-#include "cli/exit_status.h"
-#include "clip/clip_model.h"
-#include "clip/clip_score.h"
-#include "clip/clip_tokenizer.h"
-#include "io/json_text.h"
-#include "render/oiio_library.h"
+#include "harness/cli/argument_checks.h"
+#include "harness/cli/exit_status.h"
+#include "engine/clip/clip_model.h"
+#include "engine/clip/clip_score.h"
+#include "engine/clip/clip_tokenizer.h"
+#include "engine/io/json_text.h"
+#include "engine/image/oiio_library.h"
 
 namespace atlas {
 namespace {

@@ -1,4 +1,4 @@
-#include "cli/compare_command.h"
+#include "harness/cli/compare_command.h"
 
 #include <cstdio>
 #include <memory>

@@ -1,19 +1,19 @@
-#include "cli/elo_command.h"
+#include "harness/cli/elo_command.h"
 
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <set>
 
-#include "cli/exit_status.h"
-#include "io/json_text.h"
-#include "io/read_json.h"
-#include "io/write_atomic.h"
-#include "reports/judging/criteria.h"
-#include "reports/judging/elo_board.h"
+#include "harness/cli/exit_status.h"
+#include "engine/io/json_text.h"
+#include "engine/io/read_json.h"
+#include "engine/io/write_atomic.h"
+#include "reports/criteria.h"
+#include "reports/elo_board.h"
 #include "reports/judging/judge_plan.h"
-#include "reports/judging/judgments.h"
-#include "run/provenance.h"
+#include "reports/judgments.h"
+#include "harness/run/provenance.h"
 
 namespace atlas {
 

@@ -1,6 +1,6 @@
-#include "cli/evaluate_command.h"
+#include "harness/cli/evaluate_command.h"
 
-#include "io/json_text.h"
+#include "engine/io/json_text.h"
 #include "metrics/mujoco_dso.h"
 
 #include <atomic>
@@ -10,13 +10,13 @@
 #include <iostream>
 #include <mutex>
 
-#include "cli/argument_checks.h"
-#include "parallel/task_pool.h"
-#include "run/provenance.h"
+#include "harness/cli/argument_checks.h"
+#include "engine/parallel/task_pool.h"
+#include "harness/run/provenance.h"
 #include "reports/evaluate_table.h"
-#include "run/evaluate_mesh.h"
-#include "run/manifest.h"
-#include "io/write_atomic.h"
+#include "harness/run/evaluate_mesh.h"
+#include "harness/run/manifest.h"
+#include "engine/io/write_atomic.h"
 
 namespace atlas {
 namespace {

@@ -1,11 +1,11 @@
-#include "cli/ingest_command.h"
+#include "harness/cli/ingest_command.h"
 
 #include <iostream>
 #include <memory>
 
-#include "cli/exit_status.h"
-#include "run/prompt_set.h"
-#include "run/threestudio_ingest.h"
+#include "harness/cli/exit_status.h"
+#include "harness/ingest/prompt_set.h"
+#include "harness/ingest/threestudio_ingest.h"
 
 namespace atlas {
 namespace {

@@ -1,4 +1,4 @@
-#include "cli/judge_command.h"
+#include "harness/cli/judge_command.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -7,16 +7,16 @@
 #include <sstream>
 #include <tuple>
 
-#include "cli/exit_status.h"
-#include "io/json_text.h"
-#include "io/read_json.h"
-#include "io/write_atomic.h"
-#include "parallel/task_pool.h"
+#include "harness/cli/exit_status.h"
+#include "engine/io/json_text.h"
+#include "engine/io/read_json.h"
+#include "engine/io/write_atomic.h"
+#include "engine/parallel/task_pool.h"
 #include "reports/judging/judge_page.h"
 #include "reports/judging/judge_plan.h"
 #include "reports/judging/judge_run.h"
-#include "reports/judging/judgments.h"
-#include "run/provenance.h"
+#include "reports/judgments.h"
+#include "harness/run/provenance.h"
 
 namespace atlas {
 namespace {

@@ -3,22 +3,22 @@
 #include <csignal>
 #include <iostream>
 
-#include "cli/argument_checks.h"
-#include "cli/clip_command.h"
-#include "cli/compare_command.h"
-#include "cli/elo_command.h"
-#include "cli/evaluate_command.h"
-#include "cli/ingest_command.h"
-#include "cli/judge_command.h"
-#include "cli/place_command.h"
-#include "cli/prompts_command.h"
-#include "cli/refine_command.h"
-#include "cli/render_command.h"
-#include "cli/replay_command.h"
-#include "cli/report_command.h"
-#include "cli/run_command.h"
-#include "cli/tally_command.h"
-#include "run/provenance.h"
+#include "harness/cli/argument_checks.h"
+#include "harness/cli/clip_command.h"
+#include "harness/cli/compare_command.h"
+#include "harness/cli/elo_command.h"
+#include "harness/cli/evaluate_command.h"
+#include "harness/cli/ingest_command.h"
+#include "harness/cli/judge_command.h"
+#include "harness/cli/place_command.h"
+#include "harness/cli/prompts_command.h"
+#include "harness/cli/refine_command.h"
+#include "harness/cli/render_command.h"
+#include "harness/cli/replay_command.h"
+#include "harness/cli/report_command.h"
+#include "harness/cli/run_command.h"
+#include "harness/cli/tally_command.h"
+#include "harness/run/provenance.h"
 
 int main(int argc, char** argv) {
   // Past `ulimit -f` a write fails with EFBIG and its error names the file; the signal would end the

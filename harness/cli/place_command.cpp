@@ -1,13 +1,13 @@
-#include "cli/place_command.h"
+#include "harness/cli/place_command.h"
 
 #include <memory>
 
-#include "cli/argument_checks.h"
-#include "cli/exit_status.h"
-#include "mesh/file_extension.h"
-#include "mesh/save_obj.h"
-#include "sim/physics_profile.h"
-#include "mesh/load_upright.h"
+#include "harness/cli/argument_checks.h"
+#include "harness/cli/exit_status.h"
+#include "engine/mesh/file_extension.h"
+#include "engine/mesh/save_obj.h"
+#include "engine/sim/physics_profile.h"
+#include "engine/mesh/load_upright.h"
 
 namespace atlas {
 

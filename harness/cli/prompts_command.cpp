@@ -1,4 +1,4 @@
-#include "cli/prompts_command.h"
+#include "harness/cli/prompts_command.h"
 
 #include <charconv>
 #include <filesystem>
@@ -6,8 +6,8 @@
 #include <memory>
 #include <stdexcept>
 
-#include "cli/exit_status.h"
-#include "run/prompt_selection.h"
+#include "harness/cli/exit_status.h"
+#include "harness/ingest/prompt_selection.h"
 
 namespace atlas {
 namespace {

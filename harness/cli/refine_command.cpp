@@ -1,19 +1,19 @@
-#include "cli/refine_command.h"
+#include "harness/cli/refine_command.h"
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 
-#include "cli/argument_checks.h"
-#include "cli/exit_status.h"
-#include "io/json_text.h"
-#include "mesh/save_mesh.h"
-#include "methods/make_method.h"
-#include "run/provenance.h"
-#include "run/refine_measures.h"
-#include "mesh/load_upright.h"
-#include "io/write_atomic.h"
+#include "harness/cli/argument_checks.h"
+#include "harness/cli/exit_status.h"
+#include "engine/io/json_text.h"
+#include "engine/mesh/save_mesh.h"
+#include "harness/run/method_registry.h"
+#include "harness/run/provenance.h"
+#include "harness/run/refine_measures.h"
+#include "engine/mesh/load_upright.h"
+#include "engine/io/write_atomic.h"
 
 namespace atlas {
 namespace {

@@ -1,20 +1,20 @@
-#include "cli/render_command.h"
+#include "harness/cli/render_command.h"
 
 #include <cstdio>
 #include <memory>
 #include <sstream>
 
-#include "cli/argument_checks.h"
-#include "cli/exit_status.h"
-#include "mesh/load_mesh.h"
-#include "mesh/load_upright.h"
-#include "mesh/mass_properties.h"
-#include "mesh/up_axis.h"
-#include "render/fall_strip.h"
-#include "render/render_views.h"
-#include "render/write_image.h"
-#include "sim/physics_profile.h"
-#include "sim/platform.h"
+#include "harness/cli/argument_checks.h"
+#include "harness/cli/exit_status.h"
+#include "engine/mesh/load_mesh.h"
+#include "engine/mesh/load_upright.h"
+#include "engine/mesh/mass_properties.h"
+#include "engine/mesh/up_axis.h"
+#include "engine/render/fall_strip.h"
+#include "engine/render/render_views.h"
+#include "engine/image/write_image.h"
+#include "engine/sim/physics_profile.h"
+#include "engine/sim/platform.h"
 
 namespace atlas {
 namespace {

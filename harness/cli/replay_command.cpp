@@ -1,14 +1,14 @@
-#include "cli/replay_command.h"
+#include "harness/cli/replay_command.h"
 
 #include <algorithm>
 #include <cstdio>
 #include <memory>
 
-#include "cli/argument_checks.h"
-#include "cli/exit_status.h"
+#include "harness/cli/argument_checks.h"
+#include "harness/cli/exit_status.h"
 #include "metrics/perturbation_success.h"
-#include "mesh/load_upright.h"
-#include "sim/build_sim_model.h"
+#include "engine/mesh/load_upright.h"
+#include "engine/sim/build_sim_model.h"
 
 namespace atlas {
 

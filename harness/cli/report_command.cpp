@@ -1,11 +1,11 @@
-#include "cli/report_command.h"
+#include "harness/cli/report_command.h"
 
 #include <cstdio>
 #include <memory>
 
-#include "cli/exit_status.h"
-#include "io/json_text.h"
-#include "io/write_atomic.h"
+#include "harness/cli/exit_status.h"
+#include "engine/io/json_text.h"
+#include "engine/io/write_atomic.h"
 #include "reports/compare_runs.h"
 #include "reports/write_report.h"
 

@@ -1,4 +1,4 @@
-#include "cli/run_command.h"
+#include "harness/cli/run_command.h"
 
 #include <algorithm>
 #include <unistd.h>
@@ -10,14 +10,14 @@
 #include <memory>
 #include <sstream>
 
-#include "cli/argument_checks.h"
-#include "cli/exit_status.h"
-#include "io/read_json.h"
-#include "parallel/task_pool.h"
+#include "harness/cli/argument_checks.h"
+#include "harness/cli/exit_status.h"
+#include "engine/io/read_json.h"
+#include "engine/parallel/task_pool.h"
 #include "reports/tally.h"
-#include "run/benchmark_run.h"
-#include "methods/make_method.h"
-#include "run/manifest.h"
+#include "harness/run/benchmark_run.h"
+#include "harness/run/method_registry.h"
+#include "harness/run/manifest.h"
 
 namespace atlas {
 namespace {

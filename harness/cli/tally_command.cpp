@@ -1,4 +1,4 @@
-#include "cli/tally_command.h"
+#include "harness/cli/tally_command.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -6,8 +6,8 @@
 #include <memory>
 #include <sstream>
 
-#include "cli/exit_status.h"
-#include "io/write_atomic.h"
+#include "harness/cli/exit_status.h"
+#include "engine/io/write_atomic.h"
 #include "reports/tally.h"
 
 namespace atlas {

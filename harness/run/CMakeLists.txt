@@ -1,24 +1,9 @@
-# The benchmark run (floor above the methods): work items, evaluation records, suites, the results
-# store, provenance.
-atlas_floor(atlas_run
-  manifest.cpp
-  record.cpp
-  shared_measures.cpp
-  provenance.cpp
-  store_claim.cpp
-  refine_measures.cpp
-  suite.cpp
-  results_store.cpp
-  benchmark_rows.cpp
-  benchmark_run.cpp
-  prompt_set.cpp
-  prompt_slug.cpp
-  prompt_exclusions.cpp
-  prompt_selection.cpp
-  threestudio_trial.cpp
-  threestudio_ingest.cpp
-  evaluate_mesh.cpp
-)
+# The benchmark run: suites, rows and shards, evaluation records, the results store and its claim,
+# provenance, and the registries of methods and metrics.
+atlas_library(atlas_run
+  manifest.cpp record.cpp shared_measures.cpp provenance.cpp store_claim.cpp refine_measures.cpp suite.cpp
+  results_store.cpp benchmark_rows.cpp benchmark_run.cpp evaluate_mesh.cpp method_registry.cpp metric_registry.cpp)
 add_dependencies(atlas_run atlas_version_header)
-target_include_directories(atlas_run PUBLIC ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(atlas_run PUBLIC atlas_methods PRIVATE yaml-cpp)
+target_include_directories(atlas_run PUBLIC ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(atlas_run PUBLIC atlas_method_baseline atlas_method_atlas3d atlas_method_cut_plane
+                                       atlas_method_make_it_stand atlas_image_metrics)

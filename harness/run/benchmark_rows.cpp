@@ -1,4 +1,4 @@
-#include "run/benchmark_rows.h"
+#include "harness/run/benchmark_rows.h"
 
 #include <stdexcept>
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "run/suite.h"
+#include "harness/run/suite.h"
 
 namespace atlas {
 

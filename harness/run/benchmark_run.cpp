@@ -1,4 +1,4 @@
-#include "run/benchmark_run.h"
+#include "harness/run/benchmark_run.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -10,22 +10,22 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/json_text.h"
-#include "io/sha256.h"
-#include "io/text_excerpt.h"
-#include "io/write_atomic.h"
-#include "mesh/load_upright.h"
-#include "mesh/place_upright.h"
-#include "mesh/save_mesh.h"
-#include "methods/make_method.h"
-#include "metrics/make_metric.h"
-#include "parallel/task_pool.h"
-#include "run/provenance.h"
-#include "run/refine_measures.h"
-#include "run/results_store.h"
-#include "run/shared_measures.h"
-#include "run/store_claim.h"
-#include "sim/step_loop.h"
+#include "engine/io/json_text.h"
+#include "engine/io/sha256.h"
+#include "engine/io/text_excerpt.h"
+#include "engine/io/write_atomic.h"
+#include "engine/mesh/load_upright.h"
+#include "engine/mesh/place_upright.h"
+#include "engine/mesh/save_mesh.h"
+#include "harness/run/method_registry.h"
+#include "harness/run/metric_registry.h"
+#include "engine/parallel/task_pool.h"
+#include "harness/run/provenance.h"
+#include "harness/run/refine_measures.h"
+#include "harness/run/results_store.h"
+#include "harness/run/shared_measures.h"
+#include "harness/run/store_claim.h"
+#include "engine/sim/step_loop.h"
 
 namespace atlas {
 namespace {

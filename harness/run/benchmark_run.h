@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "methods/method.h"
-#include "run/benchmark_rows.h"
-#include "run/record.h"
-#include "run/suite.h"
+#include "harness/run/benchmark_rows.h"
+#include "harness/run/record.h"
+#include "harness/run/suite.h"
 
 namespace atlas {
 

@@ -1,10 +1,10 @@
-#include "run/evaluate_mesh.h"
+#include "harness/run/evaluate_mesh.h"
 
 #include <exception>
 
-#include "mesh/load_upright.h"
+#include "engine/mesh/load_upright.h"
 #include "metrics/standard_metrics.h"
-#include "sim/step_loop.h"
+#include "engine/sim/step_loop.h"
 
 namespace atlas {
 namespace {

@@ -6,9 +6,9 @@
 
 #include "metrics/dso_protocol.h"
 #include "metrics/perturbation_success.h"
-#include "run/mesh_item.h"
-#include "run/record.h"
-#include "sim/simulate.h"
+#include "harness/run/mesh_item.h"
+#include "harness/run/record.h"
+#include "engine/sim/simulate.h"
 
 namespace atlas {
 

@@ -1,8 +1,8 @@
-#include "run/manifest.h"
+#include "harness/run/manifest.h"
 
 #include <cstdlib>
 
-#include "run/suite.h"
+#include "harness/run/suite.h"
 
 namespace atlas {
 

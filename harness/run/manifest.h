@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "run/mesh_item.h"
+#include "harness/run/mesh_item.h"
 
 namespace atlas {
 

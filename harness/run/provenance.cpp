@@ -1,7 +1,7 @@
-#include "run/provenance.h"
+#include "harness/run/provenance.h"
 
 #include "metrics/mujoco_dso.h"
-#include "run/version.h"
+#include "harness/run/version.h"
 
 namespace atlas {
 

@@ -1,11 +1,11 @@
-#include "run/record.h"
+#include "harness/run/record.h"
 
 #include <chrono>
 #include <string>
 
-#include "mesh/convention_mass_properties.h"
-#include "mesh/validate_mesh.h"
-#include "sim/step_loop.h"
+#include "engine/mesh/convention_mass_properties.h"
+#include "engine/mesh/validate_mesh.h"
+#include "engine/sim/step_loop.h"
 
 namespace atlas {
 namespace {

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "mesh/mesh.h"
+#include "engine/mesh/mesh.h"
 #include "metrics/metric.h"
-#include "sim/build_sim_model.h"
-#include "sim/physics_profile.h"
-#include "sim/platform.h"
+#include "engine/sim/build_sim_model.h"
+#include "engine/sim/physics_profile.h"
+#include "engine/sim/platform.h"
 
 namespace atlas {
 

@@ -1,13 +1,13 @@
-#include "run/refine_measures.h"
+#include "harness/run/refine_measures.h"
 
 #include <cmath>
 
-#include "mesh/convention_mass_properties.h"
-#include "mesh/place_upright.h"
+#include "engine/mesh/convention_mass_properties.h"
+#include "engine/mesh/place_upright.h"
 #include "metrics/static_stability.h"
 #include "metrics/surface_distance.h"
 #include "metrics/trd.h"
-#include "sim/placed_body.h"
+#include "engine/sim/placed_body.h"
 
 namespace atlas {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mesh/mesh.h"
-#include "sim/physics_profile.h"
+#include "engine/mesh/mesh.h"
+#include "engine/sim/physics_profile.h"
 
 namespace atlas {
 

@@ -1,4 +1,4 @@
-#include "run/results_store.h"
+#include "harness/run/results_store.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -8,8 +8,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/json_text.h"
-#include "io/write_atomic.h"
+#include "engine/io/json_text.h"
+#include "engine/io/write_atomic.h"
 
 namespace atlas {
 namespace {

@@ -1,9 +1,9 @@
-#include "run/shared_measures.h"
+#include "harness/run/shared_measures.h"
 
 #include <chrono>
 #include <exception>
 
-#include "io/sha256.h"
+#include "engine/io/sha256.h"
 
 namespace atlas {
 namespace {

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "run/record.h"
+#include "harness/run/record.h"
 
 namespace atlas {
 

@@ -1,4 +1,4 @@
-#include "run/store_claim.h"
+#include "harness/run/store_claim.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "io/json_text.h"
-#include "io/read_json.h"
-#include "io/text_excerpt.h"
-#include "io/write_atomic.h"
+#include "engine/io/json_text.h"
+#include "engine/io/read_json.h"
+#include "engine/io/text_excerpt.h"
+#include "engine/io/write_atomic.h"
 
 namespace atlas {
 namespace {

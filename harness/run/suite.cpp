@@ -1,4 +1,4 @@
-#include "run/suite.h"
+#include "harness/run/suite.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -7,11 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/file_error.h"
-#include "io/json_text.h"
-#include "io/regular_file.h"
-#include "io/sha256.h"
-#include "io/text_excerpt.h"
+#include "engine/io/file_error.h"
+#include "engine/io/json_text.h"
+#include "engine/io/regular_file.h"
+#include "engine/io/sha256.h"
+#include "engine/io/text_excerpt.h"
 
 namespace atlas {
 namespace {

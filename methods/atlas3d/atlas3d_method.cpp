@@ -5,11 +5,11 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "mesh/mass_properties.h"
-#include "mesh/subdivide_midpoint.h"
+#include "engine/mesh/mass_properties.h"
+#include "engine/mesh/subdivide_midpoint.h"
 #include "metrics/static_stability.h"
 #include "metrics/surface_distance.h"
-#include "sim/step_loop.h"
+#include "engine/sim/step_loop.h"
 #include "methods/atlas3d/pull_back.h"
 #include "methods/atlas3d/refine_atlas3d.h"
 #include "methods/atlas3d/refine_config.h"

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "mesh/mesh.h"
+#include "engine/mesh/mesh.h"
 #include "methods/atlas3d/loss_value.h"
 
 namespace atlas {

@@ -1,6 +1,6 @@
 #include "methods/atlas3d/l_fidelity.h"
 
-#include "mesh/edge_graph.h"
+#include "engine/mesh/edge_graph.h"
 
 #include <algorithm>
 #include <stdexcept>

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "mesh/mass_properties.h"
+#include "engine/mesh/mass_properties.h"
 #include "methods/atlas3d/mass_properties_vjp.h"
 #include "metrics/static_stability.h"
 

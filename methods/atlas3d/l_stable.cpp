@@ -1,6 +1,6 @@
 #include "methods/atlas3d/l_stable.h"
 
-#include "mesh/mass_properties.h"
+#include "engine/mesh/mass_properties.h"
 #include "methods/atlas3d/mass_properties_vjp.h"
 
 #include <Eigen/Geometry>

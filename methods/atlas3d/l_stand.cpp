@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "methods/atlas3d/mass_properties_vjp.h"
-#include "sim/build_sim_model.h"
-#include "sim/simulate.h"
-#include "mesh/boundary_loops.h"
-#include "sim/placed_body.h"
-#include "sim/step_loop.h"
+#include "engine/sim/build_sim_model.h"
+#include "engine/sim/simulate.h"
+#include "engine/mesh/boundary_loops.h"
+#include "engine/sim/placed_body.h"
+#include "engine/sim/step_loop.h"
 
 namespace atlas {
 namespace {

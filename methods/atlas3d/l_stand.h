@@ -5,12 +5,12 @@
 
 #include <optional>
 
-#include "mesh/mass_properties.h"
-#include "mesh/mesh.h"
-#include "mesh/point_clusters.h"
+#include "engine/mesh/mass_properties.h"
+#include "engine/mesh/mesh.h"
+#include "engine/mesh/point_clusters.h"
 #include "methods/atlas3d/loss_value.h"
-#include "sim/physics_profile.h"
-#include "sim/platform.h"
+#include "engine/sim/physics_profile.h"
+#include "engine/sim/platform.h"
 
 namespace atlas {
 

@@ -5,7 +5,7 @@
 
 #include <functional>
 
-#include "mesh/mesh.h"
+#include "engine/mesh/mesh.h"
 #include "methods/atlas3d/stand_check.h"
 
 namespace atlas {

@@ -1,6 +1,6 @@
 #include "methods/atlas3d/refine_atlas3d.h"
 
-#include "mesh/edge_graph.h"
+#include "engine/mesh/edge_graph.h"
 
 #include <Eigen/SparseCholesky>
 
@@ -21,9 +21,9 @@
 #include "methods/atlas3d/l_normal.h"
 #include "methods/atlas3d/l_stand.h"
 #include "metrics/static_stability.h"
-#include "parallel/task_pool.h"
+#include "engine/parallel/task_pool.h"
 #include "metrics/surface_distance.h"
-#include "sim/build_sim_model.h"
+#include "engine/sim/build_sim_model.h"
 
 namespace atlas {
 namespace {

@@ -3,7 +3,7 @@
 // for SDS, and an optional external guidance.
 #pragma once
 
-#include "mesh/mesh.h"
+#include "engine/mesh/mesh.h"
 #include "methods/atlas3d/guidance.h"
 #include "methods/atlas3d/refine_config.h"
 #include "methods/refine_log.h"

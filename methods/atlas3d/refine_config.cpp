@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "methods/config_reader.h"
-#include "sim/physics_profile.h"
+#include "engine/sim/physics_profile.h"
 
 namespace atlas {
 namespace {

@@ -1,11 +1,11 @@
 #include "methods/atlas3d/stand_check.h"
 
-#include "mesh/mass_properties.h"
-#include "mesh/place_upright.h"
+#include "engine/mesh/mass_properties.h"
+#include "engine/mesh/place_upright.h"
 #include "metrics/perturbation_success.h"
 #include "metrics/trd.h"
-#include "sim/build_sim_model.h"
-#include "sim/placed_body.h"
+#include "engine/sim/build_sim_model.h"
+#include "engine/sim/placed_body.h"
 
 namespace atlas {
 

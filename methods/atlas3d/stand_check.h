@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "mesh/mesh.h"
-#include "sim/physics_profile.h"
+#include "engine/mesh/mesh.h"
+#include "engine/sim/physics_profile.h"
 
 namespace atlas {
 

@@ -3,14 +3,14 @@
 #include <chrono>
 #include <cstdio>
 
-#include "mesh/mass_properties.h"
-#include "mesh/place_upright.h"
-#include "mesh/plane_cut.h"
+#include "engine/mesh/mass_properties.h"
+#include "engine/mesh/place_upright.h"
+#include "engine/mesh/plane_cut.h"
 #include "methods/config_reader.h"
 #include "metrics/static_stability.h"
 #include "metrics/trd.h"
-#include "sim/placed_body.h"
-#include "sim/physics_profile.h"
+#include "engine/sim/placed_body.h"
+#include "engine/sim/physics_profile.h"
 
 namespace atlas {
 namespace {

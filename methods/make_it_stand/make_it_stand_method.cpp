@@ -8,11 +8,11 @@
 #include <map>
 #include <tuple>
 
-#include "mesh/convention_mass_properties.h"
-#include "mesh/solid_voxels.h"
+#include "engine/mesh/convention_mass_properties.h"
+#include "engine/mesh/solid_voxels.h"
 #include "methods/config_reader.h"
 #include "metrics/static_stability.h"
-#include "sim/physics_profile.h"
+#include "engine/sim/physics_profile.h"
 
 namespace atlas {
 namespace {

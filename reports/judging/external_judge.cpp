@@ -13,8 +13,8 @@
 #include <set>
 #include <sstream>
 
-#include "io/json_text.h"
-#include "io/text_excerpt.h"
+#include "engine/io/json_text.h"
+#include "engine/io/text_excerpt.h"
 
 namespace atlas {
 namespace {

@@ -2,9 +2,9 @@
 
 #include <filesystem>
 
-#include "io/json_text.h"
-#include "io/sha256.h"
-#include "io/write_atomic.h"
+#include "engine/io/json_text.h"
+#include "engine/io/sha256.h"
+#include "engine/io/write_atomic.h"
 #include "reports/judging/judge_plan.h"
 
 namespace atlas {

@@ -9,16 +9,16 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "io/json_text.h"
-#include "io/read_json.h"
-#include "io/sha256.h"
-#include "io/write_atomic.h"
-#include "parallel/task_pool.h"
-#include "random/counter_rng.h"
-#include "render/contact_sheet.h"
-#include "render/oiio_library.h"
-#include "render/write_image.h"
-#include "reports/judging/criteria.h"
+#include "engine/io/json_text.h"
+#include "engine/io/read_json.h"
+#include "engine/io/sha256.h"
+#include "engine/io/write_atomic.h"
+#include "engine/parallel/task_pool.h"
+#include "engine/random/counter_rng.h"
+#include "engine/image/contact_sheet.h"
+#include "engine/image/oiio_library.h"
+#include "engine/image/write_image.h"
+#include "reports/criteria.h"
 #include "reports/store_rows.h"
 
 namespace atlas {

@@ -10,8 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include "reports/judging/judgments.h"
-#include "render/image.h"
+#include "reports/judgments.h"
+#include "engine/image/image.h"
 
 namespace atlas {
 

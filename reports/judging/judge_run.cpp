@@ -11,12 +11,12 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "io/append_lines.h"
-#include "io/json_text.h"
-#include "parallel/task_pool.h"
+#include "engine/io/append_lines.h"
+#include "engine/io/json_text.h"
+#include "engine/parallel/task_pool.h"
 #include "reports/judging/external_judge.h"
 #include "reports/judging/judge_plan.h"
-#include "reports/judging/judgments.h"
+#include "reports/judgments.h"
 #include "reports/store_rows.h"
 
 namespace atlas {

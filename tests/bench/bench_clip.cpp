@@ -11,11 +11,11 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "clip/clip_model.h"
-#include "clip/clip_preprocess.h"
-#include "clip/clip_score.h"
-#include "clip/clip_tokenizer.h"
-#include "parallel/task_pool.h"
+#include "engine/clip/clip_model.h"
+#include "engine/clip/clip_preprocess.h"
+#include "engine/clip/clip_score.h"
+#include "engine/clip/clip_tokenizer.h"
+#include "engine/parallel/task_pool.h"
 
 namespace atlas {
 namespace {

@@ -10,10 +10,10 @@
 #include <sstream>
 #include <vector>
 
-#include "mesh/load_mesh.h"
+#include "engine/mesh/load_mesh.h"
 #include "methods/atlas3d/l_stand.h"
-#include "sim/build_sim_model.h"
-#include "sim/placed_body.h"
+#include "engine/sim/build_sim_model.h"
+#include "engine/sim/placed_body.h"
 
 namespace atlas {
 namespace {

@@ -16,10 +16,10 @@
 #include "methods/atlas3d/l_fidelity.h"
 #include "methods/atlas3d/l_normal.h"
 #include "methods/atlas3d/l_stable.h"
-#include "methods/make_method.h"
 #include "methods/atlas3d/mass_properties_vjp.h"
-#include "mesh/mass_properties.h"
-#include "mesh/mesh.h"
+#include "engine/mesh/mass_properties.h"
+#include "engine/mesh/mesh.h"
+#include "methods/atlas3d/atlas3d_method.h"
 #include "metrics/surface_distance.h"
 
 namespace atlas {
@@ -88,7 +88,7 @@ void BM_Stable(benchmark::State& state, const Mesh* mesh) {
 }
 
 void BM_Refine(benchmark::State& state, const Mesh* mesh) {
-  const std::unique_ptr<Method> method = make_method("atlas3d");
+  const std::unique_ptr<Method> method = std::make_unique<Atlas3dMethod>();
   for (auto _ : state) {
     RefineLog log;
     benchmark::DoNotOptimize(method->refine(*mesh, MethodConfig{}, &log).V.data());

@@ -13,9 +13,9 @@
 #include <filesystem>
 #include <unistd.h>
 
-#include "parallel/task_pool.h"
-#include "render/render_view.h"
-#include "render/render_views.h"
+#include "engine/parallel/task_pool.h"
+#include "engine/render/render_view.h"
+#include "engine/render/render_views.h"
 
 namespace atlas {
 namespace {

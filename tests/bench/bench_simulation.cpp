@@ -11,13 +11,13 @@
 
 #include "metrics/perturbation_success.h"
 #include "metrics/trd.h"
-#include "mesh/load_mesh.h"
-#include "mesh/place_upright.h"
-#include "mesh/shapes.h"
-#include "parallel/task_pool.h"
-#include "sim/build_sim_model.h"
-#include "sim/placed_body.h"
-#include "sim/step.h"
+#include "engine/mesh/load_mesh.h"
+#include "engine/mesh/place_upright.h"
+#include "tests/support/shapes.h"
+#include "engine/parallel/task_pool.h"
+#include "engine/sim/build_sim_model.h"
+#include "engine/sim/placed_body.h"
+#include "engine/sim/step.h"
 
 namespace atlas {
 void register_stand_benchmarks(const std::string& id, const Mesh* mesh);        // bench_l_stand.cpp

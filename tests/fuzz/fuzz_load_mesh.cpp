@@ -14,8 +14,8 @@
 #include <filesystem>
 #include <string>
 
-#include "mesh/load_mesh.h"
-#include "mesh/validate_mesh.h"
+#include "engine/mesh/load_mesh.h"
+#include "engine/mesh/validate_mesh.h"
 
 #ifndef ATLAS_FUZZ_EXTENSION
 #error "define ATLAS_FUZZ_EXTENSION"

@@ -11,7 +11,7 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, ".."))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from check_list import CheckList  # noqa: E402
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 # The coarse shapes of the validation part, and those of them that met all three targets with the

@@ -6,10 +6,10 @@
 #include <cmath>
 
 #include "metrics/static_stability.h"
-#include "metrics/tilt.h"
+#include "engine/sim/tilt.h"
 #include "metrics/trd.h"
-#include "sim/sim_fixture.h"
-#include "sim/placed_body.h"
+#include "tests/support/sim_fixture.h"
+#include "engine/sim/placed_body.h"
 
 namespace atlas {
 namespace {

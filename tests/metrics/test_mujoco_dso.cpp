@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "metrics/mujoco_dso.h"
-#include "sim/sim_fixture.h"
+#include "tests/support/sim_fixture.h"
 
 namespace atlas {
 namespace {

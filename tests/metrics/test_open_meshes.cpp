@@ -8,15 +8,15 @@
 #include <filesystem>
 #include <string>
 
-#include "mesh/boundary_loops.h"
-#include "mesh/convention_mass_properties.h"
-#include "mesh/load_upright.h"
-#include "mesh/place_upright.h"
-#include "mesh/save_obj.h"
-#include "mesh/shapes.h"
+#include "engine/mesh/boundary_loops.h"
+#include "engine/mesh/convention_mass_properties.h"
+#include "engine/mesh/load_upright.h"
+#include "engine/mesh/place_upright.h"
+#include "engine/mesh/save_obj.h"
+#include "tests/support/shapes.h"
 #include "metrics/perturbation_success.h"
-#include "sim/place_on_platform.h"
-#include "sim/placed_body.h"
+#include "engine/sim/place_on_platform.h"
+#include "engine/sim/placed_body.h"
 
 namespace atlas {
 namespace {

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "metrics/perturbation_success.h"
-#include "parallel/task_pool.h"
+#include "engine/parallel/task_pool.h"
 #include "metrics/static_stability.h"
-#include "sim/sim_fixture.h"
+#include "tests/support/sim_fixture.h"
 
 namespace atlas {
 namespace {

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "metrics/standard_metrics.h"
-#include "sim/sim_fixture.h"
-#include "sim/step_loop.h"
+#include "tests/support/sim_fixture.h"
+#include "engine/sim/step_loop.h"
 
 namespace atlas {
 namespace {

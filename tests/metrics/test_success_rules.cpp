@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "metrics/perturbation_success.h"
-#include "sim/sim_fixture.h"
+#include "tests/support/sim_fixture.h"
 
 namespace atlas {
 namespace {

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <iterator>
 
-#include "io/append_lines.h"
-#include "scratch_dir.h"
-#include "reports/judging/judgments.h"
+#include "engine/io/append_lines.h"
+#include "tests/support/scratch_dir.h"
+#include "reports/judgments.h"
 
 namespace atlas {
 namespace {

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <random>
 
-#include "random/counter_rng.h"
-#include "reports/judging/elo_board.h"
-#include "reports/judging/elo_fit.h"
+#include "engine/random/counter_rng.h"
+#include "reports/elo_board.h"
+#include "reports/elo_fit.h"
 
 namespace atlas {
 namespace {

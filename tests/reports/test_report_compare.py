@@ -10,9 +10,9 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, ".."))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from check_list import CheckList  # noqa: E402
-sys.path.insert(0, os.path.join(HERE, "..", "run"))
+sys.path.insert(0, os.path.join(HERE, "..", "harness", "run"))
 from store_fixture import write_suite  # noqa: E402
 
 PARAMS = {"perturbation": {"trials": 8, "phi_max": [0, 0.01, 0.02, 0.04]}, "render": {"size": 64, "spp": 1, "views": 2}}

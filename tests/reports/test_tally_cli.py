@@ -10,9 +10,9 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, ".."))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from check_list import CheckList  # noqa: E402
-sys.path.insert(0, os.path.join(HERE, "..", "run"))
+sys.path.insert(0, os.path.join(HERE, "..", "harness", "run"))
 from store_fixture import cylinder, write_obj  # noqa: E402
 
 USER_STUDY = os.path.join(HERE, "paper_user_study.csv")

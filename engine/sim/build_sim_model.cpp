@@ -1,0 +1,130 @@
+#include "engine/sim/build_sim_model.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "engine/mesh/convex_hull.h"
+#include "engine/mesh/mesh_error.h"
+#include "engine/mesh/validate_mesh.h"
+#include "engine/mesh/point_clusters.h"
+#include "engine/sim/no_verdict.h"
+
+namespace atlas {
+namespace {
+
+constexpr int kBlockSize = 64;
+constexpr int kBlocksPerGroup = 8;
+
+}  // namespace
+
+ContactSet parse_contact_set(const std::string& text) {
+  if (text == "all") return ContactSet::kAll;
+  if (text == "hull") return ContactSet::kHull;
+  if (text == "auto") return ContactSet::kAuto;
+  throw std::invalid_argument("contact set '" + text + "' is not one of all, hull, auto");
+}
+
+SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
+                                 const Platform& platform, ContactSet contacts, double hull_band,
+                                 ClusterHierarchy* hull_layout) {
+  const double side = mesh.V.rows() > 0 ? (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).maxCoeff() : 0;
+  if (side > 0 && side < kSmallestSide) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "scale_error: is too small for the contact model (its largest side is %.3g m; the contact constants "
+                  "are set for objects about 1 m tall, and below %g m no step is stable); scale it with --extent 1",
+                  side, kSmallestSide);
+    throw ScaleError(mesh.source + ": " + text);
+  }
+  if (!(mp.mass > 0) || !std::isfinite(mp.mass)) throw MeshError(mesh.source, no_volume_reason(mesh) + "; the body has no mass");
+  SimModel<double> m;
+  m.mass = mp.mass;
+  m.com_body = mp.com;
+  m.inertia_body = mp.inertia;
+  const double det = mp.inertia.determinant();
+  if (!(std::abs(det) > 0) || !mp.inertia.allFinite())
+    throw MeshError(mesh.source, "has a singular inertia tensor (flat or degenerate solid)");
+  // A solid's principal moments are positive; an indefinite tensor is no body that can be stepped.
+  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(mp.inertia).eigenvalues();
+  if (!(moments.minCoeff() > 0)) {
+    char text[160];
+    std::snprintf(text, sizeof text, "has an inertia tensor that is not positive definite (principal moments %.4g, %.4g, %.4g kg m^2)",
+                  moments(0), moments(1), moments(2));
+    std::string why = text;
+    if (mp.capped_loops > 0)
+      why += ": profile exact weighs this open surface as the solid its " + std::to_string(mp.capped_loops) +
+             " boundary loops' caps close, and that is not a physical solid; close the surface, or judge it under profile atlas3d";
+    throw MeshError(mesh.source, why);
+  }
+  m.inv_inertia_body = mp.inertia.inverse();
+  m.material = profile.material;
+  m.thickness = profile.thickness;
+  m.angular_damping = profile.angular_damping;
+  m.gravity = Eigen::Vector3d(0, 0, -profile.gravity);
+  m.platform = platform;
+
+  const bool use_hull = contacts == ContactSet::kHull ||
+                        (contacts == ContactSet::kAuto && platform.hull_contacts_suffice());
+  std::vector<int> ids;
+  m.contacts = "all";
+  if (use_hull) {
+    try {
+      ids = points_near_hull(mesh.V, convex_hull(mesh.V), hull_band, hull_layout);
+      m.contacts = "hull";
+    } catch (const std::runtime_error&) {
+      ids.clear();  // no 3-D hull (flat point set): fall back to every vertex
+    }
+  }
+  if (ids.empty()) {
+    ids.resize(static_cast<size_t>(mesh.V.rows()));
+    std::iota(ids.begin(), ids.end(), 0);
+  }
+  const Eigen::MatrixX3d rel = mesh.V.rowwise() - mp.com.transpose();
+  const ClusterHierarchy h = cluster_hierarchy(rel, std::move(ids), kBlockSize, kContactClusterSize);
+  for (const PointCluster& c : h.fine) m.clusters.push_back(ContactCluster{c.center, c.radius, 0.0, c.begin, c.end});
+  for (size_t b = 0; b < h.coarse.size(); ++b)
+    m.blocks.push_back(ContactCluster{h.coarse[b].center, h.coarse[b].radius, 0.0, h.fine_range[b].first, h.fine_range[b].second});
+  // Groups are runs of blocks, which the median cuts laid out side by side; the group's ball is
+  // centred on the middle of its blocks' bounding box and holds every block ball.
+  for (int first = 0; first < static_cast<int>(m.blocks.size()); first += kBlocksPerGroup) {
+    const int last = std::min(first + kBlocksPerGroup, static_cast<int>(m.blocks.size()));
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (int b = first; b < last; ++b) {
+      const ContactCluster& k = m.blocks[static_cast<size_t>(b)];
+      lo = lo.cwiseMin(k.center - Eigen::Vector3d::Constant(k.radius));
+      hi = hi.cwiseMax(k.center + Eigen::Vector3d::Constant(k.radius));
+    }
+    ContactCluster g{0.5 * (lo + hi), 0.0, 0.0, first, last};
+    for (int b = first; b < last; ++b) {
+      const ContactCluster& k = m.blocks[static_cast<size_t>(b)];
+      g.radius = std::max(g.radius, ((k.center - g.center).norm() + k.radius) * (1.0 + 1e-12));
+    }
+    m.groups.push_back(g);
+  }
+  ids = h.order;
+  m.contact_points.resize(3, static_cast<Eigen::Index>(ids.size()));
+  m.contact_vertex = ids;
+  for (size_t i = 0; i < ids.size(); ++i) m.contact_points.col(static_cast<Eigen::Index>(i)) = rel.row(ids[i]).transpose();
+  m.contact_xyz = m.contact_points.transpose();
+  m.reach = m.contact_points.colwise().norm().maxCoeff();
+  m.height = mesh.V.col(2).maxCoeff() - mesh.V.col(2).minCoeff();
+  // Gravity is along -z at rest, so the body rocks about the bottom point below its centre of mass.
+  m.pivot = Eigen::Vector3d(0, 0, m.contact_points.row(2).minCoeff());
+  m.pivot_reach.resize(ids.size());
+  for (size_t i = 0; i < ids.size(); ++i)
+    m.pivot_reach[i] = (m.contact_points.col(static_cast<Eigen::Index>(i)) - m.pivot).norm();
+  for (ContactCluster& c : m.clusters)
+    for (int i = c.begin; i < c.end; ++i) c.pivot_reach = std::max(c.pivot_reach, m.pivot_reach[static_cast<size_t>(i)]);
+  for (ContactCluster& b : m.blocks)
+    for (int k = b.begin; k < b.end; ++k) b.pivot_reach = std::max(b.pivot_reach, m.clusters[static_cast<size_t>(k)].pivot_reach);
+  for (ContactCluster& g : m.groups)
+    for (int b = g.begin; b < g.end; ++b) g.pivot_reach = std::max(g.pivot_reach, m.blocks[static_cast<size_t>(b)].pivot_reach);
+  return m;
+}
+
+}  // namespace atlas

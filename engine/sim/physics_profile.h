@@ -1,0 +1,38 @@
+// Named physics conventions (docs/protocol.md §2.6): which mass properties and which contact constants a run uses.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/mesh/convention_mass_properties.h"
+
+namespace atlas {
+
+/// Penalty contact constants (Warp's names): normal stiffness, normal damping, friction
+/// stiffness, Coulomb coefficient.
+struct ContactMaterial {
+  double ke = 1e5;  ///< N/m
+  double kd = 1e3;  ///< N s/m
+  double kf = 1e3;  ///< N s/m
+  double mu = 0.5;
+};
+
+/// Everything a profile fixes about the physics; dt and T stay run settings.
+struct PhysicsProfile {
+  std::string name;
+  MassConvention mass = MassConvention::kAtlas3d;
+  ContactMaterial material;
+  double thickness = 1e-5;         ///< shape thickness subtracted from each contact distance, m
+  double angular_damping = 0.05;   ///< 1/s, applied after the rotation update
+  double density = 1000;           ///< kg/m^3
+  double gravity = 9.81;           ///< m/s^2, along -z
+};
+
+/// The profile called `name`: "atlas3d", "atlas3d-paper-params" or "exact".
+/// Throws std::invalid_argument naming the known profiles for any other name.
+PhysicsProfile physics_profile(const std::string& name);
+
+/// The names physics_profile accepts.
+std::vector<std::string> physics_profile_names();
+
+}  // namespace atlas
