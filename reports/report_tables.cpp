@@ -69,7 +69,7 @@ std::string success_rule_text(const ReportData& d) {
   const std::string rule = p != nullptr && p->contains("success_rule") && (*p)["success_rule"].is_string()
                                ? (*p)["success_rule"].get<std::string>()
                                : "tilted-all";
-  return "the top within 3 % of its reference height, rule " + rule + " (README: the success rule)";
+  return "the top within 3 % of its reference height, rule " + rule + " (docs/commands.md: the success rule)";
 }
 
 /// Issue 17's measure of a refinement, per refined source and method: of the prompts whose

@@ -12,7 +12,7 @@ store=${ATLAS_BENCH_STORE:-results/figurines}
 status=0
 ./build/atlas-bench run prompts/figurines.json --out "$store" --methods baseline,atlas3d "$@" || status=$?
 if [ "$status" -eq 2 ]; then exit 2; fi
-# Pairwise judging under the physics proxy (a stand-in for a VLM or human judge; see README: Elo).
+# Pairwise judging under the physics proxy (a stand-in for a VLM or human judge; see docs/commands.md: Elo).
 ./build/atlas-bench judge plan "$store" --pairs baseline:atlas3d --seed 0 >&2
 ./build/atlas-bench judge run "$store" --judge physics 2>/dev/null || status=1
 ./build/atlas-bench elo "$store" --judge proxy:physics --seed 0

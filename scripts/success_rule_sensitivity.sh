@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The success rule's sensitivity (README): success at phi_max = 0.02 (100 trials) under each
+# The success rule's sensitivity (docs/commands.md): success at phi_max = 0.02 (100 trials) under each
 # --success-rule, for the embedded corpus as given and for the refined meshes of a results store
 # (default results/figurines, written by scripts/run_benchmark.sh). Prints a markdown table.
 #   bash scripts/success_rule_sensitivity.sh [STORE]

@@ -116,7 +116,7 @@ atlas_unit_tests(atlas_ingest_tests atlas_ingest ${T}/harness/ingest/test_ingest
 # cli: exit statuses, record keys, errors naming files, atomic output.
 add_test(NAME cli_evaluate COMMAND ${Python3_EXECUTABLE} ${T}/harness/cli/test_cli.py $<TARGET_FILE:atlas-bench>)
 # Every record of `evaluate` over CGAL's 143 sample meshes against results/schema/record.schema.json:
-# error records carry null in every metric field; the README's record keys, the schema's required keys
+# error records carry null in every metric field; docs/commands.md's record keys, the schema's required keys
 # and every record's keys are one list.
 add_test(NAME record_schema
          COMMAND bash ${T}/reference/run_reference.sh ../harness/cli/test_record_schema.py
@@ -179,12 +179,12 @@ add_test(NAME mujoco_dso_parity
 set_tests_properties(mujoco_dso_parity PROPERTIES TIMEOUT 300 LABELS reference SKIP_RETURN_CODE 77)
 
 # ---- docs (tests/docs/)
-# The README's synopses against every command's --help: no option it names is missing, none it has is left out.
+# The command reference's synopses (docs/commands.md) against every command's --help: no option it names is missing, none it has is left out.
 add_test(NAME command_synopsis COMMAND ${Python3_EXECUTABLE} ${T}/docs/test_command_synopsis.py $<TARGET_FILE:atlas-bench>
                                        ${PROJECT_SOURCE_DIR}/docs/commands.md ${PROJECT_SOURCE_DIR}/README.md
                                        ${PROJECT_SOURCE_DIR}/docs/methods.md ${PROJECT_SOURCE_DIR}/docs/tuning-log.md
                                        ${PROJECT_SOURCE_DIR}/docs/testing.md ${PROJECT_SOURCE_DIR}/docs/setup.md)
-# The README against the code on what it drifted on: ctest commands that run from the root, the guard's
+# The README and docs/ against the code on what they drifted on: ctest commands that run from the root, the guard's
 # wording, SDS stand-in weights, the ATLAS_* variables, the TRD thresholds and refine's defaults.
 add_test(NAME readme_facts COMMAND ${Python3_EXECUTABLE} ${T}/docs/test_readme_facts.py $<TARGET_FILE:atlas-bench>
                                    ${PROJECT_SOURCE_DIR})

@@ -36,5 +36,5 @@ endif()
 # The commands compile as two unity sources: each command file spends most of its time in CLI11's
 # and nlohmann-json's headers, so sixteen separate files cost about four times as much to build.
 set_target_properties(atlas-bench PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-# The binary stays where the README, the scripts and the tests call it: build/atlas-bench.
+# The binary stays where the docs, the scripts and the tests call it: build/atlas-bench.
 set_target_properties(atlas-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

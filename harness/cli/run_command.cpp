@@ -225,7 +225,7 @@ std::function<int()> add_run_command(CLI::App& app) {
                   "mujoco (default: DSO's protocol in MuJoCo itself, the native angle beside it) or native; sets "
                   "dso.engine over the suite's parameters");
   cmd->add_option("--success-rule", a->success_rule,
-                  "how perturbation trials are judged: upright-end (default), tilted-end or tilted-all (see README); "
+                  "how perturbation trials are judged: upright-end (default), tilted-end or tilted-all (docs/commands.md); "
                   "sets perturbation.success_rule over the suite's parameters");
   cmd->add_option("--clip-model", a->clip_model, "combined CLIP model (.onnx) for the clip metric (metric_params.clip.model)");
   cmd->add_option("--clip-image-model", a->clip_image_model, "CLIP image encoder (.onnx) for the clip metric");

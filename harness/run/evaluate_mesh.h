@@ -33,7 +33,7 @@ MetricList evaluate_metrics(const EvaluateOptions& options);
 nlohmann::json to_json(const EvaluateOptions& options);
 
 /// Loads, orients, validates, places and simulates one mesh, returning its record (docs/protocol.md §3
-/// metrics; keys listed in the README). Any failure becomes a record whose "error" names the file.
+/// metrics; keys listed in docs/commands.md). Any failure becomes a record whose "error" names the file.
 nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& options);
 
 }  // namespace atlas

@@ -45,7 +45,7 @@ struct RefineConfig {
   int subdivide_below = 300;
   // Adam: lr is a length in vertex space, lr_fraction times the input's bounding-box diagonal.
   // eps_relative: coordinates whose gradient is well below that fraction of the largest move in
-  // proportion to it rather than by a full step (AdamSettings; the README gives the measurements).
+  // proportion to it rather than by a full step (AdamSettings; docs/tuning-log.md gives the measurements).
   double lr_fraction = 1e-3;
   double beta1 = 0.9, beta2 = 0.99, eps = 1e-15, eps_relative = 5e-3;
   /// Smooth steps (Nicolet et al. 2021, "Large steps in inverse rendering of geometry"): Adam acts
@@ -102,7 +102,7 @@ struct RefineConfig {
   /// with that reason. The second attempt backtracks on L_stand, weighs L_stable 5e5 and L_margin
   /// 1e5 and may take 2000 iterations; the third weighs L_stable 5e5 and L_margin 1e5, may take
   /// 4000 iterations and backs off from the fidelity budget 8 times (lr x 0.7, fidelity x 2 each
-  /// time) instead of stopping at it. (L_margin's weight: tuned on the tuning part, README.)
+  /// time) instead of stopping at it. (L_margin's weight: tuned on the tuning part, docs/tuning-log.md.)
   std::vector<nlohmann::json> restarts = {
       nlohmann::json{{"iterations", 2000}, {"stand", {{"backtrack", 10.0}}}, {"weights", {{"stable", 5e5}, {"margin", 1e5}}},
                      {"pull_back", {{"steps", 4}}}},

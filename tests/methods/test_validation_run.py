@@ -15,7 +15,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from check_list import CheckList  # noqa: E402
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 # The coarse shapes of the validation part, and those of them that met all three targets with the
-# defaults when they were chosen (README: tuning and validation).
+# defaults when they were chosen (docs/tuning-log.md).
 SMALL = ["table-b-coarse", "tee-b-coarse", "cyl-lean-b-coarse", "bust-b-coarse"]
 MET = {"table-b-coarse", "tee-b-coarse"}
 

@@ -95,7 +95,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 
 TEST(RefineConfig, DefaultsAreDocumented) {
   // Every default against docs/protocol.md (§5.6 chamfer pairs, §5.7 weights, §5.8 optimiser and
-  // schedule, §5.9 stop rule, budget, check and restarts; the README's "All keys with their
+  // schedule, §5.9 stop rule, budget, check and restarts; docs/methods.md's "All keys with their
   // defaults" block says the same). Not all are the paper's: normal and b_lap are the paper's / 5,
   // laplacian and chamfer, eps_relative, lr_fraction, reuse_gradient, backtracking, the budget, the
   // check and the restart are ours (the origin of each is in those tables).
@@ -301,7 +301,7 @@ TEST(Atlas3d, AStandingBoxIsReturnedUnchanged) {
 TEST(Atlas3d, TwoRunsGiveBitwiseTheSameMesh) {
   // The loop evaluates its terms in two halves on the task pool; the sums are taken in a fixed
   // order, so two runs on two threads and a serial run (one thread: the halves one after the
-  // other) give bitwise the same mesh and the same log (README, "each iteration's terms").
+  // other) give bitwise the same mesh and the same log (docs/methods.md, "each iteration's terms").
   const Mesh m = overhanging_box();
   RefineConfig c;
   c.iterations = 80;
