@@ -1,6 +1,6 @@
 # The Method interface: a method refines a mesh under a config and logs what it did. Each method is
 # a folder of its own; the registry that names them is harness/run's.
-atlas_library(atlas_method method_config.cpp refine_log.cpp)
+atlas_library(atlas_method method.cpp method_config.cpp refine_log.cpp)
 target_link_libraries(atlas_method PUBLIC atlas_mesh atlas_io)
 
 # ceres::Jet is header-only: take Ceres's include directory for it, not the solver library with

@@ -37,12 +37,18 @@ class Method {
 
   /// The refined mesh of `upright` (z up, lowest vertex on z = 0; docs/protocol.md §1.3), in the same frame.
   /// The result keeps upright's vertices' order and UVs (see the file comment). `log` (may be null) receives
-  /// the config used, the losses per iteration and timings.
-  virtual Mesh refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const = 0;
+  /// the method's name, the config used (resolved_config), what refine_impl records (losses per
+  /// iteration, timings, why it stopped) and the whole wall time.
+  Mesh refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const;
 
   /// The physics profile its results must be judged under ("": any); `run` refuses another one
   /// unless told otherwise.
   virtual std::string judged_under() const { return ""; }
+
+ protected:
+  /// The method itself: refines `upright` under `config`, recording into `log` its iterations,
+  /// `changes` and `stop_reason` (refine has filled in the name and config, and times the whole).
+  virtual Mesh refine_impl(const Mesh& upright, const MethodConfig& config, RefineLog& log) const = 0;
 };
 
 }  // namespace atlas

@@ -58,14 +58,10 @@ nlohmann::json Atlas3dMethod::resolved_config(const MethodConfig& config) const 
   return to_json(refine_config_from_json(config.values, config.source));
 }
 
-Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const {
-  const auto start = std::chrono::steady_clock::now();
+Mesh Atlas3dMethod::refine_impl(const Mesh& upright, const MethodConfig& config, RefineLog& log) const {
+  const auto start = std::chrono::steady_clock::now();  // attempts' iterations carry times since here
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const RefineConfig base = refine_config_from_json(config.values, config.source);
-  if (log != nullptr) {
-    log->method = name();
-    log->config = resolved_config(config);
-  }
   const PhysicsProfile profile = physics_profile(base.profile);
   // A coarse input is refined as it came and then, when no attempt passes, as its midpoint
   // subdivision: the same surface with room to move locally.
@@ -80,8 +76,8 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
     const bool on_subdivision = a >= attempts;
     const int k = a % attempts;  // the restart this attempt runs
     const Mesh& input = on_subdivision ? subdivided : upright;
-    if (on_subdivision && k == 0 && log != nullptr)
-      log->changes["subdivided"] = {
+    if (on_subdivision && k == 0)
+      log.changes["subdivided"] = {
           {"levels", levels},
           {"vertices_before", upright.V.rows()},
           {"vertices_after", subdivided.V.rows()},
@@ -93,12 +89,12 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
     const RefineConfig c = k == 0 ? base : restart_config(base, static_cast<size_t>(k - 1), config.source);
     const double offset = elapsed();
     RefineLog attempt;
-    if (log != nullptr && log->on_iteration)
+    if (log.on_iteration)
       attempt.on_iteration = [&](const IterationRecord& r) {
         IterationRecord shown = r;
         shown.attempt = a;
         shown.seconds += offset;
-        log->on_iteration(shown);
+        log.on_iteration(shown);
       };
     Mesh out;
     try {
@@ -107,16 +103,14 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
       // An iterate the simulation cannot step (often many flat contacts on a light body): the
       // attempt fails with that reason and the next one runs; with none left, the row's error.
       if (a == total - 1 && !have_best) throw;
-      if (log != nullptr) {
-        for (const auto& [stage, t] : attempt.timings) log->timings[stage] += t;
-        log->attempts.push_back({{"attempt", a}, {"input", on_subdivision ? "subdivided" : "as given"},
-                                 {"stop_reason", std::string("failed: ") + e.what()},
-                                 {"iterations", attempt.iterations.size()}, {"seconds", elapsed() - offset}});
-      }
+      for (const auto& [stage, t] : attempt.timings) log.timings[stage] += t;
+      log.attempts.push_back({{"attempt", a}, {"input", on_subdivision ? "subdivided" : "as given"},
+                              {"stop_reason", std::string("failed: ") + e.what()},
+                              {"iterations", attempt.iterations.size()}, {"seconds", elapsed() - offset}});
       // The subdivision itself cannot be stepped (a flat bottom's new contacts on a light body):
       // its other attempts would fail the same way.
       if (on_subdivision && k == 0 && attempt.iterations.empty()) {
-        if (log != nullptr) log->changes["subdivided"]["dropped"] = std::string("not simulable: ") + e.what();
+        log.changes["subdivided"]["dropped"] = std::string("not simulable: ") + e.what();
         break;
       }
       continue;
@@ -134,28 +128,26 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
                      [&](const Mesh& b) { return judge_blend(upright, b, profile, base.check, c.pull_back); });
       check = pb.check;
     }
-    if (log != nullptr) {
-      for (IterationRecord r : attempt.iterations) {
-        r.attempt = a;
-        r.seconds += offset;
-        log->iterations.push_back(r);
-      }
-      for (const auto& [stage, t] : attempt.timings) log->timings[stage] += t;
-      nlohmann::json entry = {{"attempt", a}, {"input", on_subdivision ? "subdivided" : "as given"},
-                              {"stop_reason", attempt.stop_reason},
-                              {"iterations", attempt.iterations.size()}, {"seconds", attempt.seconds}};
-      if (!skipped)
-        entry["check"] = {{"trd", check.trd}, {"success", check.success},
-                          {"chamfer", chamfer_measured ? nlohmann::json(check.chamfer) : nlohmann::json(nullptr)},
-                          {"passed", check.passed}};
-      if (pb.blends > 0)
-        entry["pull_back"] = {{"alpha", pb.alpha}, {"blends", pb.blends}, {"folded", pb.folded},
-                              {"margin_at_least", c.pull_back.margin_at_least}, {"success_at_least", c.pull_back.success_at_least},
-                              {"note", pb.alpha < 1 ? "the result was moved back toward the attempt's input: input + alpha (result - input)"
-                                                    : "no blend closer to the input passed; the result is returned as it ended"}};
-      if (k > 0) entry["config"] = base.restarts[static_cast<size_t>(k - 1)];
-      log->attempts.push_back(entry);
+    for (IterationRecord r : attempt.iterations) {
+      r.attempt = a;
+      r.seconds += offset;
+      log.iterations.push_back(r);
     }
+    for (const auto& [stage, t] : attempt.timings) log.timings[stage] += t;
+    nlohmann::json entry = {{"attempt", a}, {"input", on_subdivision ? "subdivided" : "as given"},
+                            {"stop_reason", attempt.stop_reason},
+                            {"iterations", attempt.iterations.size()}, {"seconds", attempt.seconds}};
+    if (!skipped)
+      entry["check"] = {{"trd", check.trd}, {"success", check.success},
+                        {"chamfer", chamfer_measured ? nlohmann::json(check.chamfer) : nlohmann::json(nullptr)},
+                        {"passed", check.passed}};
+    if (pb.blends > 0)
+      entry["pull_back"] = {{"alpha", pb.alpha}, {"blends", pb.blends}, {"folded", pb.folded},
+                            {"margin_at_least", c.pull_back.margin_at_least}, {"success_at_least", c.pull_back.success_at_least},
+                            {"note", pb.alpha < 1 ? "the result was moved back toward the attempt's input: input + alpha (result - input)"
+                                                  : "no blend closer to the input passed; the result is returned as it ended"}};
+    if (k > 0) entry["config"] = base.restarts[static_cast<size_t>(k - 1)];
+    log.attempts.push_back(entry);
     // A result that did not move (returned unchanged) never wins over the input as given.
     const bool unmoved = on_subdivision && out.V == subdivided.V;
     const bool better = !have_best || (!unmoved && std::make_tuple(check.passed, check.success, -check.trd) >
@@ -165,28 +157,23 @@ Mesh Atlas3dMethod::refine(const Mesh& upright, const MethodConfig& config, Refi
       best_check = check;
       have_best = true;
       best_subdivided = on_subdivision && !unmoved;
-      if (log != nullptr) {
-        log->returned_attempt = a;
-        log->stop_reason = attempt.stop_reason;
-        if (pb.alpha < 1) {
-          char why[120];
-          std::snprintf(why, sizeof why, "; pulled back to alpha %.4g of the way from its input", pb.alpha);
-          log->stop_reason += why;
-        }
+      log.returned_attempt = a;
+      log.stop_reason = attempt.stop_reason;
+      if (pb.alpha < 1) {
+        char why[120];
+        std::snprintf(why, sizeof why, "; pulled back to alpha %.4g of the way from its input", pb.alpha);
+        log.stop_reason += why;
       }
     }
     if (check.passed) break;
   }
-  if (log != nullptr && log->changes.contains("subdivided"))
-    log->changes["subdivided"]["returned"] = best_subdivided ? "the subdivision's result" : "a result on the input as given";
-  if (log != nullptr) {
-    log->seconds = elapsed();
-    if (log->attempts.size() > 1) {
-      char why[160];
-      std::snprintf(why, sizeof why, " (attempt %d of %zu; check: TRD %.4f, success %.2f at %g rad)", log->returned_attempt,
-                    log->attempts.size(), best_check.trd, best_check.success, base.check.phi_max);
-      log->stop_reason += why;
-    }
+  if (log.changes.contains("subdivided"))
+    log.changes["subdivided"]["returned"] = best_subdivided ? "the subdivision's result" : "a result on the input as given";
+  if (log.attempts.size() > 1) {
+    char why[160];
+    std::snprintf(why, sizeof why, " (attempt %d of %zu; check: TRD %.4f, success %.2f at %g rad)", log.returned_attempt,
+                  log.attempts.size(), best_check.trd, best_check.success, base.check.phi_max);
+    log.stop_reason += why;
   }
   return best;
 }

@@ -22,9 +22,11 @@ class Atlas3dMethod : public Method {
   std::string name() const override { return "atlas3d"; }
   /// to_json(refine_config_from_json(config)): every value, readable back as a config file.
   nlohmann::json resolved_config(const MethodConfig& config) const override;
+
+ protected:
   /// refine_atlas3d with the config read from `config`; a result that fails the config's stand
   /// check is refined again from the input under each restart in turn (RefineConfig::restarts).
-  Mesh refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const override;
+  Mesh refine_impl(const Mesh& upright, const MethodConfig& config, RefineLog& log) const override;
 
  private:
   std::shared_ptr<Guidance> guidance_;

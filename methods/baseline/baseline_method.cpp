@@ -13,13 +13,8 @@ nlohmann::json BaselineMethod::resolved_config(const MethodConfig& config) const
   return nlohmann::json::object();
 }
 
-Mesh BaselineMethod::refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const {
-  const nlohmann::json used = resolved_config(config);
-  if (log != nullptr) {
-    log->method = name();
-    log->config = used;
-    log->stop_reason = "unchanged";
-  }
+Mesh BaselineMethod::refine_impl(const Mesh& upright, const MethodConfig&, RefineLog& log) const {
+  log.stop_reason = "unchanged";
   return upright;
 }
 

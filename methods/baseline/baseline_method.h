@@ -12,8 +12,10 @@ class BaselineMethod : public Method {
   std::string name() const override { return "baseline"; }
   /// {} (the baseline has no settings); any key is an error naming the file.
   nlohmann::json resolved_config(const MethodConfig& config) const override;
+
+ protected:
   /// A copy of `upright`; the log gets no iterations and stop_reason "unchanged".
-  Mesh refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const override;
+  Mesh refine_impl(const Mesh& upright, const MethodConfig& config, RefineLog& log) const override;
 };
 
 }  // namespace atlas

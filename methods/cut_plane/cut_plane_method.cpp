@@ -60,20 +60,13 @@ nlohmann::json CutPlaneMethod::resolved_config(const MethodConfig& config) const
           {"trd_below", c.trd_below}, {"support_tolerance", c.support_tolerance}};
 }
 
-Mesh CutPlaneMethod::refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const {
-  const auto start = std::chrono::steady_clock::now();
+Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config, RefineLog& L) const {
+  const auto start = std::chrono::steady_clock::now();  // each cut's record carries its time
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const CutPlaneConfig c = cut_plane_config(config);
   const PhysicsProfile profile = physics_profile(c.profile);
-  RefineLog scratch;
-  RefineLog& L = log != nullptr ? *log : scratch;
-  L.method = name();
-  L.config = resolved_config(config);
   const double zmin = upright.V.col(2).minCoeff(), height = upright.V.col(2).maxCoeff() - zmin;
-  auto finish = [&](const std::string& why) {
-    L.stop_reason = why;
-    L.seconds = elapsed();
-  };
+  auto finish = [&](const std::string& why) { L.stop_reason = why; };
   const Candidate as_given = judge(upright, profile, c);
   if (as_given.trd >= 0 && as_given.trd < c.trd_below) {
     L.changes = {{"cut", false}};

@@ -23,9 +23,11 @@ class CutPlaneMethod : public Method {
   std::string name() const override { return "cut-plane"; }
   /// Every setting, defaults filled in.
   nlohmann::json resolved_config(const MethodConfig& config) const override;
+
+ protected:
   /// The cut mesh: the vertices above the plane in their order with their UVs, then the new ones
   /// on the cut and the cap (so vertex count and order change); or `upright` when nothing works.
-  Mesh refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const override;
+  Mesh refine_impl(const Mesh& upright, const MethodConfig& config, RefineLog& log) const override;
 };
 
 /// The config in `config` (unknown keys and bad values name config.source and the key).

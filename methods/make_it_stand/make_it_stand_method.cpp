@@ -1,7 +1,6 @@
 #include "methods/make_it_stand/make_it_stand_method.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -74,18 +73,10 @@ nlohmann::json MakeItStandMethod::resolved_config(const MethodConfig& config) co
           {"theta", c.theta}, {"support_tolerance", c.support_tolerance}};
 }
 
-Mesh MakeItStandMethod::refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const {
-  const auto start = std::chrono::steady_clock::now();
+Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& config, RefineLog& L) const {
   const MakeItStandConfig c = make_it_stand_config(config);
   const PhysicsProfile profile = physics_profile(c.profile);
-  RefineLog scratch;
-  RefineLog& L = log != nullptr ? *log : scratch;
-  L.method = name();
-  L.config = resolved_config(config);
-  auto finish = [&](const std::string& why) {
-    L.stop_reason = why;
-    L.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
+  auto finish = [&](const std::string& why) { L.stop_reason = why; };
   const MassProperties mp = mass_properties(upright, profile.mass, profile.density);
   const double zmin = upright.V.col(2).minCoeff();
   const StaticStability st = static_stability_in_band(upright.V, mp.com, c.support_tolerance);

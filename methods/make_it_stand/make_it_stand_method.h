@@ -25,10 +25,12 @@ class MakeItStandMethod : public Method {
   std::string name() const override { return "make-it-stand"; }
   /// Every setting, defaults filled in.
   nlohmann::json resolved_config(const MethodConfig& config) const override;
-  /// The carved mesh, or `upright` with the reason when it already stands or carving cannot help.
-  Mesh refine(const Mesh& upright, const MethodConfig& config, RefineLog* log) const override;
   /// "exact": under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume.
   std::string judged_under() const override { return "exact"; }
+
+ protected:
+  /// The carved mesh, or `upright` with the reason when it already stands or carving cannot help.
+  Mesh refine_impl(const Mesh& upright, const MethodConfig& config, RefineLog& log) const override;
 };
 
 /// The config in `config` (unknown keys and bad values name config.source and the key).
