@@ -1,5 +1,6 @@
 // Reading a method's JSON config: known keys with ranges, errors that name the file and the key
-// path, unknown keys refused.
+// path, unknown keys refused. A method declares its keys once, in a function template over the
+// fields visitor (this reader, or ConfigWriter, which writes the values back: config_writer.h).
 #pragma once
 
 #include <algorithm>
@@ -65,8 +66,39 @@ class ConfigReader {
     body(sub);
     sub.finish();
   }
-  /// Marks `key` as read by the caller itself.
-  void known(const std::string& key) { known_.push_back(key); }
+  /// `key`, when present, into `out`: one of `names`' strings, else the error `what`.
+  template <class E>
+  void choice(const std::string& key, E& out, const std::vector<std::pair<std::string, E>>& names, const std::string& what) {
+    std::string name;
+    for (const auto& [n, e] : names)
+      if (e == out) name = n;
+    text(key, name);
+    for (const auto& [n, e] : names)
+      if (n == name) {
+        out = e;
+        return;
+      }
+    fail_key(key, what);
+  }
+  /// `key`, when present, into `out`: an array whose every element `good` accepts; else the errors
+  /// `not_array` (at key) and `bad_element` (at key[k]).
+  void json_list(const std::string& key, std::vector<nlohmann::json>& out,
+                 const std::function<bool(const nlohmann::json&)>& good, const std::string& not_array,
+                 const std::string& bad_element) {
+    known_.push_back(key);
+    if (!j_.contains(key)) return;
+    const nlohmann::json& list = j_.at(key);
+    if (!list.is_array()) fail_key(key, not_array);
+    out.clear();
+    for (size_t k = 0; k < list.size(); ++k) {
+      if (!good(list[k])) fail_key(key + "[" + std::to_string(k) + "]", bad_element);
+      out.push_back(list[k]);
+    }
+  }
+  /// A condition on the values read so far: `problem()` returns what is wrong with `key` ("": none).
+  void check(const std::string& key, const std::function<std::string()>& problem) const {
+    if (const std::string p = problem(); !p.empty()) fail_key(key, p);
+  }
   /// Rejects every key no reader asked for.
   void finish() const {
     for (const auto& [key, value] : j_.items()) {

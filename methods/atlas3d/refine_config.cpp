@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "methods/config_reader.h"
+#include "methods/config_writer.h"
 #include "engine/sim/physics_profile.h"
 
 namespace atlas {
@@ -14,15 +15,14 @@ namespace {
 
 constexpr double kBig = 1e300;
 
-}  // namespace
-
-RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string& source) {
-  RefineConfig c;
-  ConfigReader top(j, source, "");
-  top.integer("iterations", c.iterations, 0, 1000000);
-  top.integer("chamfer_pairs_every", c.chamfer_pairs_every, 1, 1000000);
-  top.integer("subdivide_below", c.subdivide_below, 0, 100000000);
-  top.object("weights", [&](ConfigReader& r) {
+/// Every key of a refinement config, once: `f` is a ConfigReader (the file into `c`, checked) or a
+/// ConfigWriter (`c` back into the file's layout).
+template <class Fields>
+void refine_fields(Fields& f, RefineConfig& c) {
+  f.integer("iterations", c.iterations, 0, 1000000);
+  f.integer("chamfer_pairs_every", c.chamfer_pairs_every, 1, 1000000);
+  f.integer("subdivide_below", c.subdivide_below, 0, 100000000);
+  f.object("weights", [&](auto& r) {
     r.number("normal", c.weights.normal, 0, kBig);
     r.number("stand", c.weights.stand, 0, kBig);
     r.number("stable", c.weights.stable, 0, kBig);
@@ -32,7 +32,7 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     r.number("guidance", c.weights.guidance, 0, kBig);
     r.number("margin", c.weights.margin, 0, kBig);
   });
-  top.object("adam", [&](ConfigReader& r) {
+  f.object("adam", [&](auto& r) {
     r.number("lr_fraction", c.lr_fraction, 0, 1);
     r.number("beta1", c.beta1, 0, 0.999999);
     r.number("beta2", c.beta2, 0, 0.999999);
@@ -41,7 +41,7 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     r.number("smoothing", c.smoothing, 0, 1e6);
     r.number("lr_decay", c.lr_decay, 1e-6, 1e6);
   });
-  top.object("stand", [&](ConfigReader& r) {
+  f.object("stand", [&](auto& r) {
     r.integer("every", c.stand_every, 1, 1000000);
     r.boolean("reuse_gradient", c.stand_reuse_gradient);
     r.number("backtrack", c.stand_backtrack, 0, kBig);
@@ -52,14 +52,17 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     r.number("T_adapt_below", c.T_adapt_below, 0, kBig);
     r.number("dt", c.dt, 1e-6, 1);
     r.text("profile", c.profile);
-    try {
-      physics_profile(c.profile);
-    } catch (const std::invalid_argument& e) {
-      r.fail_key("profile", std::string("is not a profile: ") + e.what());
-    }
-    if (c.T_max < c.T_min) r.fail_key("T_max", "must be at least T_min");
+    r.check("profile", [&]() -> std::string {
+      try {
+        physics_profile(c.profile);
+        return "";
+      } catch (const std::invalid_argument& e) {
+        return std::string("is not a profile: ") + e.what();
+      }
+    });
+    r.check("T_max", [&]() -> std::string { return c.T_max < c.T_min ? "must be at least T_min" : ""; });
   });
-  top.object("stop", [&](ConfigReader& r) {
+  f.object("stop", [&](auto& r) {
     r.number("stand_below", c.stop_stand_below, 0, kBig);
     r.integer("checks", c.stop_checks, 1, 1000000);
     r.boolean("skip_if_standing", c.skip_if_standing);
@@ -71,46 +74,45 @@ RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string&
     r.number("budget_backoff_lr", c.budget_backoff_lr, 1e-6, 1);
     r.number("budget_backoff_fidelity", c.budget_backoff_fidelity, 1, 1e6);
   });
-  top.object("stable", [&](ConfigReader& r) {
+  f.object("stable", [&](auto& r) {
     r.integer("azimuths", c.stable.azimuths, 1, 100000);
     r.integer("tilts", c.stable.tilts, 1, 100000);
     r.number("max_tilt", c.stable.max_tilt, 0, 1.5);
   });
-  top.object("margin", [&](ConfigReader& r) {
+  f.object("margin", [&](auto& r) {
     r.number("target_rad", c.margin.target_rad, 0, 1.5);
     r.number("band", c.margin.band, 0, 1);
     r.boolean("move_corners", c.margin.move_corners);
   });
-  top.object("pull_back", [&](ConfigReader& r) {
+  f.object("pull_back", [&](auto& r) {
     r.integer("steps", c.pull_back.steps, 0, 30);
     r.number("margin_at_least", c.pull_back.margin_at_least, -1.5, 1.5);
     r.number("success_at_least", c.pull_back.success_at_least, 0, 1);
   });
-  top.object("b_lap", [&](ConfigReader& r) {
-    std::string form = c.b_lap.form == BLapForm::abs_z ? "abs_z" : "norm";
-    r.text("form", form);
-    if (form != "abs_z" && form != "norm") r.fail_key("form", "must be \"abs_z\" (the authors' code) or \"norm\" (the paper)");
-    c.b_lap.form = form == "abs_z" ? BLapForm::abs_z : BLapForm::norm;
+  f.object("b_lap", [&](auto& r) {
+    r.choice("form", c.b_lap.form, {{"abs_z", BLapForm::abs_z}, {"norm", BLapForm::norm}},
+             "must be \"abs_z\" (the authors' code) or \"norm\" (the paper)");
     r.number("bottom_fraction", c.b_lap.bottom_fraction, 0, 1);
   });
-  top.known("restarts");
-  if (j.contains("restarts")) {
-    const nlohmann::json& r = j.at("restarts");
-    if (!r.is_array()) top.fail_key("restarts", "must be an array of partial configs");
-    c.restarts.clear();
-    for (size_t k = 0; k < r.size(); ++k) {
-      if (!r[k].is_object() || r[k].contains("restarts") || r[k].contains("check"))
-        top.fail_key("restarts[" + std::to_string(k) + "]", "must be a partial config without \"restarts\" or \"check\"");
-      c.restarts.push_back(r[k]);
-    }
-  }
-  top.object("check", [&](ConfigReader& r) {
+  f.json_list(
+      "restarts", c.restarts,
+      [](const nlohmann::json& r) { return r.is_object() && !r.contains("restarts") && !r.contains("check"); },
+      "must be an array of partial configs", "must be a partial config without \"restarts\" or \"check\"");
+  f.object("check", [&](auto& r) {
     r.number("trd_below", c.check.trd_below, 0, kBig);
     r.number("phi_max", c.check.phi_max, 0, 1.5);
     r.integer("trials", c.check.trials, 1, 1000000);
     r.number("success_at_least", c.check.success_at_least, 0, 1);
     r.number("chamfer_at_most", c.check.chamfer_at_most, 0, kBig);
   });
+}
+
+}  // namespace
+
+RefineConfig refine_config_from_json(const nlohmann::json& j, const std::string& source) {
+  RefineConfig c;
+  ConfigReader top(j, source, "");
+  refine_fields(top, c);
   top.finish();
   // Each restart must read as a config over this one: its errors name the file and the restart.
   for (size_t k = 0; k < c.restarts.size(); ++k) restart_config(c, k, source);
@@ -125,31 +127,10 @@ RefineConfig restart_config(const RefineConfig& base, size_t k, const std::strin
 }
 
 nlohmann::json to_json(const RefineConfig& c) {
-  const RefineWeights& w = c.weights;
-  return {
-      {"iterations", c.iterations},
-      {"subdivide_below", c.subdivide_below},
-      {"chamfer_pairs_every", c.chamfer_pairs_every},
-      {"weights", {{"normal", w.normal}, {"stand", w.stand}, {"stable", w.stable}, {"b_lap", w.b_lap},
-                   {"laplacian", w.laplacian}, {"chamfer", w.chamfer}, {"guidance", w.guidance}, {"margin", w.margin}}},
-      {"adam", {{"lr_fraction", c.lr_fraction}, {"beta1", c.beta1}, {"beta2", c.beta2}, {"eps", c.eps}, {"eps_relative", c.eps_relative},
-                {"smoothing", c.smoothing}, {"lr_decay", c.lr_decay}}},
-      {"stand", {{"every", c.stand_every}, {"reuse_gradient", c.stand_reuse_gradient},
-                 {"backtrack", c.stand_backtrack}, {"backtrack_lr", c.stand_backtrack_lr}, {"T_min", c.T_min}, {"T_max", c.T_max}, {"T_step", c.T_step},
-                 {"T_adapt_below", c.T_adapt_below}, {"dt", c.dt}, {"profile", c.profile}}},
-      {"stop", {{"stand_below", c.stop_stand_below}, {"checks", c.stop_checks}, {"skip_if_standing", c.skip_if_standing},
-                {"skip_stand_below", c.skip_stand_below}, {"chamfer_budget", c.chamfer_budget},
-                {"chamfer_budget_every", c.chamfer_budget_every}, {"chamfer_budget_samples", c.chamfer_budget_samples},
-                {"budget_backoffs", c.budget_backoffs}, {"budget_backoff_lr", c.budget_backoff_lr},
-                {"budget_backoff_fidelity", c.budget_backoff_fidelity}}},
-      {"stable", {{"azimuths", c.stable.azimuths}, {"tilts", c.stable.tilts}, {"max_tilt", c.stable.max_tilt}}},
-      {"margin", {{"target_rad", c.margin.target_rad}, {"band", c.margin.band}, {"move_corners", c.margin.move_corners}}},
-      {"b_lap", {{"form", c.b_lap.form == BLapForm::abs_z ? "abs_z" : "norm"}, {"bottom_fraction", c.b_lap.bottom_fraction}}},
-      {"pull_back", {{"steps", c.pull_back.steps}, {"margin_at_least", c.pull_back.margin_at_least}, {"success_at_least", c.pull_back.success_at_least}}},
-      {"restarts", c.restarts},
-      {"check", {{"trd_below", c.check.trd_below}, {"phi_max", c.check.phi_max}, {"trials", c.check.trials}, {"chamfer_at_most", c.check.chamfer_at_most},
-                 {"success_at_least", c.check.success_at_least}}},
-  };
+  RefineConfig fields = c;
+  ConfigWriter w;
+  refine_fields(w, fields);
+  return w.json();
 }
 
 }  // namespace atlas

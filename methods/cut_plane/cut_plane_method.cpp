@@ -7,6 +7,7 @@
 #include "engine/mesh/place_upright.h"
 #include "engine/mesh/plane_cut.h"
 #include "methods/config_reader.h"
+#include "methods/config_writer.h"
 #include "metrics/static_stability.h"
 #include "metrics/trd.h"
 #include "engine/sim/placed_body.h"
@@ -41,23 +42,34 @@ std::string fixed(double v, int digits) {
 
 }  // namespace
 
+namespace {
+
+/// Every key of the config, once (ConfigReader reads them, ConfigWriter writes them back).
+template <class Fields>
+void cut_plane_fields(Fields& f, CutPlaneConfig& c) {
+  f.text("profile", c.profile);
+  f.number("max_height_fraction", c.max_height_fraction, 1e-6, 0.5);
+  f.integer("steps", c.steps, 1, 10000);
+  f.number("trd_below", c.trd_below, 0, 2);
+  f.number("support_tolerance", c.support_tolerance, 0, 0.5);
+}
+
+}  // namespace
+
 CutPlaneConfig cut_plane_config(const MethodConfig& config) {
   CutPlaneConfig c;
   ConfigReader r(config.values, config.source, "");
-  r.text("profile", c.profile);
-  r.number("max_height_fraction", c.max_height_fraction, 1e-6, 0.5);
-  r.integer("steps", c.steps, 1, 10000);
-  r.number("trd_below", c.trd_below, 0, 2);
-  r.number("support_tolerance", c.support_tolerance, 0, 0.5);
+  cut_plane_fields(r, c);
   r.finish();
   physics_profile(c.profile);  // an unknown profile is an error here, not at the first cut
   return c;
 }
 
 nlohmann::json CutPlaneMethod::resolved_config(const MethodConfig& config) const {
-  const CutPlaneConfig c = cut_plane_config(config);
-  return {{"profile", c.profile}, {"max_height_fraction", c.max_height_fraction}, {"steps", c.steps},
-          {"trd_below", c.trd_below}, {"support_tolerance", c.support_tolerance}};
+  CutPlaneConfig c = cut_plane_config(config);
+  ConfigWriter w;
+  cut_plane_fields(w, c);
+  return w.json();
 }
 
 Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config, RefineLog& L) const {

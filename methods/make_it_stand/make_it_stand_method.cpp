@@ -10,6 +10,7 @@
 #include "engine/mesh/convention_mass_properties.h"
 #include "engine/mesh/solid_voxels.h"
 #include "methods/config_reader.h"
+#include "methods/config_writer.h"
 #include "metrics/static_stability.h"
 #include "engine/sim/physics_profile.h"
 
@@ -54,23 +55,34 @@ std::string fixed(double v, int digits) {
 
 }  // namespace
 
+namespace {
+
+/// Every key of the config, once (ConfigReader reads them, ConfigWriter writes them back).
+template <class Fields>
+void make_it_stand_fields(Fields& f, MakeItStandConfig& c) {
+  f.text("profile", c.profile);
+  f.integer("resolution", c.resolution, 4, 512);
+  f.number("shell_fraction", c.shell_fraction, 0, 0.5);
+  f.number("theta", c.theta, 0, 1.5);
+  f.number("support_tolerance", c.support_tolerance, 0, 0.5);
+}
+
+}  // namespace
+
 MakeItStandConfig make_it_stand_config(const MethodConfig& config) {
   MakeItStandConfig c;
   ConfigReader r(config.values, config.source, "");
-  r.text("profile", c.profile);
-  r.integer("resolution", c.resolution, 4, 512);
-  r.number("shell_fraction", c.shell_fraction, 0, 0.5);
-  r.number("theta", c.theta, 0, 1.5);
-  r.number("support_tolerance", c.support_tolerance, 0, 0.5);
+  make_it_stand_fields(r, c);
   r.finish();
   physics_profile(c.profile);
   return c;
 }
 
 nlohmann::json MakeItStandMethod::resolved_config(const MethodConfig& config) const {
-  const MakeItStandConfig c = make_it_stand_config(config);
-  return {{"profile", c.profile}, {"resolution", c.resolution}, {"shell_fraction", c.shell_fraction},
-          {"theta", c.theta}, {"support_tolerance", c.support_tolerance}};
+  MakeItStandConfig c = make_it_stand_config(config);
+  ConfigWriter w;
+  make_it_stand_fields(w, c);
+  return w.json();
 }
 
 Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& config, RefineLog& L) const {
