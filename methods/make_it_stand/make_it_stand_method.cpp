@@ -85,23 +85,11 @@ nlohmann::json MakeItStandMethod::resolved_config(const MethodConfig& config) co
   return w.json();
 }
 
-Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& config, RefineLog& L) const {
-  const MakeItStandConfig c = make_it_stand_config(config);
-  const PhysicsProfile profile = physics_profile(c.profile);
-  auto finish = [&](const std::string& why) { L.stop_reason = why; };
-  const MassProperties mp = mass_properties(upright, profile.mass, profile.density);
-  const double zmin = upright.V.col(2).minCoeff();
-  const StaticStability st = static_stability_in_band(upright.V, mp.com, c.support_tolerance);
-  const std::vector<Eigen::Vector2d>& P = st.support_polygon;
-  auto margin_of = [&](const Eigen::Vector3d& com) { return std::atan2(inside_distance(P, com.head<2>()), com.z() - zmin); };
-  L.changes = {{"carved", false}, {"judge_under", "exact"},
-               {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
-  if (margin_of(mp.com) >= c.theta) {
-    finish("already stands: toppling angle " + fixed(margin_of(mp.com), 3) + " rad >= theta: not carved");
-    return upright;
-  }
-  const SolidVoxels g = solid_voxels(upright, c.resolution);
-  // Steps from each inside voxel to the nearest outside one (26-neighbourhood): the shell.
+namespace {
+
+/// Steps from each voxel of `g` to the nearest outside one (26-neighbourhood; 0 outside): how deep
+/// inside the solid it lies, in voxels.
+std::vector<int> depth_in_voxels(const SolidVoxels& g) {
   std::vector<int> steps(g.inside.size(), -1);
   std::deque<std::tuple<int, int, int>> frontier;
   for (int k = 0; k < g.nz; ++k)
@@ -123,58 +111,75 @@ Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& con
           frontier.emplace_back(a, b, e);
         }
   }
-  const double diagonal = (upright.V.colwise().maxCoeff() - upright.V.colwise().minCoeff()).norm();
-  const int shell = int(std::ceil(c.shell_fraction * diagonal / g.size));
-  // Carvable voxels on the centre of mass's side of the plane through the target, farthest first.
-  const Eigen::Vector2d target = P.size() >= 3 ? polygon_centroid(P) : Eigen::Vector2d(mp.com.head<2>());
-  Eigen::Vector2d away = mp.com.head<2>() - target;
-  if (away.norm() == 0) away = Eigen::Vector2d::UnitX();
-  away.normalize();
+  return steps;
+}
+
+/// The voxels that may be carved (inside, deeper than `shell`) on the centre of mass's side of the
+/// plane through `target` across `away`, farthest first.
+std::vector<size_t> carving_order(const SolidVoxels& g, const std::vector<int>& depth, int shell, const Eigen::Vector2d& target,
+                                  const Eigen::Vector2d& away) {
   std::vector<std::pair<double, size_t>> order;
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
         const size_t v = g.at(i, j, k);
-        if (!g.inside[v] || steps[v] <= shell) continue;
+        if (!g.inside[v] || depth[v] <= shell) continue;
         const double score = (g.centre(i, j, k).head<2>() - target).dot(away);
         if (score > 0) order.push_back({-score, v});
       }
   std::sort(order.begin(), order.end());
-  const double voxel_mass = profile.density * g.size * g.size * g.size;
-  double mass = mp.mass;
-  Eigen::Vector3d moment = mp.mass * mp.com;
-  std::vector<char> carved(g.inside.size(), 0);
+  std::vector<size_t> out;
+  out.reserve(order.size());
+  for (const auto& [minus_score, v] : order) out.push_back(v);
+  return out;
+}
+
+/// What carving left: the voxels emptied, the mass and first moment that remain, the margin.
+struct Carving {
+  std::vector<char> carved;
   size_t count = 0;
-  double margin = margin_of(mp.com);
-  for (const auto& [minus_score, v] : order) {
-    if (mass - voxel_mass <= 0) break;
+  double mass = 0;
+  double margin = 0;
+};
+
+/// Empties the voxels of `order` one by one, updating the mass and its first moment, until the
+/// toppling angle (`margin_of` the centre of mass) reaches theta or no mass would be left.
+template <class MarginOf>
+Carving carve(const SolidVoxels& g, const std::vector<size_t>& order, const MassProperties& mp, double voxel_mass, double theta,
+              const MarginOf& margin_of) {
+  Carving c;
+  c.carved.assign(g.inside.size(), 0);
+  c.mass = mp.mass;
+  Eigen::Vector3d moment = mp.mass * mp.com;
+  c.margin = margin_of(mp.com);
+  for (const size_t v : order) {
+    if (c.mass - voxel_mass <= 0) break;
     const int i = int(v % size_t(g.nx)), j = int(v / size_t(g.nx) % size_t(g.ny)), k = int(v / (size_t(g.nx) * size_t(g.ny)));
-    carved[v] = 1;
-    ++count;
-    mass -= voxel_mass;
+    c.carved[v] = 1;
+    ++c.count;
+    c.mass -= voxel_mass;
     moment -= voxel_mass * g.centre(i, j, k);
-    margin = margin_of(moment / mass);
-    if (margin >= c.theta) break;
+    c.margin = margin_of(moment / c.mass);
+    if (c.margin >= theta) break;
   }
-  IterationRecord it;
-  it.iteration = 1;
-  it.terms = {{"voxels_carved", double(count), double(count)}, {"margin_rad", margin, margin}};
-  L.iterations.push_back(it);
-  if (margin < c.theta) {
-    finish("not fixable by carving: with every voxel beyond the " + std::to_string(shell) + "-voxel shell on the heavy side emptied (" +
-           std::to_string(count) + "), the toppling angle reaches " + fixed(margin, 3) + " rad < theta " + fixed(c.theta, 3));
-    return upright;
-  }
-  // The cavity's boundary: each face between a carved voxel and a kept one, facing into the cavity.
-  Mesh out = upright;
-  std::map<std::tuple<int, int, int>, int> lattice;
+  return c;
+}
+
+/// The cavity's boundary: each face between a carved voxel and a kept one, facing into the cavity;
+/// its vertices numbered from `first_vertex` (they are appended after the mesh's own).
+struct Cavity {
   std::vector<Eigen::Vector3d> V;
   std::vector<Eigen::Vector3i> F;
+};
+
+Cavity cavity_surface(const SolidVoxels& g, const std::vector<char>& carved, Eigen::Index first_vertex) {
+  Cavity out;
+  std::map<std::tuple<int, int, int>, int> lattice;
   auto corner = [&](int i, int j, int k) {
     const auto key = std::make_tuple(i, j, k);
     if (const auto found = lattice.find(key); found != lattice.end()) return found->second;
-    const int id = int(upright.V.rows() + Eigen::Index(V.size()));
-    V.push_back(g.origin + g.size * Eigen::Vector3d(i, j, k));
+    const int id = int(first_vertex + Eigen::Index(out.V.size()));
+    out.V.push_back(g.origin + g.size * Eigen::Vector3d(i, j, k));
     lattice[key] = id;
     return id;
   };
@@ -203,46 +208,92 @@ Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& con
             for (int n = 0; n < 4; ++n) id[n] = corner(cs[n][0], cs[n][1], cs[n][2]);
             // Facing the cavity: against the neighbour's direction (-sign along the axis).
             if (sign > 0) {
-              F.emplace_back(id[0], id[2], id[1]);
-              F.emplace_back(id[0], id[3], id[2]);
+              out.F.emplace_back(id[0], id[2], id[1]);
+              out.F.emplace_back(id[0], id[3], id[2]);
             } else {
-              F.emplace_back(id[0], id[1], id[2]);
-              F.emplace_back(id[0], id[2], id[3]);
+              out.F.emplace_back(id[0], id[1], id[2]);
+              out.F.emplace_back(id[0], id[2], id[3]);
             }
           }
       }
+  return out;
+}
+
+/// `upright` with the cavity's surface appended: its vertices after the mesh's own (UVs zero,
+/// colours grey), its faces after the mesh's.
+Mesh with_cavity(const Mesh& upright, const Cavity& cavity) {
+  Mesh out = upright;
   const Eigen::Index n = upright.V.rows(), m = upright.F.rows();
-  out.V.conservativeResize(n + Eigen::Index(V.size()), 3);
-  for (size_t k = 0; k < V.size(); ++k) out.V.row(n + Eigen::Index(k)) = V[k].transpose();
-  out.F.conservativeResize(m + Eigen::Index(F.size()), 3);
-  for (size_t k = 0; k < F.size(); ++k) out.F.row(m + Eigen::Index(k)) = F[k].transpose();
+  out.V.conservativeResize(n + Eigen::Index(cavity.V.size()), 3);
+  for (size_t k = 0; k < cavity.V.size(); ++k) out.V.row(n + Eigen::Index(k)) = cavity.V[k].transpose();
+  out.F.conservativeResize(m + Eigen::Index(cavity.F.size()), 3);
+  for (size_t k = 0; k < cavity.F.size(); ++k) out.F.row(m + Eigen::Index(k)) = cavity.F[k].transpose();
   if (upright.UV.rows() == n) {
     out.UV.conservativeResize(out.V.rows(), 2);
-    out.UV.bottomRows(Eigen::Index(V.size())).setZero();
+    out.UV.bottomRows(Eigen::Index(cavity.V.size())).setZero();
   }
   if (upright.C.rows() == n) {
     out.C.conservativeResize(out.V.rows(), 3);
-    out.C.bottomRows(Eigen::Index(V.size())).setConstant(0.7);
+    out.C.bottomRows(Eigen::Index(cavity.V.size())).setConstant(0.7);
   }
-  const double carved_volume = double(count) * g.size * g.size * g.size;
+  return out;
+}
+
+}  // namespace
+
+Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& config, RefineLog& L) const {
+  const MakeItStandConfig c = make_it_stand_config(config);
+  const PhysicsProfile profile = physics_profile(c.profile);
+  const MassProperties mp = mass_properties(upright, profile.mass, profile.density);
+  const double zmin = upright.V.col(2).minCoeff();
+  const StaticStability st = static_stability_in_band(upright.V, mp.com, c.support_tolerance);
+  const std::vector<Eigen::Vector2d>& P = st.support_polygon;
+  auto margin_of = [&](const Eigen::Vector3d& com) { return std::atan2(inside_distance(P, com.head<2>()), com.z() - zmin); };
+  L.changes = {{"carved", false}, {"judge_under", "exact"},
+               {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
+  if (margin_of(mp.com) >= c.theta) {
+    L.stop_reason = "already stands: toppling angle " + fixed(margin_of(mp.com), 3) + " rad >= theta: not carved";
+    return upright;
+  }
+  const SolidVoxels g = solid_voxels(upright, c.resolution);
+  const double diagonal = (upright.V.colwise().maxCoeff() - upright.V.colwise().minCoeff()).norm();
+  const int shell = int(std::ceil(c.shell_fraction * diagonal / g.size));
+  // Carvable voxels on the centre of mass's side of the plane through the target, farthest first.
+  const Eigen::Vector2d target = P.size() >= 3 ? polygon_centroid(P) : Eigen::Vector2d(mp.com.head<2>());
+  Eigen::Vector2d away = mp.com.head<2>() - target;
+  if (away.norm() == 0) away = Eigen::Vector2d::UnitX();
+  away.normalize();
+  const std::vector<size_t> order = carving_order(g, depth_in_voxels(g), shell, target, away);
+  const Carving cv = carve(g, order, mp, profile.density * g.size * g.size * g.size, c.theta, margin_of);
+  IterationRecord it;
+  it.iteration = 1;
+  it.terms = {{"voxels_carved", double(cv.count), double(cv.count)}, {"margin_rad", cv.margin, cv.margin}};
+  L.iterations.push_back(it);
+  if (cv.margin < c.theta) {
+    L.stop_reason = "not fixable by carving: with every voxel beyond the " + std::to_string(shell) +
+                    "-voxel shell on the heavy side emptied (" + std::to_string(cv.count) + "), the toppling angle reaches " +
+                    fixed(cv.margin, 3) + " rad < theta " + fixed(c.theta, 3);
+    return upright;
+  }
+  const Cavity cavity = cavity_surface(g, cv.carved, upright.V.rows());
   L.changes = {{"carved", true},
-               {"voxels_carved", count},
+               {"voxels_carved", cv.count},
                {"voxel_size", g.size},
                {"shell_voxels", shell},
-               {"carved_volume", carved_volume},
+               {"carved_volume", double(cv.count) * g.size * g.size * g.size},
                {"mass_before", mp.mass},
-               {"mass_after", mass},
+               {"mass_after", cv.mass},
                {"toppling_angle_before", margin_of(mp.com)},
-               {"toppling_angle_after", margin},
-               {"cavity_vertices", V.size()},
-               {"cavity_triangles", F.size()},
+               {"toppling_angle_after", cv.margin},
+               {"cavity_vertices", cavity.V.size()},
+               {"cavity_triangles", cavity.F.size()},
                {"vertex_order", "the outer surface as given (vertices, faces, UVs), then the cavity's shell"},
                {"judge_under", "exact"},
                {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
-  finish("stands: " + std::to_string(count) + " voxels of " + fixed(g.size * 100, 2) + " cm carved (" +
-         fixed(100 * (1 - mass / mp.mass), 1) + " % of the mass), toppling angle " + fixed(margin_of(mp.com), 3) + " -> " +
-         fixed(margin, 3) + " rad");
-  return out;
+  L.stop_reason = "stands: " + std::to_string(cv.count) + " voxels of " + fixed(g.size * 100, 2) + " cm carved (" +
+                  fixed(100 * (1 - cv.mass / mp.mass), 1) + " % of the mass), toppling angle " + fixed(margin_of(mp.com), 3) +
+                  " -> " + fixed(cv.margin, 3) + " rad";
+  return with_cavity(upright, cavity);
 }
 
 }  // namespace atlas
