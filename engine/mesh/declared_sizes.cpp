@@ -106,32 +106,43 @@ void check_off_counts(const std::string& path, const std::string& text, size_t b
   counts_in(next);
 }
 
-void check_ply_sizes(const std::string& path, const std::string& bytes) {
-  // Assimp takes a .ply file whatever its first bytes and loops forever on some ("plY", found by
-  // fuzzing): a PLY file starts with "ply".
+namespace {
+
+/// A PLY file's header as read: its format, its elements, and where its body starts.
+struct PlyHeader {
+  std::string format = "ascii";
+  std::vector<PlyElement> elements;
+  size_t body = 0;
+};
+
+/// The "ply" magic and the end_header line, which must be just that: Assimp takes a .ply file
+/// whatever its first bytes and loops forever on some ("plY"), and on a header that never ends, or
+/// ends in "end_header" with more on its line (all found by fuzzing). Returns where end_header's
+/// line starts and where the body starts.
+std::pair<size_t, size_t> ply_header_bounds(const std::string& path, const std::string& bytes) {
   if (bytes.rfind("ply", 0) != 0) throw MeshError(path, "is not a PLY file: it does not start with 'ply'");
   const size_t magic_end = bytes.find('\n');
   if (bytes.substr(0, magic_end).find_first_not_of(" \t\r", 3) != std::string::npos)  // "plyply": a bad free in Assimp
     throw MeshError(path, "is not a PLY file: its first line is not 'ply'");
-  // The end_header line, which must be just that: Assimp's reader loops forever on a header that
-  // never ends, or ends in "end_header" with more on its line (both found by fuzzing).
-  size_t header_end = std::string::npos;
-  for (size_t at = bytes.find("\nend_header"); at != std::string::npos; at = bytes.find("\nend_header", at + 1)) {
-    header_end = at + 1;
-    break;
-  }
-  if (header_end == std::string::npos) throw MeshError(path, "PLY header has no end_header line (truncated or corrupt)");
+  const size_t at = bytes.find("\nend_header");
+  if (at == std::string::npos) throw MeshError(path, "PLY header has no end_header line (truncated or corrupt)");
+  const size_t header_end = at + 1;
   size_t body = bytes.find('\n', header_end);
   body = body == std::string::npos ? bytes.size() : body + 1;
   const std::string end_line = bytes.substr(header_end, body - header_end);
   if (end_line.find_first_not_of(" \t\r\n", 10) != std::string::npos)
     throw MeshError(path, "PLY header ends in " + quoted_excerpt(end_line.substr(0, end_line.find_last_not_of(" \t\r\n") + 1), 40) +
                               ", not 'end_header'");
-  // The header, read strictly: Assimp's reader loops forever on some malformed lines (an element
-  // without a count, found by fuzzing), so every line must be one the PLY grammar allows.
+  return {header_end, body};
+}
+
+/// The header's lines, read strictly: Assimp's reader loops forever on some malformed lines (an
+/// element without a count, found by fuzzing), so every line must be one the PLY grammar allows.
+PlyHeader read_ply_header(const std::string& path, const std::string& bytes) {
+  const auto [header_end, body] = ply_header_bounds(path, bytes);
+  PlyHeader h;
+  h.body = body;
   std::istringstream header(bytes.substr(0, header_end));
-  std::vector<PlyElement> elements;
-  std::string format = "ascii";
   int line_number = 0;
   auto bad = [&](const std::string& what) {
     throw MeshError(path, "PLY header line " + std::to_string(line_number) + ": " + what);
@@ -154,19 +165,19 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
     std::vector<std::string> rest;
     for (std::string w; ls >> w;) rest.push_back(w);
     if (word == "comment" || word == "obj_info") continue;
-    if (word != "format" && word != "comment" && word != "obj_info" && !has_format)
+    if (word != "format" && !has_format)
       bad(quoted_excerpt(line, 40) + " comes before the format line; a PLY header's second line is 'format ...'");
     if (word == "format") {
       has_format = true;
       if (rest.size() != 2 || (rest[0] != "ascii" && rest[0] != "binary_little_endian" && rest[0] != "binary_big_endian"))
         bad(quoted_excerpt(line, 40) + " is not 'format ascii|binary_little_endian|binary_big_endian VERSION'");
-      format = rest[0];
+      h.format = rest[0];
     } else if (word == "element") {
       if (rest.size() != 2 || rest[1].find_first_not_of("0123456789") != std::string::npos)
         bad(quoted_excerpt(line, 40) + " is not 'element NAME COUNT' with a whole-number count");
       // A name declared twice: after a second 'vertex' element Assimp corrupted its heap and the
       // process aborted (found by fuzzing, tests/fuzz/findings/ply-vertex-element-twice.ply).
-      for (const PlyElement& seen : elements)
+      for (const PlyElement& seen : h.elements)
         if (seen.name == rest[0])
           bad("element " + quoted_excerpt(rest[0]) + " is declared again (first on line " + std::to_string(seen.line) +
               "); a PLY header declares each element once");
@@ -174,9 +185,9 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
       e.name = rest[0];
       e.line = line_number;
       e.count = std::strtold(rest[1].c_str(), nullptr);
-      elements.push_back(e);
+      h.elements.push_back(e);
     } else if (word == "property") {
-      if (elements.empty()) bad("a property before any element");
+      if (h.elements.empty()) bad("a property before any element");
       PlyProperty p;
       if (!rest.empty() && rest[0] == "list") {
         if (rest.size() != 4) bad(quoted_excerpt(line, 40) + " is not 'property list COUNT_TYPE ITEM_TYPE NAME'");
@@ -191,40 +202,49 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
         p.size = ply_type_size(rest[0]);
         if (p.size == 0) bad("unknown type " + quoted_excerpt(rest[0]));
       }
-      elements.back().properties.push_back(p);
+      h.elements.back().properties.push_back(p);
     }  // other lines (e.g. a comment without its keyword, as some exporters write) are skipped, as Assimp skips them
   }
   if (!has_format) throw MeshError(path, "PLY header has no format line");
-  if (std::none_of(elements.begin(), elements.end(), [](const PlyElement& e) { return e.name == "vertex"; }))
+  if (std::none_of(h.elements.begin(), h.elements.end(), [](const PlyElement& e) { return e.name == "vertex"; }))
     throw MeshError(path, "PLY header declares no 'vertex' element");
-  // An ASCII body is text: after a control byte in a face line Assimp's triangulation asserts and
-  // aborts the process (found by fuzzing, tests/fuzz/findings/ply-ascii-body-with-control-bytes.ply).
-  if (format == "ascii") {
-    int body_line = 1;
-    for (size_t i = body; i < bytes.size(); ++i) {
-      const unsigned char c = static_cast<unsigned char>(bytes[i]);
-      if (c == '\n') ++body_line;
-      if ((c < 0x20 && !std::isspace(c)) || c == 0x7f) {
-        char code[8];
-        std::snprintf(code, sizeof code, "0x%02x", c);
-        throw MeshError(path, std::string("ASCII PLY body line ") + std::to_string(body_line) + " has the control byte " +
-                                  code + "; an ASCII body is text");
-      }
+  return h;
+}
+
+/// An ASCII body is text: after a control byte in a face line Assimp's triangulation asserts and
+/// aborts the process (found by fuzzing, tests/fuzz/findings/ply-ascii-body-with-control-bytes.ply).
+void check_ply_ascii_text(const std::string& path, const std::string& bytes, size_t body) {
+  int body_line = 1;
+  for (size_t i = body; i < bytes.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(bytes[i]);
+    if (c == '\n') ++body_line;
+    if ((c < 0x20 && !std::isspace(c)) || c == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "0x%02x", c);
+      throw MeshError(path, std::string("ASCII PLY body line ") + std::to_string(body_line) + " has the control byte " +
+                                code + "; an ASCII body is text");
     }
   }
-  const size_t available = bytes.size() - body;
-  const bool binary = format != "ascii";
-  const bool big_endian = format == "binary_big_endian";
-  for (const PlyElement& e : elements) {
+}
+
+/// Every element's count against the bytes its smallest record takes.
+void check_ply_counts(const std::string& path, const PlyHeader& h, size_t available) {
+  const bool binary = h.format != "ascii";
+  for (const PlyElement& e : h.elements) {
     size_t min_each = 0;
     for (const PlyProperty& p : e.properties) min_each += binary ? size_t(p.list ? p.count_size : p.size) : 2;
     if (e.count < 0 || e.count * std::max<size_t>(min_each, 1) > static_cast<long double>(available))
       throw MeshError(path, "header declares " + count_text(e.count) + " " + quoted_excerpt(e.name) + " elements but the body has only " +
                                 std::to_string(available) + " bytes (truncated or corrupt)");
   }
-  // Walk the body: each list's length against what remains. ASCII is read as Assimp reads it, one
-  // element per line.
-  size_t at = body, line_end = bytes.size();
+}
+
+/// The body walked element by element: each list's length against what remains. ASCII is read as
+/// Assimp reads it, one element per line.
+void walk_ply_body(const std::string& path, const std::string& bytes, const PlyHeader& h) {
+  const bool binary = h.format != "ascii";
+  const bool big_endian = h.format == "binary_big_endian";
+  size_t at = h.body, line_end = bytes.size();
   const unsigned char* data = reinterpret_cast<const unsigned char*>(bytes.data());
   auto skip_token = [&]() {  // the next word of the line: its extent [start, at)
     while (at < line_end && std::isspace(data[at])) ++at;
@@ -232,7 +252,7 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
     while (at < line_end && !std::isspace(data[at])) ++at;
     return start;
   };
-  for (const PlyElement& e : elements) {
+  for (const PlyElement& e : h.elements) {
     for (long long i = 0; i < static_cast<long long>(e.count); ++i) {
       if (!binary) {  // the element's line: the next one that is not blank
         while (at < bytes.size() && std::isspace(data[at])) ++at;
@@ -269,6 +289,15 @@ void check_ply_sizes(const std::string& path, const std::string& bytes) {
       if (at > bytes.size()) return;  // truncated: Assimp reports it
     }
   }
+}
+
+}  // namespace
+
+void check_ply_sizes(const std::string& path, const std::string& bytes) {
+  const PlyHeader h = read_ply_header(path, bytes);
+  if (h.format == "ascii") check_ply_ascii_text(path, bytes, h.body);
+  check_ply_counts(path, h, bytes.size() - h.body);
+  walk_ply_body(path, bytes, h);
 }
 
 }  // namespace atlas
