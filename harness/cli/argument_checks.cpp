@@ -6,9 +6,47 @@
 #include <stdexcept>
 
 #include "engine/mesh/up_axis.h"
-#include "engine/sim/step_loop.h"
+#include "engine/sim/build_sim_model.h"
+#include "engine/sim/physics_profile.h"
+#include "engine/sim/platform.h"
+#include "metrics/dso_protocol.h"
+#include "metrics/perturbation_success.h"
 
 namespace atlas {
+
+CLI::Validator parsed_by(const std::string& kind, const std::function<void(const std::string&)>& parse) {
+  return CLI::Validator(
+      [parse](std::string& text) {
+        try {
+          parse(text);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      },
+      kind);
+}
+
+CLI::Validator profile_name() { return parsed_by("PROFILE", [](const std::string& t) { physics_profile(t); }); }
+CLI::Validator contact_set_name() { return parsed_by("SET", [](const std::string& t) { parse_contact_set(t); }); }
+CLI::Validator platform_spec() { return parsed_by("PLATFORM", [](const std::string& t) { parse_platform(t); }); }
+CLI::Validator up_axis_spec() { return parsed_by("AXIS", [](const std::string& t) { parse_orientation(t); }); }
+CLI::Validator success_rule_name() { return parsed_by("RULE", [](const std::string& t) { parse_success_rule(t); }); }
+CLI::Validator dso_engine_name() { return parsed_by("ENGINE", [](const std::string& t) { parse_dso_engine(t); }); }
+
+CLI::Validator step_spec() {
+  return parsed_by("SECONDS|auto", [](const std::string& t) {
+    if (t == "auto") return;
+    size_t used = 0;
+    double dt = 0;
+    try {
+      dt = std::stod(t, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != t.size() || !(dt > 0)) throw std::invalid_argument("expected a positive number of seconds or auto, got '" + t + "'");
+  });
+}
 
 void check_up_option(const std::string& option, const std::string& up) {
   try {
@@ -38,19 +76,6 @@ void check_input_file_option(const std::string& option, const std::string& path)
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw std::invalid_argument(option + " " + path + ": no such file");
   if (!std::filesystem::is_regular_file(path, ec)) throw std::invalid_argument(option + " " + path + ": not a regular file");
-}
-
-void check_run_shape(const SimSettings& given) {
-  SimSettings settings = given;
-  const bool automatic = settings.dt == 0;
-  if (automatic) settings.dt = settings.sample_dt;  // auto divides the sample step by construction
-  try {
-    loop_shape(settings);
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    const bool dt_fault = !automatic && what.rfind("T =", 0) != 0;
-    throw std::invalid_argument(std::string(dt_fault ? "--dt" : "--T") + ": " + what);
-  }
 }
 
 }  // namespace atlas

@@ -6,6 +6,7 @@
 
 #include "harness/cli/argument_checks.h"
 #include "harness/cli/exit_status.h"
+#include "harness/run/evaluate_mesh.h"
 #include "metrics/perturbation_success.h"
 #include "engine/mesh/load_upright.h"
 #include "engine/sim/build_sim_model.h"
