@@ -2,71 +2,26 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <memory>
-#include <sstream>
-#include <tuple>
 
 #include "harness/cli/exit_status.h"
-#include "engine/io/json_text.h"
-#include "engine/io/read_json.h"
-#include "engine/io/write_atomic.h"
 #include "engine/parallel/task_pool.h"
 #include "reports/judging/judge_page.h"
 #include "reports/judging/judge_plan.h"
 #include "reports/judging/judge_run.h"
+#include "reports/judging/judgment_exchange.h"
 #include "reports/judgments.h"
 #include "harness/run/provenance.h"
 
 namespace atlas {
-namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<int> parse_views(const std::string& list) {
-  std::vector<int> out;
-  std::stringstream in(list);
-  for (std::string v; std::getline(in, v, ',');) {
-    size_t used = 0;
-    int k = -1;
-    try {
-      k = std::stoi(v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != v.size() || v.empty()) throw std::invalid_argument("--views: '" + v + "' is not a view number");
-    out.push_back(k);
-  }
-  return out;
-}
-
-// Merges `incoming` into STORE/judging/judgments.jsonl: records already there with the same
-// verdict on the same pictures (rows) are skipped; prints what happened.
-int merge_judgments(const std::string& store, const std::vector<Judgment>& incoming, const std::string& from) {
-  const std::string path = (fs::path(store) / "judging" / "judgments.jsonl").string();
-  std::map<std::tuple<std::string, std::string, std::string, std::string, std::string>, std::pair<std::string, std::string>> have;
-  for (const Judgment& j : read_judgments(path).judgments) have[{j.prompt, j.left, j.right, j.criterion, j.judge}] = {j.winner, j.rows};
-  std::vector<Judgment> fresh;
-  int same = 0;
-  for (const Judgment& j : incoming) {
-    const auto it = have.find({j.prompt, j.left, j.right, j.criterion, j.judge});
-    if (it != have.end() && it->second == std::make_pair(j.winner, j.rows)) {
-      ++same;
-      continue;
-    }
-    fresh.push_back(j);
-  }
-  if (!fresh.empty()) append_judgments(path, fresh);
-  std::printf("judge import: %zu records from %s: %zu added, %d already there; %s\n", incoming.size(), from.c_str(),
-              fresh.size(), same, path.c_str());
-  return 0;
-}
-
-}  // namespace
-
 std::function<int()> add_judge_command(CLI::App& app) {
   struct Args {
-    std::string store, pairs, criteria, views = "0,30,60,90", command, proxy, name, file, gpteval3d, out;
+    std::string store, pairs, criteria, command, proxy, name, file, out;
+    std::vector<int> views{0, 30, 60, 90};
+    bool gpteval3d = false;
     uint64_t seed = 0;
     double timeout = 600;
     int jobs = 0;
@@ -87,6 +42,9 @@ std::function<int()> add_judge_command(CLI::App& app) {
                    "comma-separated criteria (default GPTEval3D's six: text-asset-alignment, 3d-plausibility, "
                    "text-geometry-alignment, texture-details, geometry-details, overall)");
   plan->add_option("--views", a->views, "four views in the 120-view numbering (azimuth 3 v degrees), as a 2 x 2 grid")
+      ->delimiter(',')
+      ->expected(4)
+      ->check(CLI::Range(0, 119))
       ->capture_default_str();
   plan->add_option("--seed", a->seed, "draws which object is shown left")->capture_default_str()->check(CLI::NonNegativeNumber);
   plan->add_option("-j,--jobs", a->jobs, "threads (default: all cores)")->check(CLI::Range(0, 4096));
@@ -118,8 +76,7 @@ std::function<int()> add_judge_command(CLI::App& app) {
                 "with --gpteval3d) into RUN/judging/judgments.jsonl");
   import->add_option("run", a->store, "results store")->required();
   import->add_option("file", a->file, "judgments.jsonl (or GPTEval3D's JSON with --gpteval3d)")->required();
-  import->add_flag_function("--gpteval3d", [a](int64_t) { a->gpteval3d = "yes"; },
-                            "FILE is GPTEval3D's judgment file ({criterion: [{m1, m2, result}]})");
+  import->add_flag("--gpteval3d", a->gpteval3d, "FILE is GPTEval3D's judgment file ({criterion: [{m1, m2, result}]})");
   import->add_option("--name", a->name, "judge name for GPTEval3D's records (default gpteval3d)");
 
   CLI::App* exp = judge->add_subcommand("export", "Write RUN's judgments as GPTEval3D's judgment file");
@@ -135,7 +92,7 @@ std::function<int()> add_judge_command(CLI::App& app) {
         PlanSettings s;
         s.pairs = a->pairs;
         s.criteria = a->criteria;
-        s.views = parse_views(a->views);
+        s.views = a->views;
         s.seed = a->seed;
         s.tool_version = version_line();
         const Plan p = write_plan(a->store, s);
@@ -168,31 +125,19 @@ std::function<int()> add_judge_command(CLI::App& app) {
       return exit_status_of("judge page", [&] { std::printf("judge page: open %s\n", write_judge_page(a->store).c_str()); });
     if (import->parsed())
       return exit_status_of("judge import", [&] {
-        if (!fs::is_directory(fs::path(a->store) / "judging") && !fs::is_regular_file(fs::path(a->store) / "run.json"))
-          throw std::invalid_argument(a->store + ": not a results store (no run.json)");
-        if (!fs::is_regular_file(a->file)) throw std::invalid_argument(a->file + ": cannot open");
-        std::vector<Judgment> incoming;
-        if (!a->gpteval3d.empty()) {
-          incoming = from_gpteval3d(read_json_file(a->file, "GPTEval3D judgment file"), a->name.empty() ? "gpteval3d" : a->name, a->file);
-        } else {
-          const JudgmentsFile f = read_judgments(a->file);
-          if (!f.rejected.empty()) {
-            for (const std::string& why : f.rejected) std::fprintf(stderr, "judge import: %s\n", why.c_str());
-            throw std::invalid_argument(a->file + ": " + std::to_string(f.rejected.size()) +
-                                        " lines are not judgment records; nothing imported");
-          }
-          incoming = f.judgments;
+        std::vector<std::string> rejected;
+        try {
+          const ImportResult r = import_judgments(a->store, a->file, a->gpteval3d, a->name, &rejected);
+          std::printf("judge import: %zu records from %s: %zu added, %zu already there; %s\n", r.read, a->file.c_str(),
+                      r.added, r.already, r.into.c_str());
+        } catch (const std::invalid_argument&) {
+          for (const std::string& why : rejected) std::fprintf(stderr, "judge import: %s\n", why.c_str());
+          throw;
         }
-        merge_judgments(a->store, incoming, a->file);
       });
     return exit_status_of("judge export", [&] {
-      const JudgmentsFile f = read_judgments((fs::path(a->store) / "judging" / "judgments.jsonl").string());
-      std::vector<Judgment> js;
-      for (const Judgment& j : f.judgments)
-        if (a->name.empty() || j.judge == a->name) js.push_back(j);
-      if (js.empty()) throw std::invalid_argument(a->store + ": no judgments to export");
-      write_file_atomic(a->out, json_text(to_gpteval3d(js)) + "\n");
-      std::printf("judge export: %zu judgments to %s\n", js.size(), a->out.c_str());
+      const size_t n = export_gpteval3d(a->store, a->out, a->name);
+      std::printf("judge export: %zu judgments to %s\n", n, a->out.c_str());
     });
   };
 }
