@@ -1,6 +1,8 @@
 #include "engine/render/render_views.h"
 
 #include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <chrono>
 #include <map>
 #include <cmath>
@@ -138,6 +140,24 @@ RenderedViews render_views(const Mesh& mesh, const ViewSettings& s, const std::s
   }
   write_file_atomic(dir + "/cameras.json", json_text(cameras_json(cameras)) + "\n");
   out.files.push_back("cameras.json");
+  return out;
+}
+
+std::vector<std::string> view_images(const std::string& dir) {
+  if (!std::filesystem::is_directory(dir)) throw std::invalid_argument(dir + ": not a folder");
+  std::vector<std::string> rgb, any;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const std::string name = e.path().filename().string();
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") continue;
+    any.push_back(e.path().string());
+    if (name.rfind("rgb_", 0) == 0 && ext == ".png") rgb.push_back(e.path().string());
+  }
+  std::vector<std::string>& out = rgb.empty() ? any : rgb;
+  std::sort(out.begin(), out.end());
+  if (out.empty()) throw std::invalid_argument(dir + ": no .png or .jpg file in it");
   return out;
 }
 

@@ -43,4 +43,9 @@ std::vector<std::string> parse_passes(const std::string& list);
 /// settings and std::runtime_error naming a file that cannot be written.
 RenderedViews render_views(const Mesh& mesh, const ViewSettings& settings, const std::string& dir);
 
+/// The image files of folder `dir`, in name order: the rgb_*.png views render_views writes when
+/// there are any, else every .png, .jpg and .jpeg. Throws std::invalid_argument naming the folder
+/// when it is not one or holds no image.
+std::vector<std::string> view_images(const std::string& dir);
+
 }  // namespace atlas

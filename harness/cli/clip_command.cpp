@@ -1,7 +1,5 @@
 #include "harness/cli/clip_command.h"
 
-#include <algorithm>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -15,31 +13,9 @@
 #include "engine/clip/clip_tokenizer.h"
 #include "engine/io/json_text.h"
 #include "engine/image/oiio_library.h"
+#include "engine/render/render_views.h"
 
 namespace atlas {
-namespace {
-
-/// The image files of a folder: the render command's rgb_*.png when there are any, else every
-/// .png, .jpg and .jpeg, in name order.
-std::vector<std::string> views_in(const std::string& dir) {
-  if (!std::filesystem::is_directory(dir)) throw std::invalid_argument("--views " + dir + ": not a folder");
-  std::vector<std::string> rgb, any;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    if (!e.is_regular_file()) continue;
-    const std::string name = e.path().filename().string();
-    std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") continue;
-    any.push_back(e.path().string());
-    if (name.rfind("rgb_", 0) == 0 && ext == ".png") rgb.push_back(e.path().string());
-  }
-  std::vector<std::string>& out = rgb.empty() ? any : rgb;
-  std::sort(out.begin(), out.end());
-  if (out.empty()) throw std::invalid_argument("--views " + dir + ": no .png or .jpg file in it");
-  return out;
-}
-
-}  // namespace
 
 std::function<int()> add_clip_score_command(CLI::App& app) {
   struct Args {
@@ -73,7 +49,7 @@ std::function<int()> add_clip_score_command(CLI::App& app) {
       check_input_file_option("--clip-image-model", a->image_model);
       check_input_file_option("--clip-text-model", a->text_model);
       check_input_file_option("--clip-vocab", a->vocab);
-      const std::vector<std::string> files = a->dir.empty() ? a->files : views_in(a->dir);
+      const std::vector<std::string> files = a->dir.empty() ? a->files : parse_option("--views", [&] { return view_images(a->dir); });
       const ClipTokenizer tokenizer(a->vocab);
       const ClipModel model({a->model, a->image_model, a->text_model}, {a->threads});
       std::vector<Image8> views;
