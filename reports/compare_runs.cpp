@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "engine/io/json_text.h"
+#include "engine/io/number_text.h"
 #include "engine/io/read_json.h"
 #include <fstream>
 #include <map>
@@ -47,13 +48,6 @@ std::map<std::string, Aggregate> aggregates(const StoreView& view) {
     out[label] = a;
   }
   return out;
-}
-
-std::string num(const std::optional<double>& v, int digits) {
-  if (!v) return "-";
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*f", digits, *v);
-  return b;
 }
 
 std::string delta(const std::optional<double>& a, const std::optional<double>& b, int digits) {
@@ -122,15 +116,15 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
   for (const auto& [label, b] : B) {
     const auto it = A.find(label);
     if (it == A.end()) {
-      t += "| " + label + " | " + std::to_string(b.rows) + " | " + std::to_string(b.failed) + " | " + num(b.trd, 4) +
-           " | new | " + num(b.standing, 3) + " | new | " + num(b.success, 3) + " | new |\n";
+      t += "| " + label + " | " + std::to_string(b.rows) + " | " + std::to_string(b.failed) + " | " + fixed_text(b.trd, 4) +
+           " | new | " + fixed_text(b.standing, 3) + " | new | " + fixed_text(b.success, 3) + " | new |\n";
       continue;
     }
     const Aggregate& a = it->second;
     t += "| " + label + " | " + std::to_string(a.rows) + " -> " + std::to_string(b.rows) + " | " +
-         std::to_string(a.failed) + " -> " + std::to_string(b.failed) + " | " + num(a.trd, 4) + " -> " + num(b.trd, 4) +
-         " | " + delta(a.trd, b.trd, 4) + " | " + num(a.standing, 3) + " -> " + num(b.standing, 3) + " | " +
-         delta(a.standing, b.standing, 3) + " | " + num(a.success, 3) + " -> " + num(b.success, 3) + " | " +
+         std::to_string(a.failed) + " -> " + std::to_string(b.failed) + " | " + fixed_text(a.trd, 4) + " -> " + fixed_text(b.trd, 4) +
+         " | " + delta(a.trd, b.trd, 4) + " | " + fixed_text(a.standing, 3) + " -> " + fixed_text(b.standing, 3) + " | " +
+         delta(a.standing, b.standing, 3) + " | " + fixed_text(a.success, 3) + " -> " + fixed_text(b.success, 3) + " | " +
          delta(a.success, b.success, 3) + " |\n";
     char why[256];
     if (a.trd && b.trd && *b.trd - *a.trd > gate.mean_trd_increase) {
@@ -166,10 +160,10 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
       continue;
     }
     if (stands(o).value_or(false) && !stands(r).value_or(false))
-      c.flips.push_back({row_label(r), r.id, "stands -> falls (TRD " + num(o.trd, 4) + " -> " + num(r.trd, 4) + ")"});
+      c.flips.push_back({row_label(r), r.id, "stands -> falls (TRD " + fixed_text(o.trd, 4) + " -> " + fixed_text(r.trd, 4) + ")"});
     const std::optional<double> so = success_at(o, 0.02), sn = success_at(r, 0.02);
     if (so && sn && *so >= 0.95 && *sn < 0.95)
-      c.flips.push_back({row_label(r), r.id, "success at 0.02 >= 0.95 -> below (" + num(so, 2) + " -> " + num(sn, 2) + ")"});
+      c.flips.push_back({row_label(r), r.id, "success at 0.02 >= 0.95 -> below (" + fixed_text(so, 2) + " -> " + fixed_text(sn, 2) + ")"});
   }
   const int flips = static_cast<int>(c.flips.size()) - new_failures;
   if (flips > gate.verdict_flips)

@@ -5,16 +5,11 @@
 #include <set>
 #include <stdexcept>
 
+#include "engine/io/number_text.h"
 #include "reports/criteria.h"
 
 namespace atlas {
 namespace {
-
-std::string fixed_digits(double v, int digits) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", digits, v);
-  return text;
-}
 
 }  // namespace
 
@@ -85,9 +80,9 @@ std::string elo_board_markdown(const nlohmann::json& board) {
     std::sort(order.begin(), order.end());
     for (const auto& [minus_elo, name] : order) {
       const nlohmann::json& r = c["ratings"][name];
-      out += "| " + name + (r["fixed"].get<bool>() ? " (fixed)" : "") + " | " + fixed_digits(-minus_elo, 3) + " | [" +
-             fixed_digits(r["ci"][0].get<double>(), 1) + ", " + fixed_digits(r["ci"][1].get<double>(), 1) + "] | " +
-             std::to_string(r["games"].get<int>()) + " | " + fixed_digits(r["wins"].get<double>(), 1) + " |\n";
+      out += "| " + name + (r["fixed"].get<bool>() ? " (fixed)" : "") + " | " + fixed_text(-minus_elo, 3) + " | [" +
+             fixed_text(r["ci"][0].get<double>(), 1) + ", " + fixed_text(r["ci"][1].get<double>(), 1) + "] | " +
+             std::to_string(r["games"].get<int>()) + " | " + fixed_text(r["wins"].get<double>(), 1) + " |\n";
     }
     for (const auto& n : c["notes"]) out += "\n- " + n.get<std::string>();
     out += c["notes"].empty() ? "\n" : "\n\n";

@@ -7,31 +7,25 @@
 #include <set>
 #include <sstream>
 
+#include "engine/io/number_text.h"
 #include "reports/table_text.h"
 
 namespace atlas {
 namespace {
 
-std::string fmt(double v, int digits) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
-
-std::string fmt(const std::optional<double>& v, int digits) { return v ? fmt(*v, digits) : "-"; }
 
 std::string with_ci(const std::optional<Estimate>& e, int digits) {
   if (!e) return "-";
-  return fmt(e->mean, digits) + " [" + fmt(e->low, digits) + ", " + fmt(e->high, digits) + "]";
+  return fixed_text(e->mean, digits) + " [" + fixed_text(e->low, digits) + ", " + fixed_text(e->high, digits) + "]";
 }
 
 // An estimate's mean alone, or "-" without one.
-std::string mean_only(const std::optional<Estimate>& e, int digits) { return e ? fmt(e->mean, digits) : "-"; }
+std::string mean_only(const std::optional<Estimate>& e, int digits) { return e ? fixed_text(e->mean, digits) : "-"; }
 
 std::string marked(const std::optional<Estimate>& e, int digits) {
   if (!e) return "-";
   std::string s = e->mean >= 0 ? "+" : "";
-  s += fmt(e->mean, digits) + " [" + fmt(e->low, digits) + ", " + fmt(e->high, digits) + "]";
+  s += fixed_text(e->mean, digits) + " [" + fixed_text(e->low, digits) + ", " + fixed_text(e->high, digits) + "]";
   return excludes_zero(*e) ? s + " *" : s;
 }
 
@@ -136,7 +130,7 @@ ReportTable refinement_targets(const ReportData& d) {
                 "'(kind K)': the prompts the suite marks with that kind.",
                 {}};
   for (const TargetCount& c : refinement_target_counts(d))
-    t.rows.push_back({c.label, std::to_string(c.fallers), std::to_string(c.all), fmt(double(c.all) / c.fallers, 2),
+    t.rows.push_back({c.label, std::to_string(c.fallers), std::to_string(c.all), fixed_text(double(c.all) / c.fallers, 2),
                       std::to_string(c.trd_ok), std::to_string(c.success_ok), std::to_string(c.chamfer_ok),
                       c.missed.empty() ? "-" : c.missed});
   return t;
@@ -202,7 +196,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
   const std::vector<double> phis = all_phi(d);
   if (!phis.empty()) {
     Table t2{"Table 2: success rate per phi_max (rad), mean over prompts", {"source/method"}, {}, "", {}};
-    for (double phi : phis) t2.header.push_back(fmt(phi, 2));
+    for (double phi : phis) t2.header.push_back(fixed_text(phi, 2));
     for (const GroupSummary& g : d.groups) {
       if (g.phi_max.empty()) continue;
       std::vector<std::string> row = {g.label};
@@ -260,7 +254,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
     auto cell = [](const ReportRow* r, const std::function<std::optional<double>(const ReportRow&)>& get, int digits) {
       if (r == nullptr) return std::string("-");
       if (!r->error.empty()) return std::string("error");
-      return fmt(get(*r), digits);
+      return fixed_text(get(*r), digits);
     };
     const auto trd_of = [](const ReportRow& r) { return r.trd; };
     const auto success_of = [&](const ReportRow& r) { return success_at(r, d.phi_table1); };
@@ -340,8 +334,8 @@ std::string tables_csv(const ReportData& d) {
   auto put = [&](const std::string& table, const std::string& group, const std::string& prompt, const std::string& column,
                  const std::optional<Estimate>& e) {
     if (!e) return;
-    out << table << "," << csv_cell(group) << "," << csv_cell(prompt) << "," << column << "," << fmt(e->mean, 6) << ","
-        << fmt(e->low, 6) << "," << fmt(e->high, 6) << "," << e->n << "\n";
+    out << table << "," << csv_cell(group) << "," << csv_cell(prompt) << "," << column << "," << fixed_text(e->mean, 6) << ","
+        << fixed_text(e->low, 6) << "," << fixed_text(e->high, 6) << "," << e->n << "\n";
   };
   for (const GroupSummary& g : d.groups) {
     put("table1", g.label, "", "mean_trd", g.trd);
@@ -350,7 +344,7 @@ std::string tables_csv(const ReportData& d) {
     put("table1", g.label, "", "clip", g.clip);
     put("table1", g.label, "", "elo", g.elo);
     for (size_t k = 0; k < g.phi_max.size() && k < g.success_curve.size(); ++k)
-      put("table2", g.label, "", "success_" + fmt(g.phi_max[k], 3), g.success_curve[k]);
+      put("table2", g.label, "", "success_" + fixed_text(g.phi_max[k], 3), g.success_curve[k]);
     put("cost", g.label, "", "chamfer_pct", g.chamfer_pct);
     put("cost", g.label, "", "hausdorff_pct", g.hausdorff_pct);
     put("cost", g.label, "", "volume_change_pct", g.volume_change_pct);

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/io/number_text.h"
 #include "reports/table_text.h"
 
 namespace atlas {
@@ -73,14 +74,8 @@ bool success_of(const std::string& value, const std::string& where) {
                               "' is not one of 1/0, true/false, yes/no, success/fail");
 }
 
-std::string fixed(double v, int digits) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
-
 std::string cell_text(const SuccessCount& c) {
-  return percent_text(c.rate) + " [" + fixed(100 * c.low, 1) + ", " + fixed(100 * c.high, 1) + "] (" +
+  return percent_text(c.rate) + " [" + fixed_text(100 * c.low, 1) + ", " + fixed_text(100 * c.high, 1) + "] (" +
          std::to_string(c.successes) + "/" + std::to_string(c.trials) + ")";
 }
 
@@ -182,10 +177,10 @@ TrialTally tally_trials(const std::vector<Trial>& trials) {
 std::string percent_text(double fraction) {
   const double pct = 100 * fraction;
   for (int digits = 1; digits <= 3; ++digits) {
-    const std::string s = fixed(pct, digits);
+    const std::string s = fixed_text(pct, digits);
     if (std::fabs(std::strtod(s.c_str(), nullptr) - pct) < 1e-9) return s;
   }
-  return fixed(pct, 1);
+  return fixed_text(pct, 1);
 }
 
 TallyTable tally_table(const TrialTally& tally) {

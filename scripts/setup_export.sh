@@ -53,26 +53,14 @@ print(f"setup_export: torch {torch.__version__}, transformers {transformers.__ve
 EOF
 }
 
-if venv_satisfied; then
-  echo "setup_export: $venv already satisfied" >&2
-else
-  if [ ! -x "$venv/bin/python" ]; then
-    echo "setup_export: creating venv $venv" >&2
-    mkdir -p "$(dirname "$venv")"
-    rm -rf "$venv"
-    "$python" -m venv "$venv"
-  fi
-  pip=("$venv/bin/python" -m pip install --quiet --disable-pip-version-check)
+# torch from TORCH_INDEX_URL first, when given (PyTorch's CPU-only wheels are far smaller).
+pre_install() {
   if [ -n "${TORCH_INDEX_URL:-}" ]; then
     echo "setup_export: installing torch==${torch_version} from $TORCH_INDEX_URL" >&2
-    "${pip[@]}" --index-url "$TORCH_INDEX_URL" "torch==${torch_version}" >&2
+    "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --index-url "$TORCH_INDEX_URL" \
+      "torch==${torch_version}" >&2
   fi
-  echo "setup_export: installing ${requirements[*]}" >&2
-  "${pip[@]}" "${requirements[@]}" >&2
-  if ! venv_satisfied; then
-    echo "setup_export: $venv still lacks ${requirements[*]} after installing" >&2
-    exit 1
-  fi
-fi
-report_versions
-echo "$venv"
+}
+
+source "$(dirname "${BASH_SOURCE[0]}")/venv_lib.sh"
+ensure_venv setup_export

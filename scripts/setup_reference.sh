@@ -48,21 +48,5 @@ print(f"setup_reference: warp {warp.config.version}, numpy {numpy.__version__}, 
 EOF
 }
 
-if venv_satisfied; then
-  echo "setup_reference: $venv already satisfied" >&2
-else
-  if [ ! -x "$venv/bin/python" ]; then
-    echo "setup_reference: creating venv $venv" >&2
-    mkdir -p "$(dirname "$venv")"
-    rm -rf "$venv"
-    "$python" -m venv "$venv"
-  fi
-  echo "setup_reference: installing ${requirements[*]}" >&2
-  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "${requirements[@]}" >&2
-  if ! venv_satisfied; then
-    echo "setup_reference: $venv still lacks ${requirements[*]} after installing" >&2
-    exit 1
-  fi
-fi
-report_versions
-echo "$venv"
+source "$(dirname "${BASH_SOURCE[0]}")/venv_lib.sh"
+ensure_venv setup_reference

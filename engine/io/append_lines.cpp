@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "engine/io/write_atomic.h"
+
 namespace atlas {
 namespace {
 
@@ -35,13 +37,7 @@ bool ends_whole(int fd) {
 }  // namespace
 
 void append_lines(const std::string& path, const std::vector<std::string>& lines) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  std::error_code ec;
-  if (target.has_parent_path()) {
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) throw std::runtime_error(path + ": cannot create directory: " + ec.message());
-  }
+  make_parent_folders(path);
   const Descriptor d{::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644)};
   if (d.fd < 0) throw std::runtime_error(path + ": cannot open for appending (" + std::strerror(errno) + ")");
   while (::flock(d.fd, LOCK_EX) != 0)

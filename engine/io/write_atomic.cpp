@@ -81,14 +81,20 @@ std::string temporary_name_for(const std::string& path) {
   return path + ".tmp." + this_host() + "." + std::to_string(::getpid()) + "." + std::to_string(counter++);
 }
 
+void make_parent_folders(const std::string& path) {
+  const std::filesystem::path target(path);
+  std::error_code ec;
+  if (target.has_parent_path()) {
+    std::filesystem::create_directories(target.parent_path(), ec);
+    if (ec) throw std::runtime_error(path + ": cannot create directory: " + ec.message());
+  }
+}
+
 void write_file_atomic(const std::string& path, const std::string& contents) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   std::error_code ec;
-  if (target.has_parent_path()) {
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) throw std::runtime_error(path + ": cannot create directory: " + ec.message());
-  }
+  make_parent_folders(path);
   remove_stale_temporaries(target);
   const std::string tmp = temporary_name_for(path);
   if (!write_and_sync(tmp, contents)) {

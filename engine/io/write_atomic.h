@@ -16,6 +16,10 @@ std::string temporary_name_for(const std::string& path);
 /// rename. Throws std::runtime_error naming the file on any failure, leaving no temporary behind.
 void write_file_atomic(const std::string& path, const std::string& contents);
 
+/// Creates the folders above `path` (none when it has no parent). Throws std::runtime_error naming
+/// `path` when one cannot be made.
+void make_parent_folders(const std::string& path);
+
 /// The rename write_file_atomic calls (std::rename's signature).
 using RenameFunction = int (*)(const char* from, const char* to);
 

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "engine/io/number_text.h"
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/place_upright.h"
 #include "engine/mesh/plane_cut.h"
@@ -32,12 +33,6 @@ Candidate judge(Mesh m, const PhysicsProfile& profile, const CutPlaneConfig& c) 
   if (out.margin_rad <= 0) return out;
   out.trd = trd(PlacedBody(m, mp, profile, ground_plane()).record(0, 0, SimSettings{}).trajectory);
   return out;
-}
-
-std::string fixed(double v, int digits) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", digits, v);
-  return text;
 }
 
 }  // namespace
@@ -82,7 +77,7 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
   const Candidate as_given = judge(upright, profile, c);
   if (as_given.trd >= 0 && as_given.trd < c.trd_below) {
     L.changes = {{"cut", false}};
-    finish("already stands (TRD " + fixed(as_given.trd, 4) + "): not cut");
+    finish("already stands (TRD " + fixed_text(as_given.trd, 4) + "): not cut");
     return upright;
   }
   double best_margin = as_given.margin_rad, best_h = 0;
@@ -119,18 +114,18 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
                    {"vertices_appended", cut.new_vertices},
                    {"vertex_order", "the kept vertices in their input order, then the new ones on the cut"},
                    {"notes", cut.notes}};
-      finish("stands: cut at h = " + fixed(h, 4) + " m (" + fixed(100 * h / height, 1) + " % of the height), cap " +
-             fixed(cut.cap_area * 1e4, 1) + " cm^2, TRD " + fixed(cand.trd, 4) + ", margin " + fixed(cand.margin_rad, 3) + " rad");
+      finish("stands: cut at h = " + fixed_text(h, 4) + " m (" + fixed_text(100 * h / height, 1) + " % of the height), cap " +
+             fixed_text(cut.cap_area * 1e4, 1) + " cm^2, TRD " + fixed_text(cand.trd, 4) + ", margin " + fixed_text(cand.margin_rad, 3) + " rad");
       return cut.mesh;
     }
   }
   L.changes = {{"cut", false}};
   if (best_margin <= 0)
-    finish("not fixable: the centre of mass projects outside every cap up to " + fixed(100 * c.max_height_fraction, 0) +
-           " % of the height (best margin " + fixed(best_margin, 3) + " rad at h = " + fixed(best_h, 4) + " m)");
+    finish("not fixable: the centre of mass projects outside every cap up to " + fixed_text(100 * c.max_height_fraction, 0) +
+           " % of the height (best margin " + fixed_text(best_margin, 3) + " rad at h = " + fixed_text(best_h, 4) + " m)");
   else
-    finish("not fixable: caps that hold the centre of mass up to " + fixed(100 * c.max_height_fraction, 0) +
-           " % of the height still move in simulation (TRD at or above " + fixed(c.trd_below, 3) + ")");
+    finish("not fixable: caps that hold the centre of mass up to " + fixed_text(100 * c.max_height_fraction, 0) +
+           " % of the height still move in simulation (TRD at or above " + fixed_text(c.trd_below, 3) + ")");
   return upright;
 }
 

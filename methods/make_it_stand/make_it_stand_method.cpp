@@ -7,6 +7,7 @@
 #include <map>
 #include <tuple>
 
+#include "engine/io/number_text.h"
 #include "engine/mesh/convention_mass_properties.h"
 #include "engine/mesh/solid_voxels.h"
 #include "methods/config_reader.h"
@@ -45,12 +46,6 @@ Eigen::Vector2d polygon_centroid(const std::vector<Eigen::Vector2d>& P) {
     c += (a + b) * cross / 6;
   }
   return area != 0 ? Eigen::Vector2d(c / area) : P.front();
-}
-
-std::string fixed(double v, int digits) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", digits, v);
-  return text;
 }
 
 }  // namespace
@@ -252,7 +247,7 @@ Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& con
   L.changes = {{"carved", false}, {"judge_under", "exact"},
                {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
   if (margin_of(mp.com) >= c.theta) {
-    L.stop_reason = "already stands: toppling angle " + fixed(margin_of(mp.com), 3) + " rad >= theta: not carved";
+    L.stop_reason = "already stands: toppling angle " + fixed_text(margin_of(mp.com), 3) + " rad >= theta: not carved";
     return upright;
   }
   const SolidVoxels g = solid_voxels(upright, c.resolution);
@@ -272,7 +267,7 @@ Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& con
   if (cv.margin < c.theta) {
     L.stop_reason = "not fixable by carving: with every voxel beyond the " + std::to_string(shell) +
                     "-voxel shell on the heavy side emptied (" + std::to_string(cv.count) + "), the toppling angle reaches " +
-                    fixed(cv.margin, 3) + " rad < theta " + fixed(c.theta, 3);
+                    fixed_text(cv.margin, 3) + " rad < theta " + fixed_text(c.theta, 3);
     return upright;
   }
   const Cavity cavity = cavity_surface(g, cv.carved, upright.V.rows());
@@ -290,9 +285,9 @@ Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& con
                {"vertex_order", "the outer surface as given (vertices, faces, UVs), then the cavity's shell"},
                {"judge_under", "exact"},
                {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
-  L.stop_reason = "stands: " + std::to_string(cv.count) + " voxels of " + fixed(g.size * 100, 2) + " cm carved (" +
-                  fixed(100 * (1 - cv.mass / mp.mass), 1) + " % of the mass), toppling angle " + fixed(margin_of(mp.com), 3) +
-                  " -> " + fixed(cv.margin, 3) + " rad";
+  L.stop_reason = "stands: " + std::to_string(cv.count) + " voxels of " + fixed_text(g.size * 100, 2) + " cm carved (" +
+                  fixed_text(100 * (1 - cv.mass / mp.mass), 1) + " % of the mass), toppling angle " + fixed_text(margin_of(mp.com), 3) +
+                  " -> " + fixed_text(cv.margin, 3) + " rad";
   return with_cavity(upright, cavity);
 }
 
