@@ -40,28 +40,25 @@ std::function<int()> add_clip_score_command(CLI::App& app) {
   cmd->add_option("--clip-threads", a->threads, "ONNX Runtime intra-op threads")->check(CLI::Range(1, 256))->capture_default_str();
   cmd->add_option("--clip-batch", a->batch, "images per model call")->check(CLI::Range(1, 4096))->capture_default_str();
   cmd->add_option("--clip-vocab", a->vocab, "CLIP's BPE vocabulary (default: where scripts/setup.sh put it, or $ATLAS_CLIP_VOCAB)");
-  return [cmd, a]() {
-    if (!cmd->parsed()) return -1;
-    return exit_status_of("clip-score", [&] {
-      if (a->dir.empty() == a->files.empty()) throw std::invalid_argument("give image files or --views DIR (one of them)");
-      if (!clip_runtime_built()) throw std::runtime_error("this build has no ONNX Runtime, so no CLIP: run scripts/setup.sh, then rebuild");
-      check_input_file_option("--clip-model", a->model);
-      check_input_file_option("--clip-image-model", a->image_model);
-      check_input_file_option("--clip-text-model", a->text_model);
-      check_input_file_option("--clip-vocab", a->vocab);
-      const std::vector<std::string> files = a->dir.empty() ? a->files : parse_option("--views", [&] { return view_images(a->dir); });
-      const ClipTokenizer tokenizer(a->vocab);
-      const ClipModel model({a->model, a->image_model, a->text_model}, {a->threads});
-      std::vector<Image8> views;
-      for (const auto& f : files) views.push_back(oiio_read_rgb8(f));
-      const std::vector<int64_t> tokens = tokenizer.tokenize(a->prompt);
-      const ClipScores s = clip_scores(model, tokens, views, a->batch);
-      nlohmann::json out = {{"prompt", a->prompt}, {"layout", model.layout()}, {"image_size", model.image_size()},
-                            {"onnxruntime", clip_runtime_version()}, {"tokens", tokens}, {"mean", s.mean}};
-      for (size_t i = 0; i < files.size(); ++i) out["views"].push_back({{"file", files[i]}, {"score", s.per_view[i]}});
-      std::cout << json_text(out) << "\n";
-    });
-  };
+  return when_parsed(cmd, "clip-score", [=] {
+    if (a->dir.empty() == a->files.empty()) throw std::invalid_argument("give image files or --views DIR (one of them)");
+    if (!clip_runtime_built()) throw std::runtime_error("this build has no ONNX Runtime, so no CLIP: run scripts/setup.sh, then rebuild");
+    check_input_file_option("--clip-model", a->model);
+    check_input_file_option("--clip-image-model", a->image_model);
+    check_input_file_option("--clip-text-model", a->text_model);
+    check_input_file_option("--clip-vocab", a->vocab);
+    const std::vector<std::string> files = a->dir.empty() ? a->files : parse_option("--views", [&] { return view_images(a->dir); });
+    const ClipTokenizer tokenizer(a->vocab);
+    const ClipModel model({a->model, a->image_model, a->text_model}, {a->threads});
+    std::vector<Image8> views;
+    for (const auto& f : files) views.push_back(oiio_read_rgb8(f));
+    const std::vector<int64_t> tokens = tokenizer.tokenize(a->prompt);
+    const ClipScores s = clip_scores(model, tokens, views, a->batch);
+    nlohmann::json out = {{"prompt", a->prompt}, {"layout", model.layout()}, {"image_size", model.image_size()},
+                          {"onnxruntime", clip_runtime_version()}, {"tokens", tokens}, {"mean", s.mean}};
+    for (size_t i = 0; i < files.size(); ++i) out["views"].push_back({{"file", files[i]}, {"score", s.per_view[i]}});
+    std::cout << json_text(out) << "\n";
+  });
 }
 
 std::function<int()> add_clip_tokenize_command(CLI::App& app) {
@@ -75,33 +72,30 @@ std::function<int()> add_clip_tokenize_command(CLI::App& app) {
   cmd->add_option("text", a->text, "the text (UTF-8)");
   cmd->add_option("--lines", a->lines, "a UTF-8 file instead: each line is a text, and gets its line of ids");
   cmd->add_option("--clip-vocab", a->vocab, "CLIP's BPE vocabulary (default: where scripts/setup.sh put it, or $ATLAS_CLIP_VOCAB)");
-  return [cmd, a]() {
-    if (!cmd->parsed()) return -1;
-    return exit_status_of("clip-tokenize", [&] {
-      const bool has_text = cmd->count("text") > 0;
-      if (has_text == !a->lines.empty())
-        throw std::invalid_argument("give TEXT or --lines FILE (one of them)");
-      check_input_file_option("--clip-vocab", a->vocab);
-      const ClipTokenizer tokenizer(a->vocab);
-      auto print = [&](const std::string& text) {
-        const std::vector<int64_t> ids = tokenizer.tokenize(text);
-        for (size_t i = 0; i < ids.size(); ++i) std::cout << (i ? " " : "") << ids[i];
-        std::cout << "\n";
-      };
-      if (a->lines.empty()) return print(a->text);
-      std::ifstream in(a->lines, std::ios::binary);
-      if (!in) throw std::invalid_argument("--lines " + a->lines + ": cannot be read");
-      size_t number = 0;
-      for (std::string line; std::getline(in, line);) {
-        ++number;
-        try {
-          print(line);
-        } catch (const std::invalid_argument& e) {
-          throw std::invalid_argument(a->lines + ":" + std::to_string(number) + ": " + e.what());
-        }
+  return when_parsed(cmd, "clip-tokenize", [=] {
+    const bool has_text = cmd->count("text") > 0;
+    if (has_text == !a->lines.empty())
+      throw std::invalid_argument("give TEXT or --lines FILE (one of them)");
+    check_input_file_option("--clip-vocab", a->vocab);
+    const ClipTokenizer tokenizer(a->vocab);
+    auto print = [&](const std::string& text) {
+      const std::vector<int64_t> ids = tokenizer.tokenize(text);
+      for (size_t i = 0; i < ids.size(); ++i) std::cout << (i ? " " : "") << ids[i];
+      std::cout << "\n";
+    };
+    if (a->lines.empty()) return print(a->text);
+    std::ifstream in(a->lines, std::ios::binary);
+    if (!in) throw std::invalid_argument("--lines " + a->lines + ": cannot be read");
+    size_t number = 0;
+    for (std::string line; std::getline(in, line);) {
+      ++number;
+      try {
+        print(line);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(a->lines + ":" + std::to_string(number) + ": " + e.what());
       }
-    });
-  };
+    }
+  });
 }
 
 }  // namespace atlas

@@ -43,80 +43,77 @@ std::function<int()> add_elo_command(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0, 1000000));
   cmd->add_option("--seed", a->seed, "bootstrap seed")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("--json", a->json, "also write the board here: {\"criteria\": {C: {\"ratings\": {M: {\"elo\", \"ci\", \"games\"}}}}}");
-  return [cmd, a]() -> int {
-    if (!cmd->parsed()) return -1;
-    return exit_status_of("elo", [&] {
-      namespace fs = std::filesystem;
-      if (a->store.empty() == a->judgments.empty()) throw std::invalid_argument("give a results store or --judgments FILE (one of them)");
-      std::vector<Judgment> js;
-      const std::string source = a->judgments.empty() ? (fs::path(a->store) / "judging" / "judgments.jsonl").string() : a->judgments;
-      if (!fs::is_regular_file(source))
-        throw std::invalid_argument(source + ": no judgments (run `atlas-bench judge run` or `judge import` first)");
-      if (fs::path(source).extension() == ".json") {
-        js = from_gpteval3d(read_json_file(source, "GPTEval3D judgment file"), "gpteval3d", source);
-      } else {
-        const JudgmentsFile f = read_judgments(source);
-        for (const std::string& why : f.rejected) std::fprintf(stderr, "atlas-bench elo: skipped %s\n", why.c_str());
-        js = f.judgments;
+  return when_parsed(cmd, "elo", [=] {
+    namespace fs = std::filesystem;
+    if (a->store.empty() == a->judgments.empty()) throw std::invalid_argument("give a results store or --judgments FILE (one of them)");
+    std::vector<Judgment> js;
+    const std::string source = a->judgments.empty() ? (fs::path(a->store) / "judging" / "judgments.jsonl").string() : a->judgments;
+    if (!fs::is_regular_file(source))
+      throw std::invalid_argument(source + ": no judgments (run `atlas-bench judge run` or `judge import` first)");
+    if (fs::path(source).extension() == ".json") {
+      js = from_gpteval3d(read_json_file(source, "GPTEval3D judgment file"), "gpteval3d", source);
+    } else {
+      const JudgmentsFile f = read_judgments(source);
+      for (const std::string& why : f.rejected) std::fprintf(stderr, "atlas-bench elo: skipped %s\n", why.c_str());
+      js = f.judgments;
+    }
+    if (js.empty()) throw std::invalid_argument(source + ": holds no judgments");
+    BoardSettings s;
+    for (const Criterion& c : a->criteria.empty() ? std::vector<Criterion>{} : parse_criteria(a->criteria)) s.criteria.push_back(c.id);
+    std::set<std::string> judges;
+    for (const Judgment& j : js) judges.insert(j.judge);
+    if (a->judge.empty() && judges.size() > 1) {
+      std::string names;
+      for (const std::string& j : judges) names += (names.empty() ? "" : ", ") + j;
+      throw std::invalid_argument("judgments from several judges (" + names +
+                                  "): rate one with --judge NAME, or pool them with --judge all");
+    }
+    s.judge = a->judge == "all" ? "" : a->judge;
+    if (!s.judge.empty() && !judges.count(s.judge)) throw std::invalid_argument("--judge: no records by '" + s.judge + "'");
+    // The rated judge's judgments of results the store has recomputed since are out of date.
+    if (!a->store.empty() && fs::is_regular_file(fs::path(a->store) / "judging" / "plan.json")) {
+      std::vector<Judgment> rated;
+      for (const Judgment& j : js)
+        if (s.judge.empty() || j.judge == s.judge) rated.push_back(j);
+      int stale = 0;
+      js = current_judgments(rated, read_bundles(a->store), &stale);
+      if (stale > 0)
+        std::fprintf(stderr, "atlas-bench elo: left out %d judgment(s) of results the store has recomputed since "
+                             "(`atlas-bench judge run` judges the new ones)\n", stale);
+      if (js.empty()) throw std::invalid_argument(source + ": every judgment is of results the store has recomputed since");
+    }
+    for (const std::string& an : a->anchors) {
+      const size_t eq = an.rfind('=');
+      double v = 0;
+      size_t used = 0;
+      try {
+        v = std::stod(an.substr(eq + 1), &used);
+      } catch (const std::exception&) {
+        used = 0;
       }
-      if (js.empty()) throw std::invalid_argument(source + ": holds no judgments");
-      BoardSettings s;
-      for (const Criterion& c : a->criteria.empty() ? std::vector<Criterion>{} : parse_criteria(a->criteria)) s.criteria.push_back(c.id);
-      std::set<std::string> judges;
-      for (const Judgment& j : js) judges.insert(j.judge);
-      if (a->judge.empty() && judges.size() > 1) {
-        std::string names;
-        for (const std::string& j : judges) names += (names.empty() ? "" : ", ") + j;
-        throw std::invalid_argument("judgments from several judges (" + names +
-                                    "): rate one with --judge NAME, or pool them with --judge all");
-      }
-      s.judge = a->judge == "all" ? "" : a->judge;
-      if (!s.judge.empty() && !judges.count(s.judge)) throw std::invalid_argument("--judge: no records by '" + s.judge + "'");
-      // The rated judge's judgments of results the store has recomputed since are out of date.
-      if (!a->store.empty() && fs::is_regular_file(fs::path(a->store) / "judging" / "plan.json")) {
-        std::vector<Judgment> rated;
-        for (const Judgment& j : js)
-          if (s.judge.empty() || j.judge == s.judge) rated.push_back(j);
-        int stale = 0;
-        js = current_judgments(rated, read_bundles(a->store), &stale);
-        if (stale > 0)
-          std::fprintf(stderr, "atlas-bench elo: left out %d judgment(s) of results the store has recomputed since "
-                               "(`atlas-bench judge run` judges the new ones)\n", stale);
-        if (js.empty()) throw std::invalid_argument(source + ": every judgment is of results the store has recomputed since");
-      }
-      for (const std::string& an : a->anchors) {
-        const size_t eq = an.rfind('=');
-        double v = 0;
-        size_t used = 0;
-        try {
-          v = std::stod(an.substr(eq + 1), &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (eq == std::string::npos || eq == 0 || used == 0 || used != an.size() - eq - 1 || !std::isfinite(v))
-          throw std::invalid_argument("--anchor: '" + an + "' is not METHOD=ELO");
-        s.anchors[an.substr(0, eq)] = v;
-      }
-      if (!a->frozen.empty()) {
-        s.frozen = read_json_object(a->frozen, "Elo board");
-        if (!s.frozen.contains("criteria") || !s.frozen["criteria"].is_object())
-          throw std::invalid_argument(a->frozen + ": not an Elo board (no \"criteria\")");
-      }
-      s.resamples = a->resamples;
-      s.seed = a->seed;
-      nlohmann::json board = elo_board(js, s);
-      board["provenance"] = provenance("elo");
-      board["judgments"] = a->judgments.empty() ? "judging/judgments.jsonl" : a->judgments;
-      std::printf("%s", elo_board_markdown(board).c_str());
-      const std::string text = json_text(board) + "\n";
-      if (!a->store.empty()) {
-        const std::string out = (fs::path(a->store) / "judging" / "elo.json").string();
-        write_file_atomic(out, text);
-        std::fprintf(stderr, "atlas-bench elo: wrote %s (the report's Elo column)\n", out.c_str());
-      }
-      if (!a->json.empty()) write_file_atomic(a->json, text);
-    });
-  };
+      if (eq == std::string::npos || eq == 0 || used == 0 || used != an.size() - eq - 1 || !std::isfinite(v))
+        throw std::invalid_argument("--anchor: '" + an + "' is not METHOD=ELO");
+      s.anchors[an.substr(0, eq)] = v;
+    }
+    if (!a->frozen.empty()) {
+      s.frozen = read_json_object(a->frozen, "Elo board");
+      if (!s.frozen.contains("criteria") || !s.frozen["criteria"].is_object())
+        throw std::invalid_argument(a->frozen + ": not an Elo board (no \"criteria\")");
+    }
+    s.resamples = a->resamples;
+    s.seed = a->seed;
+    nlohmann::json board = elo_board(js, s);
+    board["provenance"] = provenance("elo");
+    board["judgments"] = a->judgments.empty() ? "judging/judgments.jsonl" : a->judgments;
+    std::printf("%s", elo_board_markdown(board).c_str());
+    const std::string text = json_text(board) + "\n";
+    if (!a->store.empty()) {
+      const std::string out = (fs::path(a->store) / "judging" / "elo.json").string();
+      write_file_atomic(out, text);
+      std::fprintf(stderr, "atlas-bench elo: wrote %s (the report's Elo column)\n", out.c_str());
+    }
+    if (!a->json.empty()) write_file_atomic(a->json, text);
+  });
 }
 
 }  // namespace atlas

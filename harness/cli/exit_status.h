@@ -1,6 +1,7 @@
 // How a subcommand's failures become exit statuses and one readable line on stderr.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <exception>
 #include <functional>
 #include <iostream>
@@ -21,6 +22,12 @@ inline int exit_status_of(const char* command, const std::function<void()>& body
     return 1;
   }
   return 0;
+}
+
+/// main's runner of one command: -1 when `cmd` is not the command given, else exit_status_of(name,
+/// body): the one error path of a command whose body throws.
+inline std::function<int()> when_parsed(CLI::App* cmd, const char* name, std::function<void()> body) {
+  return [cmd, name, body = std::move(body)] { return cmd->parsed() ? exit_status_of(name, body) : -1; };
 }
 
 }  // namespace atlas

@@ -51,10 +51,7 @@ std::function<int()> add_ingest_command(CLI::App& app) {
   cmd->add_option("--name", a->name, "suite name (default: the outputs folder's name)");
   cmd->add_option("--up", a->up, "up axis of the exports")->capture_default_str();
   cmd->add_flag("-q,--quiet", a->quiet, "no summary line (warnings are still printed)");
-  return [cmd, a]() -> int {
-    if (!cmd->parsed()) return -1;
-    return exit_status_of("ingest threestudio", [&] { run_ingest_threestudio(*a); });
-  };
+  return when_parsed(cmd, "ingest threestudio", [=] { run_ingest_threestudio(*a); });
 }
 
 }  // namespace atlas

@@ -33,22 +33,19 @@ std::function<int()> add_place_command(CLI::App& app) {
                   "code computes in, which keeps an open surface the same body when the file is evaluated again")
       ->check(CLI::IsMember({"upright", "atlas3d"}))
       ->capture_default_str();
-  return [cmd, a]() -> int {
-    if (!cmd->parsed()) return -1;
-    return exit_status_of("place", [&] {
-      check_up_option("--up", a->up);
-      const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a->profile); });
-      if (lowercase_extension(a->out) != ".obj")
-        throw std::invalid_argument("--out " + a->out + ": place writes OBJ; name a .obj file");
-      Mesh m = load_upright(a->mesh, a->up, profile.mass, a->extent);
-      if (a->frame == "atlas3d") {
-        const Eigen::RowVector3d shift(m.centroid_origin.x(), m.centroid_origin.y(), 0.0);
-        m.V.rowwise() -= shift;
-        m.centroid_origin -= shift.transpose();
-      }
-      save_obj(m, a->out);
-    });
-  };
+  return when_parsed(cmd, "place", [=] {
+    check_up_option("--up", a->up);
+    const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a->profile); });
+    if (lowercase_extension(a->out) != ".obj")
+      throw std::invalid_argument("--out " + a->out + ": place writes OBJ; name a .obj file");
+    Mesh m = load_upright(a->mesh, a->up, profile.mass, a->extent);
+    if (a->frame == "atlas3d") {
+      const Eigen::RowVector3d shift(m.centroid_origin.x(), m.centroid_origin.y(), 0.0);
+      m.V.rowwise() -= shift;
+      m.centroid_origin -= shift.transpose();
+    }
+    save_obj(m, a->out);
+  });
 }
 
 }  // namespace atlas

@@ -63,10 +63,7 @@ std::function<int()> add_prompts_command(CLI::App& app) {
                   "prompts to remove: .json (array of strings, or a prompt set) or text (one a line, # comments)");
   cmd->add_option("--out", a->out, "prompt set JSON to write (its name is the file's stem)")->required();
   cmd->add_flag("-q,--quiet", a->quiet, "no summary line (warnings are still printed)");
-  return [cmd, a]() -> int {
-    if (!cmd->parsed()) return -1;
-    return exit_status_of("prompts select", [&] { run_prompts_select(*a); });
-  };
+  return when_parsed(cmd, "prompts select", [=] { run_prompts_select(*a); });
 }
 
 }  // namespace atlas

@@ -97,10 +97,7 @@ std::function<int()> add_refine_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--log", a->log, "JSON log (default: OUT with extension .log.json)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");
-  return [cmd, a]() -> int {
-    if (!cmd->parsed()) return -1;
-    return exit_status_of("refine", [&] { run_refine(*a); });
-  };
+  return when_parsed(cmd, "refine", [=] { run_refine(*a); });
 }
 
 }  // namespace atlas

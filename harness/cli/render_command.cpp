@@ -79,55 +79,52 @@ std::function<int()> add_render_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--platform", a->platform, "what the body falls on: plane, incline:DEG or sphere:RADIUS")
       ->capture_default_str();
-  return [cmd, a]() -> int {
-    if (!cmd->parsed()) return -1;
-    return exit_status_of("render", [&] {
-      // Every value is checked before the mesh is read, --platform also without --fall.
-      check_up_option("--up", a->up);
-      const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a->profile); });
-      const Platform platform = parse_option("--platform", [&] { return parse_platform(a->platform); });
-      const std::vector<std::string> passes = parse_option("--passes", [&] { return parse_passes(a->passes); });
-      ShadeSettings shade;
-      shade.spp = a->spp;
-      shade.background = parse_background(a->background);
-      if (a->fall) {
-        const Mesh mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
-        const MassProperties mp = mass_properties(mesh, profile.mass, profile.density);
-        std::vector<std::string> warnings;
-        FallStripSettings fs;
-        fs.spp = a->spp;
-        SimSettings sim;
-        sim.dt = 0;  // the body's stable step, as the render metric's filmstrip
-        const Image strip = fall_strip(mesh, mp, profile, platform, ContactSet::kAuto, sim, fs, &warnings);
-        for (const std::string& w : warnings) std::fprintf(stderr, "atlas-bench render: warning: %s\n", w.c_str());
-        write_image(a->out + "/fall.png", strip);
-        std::printf("wrote %s/fall.png (t = 0, 0.25, 0.5, 1, 2 s; %s on %s)\n", a->out.c_str(), profile.name.c_str(),
-                    platform.name.c_str());
-        return;
-      }
-      ViewSettings s;
-      s.rig = {a->views, a->elevation, a->distance, a->fovy};
-      s.size = a->size;
-      s.passes = passes;
-      s.shade = shade;
-      s.sheet_every = a->sheet_every;
-      s.centre_at_origin = a->center == "origin";
-      Mesh mesh;
-      if (s.centre_at_origin) {
-        mesh = load_mesh(a->mesh);
-        orient_z_up(mesh, a->up);
-      } else {
-        mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
-      }
-      std::fprintf(stderr, "render: %d views of %s at %d px, %d spp\n", a->views, a->mesh.c_str(), a->size, a->spp);
-      const RenderedViews r = render_views(mesh, s, a->out);
-      for (const std::string& w : r.warnings) std::fprintf(stderr, "atlas-bench render: warning: %s\n", w.c_str());
-      const double mrays = r.trace_seconds > 0 ? 1e-6 * double(r.rays) / r.trace_seconds : 0;
-      std::printf("wrote %zu files to %s (albedo: %s; %.1f M rays, %.1f Mrays/s; bvh %.2f s, trace %.2f s, encode %.2f s)\n",
-                  r.files.size(), a->out.c_str(), r.albedo_source.c_str(), 1e-6 * double(r.rays), mrays, r.bvh_seconds,
-                  r.trace_seconds, r.encode_seconds);
-    });
-  };
+  return when_parsed(cmd, "render", [=] {
+    // Every value is checked before the mesh is read, --platform also without --fall.
+    check_up_option("--up", a->up);
+    const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a->profile); });
+    const Platform platform = parse_option("--platform", [&] { return parse_platform(a->platform); });
+    const std::vector<std::string> passes = parse_option("--passes", [&] { return parse_passes(a->passes); });
+    ShadeSettings shade;
+    shade.spp = a->spp;
+    shade.background = parse_background(a->background);
+    if (a->fall) {
+      const Mesh mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
+      const MassProperties mp = mass_properties(mesh, profile.mass, profile.density);
+      std::vector<std::string> warnings;
+      FallStripSettings fs;
+      fs.spp = a->spp;
+      SimSettings sim;
+      sim.dt = 0;  // the body's stable step, as the render metric's filmstrip
+      const Image strip = fall_strip(mesh, mp, profile, platform, ContactSet::kAuto, sim, fs, &warnings);
+      for (const std::string& w : warnings) std::fprintf(stderr, "atlas-bench render: warning: %s\n", w.c_str());
+      write_image(a->out + "/fall.png", strip);
+      std::printf("wrote %s/fall.png (t = 0, 0.25, 0.5, 1, 2 s; %s on %s)\n", a->out.c_str(), profile.name.c_str(),
+                  platform.name.c_str());
+      return;
+    }
+    ViewSettings s;
+    s.rig = {a->views, a->elevation, a->distance, a->fovy};
+    s.size = a->size;
+    s.passes = passes;
+    s.shade = shade;
+    s.sheet_every = a->sheet_every;
+    s.centre_at_origin = a->center == "origin";
+    Mesh mesh;
+    if (s.centre_at_origin) {
+      mesh = load_mesh(a->mesh);
+      orient_z_up(mesh, a->up);
+    } else {
+      mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
+    }
+    std::fprintf(stderr, "render: %d views of %s at %d px, %d spp\n", a->views, a->mesh.c_str(), a->size, a->spp);
+    const RenderedViews r = render_views(mesh, s, a->out);
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "atlas-bench render: warning: %s\n", w.c_str());
+    const double mrays = r.trace_seconds > 0 ? 1e-6 * double(r.rays) / r.trace_seconds : 0;
+    std::printf("wrote %zu files to %s (albedo: %s; %.1f M rays, %.1f Mrays/s; bvh %.2f s, trace %.2f s, encode %.2f s)\n",
+                r.files.size(), a->out.c_str(), r.albedo_source.c_str(), 1e-6 * double(r.rays), mrays, r.bvh_seconds,
+                r.trace_seconds, r.encode_seconds);
+  });
 }
 
 }  // namespace atlas

@@ -33,32 +33,29 @@ std::function<int()> add_replay_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--platform", a->platform, "plane, incline:DEG or sphere:RADIUS")->capture_default_str();
   cmd->add_option("--success-rule", a->success_rule, "upright-end, tilted-end or tilted-all")->capture_default_str();
-  return [cmd, a]() -> int {
-    if (!cmd->parsed()) return -1;
-    return exit_status_of("replay", [&] {
-      // Every value is checked before the mesh is read.
-      check_up_option("--up", a->up);
-      const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a->profile); });
-      const Platform platform = parse_option("--platform", [&] { return parse_platform(a->platform); });
-      PerturbationSettings st;
-      st.sim.T = a->T;
-      check_run_shape(st.sim);
-      st.rule = parse_option("--success-rule", [&] { return parse_success_rule(a->success_rule); });
-      const Mesh mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
-      const PlacedBody body(mesh, mass_properties(mesh, profile.mass, profile.density), profile, platform);
-      st.end_window = std::min(st.end_window, st.sim.T);
-      st.early_exit = false;
-      st.record_samples = true;
-      const TrialResult r = run_trial(body, a->phi_x, a->phi_y, st);
-      std::printf("%8s %12s %10s\n", "t_s", "top_m", "tilt_deg");
-      for (size_t k = 0; k < r.samples.size(); ++k)
-        if ((k + 1) % 5 == 0) std::printf("%8.2f %12.6f %10.4f\n", r.samples[k].t, r.samples[k].height, r.samples[k].tilt_deg);
-      std::printf("platform %s\n", platform.name.c_str());
-      std::printf("initial top %.6f m, reference top %.6f m (%s, settled), worst judged deviation %.4f %%, final tilt %.4f deg, contacts %s: %s\n",
-                  r.initial_height, r.reference_height, success_rule_name(st.rule), 100 * r.worst_deviation, r.final_tilt_deg,
-                  r.hull_fallback ? "all (hull band exceeded)" : body.first().contacts.c_str(), r.success ? "SUCCESS" : "FAILURE");
-    });
-  };
+  return when_parsed(cmd, "replay", [=] {
+    // Every value is checked before the mesh is read.
+    check_up_option("--up", a->up);
+    const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a->profile); });
+    const Platform platform = parse_option("--platform", [&] { return parse_platform(a->platform); });
+    PerturbationSettings st;
+    st.sim.T = a->T;
+    check_run_shape(st.sim);
+    st.rule = parse_option("--success-rule", [&] { return parse_success_rule(a->success_rule); });
+    const Mesh mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
+    const PlacedBody body(mesh, mass_properties(mesh, profile.mass, profile.density), profile, platform);
+    st.end_window = std::min(st.end_window, st.sim.T);
+    st.early_exit = false;
+    st.record_samples = true;
+    const TrialResult r = run_trial(body, a->phi_x, a->phi_y, st);
+    std::printf("%8s %12s %10s\n", "t_s", "top_m", "tilt_deg");
+    for (size_t k = 0; k < r.samples.size(); ++k)
+      if ((k + 1) % 5 == 0) std::printf("%8.2f %12.6f %10.4f\n", r.samples[k].t, r.samples[k].height, r.samples[k].tilt_deg);
+    std::printf("platform %s\n", platform.name.c_str());
+    std::printf("initial top %.6f m, reference top %.6f m (%s, settled), worst judged deviation %.4f %%, final tilt %.4f deg, contacts %s: %s\n",
+                r.initial_height, r.reference_height, success_rule_name(st.rule), 100 * r.worst_deviation, r.final_tilt_deg,
+                r.hull_fallback ? "all (hull band exceeded)" : body.first().contacts.c_str(), r.success ? "SUCCESS" : "FAILURE");
+  });
 }
 
 }  // namespace atlas

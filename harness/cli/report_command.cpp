@@ -34,25 +34,22 @@ std::function<int()> add_report_command(CLI::App& app) {
   cmd->add_flag("--no-figures", a->no_figures, "skip the matplotlib figures");
   cmd->add_option("--summary-out", a->summary_out,
                   "also write the store's summary (run.json and each row's numbers) to this file: a baseline for compare");
-  return [cmd, a]() -> int {
-    if (!cmd->parsed()) return -1;
-    return exit_status_of("report", [&] {
-      if (a->resamples < 10) throw std::invalid_argument("--resamples must be at least 10");
-      ReportSettings s;
-      s.out_dir = a->out;
-      s.bootstrap.seed = a->seed;
-      s.bootstrap.resamples = a->resamples;
-      s.elo_criterion = a->criterion;
-      if (!a->no_figures) s.figures_command = default_figures_command();
-      const ReportFiles files = write_report(a->store, s);
-      if (!files.figures_error.empty()) std::fprintf(stderr, "atlas-bench report: %s\n", files.figures_error.c_str());
-      if (!a->summary_out.empty())
-        write_file_atomic(a->summary_out, json_text(store_summary(read_store(a->store))) + "\n");
-      std::fprintf(stderr, "atlas-bench report: wrote %zu files to %s; open %s/index.html\n", files.files.size(),
-                   files.out_dir.c_str(), files.out_dir.c_str());
-      if (!files.figures_error.empty()) throw std::runtime_error("figures missing: " + files.figures_error);
-    });
-  };
+  return when_parsed(cmd, "report", [=] {
+    if (a->resamples < 10) throw std::invalid_argument("--resamples must be at least 10");
+    ReportSettings s;
+    s.out_dir = a->out;
+    s.bootstrap.seed = a->seed;
+    s.bootstrap.resamples = a->resamples;
+    s.elo_criterion = a->criterion;
+    if (!a->no_figures) s.figures_command = default_figures_command();
+    const ReportFiles files = write_report(a->store, s);
+    if (!files.figures_error.empty()) std::fprintf(stderr, "atlas-bench report: %s\n", files.figures_error.c_str());
+    if (!a->summary_out.empty())
+      write_file_atomic(a->summary_out, json_text(store_summary(read_store(a->store))) + "\n");
+    std::fprintf(stderr, "atlas-bench report: wrote %zu files to %s; open %s/index.html\n", files.files.size(),
+                 files.out_dir.c_str(), files.out_dir.c_str());
+    if (!files.figures_error.empty()) throw std::runtime_error("figures missing: " + files.figures_error);
+  });
 }
 
 }  // namespace atlas

@@ -27,22 +27,19 @@ std::function<int()> add_tally_command(CLI::App& app) {
   cmd->add_option("trials", a->trials, "CSV of trials (figure,method,trial,success in any column order)")->required();
   cmd->add_option("--out-md", a->out_md, "also write the Markdown table to this file");
   cmd->add_option("--out-tex", a->out_tex, "also write the LaTeX table to this file");
-  return [cmd, a]() -> int {
-    if (!cmd->parsed()) return -1;
-    return exit_status_of("tally", [&] {
-      std::error_code ec;
-      std::ifstream in(a->trials, std::ios::binary);
-      if (!in || !std::filesystem::is_regular_file(a->trials, ec)) throw std::invalid_argument(a->trials + ": cannot open the trials file");
-      std::ostringstream text;
-      text << in.rdbuf();
-      const TrialTally tally = tally_trials(parse_trials(text.str(), a->trials));
-      const std::string title = "Real-world trials: " + std::filesystem::path(a->trials).filename().string();
-      const std::string md = tally_markdown(tally, title), tex = tally_latex(tally, title);
-      std::printf("%s\n%s", md.c_str(), tex.c_str());
-      if (!a->out_md.empty()) write_file_atomic(a->out_md, md);
-      if (!a->out_tex.empty()) write_file_atomic(a->out_tex, tex);
-    });
-  };
+  return when_parsed(cmd, "tally", [=] {
+    std::error_code ec;
+    std::ifstream in(a->trials, std::ios::binary);
+    if (!in || !std::filesystem::is_regular_file(a->trials, ec)) throw std::invalid_argument(a->trials + ": cannot open the trials file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    const TrialTally tally = tally_trials(parse_trials(text.str(), a->trials));
+    const std::string title = "Real-world trials: " + std::filesystem::path(a->trials).filename().string();
+    const std::string md = tally_markdown(tally, title), tex = tally_latex(tally, title);
+    std::printf("%s\n%s", md.c_str(), tex.c_str());
+    if (!a->out_md.empty()) write_file_atomic(a->out_md, md);
+    if (!a->out_tex.empty()) write_file_atomic(a->out_tex, tex);
+  });
 }
 
 }  // namespace atlas
