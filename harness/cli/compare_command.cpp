@@ -1,5 +1,7 @@
 #include "harness/cli/compare_command.h"
 
+#include "harness/cli/exit_status.h"
+
 #include <cstdio>
 #include <memory>
 
@@ -21,33 +23,31 @@ std::function<int()> add_compare_command(CLI::App& app) {
   cmd->add_option("base", a->base, "the reference run (store folder or summary file)")->required();
   cmd->add_option("new", a->fresh, "the run to check (store folder or summary file)")->required();
   cmd->add_option("--gate", a->gate, "tolerances (JSON; default: the built-in values, documented in reports/gate.json)");
-  return [cmd, a]() -> int {
-    if (!cmd->parsed()) return -1;
-    try {
-      const Gate gate = a->gate.empty() ? Gate{} : load_gate(a->gate);
-      const StoreView base = read_store(a->base), fresh = read_store(a->fresh);
-      const RunComparison c = compare_runs(base, fresh, gate);
-      if (!c.not_comparable.empty()) {
-        std::fprintf(stderr, "atlas-bench compare: %s and %s are not comparable:\n", a->base.c_str(), a->fresh.c_str());
-        for (const std::string& w : c.not_comparable) std::fprintf(stderr, "  %s\n", w.c_str());
-        return 2;
-      }
-      std::printf("%s\n", c.table.c_str());
-      if (!c.flips.empty()) {
-        std::printf("Rows whose verdict flipped for the worse:\n");
-        for (const VerdictFlip& f : c.flips) std::printf("- %s/%s: %s\n", f.label.c_str(), f.id.c_str(), f.what.c_str());
-      }
-      if (c.regressions.empty()) {
-        std::printf("within the gate: no regression\n");
-        return 0;
-      }
-      std::printf("REGRESSION:\n");
-      for (const std::string& r : c.regressions) std::printf("- %s\n", r.c_str());
-      return 1;
-    } catch (const std::invalid_argument& e) {
-      std::fprintf(stderr, "atlas-bench compare: %s\n", e.what());
-      return 2;
+  auto status = std::make_shared<int>(0);  // 1 on a regression: a result, not an error
+  auto run = when_parsed(cmd, "compare", [a, status] {
+    const Gate gate = a->gate.empty() ? Gate{} : load_gate(a->gate);
+    const RunComparison c = compare_runs(read_store(a->base), read_store(a->fresh), gate);
+    if (!c.not_comparable.empty()) {
+      std::string why = a->base + " and " + a->fresh + " are not comparable:";
+      for (const std::string& w : c.not_comparable) why += "\n  " + w;
+      throw std::invalid_argument(why);
     }
+    std::printf("%s\n", c.table.c_str());
+    if (!c.flips.empty()) {
+      std::printf("Rows whose verdict flipped for the worse:\n");
+      for (const VerdictFlip& f : c.flips) std::printf("- %s/%s: %s\n", f.label.c_str(), f.id.c_str(), f.what.c_str());
+    }
+    if (c.regressions.empty()) {
+      std::printf("within the gate: no regression\n");
+      return;
+    }
+    std::printf("REGRESSION:\n");
+    for (const std::string& r : c.regressions) std::printf("- %s\n", r.c_str());
+    *status = 1;
+  });
+  return [run, status] {
+    const int bad = run();
+    return bad != 0 ? bad : *status;
   };
 }
 

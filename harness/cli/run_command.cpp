@@ -16,6 +16,7 @@
 #include "engine/parallel/task_pool.h"
 #include "reports/tally.h"
 #include "harness/run/benchmark_run.h"
+#include "harness/run/run_request.h"
 #include "harness/run/method_registry.h"
 #include "harness/run/manifest.h"
 
@@ -23,12 +24,10 @@ namespace atlas {
 namespace {
 
 struct RunArgs {
-  std::string suite, out, metric_params, corpus_dir, shard = "1/1";
-  std::string profile = "atlas3d", platform = "plane", contacts = "auto", success_rule, dso_engine;
-  std::string clip_model, clip_image_model, clip_text_model;
-  std::vector<std::string> methods, metrics, configs;
+  RunRequest request;
+  std::string suite, out, corpus_dir;
   int jobs = 0;
-  bool force = false, quiet = false, any_profile = false;
+  bool quiet = false;
 };
 
 std::string duration_text(double s) {
@@ -85,114 +84,28 @@ void check_tally(const Suite& suite) {
   parse_trials(text.str(), suite.tally);
 }
 
-// Whether an argument is inline JSON (it starts with '{') rather than a file name.
-bool is_inline_json(const std::string& text) {
-  const size_t first = text.find_first_not_of(" \t\n");
-  return first != std::string::npos && text[first] == '{';
-}
-
-// --metric-params: inline JSON, or the path of a JSON file.
-nlohmann::json metric_params_argument(const std::string& text) {
-  if (!is_inline_json(text)) return read_json_object(text, "metric parameters");
-  nlohmann::json doc = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded() || !doc.is_object())
-    throw std::invalid_argument("--metric-params: not a JSON object {metric: {parameter: value}}: " + text.substr(0, 80));
-  return doc;
-}
-
 int run_run(const RunArgs& a) {
-  Suite suite;
-  RunOptions o;
-  std::string out;
-  try {
-    suite = load_suite(a.suite, a.corpus_dir.empty() ? default_corpus_dir() : a.corpus_dir);
+  int status = 0;
+  const int bad = exit_status_of("run", [&] {
+    const Suite suite = load_suite(a.suite, a.corpus_dir.empty() ? default_corpus_dir() : a.corpus_dir);
     if (!suite.tally.empty()) check_tally(suite);
-    o.methods = !a.methods.empty() ? a.methods : !suite.methods.empty() ? suite.methods : o.methods;
-    o.metrics = !a.metrics.empty() ? a.metrics : !suite.metrics.empty() ? suite.metrics : o.metrics;
-    const bool clip_flags = !a.clip_model.empty() || !a.clip_image_model.empty() || !a.clip_text_model.empty();
-    if (clip_flags && std::find(o.metrics.begin(), o.metrics.end(), "clip") == o.metrics.end()) o.metrics.push_back("clip");
-    o.metric_params = suite.metric_params;
-    o.params_source = a.suite + ": metric_params";
-    if (!a.metric_params.empty()) {
-      // The given parameters (inline JSON, or a file of it) replace the suite's, metric by metric.
-      const nlohmann::json given = metric_params_argument(a.metric_params);
-      for (const auto& [name, params] : given.items()) o.metric_params[name] = params;
-      o.params_source = is_inline_json(a.metric_params) ? "--metric-params" : a.metric_params;
-    }
-    if (!a.dso_engine.empty() || !a.success_rule.empty())
-      o.params_source += std::string(" with") + (a.dso_engine.empty() ? "" : " --dso-engine " + a.dso_engine) +
-                         (a.success_rule.empty() ? "" : " --success-rule " + a.success_rule);
-    if (!a.dso_engine.empty()) {
-      if (!o.metric_params.contains("dso") || !o.metric_params["dso"].is_object())
-        o.metric_params["dso"] = nlohmann::json::object();
-      o.metric_params["dso"]["engine"] = a.dso_engine;
-    }
-    if (!a.success_rule.empty()) {
-      if (!o.metric_params.contains("perturbation") || !o.metric_params["perturbation"].is_object())
-        o.metric_params["perturbation"] = nlohmann::json::object();
-      o.metric_params["perturbation"]["success_rule"] = a.success_rule;
-    }
-    struct ClipFlag {
-      const char *key, *option;
-      const std::string* file;
-    };
-    for (const auto& [key, option, file] : {ClipFlag{"model", "--clip-model", &a.clip_model},
-                                            ClipFlag{"image_model", "--clip-image-model", &a.clip_image_model},
-                                            ClipFlag{"text_model", "--clip-text-model", &a.clip_text_model}}) {
-      if (file->empty()) continue;
-      check_input_file_option(option, *file);
-      if (!o.metric_params.contains("clip") || !o.metric_params["clip"].is_object())
-        o.metric_params["clip"] = nlohmann::json::object();
-      o.metric_params["clip"][key] = *file;
-      o.params_source += std::string(" with clip.") + key + " from the command line";
-    }
-    for (const std::string& c : a.configs) {
-      const size_t eq = c.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == c.size())
-        throw std::invalid_argument("--config '" + c + "': expected METHOD=FILE, e.g. atlas3d=config.json");
-      o.configs[c.substr(0, eq)] = load_method_config(c.substr(eq + 1));
-    }
-    o.physics.profile = parse_option("--profile", [&] { return physics_profile(a.profile); });
-    o.physics.platform = parse_option("--platform", [&] { return parse_platform(a.platform); });
-    o.physics.contacts = parse_option("--contacts", [&] { return parse_contact_set(a.contacts); });
-    if (o.physics.contacts == ContactSet::kHull && !o.physics.platform.hull_contacts_suffice())
-      throw std::invalid_argument("--contacts hull is not exact on " + a.platform + "; use auto or all");
-    o.shard = parse_shard(a.shard);
-    o.force = a.force;
-    for (const std::string& m : o.methods) {
-      const std::string wants = make_method(m)->judged_under();
-      if (!wants.empty() && wants != o.physics.profile.name && !a.any_profile)
-        throw std::invalid_argument("method " + m + " must be judged under profile " + wants + ", not " +
-                                    o.physics.profile.name + " (e.g. Warp's unsigned tetrahedra count its cavity as extra "
-                                    "volume): run it with --profile " + wants + ", or pass --any-profile to judge it anyway");
-    }
+    const RunOptions o = run_options(a.request, suite);
     set_worker_threads(a.jobs);
-    out = a.out.empty() ? "results/" + suite.name : a.out;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "atlas-bench run: %s\n", e.what());
-    return 2;
-  }
-  Progress progress(a.quiet);
-  RunSummary s;
-  try {
-    s = run_benchmark(suite, out, o, [&](const RowEvent& e) { progress(e); });
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "atlas-bench run: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "atlas-bench run: %s\n", e.what());
-    return 1;
-  }
-  std::fprintf(stderr, "run %s: %zu rows", suite.name.c_str(), s.rows);
-  if (o.shard.n > 1) std::fprintf(stderr, ", shard %d/%d took %zu", o.shard.k, o.shard.n, s.taken);
-  std::fprintf(stderr, ": %zu computed, %zu cached, %zu failed in %s on %d threads; store %s\n", s.computed, s.cached,
-               s.failed, duration_text(s.seconds).c_str(), worker_threads(), out.c_str());
-  if (!s.stage_seconds.empty()) {
-    std::fprintf(stderr, "time by stage (summed over rows):");
-    for (const auto& [stage, t] : s.stage_seconds) std::fprintf(stderr, " %s %.1f s", stage.c_str(), t);
-    std::fprintf(stderr, "\n");
-  }
-  return s.failed == 0 ? 0 : 1;
+    const std::string out = a.out.empty() ? "results/" + suite.name : a.out;
+    Progress progress(a.quiet);
+    const RunSummary s = run_benchmark(suite, out, o, [&](const RowEvent& e) { progress(e); });
+    std::fprintf(stderr, "run %s: %zu rows", suite.name.c_str(), s.rows);
+    if (o.shard.n > 1) std::fprintf(stderr, ", shard %d/%d took %zu", o.shard.k, o.shard.n, s.taken);
+    std::fprintf(stderr, ": %zu computed, %zu cached, %zu failed in %s on %d threads; store %s\n", s.computed, s.cached,
+                 s.failed, duration_text(s.seconds).c_str(), worker_threads(), out.c_str());
+    if (!s.stage_seconds.empty()) {
+      std::fprintf(stderr, "time by stage (summed over rows):");
+      for (const auto& [stage, t] : s.stage_seconds) std::fprintf(stderr, " %s %.1f s", stage.c_str(), t);
+      std::fprintf(stderr, "\n");
+    }
+    status = s.failed == 0 ? 0 : 1;
+  });
+  return bad != 0 ? bad : status;
 }
 
 }  // namespace
@@ -209,33 +122,41 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("suite", a->suite, "suite file, e.g. prompts/figurines.json (a manifest; entries may carry sources)")
       ->required();
   cmd->add_option("--out", a->out, "results store folder (default results/<suite name>)");
-  cmd->add_option("--methods", a->methods, "methods to run (default: the suite's, else baseline,atlas3d)")->delimiter(',');
-  cmd->add_option("--metrics", a->metrics, "metrics: static, trd, perturbation, dso, render, clip (default: the suite's, else the first four)")
+  cmd->add_option("--methods", a->request.methods, "methods to run (default: the suite's, else baseline,atlas3d)")->delimiter(',');
+  cmd->add_option("--metrics", a->request.metrics, "metrics: static, trd, perturbation, dso, render, clip (default: the suite's, else the first four)")
       ->delimiter(',');
-  cmd->add_option("--config", a->configs, "METHOD=FILE: a method's JSON config (repeatable)");
-  cmd->add_option("--metric-params", a->metric_params,
+  cmd->add_option("--config", a->request.configs, "METHOD=FILE: a method's JSON config (repeatable)");
+  cmd->add_option("--metric-params", a->request.metric_params,
                   "JSON {metric: {parameter: value}}, inline (e.g. '{\"perturbation\": {\"trials\": 20}}') or a file "
                   "of it; replaces the suite's per metric");
-  cmd->add_option("--profile", a->profile, "physics: atlas3d, atlas3d-paper-params, exact")->capture_default_str();
-  cmd->add_option("--platform", a->platform, "plane, incline:DEG or sphere:RADIUS")->capture_default_str();
-  cmd->add_option("--contacts", a->contacts, "contact candidates: auto, all or hull")->capture_default_str();
+  cmd->add_option("--profile", a->request.profile, "physics: atlas3d, atlas3d-paper-params, exact")
+      ->capture_default_str()
+      ->check(profile_name());
+  cmd->add_option("--platform", a->request.platform, "plane, incline:DEG or sphere:RADIUS")
+      ->capture_default_str()
+      ->check(platform_spec());
+  cmd->add_option("--contacts", a->request.contacts, "contact candidates: auto, all or hull")
+      ->capture_default_str()
+      ->check(contact_set_name());
   cmd->add_option("--corpus-dir", a->corpus_dir, "where a suite's corpus paths resolve (default: the setup cache)");
-  cmd->add_option("--shard", a->shard, "take rows k-1, k-1+n, ... of the run (K/N, 1 <= K <= N)")->capture_default_str();
-  cmd->add_option("--dso-engine", a->dso_engine,
+  cmd->add_option("--shard", a->request.shard, "take rows k-1, k-1+n, ... of the run (K/N, 1 <= K <= N)")->capture_default_str();
+  cmd->add_option("--dso-engine", a->request.dso_engine,
                   "mujoco (default: DSO's protocol in MuJoCo itself, the native angle beside it) or native; sets "
-                  "dso.engine over the suite's parameters");
-  cmd->add_option("--success-rule", a->success_rule,
+                  "dso.engine over the suite's parameters")
+      ->check(dso_engine_name());
+  cmd->add_option("--success-rule", a->request.success_rule,
                   "how perturbation trials are judged: upright-end (default), tilted-end or tilted-all (docs/commands.md); "
-                  "sets perturbation.success_rule over the suite's parameters");
-  cmd->add_option("--clip-model", a->clip_model, "combined CLIP model (.onnx) for the clip metric (metric_params.clip.model)");
-  cmd->add_option("--clip-image-model", a->clip_image_model, "CLIP image encoder (.onnx) for the clip metric");
-  cmd->add_option("--clip-text-model", a->clip_text_model, "CLIP text encoder (.onnx) for the clip metric");
+                  "sets perturbation.success_rule over the suite's parameters")
+      ->check(success_rule_name());
+  cmd->add_option("--clip-model", a->request.clip_model, "combined CLIP model (.onnx) for the clip metric (metric_params.clip.model)");
+  cmd->add_option("--clip-image-model", a->request.clip_image_model, "CLIP image encoder (.onnx) for the clip metric");
+  cmd->add_option("--clip-text-model", a->request.clip_text_model, "CLIP text encoder (.onnx) for the clip metric");
   cmd->add_option("-j,--jobs", a->jobs, "threads shared by rows, trials and the refinement (default: all cores)")
       ->check(CLI::Range(0, 4096));
-  cmd->add_flag("--force", a->force,
+  cmd->add_flag("--force", a->request.force,
                 "recompute every row, even those the store already holds; in a store of another configuration "
                 "(run.json), first remove its items and refined meshes");
-  cmd->add_flag("--any-profile", a->any_profile,
+  cmd->add_flag("--any-profile", a->request.any_profile,
                 "run methods under a profile other than the one they must be judged under (make-it-stand outside exact)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");
   return [cmd, a]() -> int { return cmd->parsed() ? run_run(*a) : -1; };

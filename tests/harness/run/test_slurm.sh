@@ -21,7 +21,7 @@ if [[ $# -lt 1 || $# -gt 2 ]]; then
   exit 2
 fi
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-repo=$(cd "$here/../.." && pwd)
+repo=$(cd "$here/../../.." && pwd)
 cluster_sh=$repo/scripts/slurm/local_cluster.sh
 sbatch_script=$repo/scripts/slurm/benchmark.sbatch
 compare=$here/compare_stores.py
