@@ -48,14 +48,6 @@ CLI::Validator step_spec() {
   });
 }
 
-void check_up_option(const std::string& option, const std::string& up) {
-  try {
-    parse_orientation(up);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(option + ": " + e.what());
-  }
-}
-
 void require_finite_floats(CLI::App& app) {
   // No description: the help's type names stay as they are.
   const CLI::Validator finite(
@@ -69,13 +61,6 @@ void require_finite_floats(CLI::App& app) {
   for (CLI::Option* option : app.get_options())
     if (option->get_type_name().rfind("FLOAT", 0) == 0) option->check(finite);
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) require_finite_floats(*sub);
-}
-
-void check_input_file_option(const std::string& option, const std::string& path) {
-  if (path.empty()) return;
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw std::invalid_argument(option + " " + path + ": no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) throw std::invalid_argument(option + " " + path + ": not a regular file");
 }
 
 }  // namespace atlas

@@ -33,21 +33,21 @@ std::function<int()> add_clip_score_command(CLI::App& app) {
       "the reference does (Pillow bicubic, shorter side to the model's S, centre crop).");
   cmd->add_option("--prompt", a->prompt, "the text prompt")->required();
   cmd->add_option("images", a->files, "image files (PNG, JPEG; alpha is dropped)");
-  cmd->add_option("--views", a->dir, "a folder of images instead: its rgb_*.png (what `render` writes), else every .png/.jpg");
-  cmd->add_option("--clip-model", a->model, "combined CLIP model (.onnx)");
-  cmd->add_option("--clip-image-model", a->image_model, "CLIP image encoder (.onnx): float [N,3,S,S] -> [N,D]");
-  cmd->add_option("--clip-text-model", a->text_model, "CLIP text encoder (.onnx): int [N,77] -> [N,D]");
+  cmd->add_option("--views", a->dir, "a folder of images instead: its rgb_*.png (what `render` writes), else every .png/.jpg")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--clip-model", a->model, "combined CLIP model (.onnx)")->check(CLI::ExistingFile);
+  cmd->add_option("--clip-image-model", a->image_model, "CLIP image encoder (.onnx): float [N,3,S,S] -> [N,D]")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--clip-text-model", a->text_model, "CLIP text encoder (.onnx): int [N,77] -> [N,D]")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--clip-threads", a->threads, "ONNX Runtime intra-op threads")->check(CLI::Range(1, 256))->capture_default_str();
   cmd->add_option("--clip-batch", a->batch, "images per model call")->check(CLI::Range(1, 4096))->capture_default_str();
-  cmd->add_option("--clip-vocab", a->vocab, "CLIP's BPE vocabulary (default: where scripts/setup.sh put it, or $ATLAS_CLIP_VOCAB)");
+  cmd->add_option("--clip-vocab", a->vocab, "CLIP's BPE vocabulary (default: where scripts/setup.sh put it, or $ATLAS_CLIP_VOCAB)")
+      ->check(CLI::ExistingFile);
   return when_parsed(cmd, "clip-score", [=] {
     if (a->dir.empty() == a->files.empty()) throw std::invalid_argument("give image files or --views DIR (one of them)");
     if (!clip_runtime_built()) throw std::runtime_error("this build has no ONNX Runtime, so no CLIP: run scripts/setup.sh, then rebuild");
-    check_input_file_option("--clip-model", a->model);
-    check_input_file_option("--clip-image-model", a->image_model);
-    check_input_file_option("--clip-text-model", a->text_model);
-    check_input_file_option("--clip-vocab", a->vocab);
-    const std::vector<std::string> files = a->dir.empty() ? a->files : parse_option("--views", [&] { return view_images(a->dir); });
+    const std::vector<std::string> files = a->dir.empty() ? a->files : view_images(a->dir);
     const ClipTokenizer tokenizer(a->vocab);
     const ClipModel model({a->model, a->image_model, a->text_model}, {a->threads});
     std::vector<Image8> views;
@@ -71,12 +71,12 @@ std::function<int()> add_clip_tokenize_command(CLI::App& app) {
                        "byte-level BPE ids, end token 49407, zeros (a longer text is cut, keeping the end token).");
   cmd->add_option("text", a->text, "the text (UTF-8)");
   cmd->add_option("--lines", a->lines, "a UTF-8 file instead: each line is a text, and gets its line of ids");
-  cmd->add_option("--clip-vocab", a->vocab, "CLIP's BPE vocabulary (default: where scripts/setup.sh put it, or $ATLAS_CLIP_VOCAB)");
+  cmd->add_option("--clip-vocab", a->vocab, "CLIP's BPE vocabulary (default: where scripts/setup.sh put it, or $ATLAS_CLIP_VOCAB)")
+      ->check(CLI::ExistingFile);
   return when_parsed(cmd, "clip-tokenize", [=] {
     const bool has_text = cmd->count("text") > 0;
     if (has_text == !a->lines.empty())
       throw std::invalid_argument("give TEXT or --lines FILE (one of them)");
-    check_input_file_option("--clip-vocab", a->vocab);
     const ClipTokenizer tokenizer(a->vocab);
     auto print = [&](const std::string& text) {
       const std::vector<int64_t> ids = tokenizer.tokenize(text);

@@ -49,7 +49,7 @@ std::function<int()> add_ingest_command(CLI::App& app) {
   cmd->add_option("--prompts", a->prompts,
                   "prompt set JSON: entries take the ids of its prompts (matched ignoring case and whitespace)");
   cmd->add_option("--name", a->name, "suite name (default: the outputs folder's name)");
-  cmd->add_option("--up", a->up, "up axis of the exports")->capture_default_str();
+  cmd->add_option("--up", a->up, "up axis of the exports")->capture_default_str()->check(up_axis_spec());
   cmd->add_flag("-q,--quiet", a->quiet, "no summary line (warnings are still printed)");
   return when_parsed(cmd, "ingest threestudio", [=] { run_ingest_threestudio(*a); });
 }

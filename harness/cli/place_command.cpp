@@ -21,8 +21,10 @@ std::function<int()> add_place_command(CLI::App& app) {
       "place", "Write MESH rotated to z-up and placed upright (lowest vertex on z = 0, centre of mass over the "
                "origin) as OBJ: the exact input a reference simulator needs to reproduce our run.");
   cmd->add_option("mesh", a->mesh, "mesh file")->required();
-  cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str();
-  cmd->add_option("--profile", a->profile, "whose centre of mass is put over the origin")->capture_default_str();
+  cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str()->check(up_axis_spec());
+  cmd->add_option("--profile", a->profile, "whose centre of mass is put over the origin")
+      ->capture_default_str()
+      ->check(profile_name());
   cmd->add_option("--out", a->out, "OBJ file to write")->required();
   cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units)")
       ->capture_default_str()
@@ -34,8 +36,7 @@ std::function<int()> add_place_command(CLI::App& app) {
       ->check(CLI::IsMember({"upright", "atlas3d"}))
       ->capture_default_str();
   return when_parsed(cmd, "place", [=] {
-    check_up_option("--up", a->up);
-    const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a->profile); });
+    const PhysicsProfile profile = physics_profile(a->profile);
     if (lowercase_extension(a->out) != ".obj")
       throw std::invalid_argument("--out " + a->out + ": place writes OBJ; name a .obj file");
     Mesh m = load_upright(a->mesh, a->up, profile.mass, a->extent);

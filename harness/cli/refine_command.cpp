@@ -32,12 +32,11 @@ std::string default_log_path(const std::string& out) {
 
 void run_refine(const RefineArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  check_up_option("--up", a.up);
-  const std::unique_ptr<Method> method = parse_option("--method", [&] { return make_method(a.method); });
+  const std::unique_ptr<Method> method = make_method(a.method);
   const MethodConfig config = a.config.empty() ? MethodConfig{} : load_method_config(a.config);
   const nlohmann::json used = method->resolved_config(config);  // bad keys fail here, before any work
   check_saveable(a.out);
-  const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a.profile); });
+  const PhysicsProfile profile = physics_profile(a.profile);
 
   const Mesh input = load_upright(a.mesh, a.up, profile.mass, a.extent);
   RefineLog log;
@@ -86,14 +85,17 @@ std::function<int()> add_refine_command(CLI::App& app) {
       "post-processing mode with a fidelity term). Writes the refined mesh (vertex order, faces and UVs kept) in the "
       "upright frame, as `place` does, and a JSON log of the losses per iteration.");
   cmd->add_option("mesh", a->mesh, "mesh file")->required();
-  cmd->add_option("--method", a->method, "baseline or atlas3d")->capture_default_str();
+  cmd->add_option("--method", a->method, "baseline, atlas3d, cut-plane or make-it-stand")
+      ->capture_default_str()
+      ->check(parsed_by("METHOD", [](const std::string& t) { make_method(t); }));
   cmd->add_option("--out", a->out, "refined mesh: .obj, .ply or .glb")->required();
   cmd->add_option("--config", a->config, "JSON config of the method (every key optional; unknown keys are errors)");
-  cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str();
+  cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str()->check(up_axis_spec());
   cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--profile", a->profile, "physics profile of the placement and the before/after metrics")
+      ->check(profile_name())
       ->capture_default_str();
   cmd->add_option("--log", a->log, "JSON log (default: OUT with extension .log.json)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");

@@ -52,7 +52,9 @@ std::function<int()> add_render_command(CLI::App& app) {
   cmd->add_option("--out", a->out, "folder to write")->required();
   cmd->add_option("--views", a->views, "views at azimuths 0, 360/N, ... degrees")->check(CLI::Range(1, 3600))->capture_default_str();
   cmd->add_option("--size", a->size, "image side in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
-  cmd->add_option("--passes", a->passes, "comma-separated: rgb, normal, depth, mask")->capture_default_str();
+  cmd->add_option("--passes", a->passes, "comma-separated: rgb, normal, depth, mask")
+      ->capture_default_str()
+      ->check(parsed_by("PASSES", [](const std::string& t) { parse_passes(t); }));
   cmd->add_option("--elevation", a->elevation, "camera elevation, degrees")->capture_default_str();
   cmd->add_option("--distance", a->distance, "camera distance from the centre, metres")->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -63,7 +65,7 @@ std::function<int()> add_render_command(CLI::App& app) {
                   "coordinates (turned z-up) and look at the origin, as for a threestudio export")
       ->check(CLI::IsMember({"bbox", "origin"}))
       ->capture_default_str();
-  cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str();
+  cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str()->check(up_axis_spec());
   cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units; bbox only)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
@@ -76,15 +78,16 @@ std::function<int()> add_render_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--fall", a->fall, "write fall.png, the filmstrip of the TRD run, instead of the views");
   cmd->add_option("--profile", a->profile, "physics profile of the fall (and whose centre of mass is placed)")
+      ->check(profile_name())
       ->capture_default_str();
   cmd->add_option("--platform", a->platform, "what the body falls on: plane, incline:DEG or sphere:RADIUS")
+      ->check(platform_spec())
       ->capture_default_str();
   return when_parsed(cmd, "render", [=] {
     // Every value is checked before the mesh is read, --platform also without --fall.
-    check_up_option("--up", a->up);
-    const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a->profile); });
-    const Platform platform = parse_option("--platform", [&] { return parse_platform(a->platform); });
-    const std::vector<std::string> passes = parse_option("--passes", [&] { return parse_passes(a->passes); });
+    const PhysicsProfile profile = physics_profile(a->profile);
+    const Platform platform = parse_platform(a->platform);
+    const std::vector<std::string> passes = parse_passes(a->passes);
     ShadeSettings shade;
     shade.spp = a->spp;
     shade.background = parse_background(a->background);

@@ -25,23 +25,24 @@ std::function<int()> add_replay_command(CLI::App& app) {
   cmd->add_option("mesh", a->mesh, "mesh file")->required();
   cmd->add_option("--phi-x", a->phi_x, "tilt about x, rad")->required();
   cmd->add_option("--phi-y", a->phi_y, "tilt about y, rad")->required();
-  cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str();
-  cmd->add_option("--profile", a->profile, "physics profile")->capture_default_str();
+  cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str()->check(up_axis_spec());
+  cmd->add_option("--profile", a->profile, "physics profile")->capture_default_str()->check(profile_name());
   cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--T", a->T, "simulated time, s")->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--platform", a->platform, "plane, incline:DEG or sphere:RADIUS")->capture_default_str();
-  cmd->add_option("--success-rule", a->success_rule, "upright-end, tilted-end or tilted-all")->capture_default_str();
+  cmd->add_option("--platform", a->platform, "plane, incline:DEG or sphere:RADIUS")->capture_default_str()->check(platform_spec());
+  cmd->add_option("--success-rule", a->success_rule, "upright-end, tilted-end or tilted-all")
+      ->capture_default_str()
+      ->check(success_rule_name());
   return when_parsed(cmd, "replay", [=] {
     // Every value is checked before the mesh is read.
-    check_up_option("--up", a->up);
-    const PhysicsProfile profile = parse_option("--profile", [&] { return physics_profile(a->profile); });
-    const Platform platform = parse_option("--platform", [&] { return parse_platform(a->platform); });
+    const PhysicsProfile profile = physics_profile(a->profile);
+    const Platform platform = parse_platform(a->platform);
     PerturbationSettings st;
     st.sim.T = a->T;
     check_run_shape(st.sim);
-    st.rule = parse_option("--success-rule", [&] { return parse_success_rule(a->success_rule); });
+    st.rule = parse_success_rule(a->success_rule);
     const Mesh mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
     const PlacedBody body(mesh, mass_properties(mesh, profile.mass, profile.density), profile, platform);
     st.end_window = std::min(st.end_window, st.sim.T);

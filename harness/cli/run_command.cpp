@@ -148,9 +148,12 @@ std::function<int()> add_run_command(CLI::App& app) {
                   "how perturbation trials are judged: upright-end (default), tilted-end or tilted-all (docs/commands.md); "
                   "sets perturbation.success_rule over the suite's parameters")
       ->check(success_rule_name());
-  cmd->add_option("--clip-model", a->request.clip_model, "combined CLIP model (.onnx) for the clip metric (metric_params.clip.model)");
-  cmd->add_option("--clip-image-model", a->request.clip_image_model, "CLIP image encoder (.onnx) for the clip metric");
-  cmd->add_option("--clip-text-model", a->request.clip_text_model, "CLIP text encoder (.onnx) for the clip metric");
+  cmd->add_option("--clip-model", a->request.clip_model, "combined CLIP model (.onnx) for the clip metric (metric_params.clip.model)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--clip-image-model", a->request.clip_image_model, "CLIP image encoder (.onnx) for the clip metric")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--clip-text-model", a->request.clip_text_model, "CLIP text encoder (.onnx) for the clip metric")
+      ->check(CLI::ExistingFile);
   cmd->add_option("-j,--jobs", a->jobs, "threads shared by rows, trials and the refinement (default: all cores)")
       ->check(CLI::Range(0, 4096));
   cmd->add_flag("--force", a->request.force,

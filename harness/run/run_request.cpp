@@ -28,14 +28,6 @@ nlohmann::json metric_params_argument(const std::string& text) {
 }
 
 
-/// Throws std::invalid_argument naming `option` when `path` is given but names no regular file.
-void check_input_file(const std::string& option, const std::string& path) {
-  if (path.empty()) return;
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw std::invalid_argument(option + " " + path + ": no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) throw std::invalid_argument(option + " " + path + ": not a regular file");
-}
-
 /// parse(), with a std::invalid_argument it throws prefixed by `option`.
 template <class Parse>
 auto named(const char* option, Parse&& parse) -> decltype(parse()) {
@@ -76,14 +68,12 @@ RunOptions run_options(const RunRequest& a, const Suite& suite) {
     o.metric_params["perturbation"]["success_rule"] = a.success_rule;
   }
   struct ClipFlag {
-    const char *key, *option;
+    const char* key;
     const std::string* file;
   };
-  for (const auto& [key, option, file] : {ClipFlag{"model", "--clip-model", &a.clip_model},
-                                          ClipFlag{"image_model", "--clip-image-model", &a.clip_image_model},
-                                          ClipFlag{"text_model", "--clip-text-model", &a.clip_text_model}}) {
+  for (const auto& [key, file] : {ClipFlag{"model", &a.clip_model}, ClipFlag{"image_model", &a.clip_image_model},
+                                  ClipFlag{"text_model", &a.clip_text_model}}) {
     if (file->empty()) continue;
-    check_input_file(option, *file);
     if (!o.metric_params.contains("clip") || !o.metric_params["clip"].is_object())
       o.metric_params["clip"] = nlohmann::json::object();
     o.metric_params["clip"][key] = *file;
