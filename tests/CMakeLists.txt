@@ -97,9 +97,9 @@ add_test(NAME validation_small COMMAND ${Python3_EXECUTABLE} ${T}/methods/test_v
 set_tests_properties(validation_small PROPERTIES TIMEOUT 1200)
 
 # ---- harness/
-# run: the registries, suites, shared measures, records.
+# run: the registries, suites, shared records, records.
 atlas_unit_tests(atlas_run_tests atlas_run ${T}/harness/run/test_method_registry.cpp ${T}/harness/run/test_suite.cpp
-                 ${T}/harness/run/test_shared_measures.cpp ${T}/harness/run/test_record_volume.cpp)
+                 ${T}/harness/run/test_shared_records.cpp ${T}/harness/run/test_record_volume.cpp)
 # `atlas-bench run` end to end: store layout, error records, caching by key, shards, kill -9 resume.
 add_test(NAME run_store COMMAND ${Python3_EXECUTABLE} ${T}/harness/run/test_run_store.py $<TARGET_FILE:atlas-bench>)
 set_tests_properties(run_store PROPERTIES TIMEOUT 900)

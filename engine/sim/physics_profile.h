@@ -14,7 +14,7 @@ struct ContactMaterial {
   double ke = 1e5;  ///< N/m
   double kd = 1e3;  ///< N s/m
   double kf = 1e3;  ///< N s/m
-  double mu = 0.5;
+  double mu = 0.5;  ///< Coulomb friction coefficient (no unit)
 };
 
 /// Everything a profile fixes about the physics; dt and T stay run settings.

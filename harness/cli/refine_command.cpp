@@ -11,7 +11,7 @@
 #include "engine/mesh/save_mesh.h"
 #include "harness/run/method_registry.h"
 #include "harness/run/provenance.h"
-#include "harness/run/refine_measures.h"
+#include "harness/run/refine_cost.h"
 #include "engine/mesh/load_upright.h"
 #include "engine/io/write_atomic.h"
 

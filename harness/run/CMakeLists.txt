@@ -1,7 +1,7 @@
 # The benchmark run: suites, rows and shards, evaluation records, the results store and its claim,
 # provenance, and the registries of methods and metrics.
 atlas_library(atlas_run
-  manifest.cpp record.cpp shared_measures.cpp provenance.cpp store_claim.cpp refine_measures.cpp suite.cpp
+  manifest.cpp record.cpp shared_records.cpp provenance.cpp store_claim.cpp refine_cost.cpp suite.cpp
   results_store.cpp benchmark_rows.cpp benchmark_run.cpp run_request.cpp evaluate_mesh.cpp method_registry.cpp metric_registry.cpp)
 add_dependencies(atlas_run atlas_version_header)
 target_include_directories(atlas_run PUBLIC ${PROJECT_BINARY_DIR}/generated)

@@ -21,9 +21,9 @@
 #include "harness/run/metric_registry.h"
 #include "engine/parallel/task_pool.h"
 #include "harness/run/provenance.h"
-#include "harness/run/refine_measures.h"
+#include "harness/run/refine_cost.h"
 #include "harness/run/results_store.h"
-#include "harness/run/shared_measures.h"
+#include "harness/run/shared_records.h"
 #include "harness/run/store_claim.h"
 #include "engine/sim/step_loop.h"
 
@@ -161,7 +161,7 @@ nlohmann::json row_header(const BenchmarkRow& row, const std::string& key, const
 
 // The record of one row, computed. Never throws: a failure is the record's "error".
 nlohmann::json compute_row(const BenchmarkRow& row, const std::string& key, const RunOptions& o, const RunPlan& plan,
-                           const ResultsStore& store, SharedMeasures& shared, const nlohmann::json& run_doc) {
+                           const ResultsStore& store, SharedRecords& shared, const nlohmann::json& run_doc) {
   const auto t0 = Clock::now();
   nlohmann::json r = row_header(row, key, o, run_doc);
   r["mesh"] = row.source != nullptr ? nlohmann::json(row.source->path) : nlohmann::json(nullptr);
@@ -253,7 +253,7 @@ RunSummary run_benchmark(const Suite& suite, const std::string& store_dir, const
 
   std::mutex lock;
   size_t finished = 0;
-  SharedMeasures shared;
+  SharedRecords shared;
   auto report = [&](const BenchmarkRow& row, RowEvent::Kind kind, double seconds, const std::string& error) {
     std::lock_guard<std::mutex> guard(lock);
     if (kind != RowEvent::Kind::kStarted) ++finished;

@@ -27,11 +27,11 @@ void bound_chamfer(const Mesh& upright, const Mesh& m, double at_most, StandChec
   check.passed = check.chamfer <= at_most;
 }
 
-/// The pull-back's judge of a blend `b` of a refinement of `upright`: the check, with a
+/// The pull-back's check of a blend `b` of a refinement of `upright`: the check, with a
 /// perturbation success of at least room.success_at_least, a static margin of at least
 /// room.margin_at_least (evaluate's support band) and the check's Chamfer bound. A blend the
 /// simulation cannot step, or one with no mass, fails.
-StandCheck judge_blend(const Mesh& upright, const Mesh& b, const PhysicsProfile& profile, const StandCheckSettings& check,
+StandCheck check_blend(const Mesh& upright, const Mesh& b, const PhysicsProfile& profile, const StandCheckSettings& check,
                        const PullBackSettings& room) {
   StandCheck out;
   try {
@@ -125,7 +125,7 @@ Mesh Atlas3dMethod::refine_impl(const Mesh& upright, const MethodConfig& config,
     PullBack pb;
     if (!skipped && check.passed && c.pull_back.steps > 0) {
       pb = pull_back(input, &out, check, c.pull_back,
-                     [&](const Mesh& b) { return judge_blend(upright, b, profile, base.check, c.pull_back); });
+                     [&](const Mesh& b) { return check_blend(upright, b, profile, base.check, c.pull_back); });
       check = pb.check;
     }
     for (IterationRecord r : attempt.iterations) {

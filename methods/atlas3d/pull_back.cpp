@@ -34,7 +34,7 @@ Mesh blend(const Mesh& input, const Mesh& result, double alpha) {
 }
 
 PullBack pull_back(const Mesh& input, Mesh* result, const StandCheck& result_check, const PullBackSettings& settings,
-                   const BlendJudge& judge) {
+                   const BlendCheck& check_blend) {
   PullBack pb;
   pb.check = result_check;
   if (settings.steps <= 0) return pb;
@@ -49,7 +49,7 @@ PullBack pull_back(const Mesh& input, Mesh* result, const StandCheck& result_che
       lo = mid;
       continue;
     }
-    const StandCheck c = judge(candidate);
+    const StandCheck c = check_blend(candidate);
     if (c.passed) {
       hi = mid;
       pb.check = c;

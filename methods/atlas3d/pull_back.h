@@ -23,12 +23,12 @@ struct PullBackSettings {
 struct PullBack {
   double alpha = 1;   ///< the blend returned: input + alpha (result - input); 1: the result itself
   int blends = 0;     ///< blends made
-  int folded = 0;     ///< of them, blends refused unjudged because a face folded over
-  StandCheck check;   ///< the judge's measurements of the blend returned (of the result when alpha = 1)
+  int folded = 0;     ///< of them, blends refused unchecked because a face folded over
+  StandCheck check;   ///< the check's measurements of the blend returned (of the result when alpha = 1)
 };
 
-/// Judges a blend: its check, with `passed` false when it must not be returned.
-using BlendJudge = std::function<StandCheck(const Mesh& blend)>;
+/// Checks a blend: its stand check, with `passed` false when it must not be returned.
+using BlendCheck = std::function<StandCheck(const Mesh& blend)>;
 
 /// The blend input.V + alpha (result.V - input.V) (same faces, the result's other fields).
 /// Throws std::invalid_argument when the two do not have the same vertex count and faces.
@@ -42,10 +42,10 @@ bool blend_folds_a_face(const Mesh& input, const Mesh& result, const Mesh& b);
 
 /// Bisects alpha over (0, 1] `settings.steps` times between the input (taken as failing) and
 /// `result` (passing, measured as `result_check`), and writes to *result the smallest blend on
-/// the bisection's path that `judge` passes (the smallest passing alpha overall when passing is
-/// monotone in alpha). A blend that folds a face fails unjudged. input and *result must have the
+/// the bisection's path that `check_blend` passes (the smallest passing alpha overall when passing is
+/// monotone in alpha). A blend that folds a face fails unchecked. input and *result must have the
 /// same faces.
 PullBack pull_back(const Mesh& input, Mesh* result, const StandCheck& result_check, const PullBackSettings& settings,
-                   const BlendJudge& judge);
+                   const BlendCheck& check_blend);
 
 }  // namespace atlas

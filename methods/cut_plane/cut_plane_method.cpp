@@ -25,7 +25,7 @@ struct Candidate {
 };
 
 // Static margin and, when positive, TRD of `m` placed upright under `profile`.
-Candidate judge(Mesh m, const PhysicsProfile& profile, const CutPlaneConfig& c) {
+Candidate measure_cut(Mesh m, const PhysicsProfile& profile, const CutPlaneConfig& c) {
   Candidate out;
   place_upright(m, mass_properties(m, profile.mass, profile.density).com);
   const MassProperties mp = mass_properties(m, profile.mass, profile.density);
@@ -74,7 +74,7 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
   const PhysicsProfile profile = physics_profile(c.profile);
   const double zmin = upright.V.col(2).minCoeff(), height = upright.V.col(2).maxCoeff() - zmin;
   auto finish = [&](const std::string& why) { L.stop_reason = why; };
-  const Candidate as_given = judge(upright, profile, c);
+  const Candidate as_given = measure_cut(upright, profile, c);
   if (as_given.trd >= 0 && as_given.trd < c.trd_below) {
     L.changes = {{"cut", false}};
     finish("already stands (TRD " + fixed_text(as_given.trd, 4) + "): not cut");
@@ -89,7 +89,7 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
     PlaneCut cut;
     try {
       cut = cut_below_plane(upright, zmin + h);
-      cand = judge(cut.mesh, profile, c);
+      cand = measure_cut(cut.mesh, profile, c);
     } catch (const std::exception& e) {
       cand.error = e.what();
       cand.margin_rad = -1e9;

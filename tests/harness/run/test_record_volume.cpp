@@ -6,7 +6,7 @@
 #include "engine/mesh/place_upright.h"
 #include "tests/support/shapes.h"
 #include "harness/run/record.h"
-#include "harness/run/refine_measures.h"
+#include "harness/run/refine_cost.h"
 
 namespace atlas {
 namespace {

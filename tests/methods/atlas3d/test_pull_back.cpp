@@ -34,9 +34,9 @@ TEST(PullBack, ABlendMovesEveryVertexAlongTheLineToTheResult) {
   EXPECT_THROW(blend(p.input, fewer, 0.5), std::invalid_argument);
 }
 
-TEST(PullBack, ABlendThatFoldsAFaceFailsUnjudged) {
+TEST(PullBack, ABlendThatFoldsAFaceFailsUnchecked) {
   // One triangle whose two moving corners pass through its fixed one halfway: both ends face +z,
-  // the blend at alpha 0.5 has no area. It is refused without calling the judge.
+  // the blend at alpha 0.5 has no area. It is refused without calling the check.
   const Mesh input = test::unit_triangle();
   Mesh result = input;
   result.V << 0, 0, 0, -1, 0, 0, 0, -1, 0;
@@ -50,20 +50,20 @@ TEST(PullBack, ABlendThatFoldsAFaceFailsUnjudged) {
   given.passed = true;
   PullBackSettings s;
   s.steps = 1;
-  int judged = 0;
+  int checked = 0;
   const PullBack pb = pull_back(input, &result, given, s, [&](const Mesh&) {
-    ++judged;
+    ++checked;
     StandCheck c;
     c.passed = true;
     return c;
   });
-  EXPECT_EQ(judged, 0);
+  EXPECT_EQ(checked, 0);
   EXPECT_EQ(pb.folded, 1);
   EXPECT_EQ(pb.alpha, 1);
 }
 
 TEST(PullBack, BisectsToTheSmallestBlendThatPasses) {
-  // The judge passes alpha >= 0.3: the halvings judge 0.5 (pass), 0.25 (fail), 0.375 (pass),
+  // The check passes alpha >= 0.3: the halvings check 0.5 (pass), 0.25 (fail), 0.375 (pass),
   // 0.3125 (pass), and 0.3125 is returned.
   Pair p;
   std::vector<double> judged;

@@ -1,4 +1,4 @@
-// Metrics computed once per judged mesh in a run (run/shared_measures): rows that judge the same
+// Metrics computed once per judged mesh in a run (run/shared_records): rows that judge the same
 // mesh share one computation and get the same part; another mesh is computed anew; a failure
 // reaches every row that shares it.
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 
 #include "tests/support/shapes.h"
 #include "engine/parallel/task_pool.h"
-#include "harness/run/shared_measures.h"
+#include "harness/run/shared_records.h"
 
 namespace atlas {
 namespace {
@@ -31,14 +31,14 @@ class CountingMetric : public Metric {
   bool fail_;
 };
 
-TEST(SharedMeasures, TheSameMeshIsMeasuredOnceAndSharedByEveryRow) {
+TEST(SharedRecords, TheSameMeshIsMeasuredOnceAndSharedByEveryRow) {
   std::atomic<int> calls{0};
   MetricList metrics;
   metrics.push_back(std::make_unique<CountingMetric>(&calls));
   const Mesh box = test::box(1, 1, 1);
   Mesh taller = box;
   taller.V.col(2) *= 2;
-  SharedMeasures shared;
+  SharedRecords shared;
   std::vector<nlohmann::json> records(6);
   set_worker_threads(2);
   parallel_for(records.size(), [&](size_t i) {
@@ -58,12 +58,12 @@ TEST(SharedMeasures, TheSameMeshIsMeasuredOnceAndSharedByEveryRow) {
   EXPECT_EQ(calls.load(), 3);
 }
 
-TEST(SharedMeasures, AFailureReachesEveryRowThatSharesIt) {
+TEST(SharedRecords, AFailureReachesEveryRowThatSharesIt) {
   std::atomic<int> calls{0};
   MetricList metrics;
   metrics.push_back(std::make_unique<CountingMetric>(&calls, true));
   const Mesh box = test::box(1, 1, 1);
-  SharedMeasures shared;
+  SharedRecords shared;
   nlohmann::json a, b;
   EXPECT_THROW(shared.fill("box", box, Physics{}, metrics, a, nullptr), std::runtime_error);
   try {

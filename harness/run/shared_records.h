@@ -1,4 +1,4 @@
-// The metrics of a run computed once per distinct judged mesh: a refinement that returns its
+// A row's record computed once per distinct judged mesh: a refinement that returns its
 // input unchanged (it already stood) is judged on the very mesh of the baseline row, so the two
 // rows share one computation and carry the same numbers.
 #pragma once
@@ -14,7 +14,7 @@
 namespace atlas {
 
 /// fill_record's part of a record, memoised on the judged mesh's content (id, vertices, faces).
-class SharedMeasures {
+class SharedRecords {
  public:
   /// Fills `record` as fill_record does. The first row with this mesh computes (its metric times
   /// go to *seconds); a later one copies the result, waiting while it is in progress, and adds its

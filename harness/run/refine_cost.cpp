@@ -1,4 +1,4 @@
-#include "harness/run/refine_measures.h"
+#include "harness/run/refine_cost.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "harness/run/shared_measures.h"
+#include "harness/run/shared_records.h"
 
 #include <chrono>
 #include <exception>
@@ -19,7 +19,7 @@ std::string content_key(const std::string& id, const Mesh& m) {
 
 }  // namespace
 
-void SharedMeasures::fill(const std::string& id, const Mesh& upright, const Physics& physics, const MetricList& metrics,
+void SharedRecords::fill(const std::string& id, const Mesh& upright, const Physics& physics, const MetricList& metrics,
                           nlohmann::json& record, std::map<std::string, double>* seconds,
                           const std::string& files_root, const std::string& prompt) {
   const std::string key = content_key(id, upright);
