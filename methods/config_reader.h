@@ -5,10 +5,11 @@
 
 #include <algorithm>
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "engine/io/json_text.h"
 
@@ -30,8 +31,7 @@ class ConfigReader {
     const auto& v = j_.at(key);
     if (!v.is_number()) fail_key(key, "must be a number");
     const double x = v.get<double>();
-    if (!(x >= lo && x <= hi))
-      fail_key(key, "must be in [" + num(lo) + ", " + num(hi) + "], got " + num(x));
+    if (!(x >= lo && x <= hi)) fail_key(key, "must be in [" + num(lo) + ", " + num(hi) + "], got " + num(x));
     out = x;
   }
   /// `key`, when present, into `out`: an integer in [lo, hi].
@@ -68,7 +68,8 @@ class ConfigReader {
   }
   /// `key`, when present, into `out`: one of `names`' strings, else the error `what`.
   template <class E>
-  void choice(const std::string& key, E& out, const std::vector<std::pair<std::string, E>>& names, const std::string& what) {
+  void choice(const std::string& key, E& out, const std::vector<std::pair<std::string, E>>& names,
+              const std::string& what) {
     std::string name;
     for (const auto& [n, e] : names)
       if (e == out) name = n;

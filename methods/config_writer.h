@@ -4,10 +4,11 @@
 #pragma once
 
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 
@@ -34,13 +35,14 @@ class ConfigWriter {
   }
   /// `key`: the name of `value` among `names`.
   template <class E>
-  void choice(const std::string& key, const E& value, const std::vector<std::pair<std::string, E>>& names, const std::string&) {
+  void choice(const std::string& key, const E& value, const std::vector<std::pair<std::string, E>>& names,
+              const std::string&) {
     for (const auto& [n, e] : names)
       if (e == value) j_[key] = n;
   }
   /// `key`: the array `values`.
-  void json_list(const std::string& key, const std::vector<nlohmann::json>& values, const std::function<bool(const nlohmann::json&)>&,
-                 const std::string&, const std::string&) {
+  void json_list(const std::string& key, const std::vector<nlohmann::json>& values,
+                 const std::function<bool(const nlohmann::json&)>&, const std::string&, const std::string&) {
     j_[key] = values;
   }
   /// A reader's condition: nothing to write.

@@ -4,8 +4,9 @@
 // the order of the vertices it keeps with their UVs and appends new ones, and its log says so.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "engine/mesh/mesh.h"
 #include "methods/refine_log.h"

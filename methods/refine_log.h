@@ -4,9 +4,10 @@
 
 #include <functional>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 
@@ -43,7 +44,8 @@ struct RefineLog {
   /// seconds, check: {trd, success, passed}}, and which attempt was returned (`returned_attempt`).
   nlohmann::json attempts = nlohmann::json::array();
   int returned_attempt = 0;
-  nlohmann::json changes = nlohmann::json::object();  ///< what the method changed, in its own terms (cut-plane: the cut)
+  nlohmann::json changes =
+      nlohmann::json::object();  ///< what the method changed, in its own terms (cut-plane: the cut)
   std::function<void(const IterationRecord&)> on_iteration;
 };
 

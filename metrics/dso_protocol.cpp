@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/sim/tilt.h"
 #include "engine/sim/placed_body.h"
+#include "engine/sim/tilt.h"
 
 namespace atlas {
 

@@ -2,9 +2,10 @@
 // keys of its part of an item's record, and computes that part for one placed mesh.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/mesh.h"
@@ -17,14 +18,14 @@ namespace atlas {
 /// What a metric reads: one mesh in its upright placement (z up, lowest vertex on z = 0, centre
 /// of mass over the origin) and the physics it is judged under.
 struct MetricInput {
-  std::string id;                ///< the item's id (perturbation draws are keyed by it)
+  std::string id;  ///< the item's id (perturbation draws are keyed by it)
   const Mesh& upright;
-  const MassProperties& mass;    ///< of `upright`, under `profile`
+  const MassProperties& mass;  ///< of `upright`, under `profile`
   const PhysicsProfile& profile;
-  const Platform& platform;      ///< what the simulated metrics stand the body on
-  ContactSet contacts;           ///< contact candidates of the simulated metrics
-  std::string files_root;        ///< the results store's folder, where a metric may write files (render); empty: none
-  std::string prompt;            ///< the text prompt the mesh stands for (clip); empty: none
+  const Platform& platform;  ///< what the simulated metrics stand the body on
+  ContactSet contacts;       ///< contact candidates of the simulated metrics
+  std::string files_root;    ///< the results store's folder, where a metric may write files (render); empty: none
+  std::string prompt;        ///< the text prompt the mesh stands for (clip); empty: none
 };
 
 /// One metric of the benchmark (static, trd, dso, perturbation, ...).

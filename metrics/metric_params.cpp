@@ -24,14 +24,16 @@ void MetricParams::bad(const std::string& key, const std::string& what) const {
 double MetricParams::number(const std::string& key, double fallback) {
   const nlohmann::json* v = find(key);
   if (v == nullptr) return fallback;
-  if (!v->is_number() || !std::isfinite(v->get<double>())) bad(key, "expected a finite number, got " + json_text(*v, -1));
+  if (!v->is_number() || !std::isfinite(v->get<double>()))
+    bad(key, "expected a finite number, got " + json_text(*v, -1));
   return v->get<double>();
 }
 
 long MetricParams::whole(const std::string& key, long fallback) {
   const nlohmann::json* v = find(key);
   if (v == nullptr) return fallback;
-  if (!v->is_number_integer() || v->get<long>() < 0) bad(key, "expected a non-negative whole number, got " + json_text(*v, -1));
+  if (!v->is_number_integer() || v->get<long>() < 0)
+    bad(key, "expected a non-negative whole number, got " + json_text(*v, -1));
   return v->get<long>();
 }
 
@@ -46,7 +48,8 @@ double MetricParams::step(const std::string& key, double fallback) {
   const nlohmann::json* v = find(key);
   if (v == nullptr) return fallback;
   if (v->is_string() && v->get<std::string>() == "auto") return 0;
-  if (!v->is_number() || !(v->get<double>() > 0)) bad(key, "expected a positive number of seconds or \"auto\", got " + json_text(*v, -1));
+  if (!v->is_number() || !(v->get<double>() > 0))
+    bad(key, "expected a positive number of seconds or \"auto\", got " + json_text(*v, -1));
   return v->get<double>();
 }
 

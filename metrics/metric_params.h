@@ -1,10 +1,11 @@
 // Reading a metric's parameters from JSON: each key known, each value of the right kind.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 

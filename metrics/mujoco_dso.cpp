@@ -77,7 +77,9 @@ std::string dso_model_xml(const Mesh& mesh) {
     faces += buf;
   }
   return "<mujoco model=\"dso_stability\">\n"
-         "  <asset><mesh name=\"m\" scale=\"1 1 1\" vertex=\"" + verts + "\" face=\"" + faces + "\"/></asset>\n"
+         "  <asset><mesh name=\"m\" scale=\"1 1 1\" vertex=\"" +
+         verts + "\" face=\"" + faces +
+         "\"/></asset>\n"
          "  <worldbody>\n"
          "    <geom name=\"ground\" type=\"plane\" pos=\"0 0 0\" size=\"0 0 1\"/>\n"
          "    <body name=\"obj\" pos=\"0 0 0\"><joint type=\"free\"/><geom type=\"mesh\" mesh=\"m\"/></body>\n"
@@ -118,7 +120,8 @@ DsoResult dso_protocol_mujoco(const Mesh& mesh, const DsoSettings& settings) {
   return r;
 #else
   (void)settings;
-  throw std::runtime_error(mesh.source + ": DSO protocol: this build has no MuJoCo (run scripts/setup.sh, then "
+  throw std::runtime_error(mesh.source +
+                           ": DSO protocol: this build has no MuJoCo (run scripts/setup.sh, then "
                            "scripts/build.sh), or pass --dso-engine native");
 #endif
 }

@@ -1,6 +1,5 @@
 #include "metrics/perturbation_success.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -8,21 +7,23 @@
 #include <map>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+
 #include "engine/mesh/convex_hull.h"
 #include "engine/parallel/task_pool.h"
 #include "engine/random/counter_rng.h"
-#include "engine/sim/tilt.h"
 #include "engine/sim/build_sim_model.h"
 #include "engine/sim/place_on_platform.h"
 #include "engine/sim/step_loop.h"
+#include "engine/sim/tilt.h"
 
 namespace atlas {
 namespace {
 
 // Rest test for early exit: speeds below these for a whole window of samples, after settling.
-constexpr double kRestSpeed = 1e-5;     // m/s at the centre of mass, and rad/s
-constexpr int kRestSamples = 10;        // 0.2 s at the default 0.02 s sampling
-constexpr double kEarliestRest = 0.5;   // s
+constexpr double kRestSpeed = 1e-5;    // m/s at the centre of mass, and rad/s
+constexpr int kRestSamples = 10;       // 0.2 s at the default 0.02 s sampling
+constexpr double kEarliestRest = 0.5;  // s
 
 }  // namespace
 
@@ -45,9 +46,12 @@ SuccessRule parse_success_rule(const std::string& text) {
 
 const char* success_rule_name(SuccessRule rule) {
   switch (rule) {
-    case SuccessRule::kTiltedAll: return "tilted-all";
-    case SuccessRule::kTiltedEnd: return "tilted-end";
-    case SuccessRule::kUprightEnd: return "upright-end";
+    case SuccessRule::kTiltedAll:
+      return "tilted-all";
+    case SuccessRule::kTiltedEnd:
+      return "tilted-end";
+    case SuccessRule::kUprightEnd:
+      return "upright-end";
   }
   return "?";
 }
@@ -66,7 +70,7 @@ TrialResult run_trial(const PlacedBody& body, double phi_x, double phi_y, const 
     TrialResult r;
     int resting = 0;
     const SimModel<double>* model = nullptr;
-    double lowest_com = 0;     // the lowest centre-of-mass height at which a judged top can still be in the band
+    double lowest_com = 0;  // the lowest centre-of-mass height at which a judged top can still be in the band
     TrialObserver(const PerturbationSettings& settings, const decltype(top)& t, const Eigen::Quaterniond& q)
         : st(settings), top_of(t), q0(q) {}
     // True when the body can no longer reach the band: its kinetic energy cannot lift its centre of

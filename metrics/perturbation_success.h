@@ -40,9 +40,9 @@ struct PerturbationSettings {
   SimSettings sim;                 ///< dt 1 ms, T 2 s; heights checked at every sample (0.02 s)
   double height_tolerance = 0.03;  ///< success: |h(t) - h_ref| <= 3 % of h_ref on the judged samples
   SuccessRule rule = SuccessRule::kUprightEnd;
-  double end_window = 0.5;         ///< s: the judged end of the run for the *-end rules
-  bool early_exit = true;          ///< stop a trial once its verdict can no longer change
-  bool record_samples = false;     ///< keep (t, top height, tilt) at every sample, for replay
+  double end_window = 0.5;      ///< s: the judged end of the run for the *-end rules
+  bool early_exit = true;       ///< stop a trial once its verdict can no longer change
+  bool record_samples = false;  ///< keep (t, top height, tilt) at every sample, for replay
 };
 
 /// One trial's tilt: phi_x, phi_y uniform in (-phi_max, phi_max), drawn from a counter-based
@@ -56,11 +56,11 @@ TrialTilt trial_tilt(const std::string& mesh_id, double phi_max, int trial, uint
 /// What happened in one trial.
 struct TrialResult {
   bool success = false;
-  double initial_height = 0;   ///< top of the model above the ground after placement, m
-  double reference_height = 0; ///< h_ref: the rule's reference top height, settled, m
-  double worst_deviation = 0;  ///< largest |h(t) - h_ref| / h_ref over the judged samples
-  double final_tilt_deg = 0;   ///< how far the up axis turned from its tilted start
-  double t_end = 0;            ///< simulated time when the trial stopped, s
+  double initial_height = 0;    ///< top of the model above the ground after placement, m
+  double reference_height = 0;  ///< h_ref: the rule's reference top height, settled, m
+  double worst_deviation = 0;   ///< largest |h(t) - h_ref| / h_ref over the judged samples
+  double final_tilt_deg = 0;    ///< how far the up axis turned from its tilted start
+  double t_end = 0;             ///< simulated time when the trial stopped, s
   bool stopped_early = false;
   /// The integration guard stopped the run (PlacedBody's step loop) while the top was below the
   /// band: the body had fallen, then the penalty contact went unstable on the ground. Counted as a

@@ -5,12 +5,11 @@
 #include <optional>
 #include <stdexcept>
 
-#include "metrics/mujoco_dso.h"
-
-#include "metrics/static_stability.h"
-#include "engine/sim/tilt.h"
-#include "metrics/trd.h"
 #include "engine/sim/placed_body.h"
+#include "engine/sim/tilt.h"
+#include "metrics/mujoco_dso.h"
+#include "metrics/static_stability.h"
+#include "metrics/trd.h"
 
 namespace atlas {
 namespace {
@@ -40,8 +39,10 @@ nlohmann::json StaticMetric::evaluate(const MetricInput& in) const {
   const StaticStability st = static_stability_in_band(V, in.mass.com, tolerance_);
   nlohmann::json poly = nlohmann::json::array();
   for (const Eigen::Vector2d& p : st.support_polygon) poly.push_back({p.x(), p.y()});
-  return {{"standable_static", st.standable}, {"stability_margin_rad", st.margin_rad},
-          {"com_height", st.com_height}, {"support_polygon", poly}};
+  return {{"standable_static", st.standable},
+          {"stability_margin_rad", st.margin_rad},
+          {"com_height", st.com_height},
+          {"support_polygon", poly}};
 }
 
 nlohmann::json TrdMetric::parameters() const {
@@ -49,9 +50,9 @@ nlohmann::json TrdMetric::parameters() const {
 }
 
 std::vector<std::string> TrdMetric::keys() const {
-  return {"platform",       "dt",        "contacts",     "contacts_note",    "contact_candidates",
-          "hull_fallback",  "max_penetration", "start_com", "trd",          "final_up",
-          "final_tilt_deg", "final_com", "settled_sink", "settled_contacts", "warnings"};
+  return {"platform",  "dt",  "contacts", "contacts_note",  "contact_candidates", "hull_fallback", "max_penetration",
+          "start_com", "trd", "final_up", "final_tilt_deg", "final_com",          "settled_sink",  "settled_contacts",
+          "warnings"};
 }
 
 nlohmann::json TrdMetric::evaluate(const MetricInput& in) const {
@@ -82,22 +83,26 @@ nlohmann::json TrdMetric::evaluate(const MetricInput& in) const {
     // at that size the body simply rests on few vertices.
     const bool off_scale = height > 1.5 || height < 0.5;
     char text[480];
-    std::snprintf(text, sizeof text,
-                  "contact sink: the contact springs carry this %.4g kg body %.3g m deep on %d vertices, %.2g %% of its "
-                  "%.3g m height (the authors' ke is absolute, set for about 1 m objects); success is judged against "
-                  "the settled top%s",
-                  in.mass.mass, body.settled_sink(), body.settled_contacts(), 100 * body.settled_sink() / height, height,
-                  off_scale ? ", but the body is off the constants' scale: --extent 1 scales it to their size"
-                            : "; it rests on few vertices, so a tilt that moves its weight onto fewer sinks it deeper");
+    std::snprintf(
+        text, sizeof text,
+        "contact sink: the contact springs carry this %.4g kg body %.3g m deep on %d vertices, %.2g %% of its "
+        "%.3g m height (the authors' ke is absolute, set for about 1 m objects); success is judged against "
+        "the settled top%s",
+        in.mass.mass, body.settled_sink(), body.settled_contacts(), 100 * body.settled_sink() / height, height,
+        off_scale ? ", but the body is off the constants' scale: --extent 1 scales it to their size"
+                  : "; it rests on few vertices, so a tilt that moves its weight onto fewer sinks it deeper");
     r["warnings"].push_back(text);
   }
   if (!in.platform.hull_contacts_suffice())
-    r["contacts_note"] = "contacts from every vertex: on a sphere concave parts can touch, so the hull shortcut is not used";
+    r["contacts_note"] =
+        "contacts from every vertex: on a sphere concave parts can touch, so the hull shortcut is not used";
   return r;
 }
 
 nlohmann::json DsoMetric::parameters() const {
-  nlohmann::json p = {{"T", settings_.T}, {"dt", settings_.dt}, {"threshold_deg", settings_.threshold_deg},
+  nlohmann::json p = {{"T", settings_.T},
+                      {"dt", settings_.dt},
+                      {"threshold_deg", settings_.threshold_deg},
                       {"engine", settings_.engine == DsoEngine::kMujoco ? "mujoco" : "native"}};
   if (settings_.engine == DsoEngine::kMujoco) p["mujoco_version"] = mujoco_version();
   return p;
@@ -112,10 +117,15 @@ nlohmann::json DsoMetric::evaluate(const MetricInput& in) const {
   // The 10 s protocol can blow up where the 2 s run did not (explicit penalty contact on a light
   // body); that is recorded as the protocol's own failure, not the mesh's.
   const bool mujoco = settings_.engine == DsoEngine::kMujoco;
-  nlohmann::json r = {{"dso_error", nullptr}, {"dso_angle_deg", nullptr}, {"dso_tilt_deg", nullptr},
-                      {"dso_unstable", nullptr}, {"dso_engine", mujoco ? "mujoco" : "native"},
-                      {"dso_native_angle_deg", nullptr}, {"dso_native_unstable", nullptr},
-                      {"dso_native_error", nullptr}, {"dso_engines_agree", nullptr}};
+  nlohmann::json r = {{"dso_error", nullptr},
+                      {"dso_angle_deg", nullptr},
+                      {"dso_tilt_deg", nullptr},
+                      {"dso_unstable", nullptr},
+                      {"dso_engine", mujoco ? "mujoco" : "native"},
+                      {"dso_native_angle_deg", nullptr},
+                      {"dso_native_unstable", nullptr},
+                      {"dso_native_error", nullptr},
+                      {"dso_engines_agree", nullptr}};
   std::optional<DsoResult> native;
   try {
     native = dso_protocol(in.upright, in.profile, settings_);
@@ -149,8 +159,9 @@ nlohmann::json PerturbationMetric::parameters() const {
           {"rotation", "R_y(phi_y) R_x(phi_x), phi uniform in (-phi_max, phi_max)"},
           {"success_rule", success_rule_name(p.rule)},
           {"end_window", p.end_window},
-          {"reference_height", "top height of the settled body: the tilted start's (tilted-*) or the upright one's "
-                               "(upright-end), less the static contact sink"},
+          {"reference_height",
+           "top height of the settled body: the tilted start's (tilted-*) or the upright one's "
+           "(upright-end), less the static contact sink"},
           {"early_exit", p.early_exit}};
 }
 
@@ -162,9 +173,14 @@ nlohmann::json PerturbationMetric::evaluate(const MetricInput& in) const {
   st.sim = body.resolved(st.sim);
   const PerturbationResult pr = perturbation_sweep(body, in.id, st);
   return {{"perturbation",
-           {{"phi_max", pr.phi_max}, {"success_rate", pr.success_rate}, {"trials", pr.trials}, {"seed", pr.seed},
-            {"success_rule", success_rule_name(st.rule)}, {"dt", st.sim.dt},
-            {"fell_then_unstable", pr.fell_then_unstable}, {"unstable_trials", pr.unstable_trials}}}};
+           {{"phi_max", pr.phi_max},
+            {"success_rate", pr.success_rate},
+            {"trials", pr.trials},
+            {"seed", pr.seed},
+            {"success_rule", success_rule_name(st.rule)},
+            {"dt", st.sim.dt},
+            {"fell_then_unstable", pr.fell_then_unstable},
+            {"unstable_trials", pr.unstable_trials}}}};
 }
 
 }  // namespace atlas

@@ -2,10 +2,10 @@
 // the 2 s run, the DSO protocol, and success under perturbation.
 #pragma once
 
+#include "engine/sim/simulate.h"
 #include "metrics/dso_protocol.h"
 #include "metrics/metric.h"
 #include "metrics/perturbation_success.h"
-#include "engine/sim/simulate.h"
 
 namespace atlas {
 

@@ -2,8 +2,9 @@
 // centre of mass projects inside it, and the smallest toppling angle.
 #pragma once
 
-#include <Eigen/Core>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace atlas {
 
@@ -13,8 +14,8 @@ struct StaticStability {
   /// Smallest toppling angle atan(distance to edge / COM height) over the support edges, rad;
   /// negative (minus the angle to the nearest point of the polygon) when the COM projects outside.
   double margin_rad = 0;
-  double com_height = 0;                      ///< above the lowest vertex, m
-  std::vector<Eigen::Vector2d> support_polygon; ///< counter-clockwise, x y
+  double com_height = 0;                         ///< above the lowest vertex, m
+  std::vector<Eigen::Vector2d> support_polygon;  ///< counter-clockwise, x y
 };
 
 /// The support polygon's corners: the indices of the vertices of `V` (#V by 3, z up) within

@@ -1,15 +1,15 @@
 #include "metrics/surface_distance.h"
 
-#include "engine/query/embree_scene.h"
-
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
 #include <vector>
+
+#include <Eigen/Geometry>
+
+#include "engine/query/embree_scene.h"
 
 namespace atlas {
 namespace {
@@ -96,9 +96,9 @@ struct SurfaceReference::Impl {
   std::unique_ptr<EmbreeScene> scene;
   SurfaceSamples samples;
   double diagonal = 0;
-  Eigen::MatrixX3d V;     // a's vertices
-  Eigen::MatrixX3i F;     // a's faces
-  bool bounded = false;   // every face of a has positive area and every vertex lies on one
+  Eigen::MatrixX3d V;    // a's vertices
+  Eigen::MatrixX3i F;    // a's faces
+  bool bounded = false;  // every face of a has positive area and every vertex lies on one
 };
 
 SurfaceReference::SurfaceReference(const Mesh& a, const SurfaceDistanceSettings& s) : impl_(std::make_unique<Impl>()) {
@@ -119,7 +119,8 @@ SurfaceDistance SurfaceReference::distance_to(const Mesh& b) const {
   const EmbreeScene scene_b(b.V, tb);
   SurfaceDistance out;
   std::tie(out.a_to_b_mean, out.a_to_b_max) = one_way(impl_->samples.points, scene_b);
-  std::tie(out.b_to_a_mean, out.b_to_a_max) = one_way(samples(b, tb, impl_->settings.samples, impl_->settings.seed + 1).points, *impl_->scene);
+  std::tie(out.b_to_a_mean, out.b_to_a_max) =
+      one_way(samples(b, tb, impl_->settings.samples, impl_->settings.seed + 1).points, *impl_->scene);
   out.chamfer = 0.5 * (out.a_to_b_mean + out.b_to_a_mean);
   out.hausdorff = std::max(out.a_to_b_max, out.b_to_a_max);
   out.diagonal = impl_->diagonal;

@@ -20,7 +20,7 @@ struct SurfaceDistanceSettings {
 struct SurfaceDistance {
   double a_to_b_mean = 0, b_to_a_mean = 0;  ///< mean over one surface's samples of the distance to the other surface
   double a_to_b_max = 0, b_to_a_max = 0;    ///< the largest such distance
-  double chamfer = 0;    ///< symmetric Chamfer distance (a_to_b_mean + b_to_a_mean) / 2
+  double chamfer = 0;                       ///< symmetric Chamfer distance (a_to_b_mean + b_to_a_mean) / 2
   double hausdorff = 0;  ///< max(a_to_b_max, b_to_a_max), over the samples (a lower bound of the exact value)
   double diagonal = 0;   ///< bounding-box diagonal of A
 };

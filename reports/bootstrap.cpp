@@ -9,7 +9,8 @@
 
 namespace atlas {
 
-BootstrapDraws::BootstrapDraws(const std::string& key, uint64_t seed) : base_(splitmix64(fnv1a(key) ^ splitmix64(seed))) {}
+BootstrapDraws::BootstrapDraws(const std::string& key, uint64_t seed)
+    : base_(splitmix64(fnv1a(key) ^ splitmix64(seed))) {}
 
 std::vector<size_t> BootstrapDraws::resample(int b, size_t n) const {
   std::vector<size_t> picks(n);
@@ -26,7 +27,8 @@ std::pair<double, double> percentile_interval(std::vector<double> samples, doubl
   std::sort(samples.begin(), samples.end());
   const double tail = (1 - level) / 2;
   auto at = [&](double q) {
-    const size_t k = std::min(samples.size() - 1, static_cast<size_t>(std::floor(q * static_cast<double>(samples.size()))));
+    const size_t k =
+        std::min(samples.size() - 1, static_cast<size_t>(std::floor(q * static_cast<double>(samples.size()))));
     return samples[k];
   };
   return {at(tail), at(1 - tail)};

@@ -1,14 +1,14 @@
 #include "reports/compare_runs.h"
 
 #include <cstdio>
-
-#include "engine/io/json_text.h"
-#include "engine/io/number_text.h"
-#include "engine/io/read_json.h"
 #include <fstream>
 #include <map>
 #include <set>
 #include <stdexcept>
+
+#include "engine/io/json_text.h"
+#include "engine/io/number_text.h"
+#include "engine/io/read_json.h"
 
 namespace atlas {
 namespace {
@@ -102,7 +102,8 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
       for (const auto& [k, v] : b.items()) keys.insert(k);
       for (const std::string& k : keys)
         if (a.value(k, nlohmann::json()) != b.value(k, nlohmann::json()))
-          what += "; " + k + ": " + json_text(a.value(k, nlohmann::json()), -1) + " vs " + json_text(b.value(k, nlohmann::json()), -1);
+          what += "; " + k + ": " + json_text(a.value(k, nlohmann::json()), -1) + " vs " +
+                  json_text(b.value(k, nlohmann::json()), -1);
     } else {
       what += ": " + json_text(a, -1) + " vs " + json_text(b, -1);
     }
@@ -111,21 +112,23 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
   if (!c.not_comparable.empty()) return c;
 
   const std::map<std::string, Aggregate> A = aggregates(base), B = aggregates(fresh);
-  std::string t = "| source/method | rows | failed | mean TRD | delta | share standing | delta | success at 0.02 | delta |\n"
-                  "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::string t =
+      "| source/method | rows | failed | mean TRD | delta | share standing | delta | success at 0.02 | delta |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& [label, b] : B) {
     const auto it = A.find(label);
     if (it == A.end()) {
-      t += "| " + label + " | " + std::to_string(b.rows) + " | " + std::to_string(b.failed) + " | " + fixed_text(b.trd, 4) +
-           " | new | " + fixed_text(b.standing, 3) + " | new | " + fixed_text(b.success, 3) + " | new |\n";
+      t += "| " + label + " | " + std::to_string(b.rows) + " | " + std::to_string(b.failed) + " | " +
+           fixed_text(b.trd, 4) + " | new | " + fixed_text(b.standing, 3) + " | new | " + fixed_text(b.success, 3) +
+           " | new |\n";
       continue;
     }
     const Aggregate& a = it->second;
     t += "| " + label + " | " + std::to_string(a.rows) + " -> " + std::to_string(b.rows) + " | " +
-         std::to_string(a.failed) + " -> " + std::to_string(b.failed) + " | " + fixed_text(a.trd, 4) + " -> " + fixed_text(b.trd, 4) +
-         " | " + delta(a.trd, b.trd, 4) + " | " + fixed_text(a.standing, 3) + " -> " + fixed_text(b.standing, 3) + " | " +
-         delta(a.standing, b.standing, 3) + " | " + fixed_text(a.success, 3) + " -> " + fixed_text(b.success, 3) + " | " +
-         delta(a.success, b.success, 3) + " |\n";
+         std::to_string(a.failed) + " -> " + std::to_string(b.failed) + " | " + fixed_text(a.trd, 4) + " -> " +
+         fixed_text(b.trd, 4) + " | " + delta(a.trd, b.trd, 4) + " | " + fixed_text(a.standing, 3) + " -> " +
+         fixed_text(b.standing, 3) + " | " + delta(a.standing, b.standing, 3) + " | " + fixed_text(a.success, 3) +
+         " -> " + fixed_text(b.success, 3) + " | " + delta(a.success, b.success, 3) + " |\n";
     char why[256];
     if (a.trd && b.trd && *b.trd - *a.trd > gate.mean_trd_increase) {
       std::snprintf(why, sizeof why, "%s: mean TRD rose by %.4f (gate %.4f)", label.c_str(), *b.trd - *a.trd,
@@ -160,17 +163,20 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
       continue;
     }
     if (stands(o).value_or(false) && !stands(r).value_or(false))
-      c.flips.push_back({row_label(r), r.id, "stands -> falls (TRD " + fixed_text(o.trd, 4) + " -> " + fixed_text(r.trd, 4) + ")"});
+      c.flips.push_back(
+          {row_label(r), r.id, "stands -> falls (TRD " + fixed_text(o.trd, 4) + " -> " + fixed_text(r.trd, 4) + ")"});
     const std::optional<double> so = success_at(o, 0.02), sn = success_at(r, 0.02);
     if (so && sn && *so >= 0.95 && *sn < 0.95)
-      c.flips.push_back({row_label(r), r.id, "success at 0.02 >= 0.95 -> below (" + fixed_text(so, 2) + " -> " + fixed_text(sn, 2) + ")"});
+      c.flips.push_back({row_label(r), r.id,
+                         "success at 0.02 >= 0.95 -> below (" + fixed_text(so, 2) + " -> " + fixed_text(sn, 2) + ")"});
   }
   const int flips = static_cast<int>(c.flips.size()) - new_failures;
   if (flips > gate.verdict_flips)
     c.regressions.push_back(std::to_string(flips) + " verdicts flipped for the worse (gate " +
                             std::to_string(gate.verdict_flips) + ")");
   if (new_failures > gate.new_failures)
-    c.regressions.push_back(std::to_string(new_failures) + " rows newly failed (gate " + std::to_string(gate.new_failures) + ")");
+    c.regressions.push_back(std::to_string(new_failures) + " rows newly failed (gate " +
+                            std::to_string(gate.new_failures) + ")");
   return c;
 }
 

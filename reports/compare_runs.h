@@ -11,11 +11,11 @@ namespace atlas {
 
 /// How much worse a new run may be before it counts as a regression (reports/gate.json).
 struct Gate {
-  double mean_trd_increase = 0.02;        ///< mean TRD of a group may rise by at most this
-  double standing_share_decrease = 0.0;   ///< share standing (TRD <= 0.1) may fall by at most this
-  double success_decrease = 0.05;         ///< mean success at phi_max = 0.02 may fall by at most this
-  int verdict_flips = 0;                  ///< rows that went stands -> falls or success >= 0.95 -> below
-  int new_failures = 0;                   ///< rows that failed in the new run and not in the base
+  double mean_trd_increase = 0.02;       ///< mean TRD of a group may rise by at most this
+  double standing_share_decrease = 0.0;  ///< share standing (TRD <= 0.1) may fall by at most this
+  double success_decrease = 0.05;        ///< mean success at phi_max = 0.02 may fall by at most this
+  int verdict_flips = 0;                 ///< rows that went stands -> falls or success >= 0.95 -> below
+  int new_failures = 0;                  ///< rows that failed in the new run and not in the base
 };
 
 /// Reads a gate file; every key optional, unknown keys are errors naming the file.
@@ -31,7 +31,7 @@ struct RunComparison {
   std::vector<std::string> not_comparable;  ///< what differs (suite, metric parameters, physics); empty: comparable
   std::string table;                        ///< Markdown: per-group aggregates, base -> new, delta
   std::vector<VerdictFlip> flips;
-  std::vector<std::string> regressions;     ///< each gate rule broken, in words
+  std::vector<std::string> regressions;  ///< each gate rule broken, in words
 };
 
 /// Compares `base` with `fresh` under `gate`.

@@ -9,9 +9,7 @@
 #include "reports/criteria.h"
 
 namespace atlas {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 std::vector<Game> games_of(const std::vector<Judgment>& js, const std::string& criterion, const std::string& judge) {
   std::vector<Game> games;
@@ -31,19 +29,21 @@ nlohmann::json elo_board(const std::vector<Judgment>& js, const BoardSettings& s
     for (const Criterion& c : gpteval3d_criteria())
       if (present.count(c.id)) ids.push_back(c.id);
   }
-  nlohmann::json board = {{"settings",
-                           {{"anchors", s.anchors},
-                            {"frozen", !s.frozen.is_null()},
-                            {"judge", s.judge.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.judge)},
-                            {"bootstrap", {{"resamples", s.resamples}, {"seed", s.seed}, {"level", 0.95}, {"over", "prompts"}}},
-                            {"model", "Bradley-Terry, P(i beats j) = 1 / (1 + 10^((e_j - e_i) / 400)), a draw a win for both, start 1000"},
-                            {"fit", "maximum likelihood by Newton's method"}}},
-                          {"criteria", nlohmann::json::object()}};
+  nlohmann::json board = {
+      {"settings",
+       {{"anchors", s.anchors},
+        {"frozen", !s.frozen.is_null()},
+        {"judge", s.judge.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.judge)},
+        {"bootstrap", {{"resamples", s.resamples}, {"seed", s.seed}, {"level", 0.95}, {"over", "prompts"}}},
+        {"model", "Bradley-Terry, P(i beats j) = 1 / (1 + 10^((e_j - e_i) / 400)), a draw a win for both, start 1000"},
+        {"fit", "maximum likelihood by Newton's method"}}},
+      {"criteria", nlohmann::json::object()}};
   for (const std::string& id : ids) {
     const Criterion& c = criterion(id);
     const std::vector<Game> games = games_of(js, id, s.judge);
     if (games.empty())
-      throw std::invalid_argument("no judgments for criterion '" + id + "'" + (s.judge.empty() ? "" : " by judge '" + s.judge + "'"));
+      throw std::invalid_argument("no judgments for criterion '" + id + "'" +
+                                  (s.judge.empty() ? "" : " by judge '" + s.judge + "'"));
     EloSettings es;
     es.fixed = s.anchors;
     if (s.frozen.is_object() && s.frozen.contains("criteria") && s.frozen["criteria"].contains(id))
@@ -59,9 +59,15 @@ nlohmann::json elo_board(const std::vector<Judgment>& js, const BoardSettings& s
     for (const std::string& j : judges) proxy = proxy || j.rfind("proxy:", 0) == 0;
     nlohmann::json ratings = nlohmann::json::object();
     for (const auto& [name, r] : fit.ratings)
-      ratings[name] = {{"elo", r.elo}, {"ci", {r.low, r.high}}, {"games", r.games}, {"wins", r.wins}, {"fixed", r.fixed}};
-    board["criteria"][id] = {{"name", c.name}, {"judges", judges}, {"proxy", proxy}, {"games", games.size()},
-                             {"regularised", fit.regularised}, {"notes", fit.notes}, {"ratings", ratings}};
+      ratings[name] = {
+          {"elo", r.elo}, {"ci", {r.low, r.high}}, {"games", r.games}, {"wins", r.wins}, {"fixed", r.fixed}};
+    board["criteria"][id] = {{"name", c.name},
+                             {"judges", judges},
+                             {"proxy", proxy},
+                             {"games", games.size()},
+                             {"regularised", fit.regularised},
+                             {"notes", fit.notes},
+                             {"ratings", ratings}};
   }
   return board;
 }

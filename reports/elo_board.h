@@ -3,9 +3,10 @@
 #pragma once
 
 #include <map>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "reports/elo_fit.h"
 #include "reports/judgments.h"
@@ -14,10 +15,10 @@ namespace atlas {
 
 /// How a board is made.
 struct BoardSettings {
-  std::vector<std::string> criteria;           ///< criterion ids to rate (empty: every one the judgments have)
-  std::string judge;                           ///< only this judge's records (empty: all)
-  std::map<std::string, double> anchors;       ///< method -> fixed rating, every criterion
-  nlohmann::json frozen;                       ///< an earlier board whose ratings stay fixed (null: none)
+  std::vector<std::string> criteria;      ///< criterion ids to rate (empty: every one the judgments have)
+  std::string judge;                      ///< only this judge's records (empty: all)
+  std::map<std::string, double> anchors;  ///< method -> fixed rating, every criterion
+  nlohmann::json frozen;                  ///< an earlier board whose ratings stay fixed (null: none)
   int resamples = 1000;
   uint64_t seed = 0;
 };

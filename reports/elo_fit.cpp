@@ -1,11 +1,12 @@
 #include "reports/elo_fit.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <set>
 #include <tuple>
+
+#include <Eigen/Dense>
 
 #include "reports/bootstrap.h"
 
@@ -185,7 +186,8 @@ PointFit point_fit(const WinMatrix& w, const std::map<std::string, double>& fixe
         if (lost == 0) who += (who.empty() ? "" : ", ") + w.names[size_t(i)] + " never lost";
       }
       if (who.empty()) who = "the methods split into groups that never beat one another";
-      out.notes.push_back("regularised: " + who + " (no finite maximum-likelihood rating); every pair that met got half a virtual draw");
+      out.notes.push_back("regularised: " + who +
+                          " (no finite maximum-likelihood rating); every pair that met got half a virtual draw");
       out.regularised = true;
       for (Eigen::Index i : members)
         for (Eigen::Index j : members)
@@ -244,7 +246,8 @@ EloFit fit_elo(const std::vector<Game>& games, const EloSettings& s) {
     std::set<std::string> played;
     for (const Game& g : drawn) played.insert({g.a, g.b});
     for (size_t i = 0; i < wb.names.size(); ++i)
-      if (played.count(wb.names[i]) && !s.fixed.count(wb.names[i])) samples[wb.names[i]].push_back(pb.elo(Eigen::Index(i)));
+      if (played.count(wb.names[i]) && !s.fixed.count(wb.names[i]))
+        samples[wb.names[i]].push_back(pb.elo(Eigen::Index(i)));
   }
   for (auto& [name, r] : out.ratings)
     if (const auto it = samples.find(name); it != samples.end() && !it->second.empty())

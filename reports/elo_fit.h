@@ -22,7 +22,7 @@ struct EloSettings {
   int resamples = 1000;                 ///< bootstrap resamples over prompts (0: no interval)
   double level = 0.95;
   uint64_t seed = 0;
-  std::string key;                      ///< names the bootstrap's draws (e.g. the criterion)
+  std::string key;  ///< names the bootstrap's draws (e.g. the criterion)
 };
 
 /// One method's rating.
@@ -30,7 +30,7 @@ struct EloRating {
   double elo = 1000;
   double low = 1000, high = 1000;  ///< the bootstrap interval (the rating itself when fixed or not drawn)
   int games = 0;
-  double wins = 0;                 ///< a draw counts half
+  double wins = 0;  ///< a draw counts half
   bool fixed = false;
 };
 

@@ -20,10 +20,11 @@ std::string evaluate_table(const nlohmann::json& doc) {
   char line[512];
   const nlohmann::json& params = doc.contains("parameters") ? doc["parameters"] : nlohmann::json::object();
   if (params.contains("platform") && params["platform"] != "plane") {
-    out += "# platform " + params["platform"].get<std::string>() + " (trd, tilt); static margin and dso on flat ground\n";
+    out +=
+        "# platform " + params["platform"].get<std::string>() + " (trd, tilt); static margin and dso on flat ground\n";
   }
-  std::snprintf(line, sizeof line, "%-22s %8s %10s %6s %10s %8s %9s %9s %8s\n", "mesh", "verts", "mass_kg",
-                "stands", "margin_deg", "trd", "tilt_deg", "dso_deg", "dso");
+  std::snprintf(line, sizeof line, "%-22s %8s %10s %6s %10s %8s %9s %9s %8s\n", "mesh", "verts", "mass_kg", "stands",
+                "margin_deg", "trd", "tilt_deg", "dso_deg", "dso");
   out += line;
   for (const auto& r : doc.at("meshes")) {
     const std::string id = r.value("id", std::string("?"));

@@ -1,8 +1,9 @@
 // The human-readable table of an `evaluate` result document.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 

@@ -1,14 +1,14 @@
 #include "reports/item_check.h"
 
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
 #include <valijson/validation_results.hpp>
 #include <valijson/validator.hpp>
-
-#include <cmath>
-#include <memory>
-#include <stdexcept>
 
 #include "engine/io/json_text.h"
 #include "engine/io/text_excerpt.h"

@@ -5,8 +5,9 @@
 // a result the store does not hold.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 

@@ -35,7 +35,8 @@ std::string judgment_line(const Judgment& j) {
 
 Judgment parse_judgment(const std::string& line) {
   const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw std::invalid_argument("not a JSON object (a line cut off by a crash, or not a record)");
+  if (j.is_discarded() || !j.is_object())
+    throw std::invalid_argument("not a JSON object (a line cut off by a crash, or not a record)");
   Judgment r;
   r.prompt = text_field(j, "prompt");
   r.left = text_field(j, "left");
@@ -122,7 +123,8 @@ std::vector<Judgment> from_gpteval3d(const nlohmann::json& doc, const std::strin
           !g.contains("result") || !g["result"].is_number_integer())
         throw std::invalid_argument(where + ": needs string m1, m2 and integer result");
       const int result = g["result"].get<int>();
-      if (result < -1 || result > 1) throw std::invalid_argument(where + ": result " + std::to_string(result) + " is not -1, 0 or 1");
+      if (result < -1 || result > 1)
+        throw std::invalid_argument(where + ": result " + std::to_string(result) + " is not -1, 0 or 1");
       Judgment j;
       j.prompt = "gpteval3d-" + c.id + "-" + std::to_string(k);
       j.left = g["m1"].get<std::string>();

@@ -3,22 +3,23 @@
 // GPTEval3D's judgment file.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 
 /// One verdict on one criterion for two objects shown left and right.
 struct Judgment {
-  std::string prompt;     ///< prompt id
+  std::string prompt;       ///< prompt id
   std::string left, right;  ///< "source/method" of each side
-  std::string criterion;  ///< a criterion id (see criteria.h)
-  std::string winner;     ///< "left", "right" or "tie"
-  std::string judge;      ///< who judged: "proxy:physics", "human:NAME", "command:NAME", ...
-  std::string bundle;     ///< the bundle shown, relative to judging/ (empty when imported from elsewhere)
-  std::string time;       ///< when, ISO 8601 UTC
-  std::string rows;       ///< the bundle's `rows`: which results were shown (empty when unknown)
+  std::string criterion;    ///< a criterion id (see criteria.h)
+  std::string winner;       ///< "left", "right" or "tie"
+  std::string judge;        ///< who judged: "proxy:physics", "human:NAME", "command:NAME", ...
+  std::string bundle;       ///< the bundle shown, relative to judging/ (empty when imported from elsewhere)
+  std::string time;         ///< when, ISO 8601 UTC
+  std::string rows;         ///< the bundle's `rows`: which results were shown (empty when unknown)
 };
 
 /// `j` as its one-line JSON object (keys in the record's order).
@@ -30,8 +31,10 @@ Judgment parse_judgment(const std::string& line);
 
 /// A judgments file read back.
 struct JudgmentsFile {
-  std::vector<Judgment> judgments;  ///< in file order; a later line for the same (prompt, left, right, criterion, judge) replaces an earlier one
-  std::vector<std::string> rejected;  ///< "FILE:LINE: why" for lines that are not records (a cut-off last line included)
+  std::vector<Judgment> judgments;  ///< in file order; a later line for the same (prompt, left, right, criterion,
+                                    ///< judge) replaces an earlier one
+  std::vector<std::string>
+      rejected;  ///< "FILE:LINE: why" for lines that are not records (a cut-off last line included)
 };
 
 /// Reads `path` (a missing file has no judgments).

@@ -22,7 +22,8 @@ std::optional<double> standing_value(const ReportRow& r) {
 }
 
 // The rating of `label` on `criterion` of an Elo board, as an estimate (n: its games).
-std::optional<Estimate> board_rating(const nlohmann::json& board, const std::string& criterion, const std::string& label) {
+std::optional<Estimate> board_rating(const nlohmann::json& board, const std::string& criterion,
+                                     const std::string& label) {
   if (criterion.empty()) return std::nullopt;
   const nlohmann::json& ratings = board["criteria"][criterion]["ratings"];
   if (!ratings.contains(label)) return std::nullopt;
@@ -55,7 +56,9 @@ ReportData report_data(StoreView store, const BootstrapSettings& boot, const std
     const nlohmann::json& criteria = store.elo["criteria"];
     if (!elo_criterion.empty() && !criteria.contains(elo_criterion))
       throw std::invalid_argument(store.root + "/judging/elo.json: rates no criterion '" + elo_criterion + "'");
-    d.elo_criterion = !elo_criterion.empty() ? elo_criterion : criteria.contains("overall") ? "overall" : criteria.begin().key();
+    d.elo_criterion = !elo_criterion.empty()         ? elo_criterion
+                      : criteria.contains("overall") ? "overall"
+                                                     : criteria.begin().key();
     const nlohmann::json& c = criteria[d.elo_criterion];
     std::string judges;
     for (const auto& j : c["judges"]) judges += (judges.empty() ? "" : ", ") + j.get<std::string>();
@@ -96,17 +99,22 @@ ReportData report_data(StoreView store, const BootstrapSettings& boot, const std
       if (auto e = bootstrap_mean(values(ok, [&](const ReportRow& r) { return success_at(r, phi); }),
                                   g.label + "/curve/" + std::to_string(phi), boot))
         g.success_curve.push_back(*e);
-    g.chamfer_pct = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.chamfer_pct; }), g.label + "/chamfer", boot);
-    g.hausdorff_pct = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.hausdorff_pct; }), g.label + "/hausdorff", boot);
-    g.volume_change_pct = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.volume_change_pct; }), g.label + "/volume", boot);
+    g.chamfer_pct =
+        bootstrap_mean(values(ok, [](const ReportRow& r) { return r.chamfer_pct; }), g.label + "/chamfer", boot);
+    g.hausdorff_pct =
+        bootstrap_mean(values(ok, [](const ReportRow& r) { return r.hausdorff_pct; }), g.label + "/hausdorff", boot);
+    g.volume_change_pct =
+        bootstrap_mean(values(ok, [](const ReportRow& r) { return r.volume_change_pct; }), g.label + "/volume", boot);
     std::vector<const ReportRow*> changed;
     for (const ReportRow* r : ok)
       if (row_changed(*r)) changed.push_back(r);
     g.changed = changed.size();
-    g.chamfer_changed_pct =
-        bootstrap_mean(values(changed, [](const ReportRow& r) { return r.chamfer_pct; }), g.label + "/chamfer_changed", boot);
-    g.iterations = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.iterations; }), g.label + "/iterations", boot);
-    g.seconds = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.refine_seconds; }), g.label + "/seconds", boot);
+    g.chamfer_changed_pct = bootstrap_mean(values(changed, [](const ReportRow& r) { return r.chamfer_pct; }),
+                                           g.label + "/chamfer_changed", boot);
+    g.iterations =
+        bootstrap_mean(values(ok, [](const ReportRow& r) { return r.iterations; }), g.label + "/iterations", boot);
+    g.seconds =
+        bootstrap_mean(values(ok, [](const ReportRow& r) { return r.refine_seconds; }), g.label + "/seconds", boot);
     d.groups.push_back(std::move(g));
   }
   // Paired differences: each non-baseline method against the baseline of its source.

@@ -19,9 +19,9 @@ struct GroupSummary {
   size_t rows = 0, failed = 0;
   std::optional<Estimate> trd, standing, success;  ///< standing: TRD <= 0.1; success at phi_max = 0.02
   std::optional<Estimate> clip;                    ///< when the records carry them
-  std::optional<Estimate> elo;                     ///< the store's Elo board on ReportData::elo_criterion (interval: its bootstrap)
-  std::vector<double> phi_max;                     ///< the sweep's values (those of the first row)
-  std::vector<Estimate> success_curve;             ///< per phi_max
+  std::optional<Estimate> elo;  ///< the store's Elo board on ReportData::elo_criterion (interval: its bootstrap)
+  std::vector<double> phi_max;  ///< the sweep's values (those of the first row)
+  std::vector<Estimate> success_curve;  ///< per phi_max
   // Refinement cost (refined rows only): means.
   std::optional<Estimate> chamfer_pct, hausdorff_pct, volume_change_pct, iterations, seconds;
   /// Rows with a Hausdorff distance to their input (the method changed the mesh; a row returned
@@ -44,8 +44,8 @@ struct ReportData {
   double phi_table1 = 0.02;  ///< Table 1's success column
   std::vector<GroupSummary> groups;
   std::vector<BaselineDifference> comparisons;
-  std::string elo_criterion;  ///< the Elo column's criterion (empty: the store has no Elo board)
-  std::string elo_header;     ///< the Elo column's title: criterion, judges, and whether they are proxies
+  std::string elo_criterion;         ///< the Elo column's criterion (empty: the store has no Elo board)
+  std::string elo_header;            ///< the Elo column's title: criterion, judges, and whether they are proxies
   std::optional<TrialTally> trials;  ///< the run's real-world trials (the store's tally.csv), when it has them
 };
 

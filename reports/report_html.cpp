@@ -37,15 +37,15 @@ void write_gallery(std::ostringstream& o, const ReportData& d) {
   o << "<h2>Gallery</h2>\n<p class=\"note\">Each row's views (rgb, then normals) and its 2 s TRD run at t = 0, 0.25, "
        "0.5, 1 and 2 s, as the render metric drew them.</p>\n<div class=\"gallery\" id=\"gallery\">\n";
   auto img = [&](const std::string& file, const std::string& alt) {
-    o << "<a href=\"../" << html_escape(file) << "\"><img src=\"../" << html_escape(file) << "\" alt=\"" << html_escape(alt)
-      << "\" loading=\"eager\"></a>\n";
+    o << "<a href=\"../" << html_escape(file) << "\"><img src=\"../" << html_escape(file) << "\" alt=\""
+      << html_escape(alt) << "\" loading=\"eager\"></a>\n";
   };
   for (const std::string& id : ids) {
     std::string prompt;
     for (const ReportRow& r : d.store.rows)
       if (r.id == id && !r.prompt.empty()) prompt = r.prompt;
-    o << "<div class=\"card\" id=\"card-" << html_escape(id) << "\"><h3>" << html_escape(id) << ": " << html_escape(prompt)
-      << "</h3>\n<div class=\"rows\">\n";
+    o << "<div class=\"card\" id=\"card-" << html_escape(id) << "\"><h3>" << html_escape(id) << ": "
+      << html_escape(prompt) << "</h3>\n<div class=\"rows\">\n";
     for (const ReportRow& r : d.store.rows) {
       if (r.id != id) continue;
       char trd[64] = "TRD n/a";
@@ -55,11 +55,9 @@ void write_gallery(std::ostringstream& o, const ReportData& d) {
       char succ[64] = "";
       if (success) std::snprintf(succ, sizeof succ, ", success %.2f at phi_max %.2g", *success, d.phi_table1);
       o << "<div class=\"row\"><b>" << html_escape(row_label(r)) << "</b> <span class=\"verdict\">" << trd << " ("
-        << (up ? (*up ? "stands" : "falls") : "no verdict") << ")" << succ
-        ;
+        << (up ? (*up ? "stands" : "falls") : "no verdict") << ")" << succ;
       if (!r.error.empty()) o << ", error: " << html_escape(r.error);
-      o << " <a href=\"../" << html_escape(r.record)
-        << "\">record</a></span>\n";
+      o << " <a href=\"../" << html_escape(r.record) << "\">record</a></span>\n";
       for (const char* pass : {"rgb", "normal"}) {
         const auto it = r.render_sheets.find(pass);
         if (it != r.render_sheets.end()) img(it->second, row_label(r) + " " + pass + " views");
@@ -79,12 +77,23 @@ std::string html_escape(const std::string& text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -96,8 +105,8 @@ std::string report_html(const ReportData& d, const std::vector<std::string>& fig
   std::ostringstream o;
   o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>atlas-bench report: "
     << html_escape(text_of(suite.value("name", nlohmann::json("run")))) << "</title>\n<style>" << kStyle
-    << "</style></head>\n<body>\n<h1>atlas-bench report: " << html_escape(text_of(suite.value("name", nlohmann::json("run"))))
-    << "</h1>\n";
+    << "</style></head>\n<body>\n<h1>atlas-bench report: "
+    << html_escape(text_of(suite.value("name", nlohmann::json("run")))) << "</h1>\n";
   o << "<table class=\"provenance\" id=\"provenance\"><caption>Provenance</caption>\n";
   const std::vector<std::pair<std::string, std::string>> facts = {
       {"tool", text_of(run.value("tool", nlohmann::json("")))},
@@ -113,8 +122,10 @@ std::string report_html(const ReportData& d, const std::vector<std::string>& fig
       {"run.json", "../run.json"}};
   for (const auto& [k, v] : facts) {
     o << "<tr><th>" << html_escape(k) << "</th><td>";
-    if (k == "run.json") o << "<a href=\"../run.json\">run.json</a>";
-    else o << html_escape(v);
+    if (k == "run.json")
+      o << "<a href=\"../run.json\">run.json</a>";
+    else
+      o << html_escape(v);
     o << "</td></tr>\n";
   }
   o << "</table>\n";
@@ -133,7 +144,8 @@ std::string report_html(const ReportData& d, const std::vector<std::string>& fig
       o << "<tr>";
       for (size_t c = 0; c < t.rows[r].size(); ++c) {
         const std::string& cell = t.rows[r][c];
-        const bool text = c > 0 && !cell.empty() && std::isalpha(static_cast<unsigned char>(cell[0])) && cell != "error";
+        const bool text =
+            c > 0 && !cell.empty() && std::isalpha(static_cast<unsigned char>(cell[0])) && cell != "error";
         o << (text ? "<td class=\"text\">" : "<td>");
         if (c == 0 && r < t.links.size() && !t.links[r].empty())
           o << "<a href=\"../" << html_escape(t.links[r]) << "\">" << html_escape(t.rows[r][c]) << "</a>";
@@ -147,7 +159,8 @@ std::string report_html(const ReportData& d, const std::vector<std::string>& fig
     if (!t.note.empty()) o << "<p class=\"note\">" << html_escape(t.note) << "</p>\n";
   }
   write_gallery(o, d);
-  o << "<script>window.addEventListener('load',()=>{for(const i of document.images)i.dataset.naturalWidth=i.naturalWidth;})"
+  o << "<script>window.addEventListener('load',()=>{for(const i of "
+       "document.images)i.dataset.naturalWidth=i.naturalWidth;})"
        "</script>\n</body></html>\n";
   return o.str();
 }

@@ -13,7 +13,6 @@
 namespace atlas {
 namespace {
 
-
 std::string with_ci(const std::optional<Estimate>& e, int digits) {
   if (!e) return "-";
   return fixed_text(e->mean, digits) + " [" + fixed_text(e->low, digits) + ", " + fixed_text(e->high, digits) + "]";
@@ -103,8 +102,10 @@ std::vector<TargetCount> refinement_target_counts(const ReportData& d) {
       t.trd_ok += a;
       t.success_ok += s;
       t.chamfer_ok += c;
-      if (a && s && c) ++t.all;
-      else t.missed += (t.missed.empty() ? "" : ", ") + r.id;
+      if (a && s && c)
+        ++t.all;
+      else
+        t.missed += (t.missed.empty() ? "" : ", ") + r.id;
     }
     return t;
   };
@@ -123,16 +124,20 @@ std::vector<TargetCount> refinement_target_counts(const ReportData& d) {
 }
 
 ReportTable refinement_targets(const ReportData& d) {
-  ReportTable t{"Refinement targets: fallers meeting TRD < 0.02, success >= 0.95 at phi_max = 0.02 and Chamfer <= 1 % of the diagonal",
-                {"source/method", "fallers", "meet all three", "share", "TRD < 0.02", "success >= 0.95", "Chamfer <= 1 %", "not met"},
-                {},
-                "A faller: its baseline row has TRD >= 0.02 or is not standable as placed. 'not met' lists the prompts that miss a target. "
-                "'(kind K)': the prompts the suite marks with that kind.",
-                {}};
+  ReportTable t{
+      "Refinement targets: fallers meeting TRD < 0.02, success >= 0.95 at phi_max = 0.02 and Chamfer <= 1 % of the "
+      "diagonal",
+      {"source/method", "fallers", "meet all three", "share", "TRD < 0.02", "success >= 0.95", "Chamfer <= 1 %",
+       "not met"},
+      {},
+      "A faller: its baseline row has TRD >= 0.02 or is not standable as placed. 'not met' lists the prompts that miss "
+      "a target. "
+      "'(kind K)': the prompts the suite marks with that kind.",
+      {}};
   for (const TargetCount& c : refinement_target_counts(d))
-    t.rows.push_back({c.label, std::to_string(c.fallers), std::to_string(c.all), fixed_text(double(c.all) / c.fallers, 2),
-                      std::to_string(c.trd_ok), std::to_string(c.success_ok), std::to_string(c.chamfer_ok),
-                      c.missed.empty() ? "-" : c.missed});
+    t.rows.push_back({c.label, std::to_string(c.fallers), std::to_string(c.all),
+                      fixed_text(double(c.all) / c.fallers, 2), std::to_string(c.trd_ok), std::to_string(c.success_ok),
+                      std::to_string(c.chamfer_ok), c.missed.empty() ? "-" : c.missed});
   return t;
 }
 
@@ -156,8 +161,9 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
     for (const ReportRow& r : d.store.rows)
       if (!r.clip_status.empty() && r.clip_status != "scored") status = r.clip_status;
     if (status == "not configured")
-      t1.note += " CLIP: not configured (no model named): export openai/clip-vit-large-patch14-336 to ONNX as "
-                 "scripts/export_clip.md says, then set metric_params.clip.model in the suite or pass --clip-model.";
+      t1.note +=
+          " CLIP: not configured (no model named): export openai/clip-vit-large-patch14-336 to ONNX as "
+          "scripts/export_clip.md says, then set metric_params.clip.model in the suite or pass --clip-model.";
     else if (status == "not built")
       t1.note += " CLIP: not built (this build has no ONNX Runtime): run scripts/setup.sh, then rebuild.";
   }
@@ -166,10 +172,11 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
   bool refined = false;
   for (const GroupSummary& g : d.groups) refined = refined || g.chamfer_pct.has_value();
   if (refined)
-    for (const char* h : {"Chamfer % of diagonal", "Hausdorff % of diagonal", "volume change %"}) t1.header.push_back(h);
+    for (const char* h : {"Chamfer % of diagonal", "Hausdorff % of diagonal", "volume change %"})
+      t1.header.push_back(h);
   for (const GroupSummary& g : d.groups) {
-    std::vector<std::string> row = {g.label, std::to_string(g.rows), std::to_string(g.failed), with_ci(g.trd, 3),
-                                    with_ci(g.standing, 2), with_ci(g.success, 2)};
+    std::vector<std::string> row = {g.label,           std::to_string(g.rows), std::to_string(g.failed),
+                                    with_ci(g.trd, 3), with_ci(g.standing, 2), with_ci(g.success, 2)};
     if (clip) row.push_back(with_ci(g.clip, 3));
     if (elo) row.push_back(with_ci(g.elo, 1));
     if (refined) {
@@ -179,7 +186,8 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
     }
     t1.rows.push_back(row);
   }
-  if (refined) t1.note += " Fidelity: means over each refinement's rows, against its input (the baseline changes nothing).";
+  if (refined)
+    t1.note += " Fidelity: means over each refinement's rows, against its input (the baseline changes nothing).";
   out.push_back(t1);
   if (!d.comparisons.empty()) {
     Table tc{"Differences against the baseline (paired over prompts; * marks an interval that excludes 0)",
@@ -217,8 +225,8 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
              {}};
   for (const GroupSummary& g : d.groups) {
     if (!g.chamfer_pct) continue;
-    cost.rows.push_back({g.label, with_ci(g.chamfer_pct, 2), with_ci(g.hausdorff_pct, 2), mean_only(g.volume_change_pct, 2),
-                         mean_only(g.iterations, 0), mean_only(g.seconds, 1),
+    cost.rows.push_back({g.label, with_ci(g.chamfer_pct, 2), with_ci(g.hausdorff_pct, 2),
+                         mean_only(g.volume_change_pct, 2), mean_only(g.iterations, 0), mean_only(g.seconds, 1),
                          std::to_string(g.changed) + " of " + std::to_string(g.rows - g.failed),
                          with_ci(g.chamfer_changed_pct, 2)});
   }
@@ -265,7 +273,8 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
       const ReportRow* after = methods.count(m) ? methods.at(m) : nullptr;
       row.push_back(cell(base, trd_of, 3) + " -> " + cell(after, trd_of, 3));
       row.push_back(cell(base, success_of, 2) + " -> " + cell(after, success_of, 2));
-      row.push_back(cell(after, [](const ReportRow& r) { return r.chamfer_pct; }, 2));
+      row.push_back(cell(
+          after, [](const ReportRow& r) { return r.chamfer_pct; }, 2));
       if (any_clip(d)) row.push_back(cell(base, clip_of, 3) + " -> " + cell(after, clip_of, 3));
     }
     per.rows.push_back(row);
@@ -273,8 +282,8 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
   out.push_back(per);
   if (d.trials) {  // the paper's appendix tallies, when the suite named a CSV of real-world trials
     const TallyTable t = tally_table(*d.trials);
-    out.push_back({"Real-world trials: success rate per figure and method (the run's tally.csv)", t.header, t.rows,
-                   t.note, {}});
+    out.push_back(
+        {"Real-world trials: success rate per figure and method (the run's tally.csv)", t.header, t.rows, t.note, {}});
   }
   return out;
 }
@@ -331,11 +340,11 @@ std::string tables_latex(const ReportData& d) {
 std::string tables_csv(const ReportData& d) {
   std::ostringstream out;
   out << "table,group,prompt,column,value,ci_low,ci_high,n\n";
-  auto put = [&](const std::string& table, const std::string& group, const std::string& prompt, const std::string& column,
-                 const std::optional<Estimate>& e) {
+  auto put = [&](const std::string& table, const std::string& group, const std::string& prompt,
+                 const std::string& column, const std::optional<Estimate>& e) {
     if (!e) return;
-    out << table << "," << csv_cell(group) << "," << csv_cell(prompt) << "," << column << "," << fixed_text(e->mean, 6) << ","
-        << fixed_text(e->low, 6) << "," << fixed_text(e->high, 6) << "," << e->n << "\n";
+    out << table << "," << csv_cell(group) << "," << csv_cell(prompt) << "," << column << "," << fixed_text(e->mean, 6)
+        << "," << fixed_text(e->low, 6) << "," << fixed_text(e->high, 6) << "," << e->n << "\n";
   };
   for (const GroupSummary& g : d.groups) {
     put("table1", g.label, "", "mean_trd", g.trd);
@@ -350,7 +359,8 @@ std::string tables_csv(const ReportData& d) {
     put("cost", g.label, "", "volume_change_pct", g.volume_change_pct);
     put("cost", g.label, "", "iterations", g.iterations);
     put("cost", g.label, "", "seconds", g.seconds);
-    put("cost", g.label, "", "changed_rows", Estimate{double(g.changed), double(g.changed), double(g.changed), g.rows - g.failed});
+    put("cost", g.label, "", "changed_rows",
+        Estimate{double(g.changed), double(g.changed), double(g.changed), g.rows - g.failed});
     put("cost", g.label, "", "chamfer_changed_pct", g.chamfer_changed_pct);
   }
   for (const TargetCount& c : refinement_target_counts(d)) {
@@ -375,12 +385,16 @@ std::string tables_csv(const ReportData& d) {
     put("per_prompt", row_label(r), r.id, "clip", one(r.clip));
   }
   if (d.trials) {  // group: the method; prompt: the figure ("Overall" pools the figures); fractions
-    auto count = [](const SuccessCount& c) { return std::optional<Estimate>(Estimate{c.rate, c.low, c.high, size_t(c.trials)}); };
+    auto count = [](const SuccessCount& c) {
+      return std::optional<Estimate>(Estimate{c.rate, c.low, c.high, size_t(c.trials)});
+    };
     const TrialTally& t = *d.trials;
     for (const std::string& f : t.figures)
       for (const std::string& m : t.methods)
-        if (const auto it = t.cells.find({f, m}); it != t.cells.end()) put("real_world", m, f, "success_rate", count(it->second));
-    for (size_t m = 0; m < t.methods.size(); ++m) put("real_world", t.methods[m], "Overall", "success_rate", count(t.overall[m]));
+        if (const auto it = t.cells.find({f, m}); it != t.cells.end())
+          put("real_world", m, f, "success_rate", count(it->second));
+    for (size_t m = 0; m < t.methods.size(); ++m)
+      put("real_world", t.methods[m], "Overall", "success_rate", count(t.overall[m]));
   }
   return out.str();
 }
@@ -406,7 +420,9 @@ nlohmann::json figure_summary(const ReportData& d) {
     std::map<std::string, double> base;
     for (const ReportRow& r : d.store.rows)
       if (row_label(r) == c.baseline && r.error.empty() && r.trd) base[r.id] = *r.trd;
-    nlohmann::json p = {{"label", c.label}, {"before", nlohmann::json::array()}, {"after", nlohmann::json::array()},
+    nlohmann::json p = {{"label", c.label},
+                        {"before", nlohmann::json::array()},
+                        {"after", nlohmann::json::array()},
                         {"ids", nlohmann::json::array()}};
     for (const ReportRow& r : d.store.rows)
       if (row_label(r) == c.label && r.error.empty() && r.trd && base.count(r.id)) {
@@ -417,8 +433,10 @@ nlohmann::json figure_summary(const ReportData& d) {
     pairs.push_back(p);
   }
   const nlohmann::json& run = d.store.run;
-  return {{"run", {{"suite", run.value("suite", nlohmann::json::object()).value("name", std::string())},
-                   {"git_commit", run.value("git_commit", std::string())}, {"version", run.value("version", std::string())}}},
+  return {{"run",
+           {{"suite", run.value("suite", nlohmann::json::object()).value("name", std::string())},
+            {"git_commit", run.value("git_commit", std::string())},
+            {"version", run.value("version", std::string())}}},
           {"success_curves", curves},
           {"trd_pairs", pairs},
           {"trd_values", trds}};

@@ -1,9 +1,10 @@
 // The report's tables in three forms (Markdown, LaTeX booktabs, CSV) and the figures' input.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "reports/report_data.h"
 

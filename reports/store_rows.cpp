@@ -34,7 +34,8 @@ ReportRow row_of(const nlohmann::json& j) {
   r.method = text(j, "method");
   r.error = j.contains("error") && j["error"].is_string() ? j["error"].get<std::string>() : "";
   r.trd = number(j, "trd");
-  if (j.contains("standable_static") && j["standable_static"].is_boolean()) r.standable_static = j["standable_static"].get<bool>();
+  if (j.contains("standable_static") && j["standable_static"].is_boolean())
+    r.standable_static = j["standable_static"].get<bool>();
   r.margin_rad = number(j, "stability_margin_rad");
   if (j.contains("perturbation") && j["perturbation"].is_object()) {
     const nlohmann::json& p = j["perturbation"];
@@ -70,22 +71,29 @@ ReportRow row_of(const nlohmann::json& j) {
 
 nlohmann::json row_record(const ReportRow& r) {
   auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
-  nlohmann::json j = {{"id", r.id},       {"prompt", r.prompt}, {"source", r.source},
-                      {"method", r.method}, {"trd", opt(r.trd)}, {"stability_margin_rad", opt(r.margin_rad)},
+  nlohmann::json j = {{"id", r.id},
+                      {"prompt", r.prompt},
+                      {"source", r.source},
+                      {"method", r.method},
+                      {"trd", opt(r.trd)},
+                      {"stability_margin_rad", opt(r.margin_rad)},
                       {"dso_angle_deg", opt(r.dso_angle_deg)}};
   j["error"] = r.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.error);
   j["standable_static"] = r.standable_static ? nlohmann::json(*r.standable_static) : nlohmann::json(nullptr);
   if (!r.phi_max.empty()) j["perturbation"] = {{"phi_max", r.phi_max}, {"success_rate", r.success_rate}};
   if (r.clip) j["clip_score"] = *r.clip;
   if (r.refined)
-    j["refine_cost"] = {{"chamfer_fraction_of_diagonal", r.chamfer_pct ? nlohmann::json(*r.chamfer_pct / 100) : nlohmann::json(nullptr)},
-                        {"hausdorff_fraction_of_diagonal", r.hausdorff_pct ? nlohmann::json(*r.hausdorff_pct / 100) : nlohmann::json(nullptr)},
+    j["refine_cost"] = {{"chamfer_fraction_of_diagonal",
+                         r.chamfer_pct ? nlohmann::json(*r.chamfer_pct / 100) : nlohmann::json(nullptr)},
+                        {"hausdorff_fraction_of_diagonal",
+                         r.hausdorff_pct ? nlohmann::json(*r.hausdorff_pct / 100) : nlohmann::json(nullptr)},
                         {"volume_change_percent", opt(r.volume_change_pct)}};
   if (!r.render_sheets.empty()) j["render_sheets"] = r.render_sheets;
   if (!r.render_fall.empty()) j["render_fall"] = r.render_fall;
   if (!r.render_dir.empty()) j["render_dir"] = r.render_dir;
   if (r.iterations || !r.stop_reason.empty())
-    j["refine"] = {{"iterations", opt(r.iterations)}, {"seconds", opt(r.refine_seconds)}, {"stop_reason", r.stop_reason}};
+    j["refine"] = {
+        {"iterations", opt(r.iterations)}, {"seconds", opt(r.refine_seconds)}, {"stop_reason", r.stop_reason}};
   return j;
 }
 

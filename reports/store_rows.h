@@ -3,41 +3,42 @@
 #pragma once
 
 #include <map>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 
 /// One item record, reduced to what the tables need (a missing number is nullopt).
 struct ReportRow {
   std::string id, prompt, source, method;
-  std::string error;                       ///< empty when the row was evaluated
+  std::string error;  ///< empty when the row was evaluated
   std::optional<double> trd;
   std::optional<bool> standable_static;
   std::optional<double> margin_rad;
   std::vector<double> phi_max, success_rate;  ///< empty without the perturbation metric
   std::optional<double> dso_angle_deg;
-  std::optional<double> clip;                 ///< when the clip metric ran
-  std::string clip_status;                    ///< clip metric: scored, not configured, not built, no prompt
-  bool refined = false;                       ///< a method other than the baseline ran
+  std::optional<double> clip;  ///< when the clip metric ran
+  std::string clip_status;     ///< clip metric: scored, not configured, not built, no prompt
+  bool refined = false;        ///< a method other than the baseline ran
   std::optional<double> chamfer_pct, hausdorff_pct, volume_change_pct, iterations, refine_seconds;
   std::string stop_reason;
-  std::string record;                         ///< path of the record, relative to the store
+  std::string record;                                ///< path of the record, relative to the store
   std::map<std::string, std::string> render_sheets;  ///< render metric: pass -> contact sheet, relative to the store
-  std::string render_fall;                    ///< render metric: the TRD run's filmstrip, relative to the store
-  std::string render_dir;                     ///< render metric: the folder of its views, relative to the store
+  std::string render_fall;                           ///< render metric: the TRD run's filmstrip, relative to the store
+  std::string render_dir;                            ///< render metric: the folder of its views, relative to the store
 };
 
 /// The store as the reports see it.
 struct StoreView {
   std::string root;
-  nlohmann::json run;                 ///< run.json
-  std::vector<ReportRow> rows;        ///< sorted by (source, method, id)
-  nlohmann::json elo;                 ///< judging/elo.json (`atlas-bench elo`), null without one
-  std::string tally_csv;              ///< tally.csv, the run's real-world trials (empty: the store has none)
-  std::string tally_path;             ///< where tally_csv was read (for messages)
+  nlohmann::json run;           ///< run.json
+  std::vector<ReportRow> rows;  ///< sorted by (source, method, id)
+  nlohmann::json elo;           ///< judging/elo.json (`atlas-bench elo`), null without one
+  std::string tally_csv;        ///< tally.csv, the run's real-world trials (empty: the store has none)
+  std::string tally_path;       ///< where tally_csv was read (for messages)
 };
 
 /// Reads the store at `root` (run.json, the item records and tally.csv when there is one), or a

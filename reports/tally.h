@@ -29,8 +29,8 @@ struct SuccessCount {
 
 /// The trials counted per (figure, method) and pooled over figures per method.
 struct TrialTally {
-  std::vector<std::string> figures;  ///< in order of first appearance
-  std::vector<std::string> methods;  ///< in order of first appearance
+  std::vector<std::string> figures;                                   ///< in order of first appearance
+  std::vector<std::string> methods;                                   ///< in order of first appearance
   std::map<std::pair<std::string, std::string>, SuccessCount> cells;  ///< (figure, method); absent: no trial
   std::vector<SuccessCount> overall;  ///< per method (methods' order), every trial of the method pooled
 };

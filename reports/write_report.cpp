@@ -44,7 +44,8 @@ ReportFiles write_report(const std::string& store_dir, const ReportSettings& s) 
   if (!s.figures_command.empty()) {
     const std::string cmd = s.figures_command + " " + shell_quote(summary) + " " + shell_quote(out.out_dir) + " >&2";
     const int status = std::system(cmd.c_str());
-    if (status != 0) out.figures_error = "the figures command failed (" + cmd + ", status " + std::to_string(status) + ")";
+    if (status != 0)
+      out.figures_error = "the figures command failed (" + cmd + ", status " + std::to_string(status) + ")";
     for (const char* f : {"fig_success", "fig_trd_scatter", "fig_trd_hist"}) {
       if (!fs::exists(fs::path(out.out_dir) / (std::string(f) + ".svg"))) continue;
       figures.push_back(std::string(f) + ".svg");

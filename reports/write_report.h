@@ -10,10 +10,10 @@ namespace atlas {
 
 /// Where a report goes and how its figures are drawn.
 struct ReportSettings {
-  std::string out_dir;            ///< default: <store>/report
+  std::string out_dir;  ///< default: <store>/report
   BootstrapSettings bootstrap;
-  std::string elo_criterion;      ///< the Elo column's criterion (default: overall, else the board's first)
-  std::string figures_command;    ///< "python3 <reports/figures.py>"; empty: no figures
+  std::string elo_criterion;    ///< the Elo column's criterion (default: overall, else the board's first)
+  std::string figures_command;  ///< "python3 <reports/figures.py>"; empty: no figures
 };
 
 /// What was written.

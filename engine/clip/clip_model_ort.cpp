@@ -1,10 +1,10 @@
 // ClipModel through ONNX Runtime's C++ API (built when scripts/setup.sh installed it).
-#include <onnxruntime_cxx_api.h>
-
 #include <algorithm>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+
+#include <onnxruntime_cxx_api.h>
 
 #include "engine/clip/clip_model.h"
 
@@ -20,16 +20,26 @@ struct Port {
 
 const char* type_name(ONNXTensorElementDataType t) {
   switch (t) {
-    case ONNX_TENSOR_ELEMENT_DATA_TYPE_FLOAT: return "float";
-    case ONNX_TENSOR_ELEMENT_DATA_TYPE_FLOAT16: return "float16";
-    case ONNX_TENSOR_ELEMENT_DATA_TYPE_DOUBLE: return "double";
-    case ONNX_TENSOR_ELEMENT_DATA_TYPE_INT64: return "int64";
-    case ONNX_TENSOR_ELEMENT_DATA_TYPE_INT32: return "int32";
-    case ONNX_TENSOR_ELEMENT_DATA_TYPE_INT8: return "int8";
-    case ONNX_TENSOR_ELEMENT_DATA_TYPE_UINT8: return "uint8";
-    case ONNX_TENSOR_ELEMENT_DATA_TYPE_BOOL: return "bool";
-    case ONNX_TENSOR_ELEMENT_DATA_TYPE_STRING: return "string";
-    default: return "other";
+    case ONNX_TENSOR_ELEMENT_DATA_TYPE_FLOAT:
+      return "float";
+    case ONNX_TENSOR_ELEMENT_DATA_TYPE_FLOAT16:
+      return "float16";
+    case ONNX_TENSOR_ELEMENT_DATA_TYPE_DOUBLE:
+      return "double";
+    case ONNX_TENSOR_ELEMENT_DATA_TYPE_INT64:
+      return "int64";
+    case ONNX_TENSOR_ELEMENT_DATA_TYPE_INT32:
+      return "int32";
+    case ONNX_TENSOR_ELEMENT_DATA_TYPE_INT8:
+      return "int8";
+    case ONNX_TENSOR_ELEMENT_DATA_TYPE_UINT8:
+      return "uint8";
+    case ONNX_TENSOR_ELEMENT_DATA_TYPE_BOOL:
+      return "bool";
+    case ONNX_TENSOR_ELEMENT_DATA_TYPE_STRING:
+      return "string";
+    default:
+      return "other";
   }
 }
 
@@ -39,7 +49,10 @@ std::string describe_ports(const std::vector<Port>& ports) {
     s << (i ? ", " : "") << ports[i].name << " " << type_name(ports[i].type) << " [";
     for (size_t d = 0; d < ports[i].shape.size(); ++d) {
       s << (d ? "," : "");
-      if (ports[i].shape[d] < 0) s << "N"; else s << ports[i].shape[d];
+      if (ports[i].shape[d] < 0)
+        s << "N";
+      else
+        s << ports[i].shape[d];
     }
     s << "]";
   }
@@ -94,7 +107,9 @@ struct Model {
       if (p.name == name) return &p;
     return nullptr;
   }
-  std::string signature() const { return "inputs: " + describe_ports(inputs) + "; outputs: " + describe_ports(outputs); }
+  std::string signature() const {
+    return "inputs: " + describe_ports(inputs) + "; outputs: " + describe_ports(outputs);
+  }
 };
 
 bool is_int(const Port& p) {
@@ -119,7 +134,8 @@ const char* kLayouts =
     "or one combined model (inputs input_ids, attention_mask, pixel_values; outputs text_embeds, image_embeds)";
 
 [[noreturn]] void refuse(const Model& m, const std::string& why) {
-  throw std::invalid_argument(m.path + ": " + why + "; a CLIP model needs " + kLayouts + "; this one has " + m.signature());
+  throw std::invalid_argument(m.path + ": " + why + "; a CLIP model needs " + kLayouts + "; this one has " +
+                              m.signature());
 }
 
 int image_side(const Model& m, const Port& p) {
@@ -191,7 +207,7 @@ struct ClipModel::Impl {
     const std::vector<int64_t> text_shape{1, int64_t(ids.size())};
     auto ints = [&](const Port& p, std::vector<int64_t>& v64, std::vector<int32_t>& v32) {
       return p.type == ONNX_TENSOR_ELEMENT_DATA_TYPE_INT64 ? tensor<int64_t>(v64.data(), v64.size(), text_shape)
-                                                          : tensor<int32_t>(v32.data(), v32.size(), text_shape);
+                                                           : tensor<int32_t>(v32.data(), v32.size(), text_shape);
     };
     const size_t plane = size_t(3) * side * side;
     std::vector<float> blank;
@@ -203,7 +219,8 @@ struct ClipModel::Impl {
     if (combined) {
       in.push_back(ints(*tokens, ids64, ids32)), names.push_back(tokens->name.c_str());
       if (mask) in.push_back(ints(*mask, mask64, mask32)), names.push_back(mask->name.c_str());
-      in.push_back(tensor<float>(pix, plane * size_t(image_shape[0]), image_shape)), names.push_back(pixels->name.c_str());
+      in.push_back(tensor<float>(pix, plane * size_t(image_shape[0]), image_shape)),
+          names.push_back(pixels->name.c_str());
       return run(*image, names, in, n == 0 ? *text_out : *image_out);
     }
     if (n == 0) {
@@ -230,10 +247,13 @@ ClipModel::ClipModel(const ClipModelFiles& files, const ClipModelOptions& option
     m.image_out = c.output("image_embeds");
     if (!m.tokens || !m.pixels || !m.text_out || !m.image_out)
       refuse(c, "it is not a combined model (input_ids, pixel_values -> text_embeds, image_embeds)");
-    if (!is_tokens(*m.tokens) || (m.mask && !is_tokens(*m.mask))) refuse(c, "input_ids or attention_mask is not int [N,77]");
+    if (!is_tokens(*m.tokens) || (m.mask && !is_tokens(*m.mask)))
+      refuse(c, "input_ids or attention_mask is not int [N,77]");
     if (!is_pixels(*m.pixels)) refuse(c, "pixel_values is not float [N,3,S,S]");
-    if (!is_embedding(*m.text_out) || !is_embedding(*m.image_out)) refuse(c, "text_embeds or image_embeds is not float [N,D]");
-    if (c.inputs.size() != (m.mask ? 3u : 2u)) refuse(c, "it has inputs beyond input_ids, attention_mask, pixel_values");
+    if (!is_embedding(*m.text_out) || !is_embedding(*m.image_out))
+      refuse(c, "text_embeds or image_embeds is not float [N,D]");
+    if (c.inputs.size() != (m.mask ? 3u : 2u))
+      refuse(c, "it has inputs beyond input_ids, attention_mask, pixel_values");
     m.side = image_side(c, *m.pixels);
     return;
   }
@@ -243,7 +263,8 @@ ClipModel::ClipModel(const ClipModelFiles& files, const ClipModelOptions& option
   m.text = std::make_unique<Model>(files.text, options);
   const Model& im = *m.image;
   const Model& tx = *m.text;
-  if (im.inputs.size() != 1 || !is_pixels(im.inputs[0])) refuse(im, "it is not an image encoder (one float [N,3,S,S] input)");
+  if (im.inputs.size() != 1 || !is_pixels(im.inputs[0]))
+    refuse(im, "it is not an image encoder (one float [N,3,S,S] input)");
   if (tx.inputs.size() != 1 || !is_tokens(tx.inputs[0])) refuse(tx, "it is not a text encoder (one int [N,77] input)");
   m.pixels = &im.inputs[0];
   m.tokens = &tx.inputs[0];
@@ -263,13 +284,15 @@ int ClipModel::image_size() const { return impl_->side; }
 std::string ClipModel::describe() const {
   const Impl& m = *impl_;
   if (m.combined) return "combined " + m.image->path + " (" + m.image->signature() + ")";
-  return "image " + m.image->path + " (" + m.image->signature() + "); text " + m.text->path + " (" + m.text->signature() + ")";
+  return "image " + m.image->path + " (" + m.image->signature() + "); text " + m.text->path + " (" +
+         m.text->signature() + ")";
 }
 
 std::vector<float> ClipModel::embed_text(const std::vector<int64_t>& tokens) const {
   if (tokens.size() != 77) throw std::invalid_argument("CLIP text input: 77 token ids expected");
   auto rows = impl_->call(tokens, nullptr, 0);
-  if (rows.size() != 1) throw std::runtime_error("CLIP text encoder returned " + std::to_string(rows.size()) + " rows for 1 prompt");
+  if (rows.size() != 1)
+    throw std::runtime_error("CLIP text encoder returned " + std::to_string(rows.size()) + " rows for 1 prompt");
   return rows[0];
 }
 
@@ -282,7 +305,8 @@ std::vector<std::vector<float>> ClipModel::embed_images(const float* pixels, int
   }();
   auto rows = impl_->call(kPlaceholder, pixels, n);
   if (int(rows.size()) != n)
-    throw std::runtime_error("CLIP image encoder returned " + std::to_string(rows.size()) + " rows for " + std::to_string(n) + " images");
+    throw std::runtime_error("CLIP image encoder returned " + std::to_string(rows.size()) + " rows for " +
+                             std::to_string(n) + " images");
   return rows;
 }
 

@@ -26,7 +26,7 @@ double cubic(double x) {
 struct Taps {
   int width = 0;
   std::vector<int> first, count;  // count: the weights that apply (the rest are zero)
-  std::vector<int32_t> weights;  // out_size * width
+  std::vector<int32_t> weights;   // out_size * width
 };
 
 Taps taps(int in_size, int out_size) {
@@ -89,8 +89,8 @@ __attribute__((always_inline)) inline void pack_bytes(const Lanes& sums, uint8_t
 /// dst[i] = clamp8(rounding + sum_k src[k][i] * w[k]) for i < count: one output line of the
 /// resampler, 8 values at a time in registers; built also for AVX2 (whole numbers, so every build
 /// gives the same bytes).
-__attribute__((target_clones("avx2", "default"))) void filter_line(const uint8_t* const* src, const int32_t* w, int taps,
-                                                                    size_t count, uint8_t* dst) {
+__attribute__((target_clones("avx2", "default"))) void filter_line(const uint8_t* const* src, const int32_t* w,
+                                                                   int taps, size_t count, uint8_t* dst) {
   constexpr int32_t kHalf = 1 << (kPrecisionBits - 1);
   size_t i = 0;
   for (; i + 32 <= count; i += 32) {  // four vectors per tap: one weight broadcast serves 32 values
@@ -154,7 +154,8 @@ __attribute__((always_inline)) inline void transpose_block(const uint8_t* src, s
   }
   V8x16 pairs[4];  // rows 2i and 2i + 1 interleaved byte by byte
   for (int i = 0; i < 4; ++i) {
-    const V16x8 x = __builtin_shufflevector(row[2 * i], row[2 * i + 1], 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
+    const V16x8 x =
+        __builtin_shufflevector(row[2 * i], row[2 * i + 1], 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
     std::memcpy(&pairs[i], &x, sizeof x);
   }
   V4x32 quads[4];  // rows 0-3 or 4-7, columns 0-3 or 4-7
@@ -164,8 +165,9 @@ __attribute__((always_inline)) inline void transpose_block(const uint8_t* src, s
     std::memcpy(&quads[2 * h], &lo, sizeof lo);
     std::memcpy(&quads[2 * h + 1], &hi, sizeof hi);
   }
-  const V4x32 cols[4] = {__builtin_shufflevector(quads[0], quads[2], 0, 4, 1, 5), __builtin_shufflevector(quads[0], quads[2], 2, 6, 3, 7),
-                         __builtin_shufflevector(quads[1], quads[3], 0, 4, 1, 5), __builtin_shufflevector(quads[1], quads[3], 2, 6, 3, 7)};
+  const V4x32 cols[4] = {
+      __builtin_shufflevector(quads[0], quads[2], 0, 4, 1, 5), __builtin_shufflevector(quads[0], quads[2], 2, 6, 3, 7),
+      __builtin_shufflevector(quads[1], quads[3], 0, 4, 1, 5), __builtin_shufflevector(quads[1], quads[3], 2, 6, 3, 7)};
   std::memcpy(out, cols, sizeof cols);
 }
 
@@ -175,8 +177,8 @@ __attribute__((always_inline)) inline void transpose_block(const uint8_t* src, s
 /// vectors. Writes the group's rows of the three planes (whole numbers, so every build gives the
 /// same bytes).
 __attribute__((target_clones("avx2", "default"))) void filter_row_group(const uint8_t* in, int in_w, int rows,
-                                                                         const Taps& t, int out_w, int32_t* lanes,
-                                                                         uint8_t* staging, uint8_t* const planes[3]) {
+                                                                        const Taps& t, int out_w, int32_t* lanes,
+                                                                        uint8_t* staging, uint8_t* const planes[3]) {
   constexpr int32_t kHalf = 1 << (kPrecisionBits - 1);
   const size_t in_stride = size_t(in_w) * 3;
   if (rows == 8) {  // 8 x 8 blocks of bytes transposed, then widened

@@ -11,7 +11,8 @@ namespace atlas {
 double clip_cosine_score(const std::vector<float>& a, const std::vector<float>& b) {
   if (a.size() != b.size()) throw std::invalid_argument("CLIP: image and text embeddings differ in length");
   double dot = 0, aa = 0, bb = 0;
-  for (size_t i = 0; i < a.size(); ++i) dot += double(a[i]) * b[i], aa += double(a[i]) * a[i], bb += double(b[i]) * b[i];
+  for (size_t i = 0; i < a.size(); ++i)
+    dot += double(a[i]) * b[i], aa += double(a[i]) * a[i], bb += double(b[i]) * b[i];
   if (aa == 0 || bb == 0) return 0;
   return 100.0 * dot / std::sqrt(aa * bb);
 }
@@ -29,7 +30,8 @@ ClipScores clip_scores(const ClipModel& model, const std::vector<int64_t>& token
     const size_t n = std::min(views.size() - first, size_t(batch));
     pixels.assign(plane * n, 0.f);
     parallel_for(n, [&](size_t i) { clip_preprocess(views[first + i], side, pixels.data() + plane * i); });
-    for (const auto& image : model.embed_images(pixels.data(), int(n))) out.per_view.push_back(clip_cosine_score(image, text));
+    for (const auto& image : model.embed_images(pixels.data(), int(n)))
+      out.per_view.push_back(clip_cosine_score(image, text));
   }
   double sum = 0;
   for (double s : out.per_view) sum += s;

@@ -1,14 +1,14 @@
 #include "engine/clip/clip_text.h"
 
+#include <stdexcept>
+#include <unordered_map>
+
 #include <unicode/locid.h>
 #include <unicode/normalizer2.h>
 #include <unicode/uchar.h>
 #include <unicode/ucnv.h>
 #include <unicode/unistr.h>
 #include <unicode/utf8.h>
-
-#include <stdexcept>
-#include <unordered_map>
 
 namespace atlas {
 namespace {
@@ -58,8 +58,8 @@ Text from_icu(const icu::UnicodeString& u) {
 
 const icu::Normalizer2& normalizer(bool compatibility) {
   UErrorCode status = U_ZERO_ERROR;
-  const icu::Normalizer2* n = compatibility ? icu::Normalizer2::getNFKCInstance(status)
-                                            : icu::Normalizer2::getNFCInstance(status);
+  const icu::Normalizer2* n =
+      compatibility ? icu::Normalizer2::getNFKCInstance(status) : icu::Normalizer2::getNFCInstance(status);
   if (U_FAILURE(status)) throw std::runtime_error(std::string("ICU normaliser: ") + u_errorName(status));
   return *n;
 }
@@ -102,9 +102,9 @@ Text numeric_reference(unsigned long long n) {
 /// The named references we resolve: the ones prompts carry (the rest stay as written).
 const std::unordered_map<std::u32string, Text>& named_references() {
   static const std::unordered_map<std::u32string, Text> table = {
-      {U"amp;", U"&"},  {U"amp", U"&"},   {U"AMP;", U"&"},  {U"AMP", U"&"},       {U"lt;", U"<"},
-      {U"lt", U"<"},    {U"LT;", U"<"},   {U"LT", U"<"},    {U"gt;", U">"},       {U"gt", U">"},
-      {U"GT;", U">"},   {U"GT", U">"},    {U"quot;", U"\""}, {U"quot", U"\""},    {U"QUOT;", U"\""},
+      {U"amp;", U"&"},  {U"amp", U"&"},   {U"AMP;", U"&"},       {U"AMP", U"&"},      {U"lt;", U"<"},
+      {U"lt", U"<"},    {U"LT;", U"<"},   {U"LT", U"<"},         {U"gt;", U">"},      {U"gt", U">"},
+      {U"GT;", U">"},   {U"GT", U">"},    {U"quot;", U"\""},     {U"quot", U"\""},    {U"QUOT;", U"\""},
       {U"QUOT", U"\""}, {U"apos;", U"'"}, {U"nbsp;", U"\u00A0"}, {U"nbsp", U"\u00A0"}};
   return table;
 }
@@ -144,7 +144,9 @@ Text unescape_references(const Text& t) {
       continue;
     }
     size_t k = j;
-    auto name_char = [](char32_t c) { return c != '\t' && c != '\n' && c != '\f' && c != ' ' && c != '<' && c != '&' && c != '#' && c != ';'; };
+    auto name_char = [](char32_t c) {
+      return c != '\t' && c != '\n' && c != '\f' && c != ' ' && c != '<' && c != '&' && c != '#' && c != ';';
+    };
     while (k < t.size() && k - j < 32 && name_char(t[k])) ++k;
     if (k == j) {
       out += t[i++];
@@ -180,9 +182,9 @@ bool is_alnum(char32_t c) { return is_digit(c) || (c >= 'a' && c <= 'z') || (c >
 /// it resolves whole.
 Text ftfy_unescape(const Text& t) {
   static const std::unordered_map<std::u32string, Text> names = {
-      {U"&amp;", U"&"},   {U"&AMP;", U"&"},  {U"&lt;", U"<"},      {U"&LT;", U"<"},      {U"&gt;", U">"},
-      {U"&GT;", U">"},    {U"&quot;", U"\""}, {U"&QUOT;", U"\""},  {U"&apos;", U"'"},     {U"&APOS;", U"'"},
-      {U"&nbsp;", U"\u00A0"}, {U"&NBSP;", U"\u00A0"}};
+      {U"&amp;", U"&"},  {U"&AMP;", U"&"},  {U"&lt;", U"<"},        {U"&LT;", U"<"},
+      {U"&gt;", U">"},   {U"&GT;", U">"},   {U"&quot;", U"\""},     {U"&QUOT;", U"\""},
+      {U"&apos;", U"'"}, {U"&APOS;", U"'"}, {U"&nbsp;", U"\u00A0"}, {U"&NBSP;", U"\u00A0"}};
   Text out;
   size_t i = 0;
   while (i < t.size()) {
@@ -213,10 +215,10 @@ Text ftfy_unescape(const Text& t) {
 /// ftfy's Latin ligatures and digraphs, spelt out.
 const std::unordered_map<char32_t, Text>& ligatures() {
   static const std::unordered_map<char32_t, Text> table = {
-      {0x0132, U"IJ"}, {0x0133, U"ij"}, {0x0149, U"\u02BCn"}, {0x01F1, U"DZ"}, {0x01F2, U"Dz"},
-      {0x01F3, U"dz"}, {0x01C4, U"D\u017D"}, {0x01C5, U"D\u017E"}, {0x01C6, U"d\u017E"}, {0x01C7, U"LJ"},
-      {0x01C8, U"Lj"}, {0x01C9, U"lj"}, {0x01CA, U"NJ"}, {0x01CB, U"Nj"}, {0x01CC, U"nj"},
-      {0xFB00, U"ff"}, {0xFB01, U"fi"}, {0xFB02, U"fl"}, {0xFB03, U"ffi"}, {0xFB04, U"ffl"},
+      {0x0132, U"IJ"},      {0x0133, U"ij"},      {0x0149, U"\u02BCn"}, {0x01F1, U"DZ"},      {0x01F2, U"Dz"},
+      {0x01F3, U"dz"},      {0x01C4, U"D\u017D"}, {0x01C5, U"D\u017E"}, {0x01C6, U"d\u017E"}, {0x01C7, U"LJ"},
+      {0x01C8, U"Lj"},      {0x01C9, U"lj"},      {0x01CA, U"NJ"},      {0x01CB, U"Nj"},      {0x01CC, U"nj"},
+      {0xFB00, U"ff"},      {0xFB01, U"fi"},      {0xFB02, U"fl"},      {0xFB03, U"ffi"},     {0xFB04, U"ffl"},
       {0xFB05, U"\u017Ft"}, {0xFB06, U"st"}};
   return table;
 }
@@ -240,7 +242,10 @@ Text fix_line(Text line) {
   if (line.find(U'<') == Text::npos) line = ftfy_unescape(line);
   Text step;
   for (char32_t c : line) {  // ligatures
-    if (auto it = ligatures().find(c); it != ligatures().end()) step += it->second; else step += c;
+    if (auto it = ligatures().find(c); it != ligatures().end())
+      step += it->second;
+    else
+      step += c;
   }
   line.swap(step), step.clear();
   for (char32_t c : line) {  // character width
@@ -254,8 +259,10 @@ Text fix_line(Text line) {
   }
   line.swap(step), step.clear();
   for (char32_t& c : line) {  // quotes
-    if (c == 0x02BC || (c >= 0x2018 && c <= 0x201B)) c = U'\'';
-    else if (c >= 0x201C && c <= 0x201F) c = U'"';
+    if (c == 0x02BC || (c >= 0x2018 && c <= 0x201B))
+      c = U'\'';
+    else if (c >= 0x201C && c <= 0x201F)
+      c = U'"';
   }
   for (size_t i = 0; i < line.size();) {  // line breaks, terminal escapes, control characters
     if (line[i] == '\r') {

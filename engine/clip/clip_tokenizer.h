@@ -13,9 +13,9 @@ namespace atlas {
 /// Text to CLIP token ids.
 class ClipTokenizer {
  public:
-  static constexpr int kStart = 49406;   ///< <|startoftext|>
-  static constexpr int kEnd = 49407;     ///< <|endoftext|>
-  static constexpr int kContext = 77;    ///< ids per prompt
+  static constexpr int kStart = 49406;  ///< <|startoftext|>
+  static constexpr int kEnd = 49407;    ///< <|endoftext|>
+  static constexpr int kContext = 77;   ///< ids per prompt
 
   /// Reads the vocabulary at `vocabulary_path` (default_clip_vocabulary_path() when empty).
   explicit ClipTokenizer(const std::string& vocabulary_path = "");

@@ -1,11 +1,11 @@
 #include "engine/clip/clip_vocabulary.h"
 
-#include <zlib.h>
-
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include <zlib.h>
 
 namespace atlas {
 namespace {
@@ -42,7 +42,9 @@ std::vector<std::pair<int, char32_t>> byte_alphabet() {
 
 std::string read_gzip(const std::string& path) {
   gzFile f = gzopen(path.c_str(), "rb");
-  if (!f) throw std::runtime_error(path + ": cannot open the CLIP vocabulary (run scripts/setup.sh, or set ATLAS_CLIP_VOCAB)");
+  if (!f)
+    throw std::runtime_error(path +
+                             ": cannot open the CLIP vocabulary (run scripts/setup.sh, or set ATLAS_CLIP_VOCAB)");
   std::string out;
   std::vector<char> buffer(1 << 16);
   for (;;) {

@@ -11,9 +11,9 @@ namespace atlas {
 
 /// The vocabulary of CLIP's tokenizer.
 struct ClipVocabulary {
-  std::array<std::string, 256> byte_symbol;           ///< UTF-8 of the code point that stands for each byte
-  std::unordered_map<std::string, int> ids;           ///< symbol (a "</w>" suffix ends a word) -> token id
-  std::unordered_map<std::string, int> merge_rank;    ///< "left right" -> rank (lower merges first)
+  std::array<std::string, 256> byte_symbol;         ///< UTF-8 of the code point that stands for each byte
+  std::unordered_map<std::string, int> ids;         ///< symbol (a "</w>" suffix ends a word) -> token id
+  std::unordered_map<std::string, int> merge_rank;  ///< "left right" -> rank (lower merges first)
 
   /// Reads a gzip-compressed merges file; throws std::runtime_error naming `path` when it cannot
   /// be read or does not hold CLIP's 48894 merges.

@@ -30,7 +30,8 @@ const Module& module() {
     const std::string path = env != nullptr && *env != '\0' ? env : ATLAS_OIIO_MODULE_PATH;
     void* lib = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (lib == nullptr) {
-      out.error = "cannot load the OpenImageIO module " + path + " (" + dlerror() + "; rebuild, or set ATLAS_OIIO_MODULE)";
+      out.error =
+          "cannot load the OpenImageIO module " + path + " (" + dlerror() + "; rebuild, or set ATLAS_OIIO_MODULE)";
       return out;
     }
     auto version = reinterpret_cast<decltype(&atlas_oiio_abi_version)>(dlsym(lib, "atlas_oiio_abi_version"));
@@ -40,8 +41,8 @@ const Module& module() {
     out.close = reinterpret_cast<decltype(out.close)>(dlsym(lib, "atlas_oiio_texture_close"));
     out.read_rgb8 = reinterpret_cast<decltype(out.read_rgb8)>(dlsym(lib, "atlas_oiio_read_rgb8"));
     out.free = reinterpret_cast<decltype(out.free)>(dlsym(lib, "atlas_oiio_free"));
-    if (version == nullptr || version() != ATLAS_OIIO_ABI_VERSION || !out.write || !out.open || !out.sample || !out.close ||
-        !out.read_rgb8 || !out.free) {
+    if (version == nullptr || version() != ATLAS_OIIO_ABI_VERSION || !out.write || !out.open || !out.sample ||
+        !out.close || !out.read_rgb8 || !out.free) {
       out = Module{};
       out.error = "the OpenImageIO module " + path + " is from another build (rebuild)";
     }
@@ -56,7 +57,9 @@ const Module& module() {
 void oiio_write(const std::string& path, const std::string& tmp, int width, int height, int channels,
                 PixelFormat format, const void* pixels) {
   const Module& m = module();
-  const int type = format == PixelFormat::kUint8 ? ATLAS_OIIO_UINT8 : format == PixelFormat::kUint16 ? ATLAS_OIIO_UINT16 : ATLAS_OIIO_FLOAT;
+  const int type = format == PixelFormat::kUint8    ? ATLAS_OIIO_UINT8
+                   : format == PixelFormat::kUint16 ? ATLAS_OIIO_UINT16
+                                                    : ATLAS_OIIO_FLOAT;
   char error[512] = "";
   if (!m.write(path.c_str(), tmp.c_str(), width, height, channels, type, pixels, error, int(sizeof error)))
     throw std::runtime_error(path + ": not written: " + error);

@@ -1,14 +1,14 @@
 // The OpenImageIO side of the renderer, built as a module that oiio_library.cpp loads on first
 // use: OpenImageIO pulls in some 250 shared libraries (codecs, OpenCV, ...) whose loading would
 // otherwise cost every atlas-bench process half a second, rendering or not. C linkage only.
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imageio.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
 
 #include "engine/image/oiio_module_abi.h"
 
@@ -31,8 +31,9 @@ int atlas_oiio_write(const char* path, const char* tmp, int width, int height, i
     set_error(error, error_size, "no image writer for this extension (" + OIIO::geterror() + ")");
     return 0;
   }
-  const OIIO::TypeDesc t = type == ATLAS_OIIO_UINT8 ? OIIO::TypeDesc::UINT8 : type == ATLAS_OIIO_UINT16 ? OIIO::TypeDesc::UINT16
-                                                                                                    : OIIO::TypeDesc::FLOAT;
+  const OIIO::TypeDesc t = type == ATLAS_OIIO_UINT8    ? OIIO::TypeDesc::UINT8
+                           : type == ATLAS_OIIO_UINT16 ? OIIO::TypeDesc::UINT16
+                                                       : OIIO::TypeDesc::FLOAT;
   OIIO::ImageSpec spec(width, height, channels, t);
   if (channels == 4) spec.alpha_channel = 3;
   // Our colour is already over its background and the alpha is the coverage mask: the values

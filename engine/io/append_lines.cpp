@@ -1,8 +1,6 @@
 #include "engine/io/append_lines.h"
 
 #include <fcntl.h>
-#include <sys/file.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <system_error>
 
 #include "engine/io/write_atomic.h"
@@ -28,7 +28,7 @@ struct Descriptor {
 
 // Whether the file behind `fd` is empty or its last byte is a newline.
 bool ends_whole(int fd) {
-  struct stat st{};
+  struct stat st {};
   if (::fstat(fd, &st) != 0 || st.st_size == 0) return true;
   char last = 0;
   return ::pread(fd, &last, 1, st.st_size - 1) == 1 && last == '\n';

@@ -3,8 +3,9 @@
 // those, which once ended whole runs. Here every invalid byte becomes U+FFFD instead.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 

@@ -1,8 +1,9 @@
 // Reading a JSON input file (a suite, a config, a prompt set, a gate) with errors that name it.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "engine/io/regular_file.h"
 

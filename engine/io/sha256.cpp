@@ -1,10 +1,10 @@
 #include "engine/io/sha256.h"
 
-#include <openssl/evp.h>
-
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include <openssl/evp.h>
 
 namespace atlas {
 

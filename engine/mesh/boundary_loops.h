@@ -2,8 +2,9 @@
 // that capping each loop gives (what profile `exact` weighs an open surface as).
 #pragma once
 
-#include <Eigen/Core>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "engine/mesh/mesh.h"
 

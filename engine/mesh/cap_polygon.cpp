@@ -4,7 +4,6 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
-
 #include <deque>
 #include <stdexcept>
 
@@ -35,7 +34,8 @@ void mark_depths(Cdt& cdt) {
       for (int i = 0; i < 3; ++i) {
         const Cdt::Face_handle n = f->neighbor(i);
         if (n->info() != -1) continue;
-        (cdt.is_constrained({f, i}) ? next_level : frontier).push_back({n, cdt.is_constrained({f, i}) ? depth + 1 : depth});
+        (cdt.is_constrained({f, i}) ? next_level : frontier)
+            .push_back({n, cdt.is_constrained({f, i}) ? depth + 1 : depth});
       }
     }
     std::swap(frontier, next_level);

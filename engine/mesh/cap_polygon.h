@@ -2,9 +2,10 @@
 // filled with triangles, as a plane cut of a solid leaves them.
 #pragma once
 
-#include <Eigen/Core>
 #include <array>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace atlas {
 

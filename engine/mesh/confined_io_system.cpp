@@ -1,10 +1,10 @@
 #include "engine/mesh/confined_io_system.h"
 
-#include <assimp/DefaultIOStream.h>
-#include <assimp/MemoryIOWrapper.h>
-
 #include <filesystem>
 #include <memory>
+
+#include <assimp/DefaultIOStream.h>
+#include <assimp/MemoryIOWrapper.h>
 
 #include "engine/io/confined_path.h"
 #include "engine/io/file_error.h"

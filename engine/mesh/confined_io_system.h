@@ -4,9 +4,10 @@
 // blocking. Each refusal is kept, so the loader can name the reference instead of Assimp's guess.
 #pragma once
 
-#include <assimp/IOSystem.hpp>
 #include <string>
 #include <vector>
+
+#include <assimp/IOSystem.hpp>
 
 namespace atlas {
 

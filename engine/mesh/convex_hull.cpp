@@ -26,8 +26,7 @@ ConvexHull convex_hull(const Eigen::MatrixX3d& P) {
   FILE* sink = std::fopen("/dev/null", "w");  // Qhull reports errors through a FILE*; we rethrow
   qh_zero(qh, sink);
   char options[] = "qhull Qt Qs";  // triangulated output; search all points for the initial simplex
-  const int code = qh_new_qhull(qh, 3, static_cast<int>(P.rows()), pts.data(), False, options,
-                                nullptr, sink);
+  const int code = qh_new_qhull(qh, 3, static_cast<int>(P.rows()), pts.data(), False, options, nullptr, sink);
   ConvexHull hull;
   if (code == 0) {
     std::vector<double> nrm, off;
@@ -51,11 +50,13 @@ ConvexHull convex_hull(const Eigen::MatrixX3d& P) {
   int curlong = 0, totlong = 0;
   qh_memfreeshort(qh, &curlong, &totlong);
   std::fclose(sink);
-  if (code != 0) throw std::runtime_error("Qhull found no 3-D hull (flat or degenerate points), code " + std::to_string(code));
+  if (code != 0)
+    throw std::runtime_error("Qhull found no 3-D hull (flat or degenerate points), code " + std::to_string(code));
   return hull;
 }
 
-std::vector<int> points_near_hull(const Eigen::MatrixX3d& P, const ConvexHull& hull, double band, ClusterHierarchy* layout) {
+std::vector<int> points_near_hull(const Eigen::MatrixX3d& P, const ConvexHull& hull, double band,
+                                  ClusterHierarchy* layout) {
   // A point inside the hull is within `band` of its surface iff some facet plane has
   // n . p + offset >= -band. Two levels of point clusters let each facet skip every ball that lies
   // wholly deeper than that, so the work is about (#facets x #coarse balls) plus the near points.
@@ -88,7 +89,8 @@ std::vector<int> points_near_hull(const Eigen::MatrixX3d& P, const ConvexHull& h
           if (n.dot(leaf.center) + off + leaf.radius < 0) continue;
           for (int i = leaf.begin; i < leaf.end; ++i) {
             const int id = ids[static_cast<size_t>(i)];
-            if (!mark[static_cast<size_t>(id)] && n.dot(P.row(id).transpose()) + off >= 0) mark[static_cast<size_t>(id)] = 1;
+            if (!mark[static_cast<size_t>(id)] && n.dot(P.row(id).transpose()) + off >= 0)
+              mark[static_cast<size_t>(id)] = 1;
           }
         }
       }
@@ -104,9 +106,8 @@ std::vector<int> convex_hull_2d(const Eigen::MatrixX2d& Q) {
   // Andrew's monotone chain.
   std::vector<int> idx(static_cast<size_t>(Q.rows()));
   std::iota(idx.begin(), idx.end(), 0);
-  std::sort(idx.begin(), idx.end(), [&](int a, int b) {
-    return Q(a, 0) < Q(b, 0) || (Q(a, 0) == Q(b, 0) && Q(a, 1) < Q(b, 1));
-  });
+  std::sort(idx.begin(), idx.end(),
+            [&](int a, int b) { return Q(a, 0) < Q(b, 0) || (Q(a, 0) == Q(b, 0) && Q(a, 1) < Q(b, 1)); });
   idx.erase(std::unique(idx.begin(), idx.end(), [&](int a, int b) { return Q.row(a) == Q.row(b); }), idx.end());
   if (idx.size() < 3) return idx;
   auto cross = [&](int o, int a, int b) {

@@ -1,8 +1,9 @@
 // The 3-D convex hull of a point set (Qhull), as facet planes, and the points near its surface.
 #pragma once
 
-#include <Eigen/Core>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "engine/mesh/point_clusters.h"
 

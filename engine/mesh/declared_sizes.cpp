@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 #include <string_view>
@@ -131,7 +131,8 @@ std::pair<size_t, size_t> ply_header_bounds(const std::string& path, const std::
   body = body == std::string::npos ? bytes.size() : body + 1;
   const std::string end_line = bytes.substr(header_end, body - header_end);
   if (end_line.find_first_not_of(" \t\r\n", 10) != std::string::npos)
-    throw MeshError(path, "PLY header ends in " + quoted_excerpt(end_line.substr(0, end_line.find_last_not_of(" \t\r\n") + 1), 40) +
+    throw MeshError(path, "PLY header ends in " +
+                              quoted_excerpt(end_line.substr(0, end_line.find_last_not_of(" \t\r\n") + 1), 40) +
                               ", not 'end_header'");
   return {header_end, body};
 }
@@ -169,7 +170,8 @@ PlyHeader read_ply_header(const std::string& path, const std::string& bytes) {
       bad(quoted_excerpt(line, 40) + " comes before the format line; a PLY header's second line is 'format ...'");
     if (word == "format") {
       has_format = true;
-      if (rest.size() != 2 || (rest[0] != "ascii" && rest[0] != "binary_little_endian" && rest[0] != "binary_big_endian"))
+      if (rest.size() != 2 ||
+          (rest[0] != "ascii" && rest[0] != "binary_little_endian" && rest[0] != "binary_big_endian"))
         bad(quoted_excerpt(line, 40) + " is not 'format ascii|binary_little_endian|binary_big_endian VERSION'");
       h.format = rest[0];
     } else if (word == "element") {
@@ -234,8 +236,9 @@ void check_ply_counts(const std::string& path, const PlyHeader& h, size_t availa
     size_t min_each = 0;
     for (const PlyProperty& p : e.properties) min_each += binary ? size_t(p.list ? p.count_size : p.size) : 2;
     if (e.count < 0 || e.count * std::max<size_t>(min_each, 1) > static_cast<long double>(available))
-      throw MeshError(path, "header declares " + count_text(e.count) + " " + quoted_excerpt(e.name) + " elements but the body has only " +
-                                std::to_string(available) + " bytes (truncated or corrupt)");
+      throw MeshError(path, "header declares " + count_text(e.count) + " " + quoted_excerpt(e.name) +
+                                " elements but the body has only " + std::to_string(available) +
+                                " bytes (truncated or corrupt)");
   }
 }
 
@@ -261,7 +264,10 @@ void walk_ply_body(const std::string& path, const std::string& bytes, const PlyH
       }
       for (const PlyProperty& p : e.properties) {
         if (!p.list) {
-          if (binary) at += size_t(p.size); else skip_token();
+          if (binary)
+            at += size_t(p.size);
+          else
+            skip_token();
           continue;
         }
         long double n = 0;
@@ -281,9 +287,13 @@ void walk_ply_body(const std::string& path, const std::string& bytes, const PlyH
         const size_t remain = at < bytes.size() ? bytes.size() - at : 0;
         const long double need = n * (binary ? p.size : 2);
         if (n < 0 || need > static_cast<long double>(remain) + (binary ? 0 : 1))
-          throw MeshError(path, quoted_excerpt(e.name) + " element " + std::to_string(i) + " declares a list of " + count_text(n) +
-                                    " items but only " + std::to_string(remain) + " bytes remain (corrupt)");
-        if (binary) at += size_t(n) * size_t(p.size); else for (long long k = 0; k < static_cast<long long>(n); ++k) skip_token();
+          throw MeshError(path, quoted_excerpt(e.name) + " element " + std::to_string(i) + " declares a list of " +
+                                    count_text(n) + " items but only " + std::to_string(remain) +
+                                    " bytes remain (corrupt)");
+        if (binary)
+          at += size_t(n) * size_t(p.size);
+        else
+          for (long long k = 0; k < static_cast<long long>(n); ++k) skip_token();
       }
       if (!binary) at = line_end;
       if (at > bytes.size()) return;  // truncated: Assimp reports it
@@ -333,7 +343,9 @@ std::vector<std::string_view> words(std::string_view line) {
   return out;
 }
 
-bool all_digits(std::string_view w) { return !w.empty() && w.find_first_not_of("0123456789") == std::string_view::npos; }
+bool all_digits(std::string_view w) {
+  return !w.empty() && w.find_first_not_of("0123456789") == std::string_view::npos;
+}
 
 }  // namespace
 
@@ -342,13 +354,15 @@ void check_off_faces(const std::string& path, const std::string& text) {
   if (lines.empty()) return;
   // The keyword ([ST][C][N][4][n]OFF), then the counts on its line or the next (after nOFF's dimension).
   std::vector<std::string_view> head = words(lines[0]);
-  if (head.empty() || head[0].find("OFF") == std::string_view::npos || lines[0].find("BINARY") != std::string_view::npos)
+  if (head.empty() || head[0].find("OFF") == std::string_view::npos ||
+      lines[0].find("BINARY") != std::string_view::npos)
     return;
   size_t at = 1;
   if (head[0].find('n') != std::string_view::npos && head.size() > 1) head.erase(head.begin() + 1);
   std::vector<std::string_view> counts(head.begin() + 1, head.end());
   if (counts.size() < 2 && at < lines.size()) counts = words(lines[at++]);
-  if (counts.size() < 2 || !all_digits(counts[0]) || !all_digits(counts[1]) || counts[0].size() > 9 || counts[1].size() > 9)
+  if (counts.size() < 2 || !all_digits(counts[0]) || !all_digits(counts[1]) || counts[0].size() > 9 ||
+      counts[1].size() > 9)
     return;  // no counts to walk by: check_off_counts and Assimp decide
   const uint64_t vertices = std::stoull(std::string(counts[0])), faces = std::stoull(std::string(counts[1]));
   const size_t first_face = at + static_cast<size_t>(vertices);
@@ -363,11 +377,13 @@ void check_off_faces(const std::string& path, const std::string& text) {
       throw MeshError(path, face + " has " + (corners == UINT64_MAX ? std::string(w[0]) : std::to_string(corners)) +
                                 " corners; the OFF reader takes 1 to 9 and would drop it (triangulate the polygons)");
     if (w.size() < corners + 1)
-      throw MeshError(path, face + " lists " + std::to_string(w.size() - 1) + " of its " + std::to_string(corners) + " corners");
+      throw MeshError(
+          path, face + " lists " + std::to_string(w.size() - 1) + " of its " + std::to_string(corners) + " corners");
     for (uint64_t k = 1; k <= corners; ++k) {
       const std::string_view c = w[static_cast<size_t>(k)];
       if (!all_digits(c))
-        throw MeshError(path, face + ": corner " + std::to_string(k) + " (" + quoted_excerpt(c) + ") is not a vertex index");
+        throw MeshError(path,
+                        face + ": corner " + std::to_string(k) + " (" + quoted_excerpt(c) + ") is not a vertex index");
       if (c.size() > 9 || std::stoull(std::string(c)) >= vertices)
         throw MeshError(path, face + " refers to vertex " + std::string(c.substr(0, 24)) + " but " +
                                   std::to_string(vertices) + " are defined (indices count from 0)");
@@ -394,8 +410,10 @@ void check_stl_sizes(const std::string& path, const std::string& bytes) {
     return;
   }
   if (bytes.size() < 84)
-    throw MeshError(path, "is neither ASCII STL (text starting with 'solid') nor binary STL (an 84-byte header with "
-                          "the triangle count, then 50 bytes per triangle): it has " + std::to_string(bytes.size()) + " bytes");
+    throw MeshError(path,
+                    "is neither ASCII STL (text starting with 'solid') nor binary STL (an 84-byte header with "
+                    "the triangle count, then 50 bytes per triangle): it has " +
+                        std::to_string(bytes.size()) + " bytes");
   throw MeshError(path, "binary STL declares " + std::to_string(triangles) + " triangles, which take " +
                             std::to_string(need) + " bytes, but the file has " + std::to_string(bytes.size()) +
                             " (truncated or corrupt)");

@@ -18,9 +18,9 @@ void check_text_encoding(const std::string& path, const std::string& head, bool 
 void check_off_counts(const std::string& path, const std::string& text, size_t bytes);
 
 /// A PLY file's header and body: the "ply" magic, the header's lines (format, element, property
-/// as the grammar writes them, and end_header alone on its line), every element count against the body's size, and (by walking the
-/// body, ASCII or binary) every list length against the bytes that remain. Throws MeshError naming
-/// the element, the declared count and what is there.
+/// as the grammar writes them, and end_header alone on its line), every element count against the body's size, and (by
+/// walking the body, ASCII or binary) every list length against the bytes that remain. Throws MeshError naming the
+/// element, the declared count and what is there.
 void check_ply_sizes(const std::string& path, const std::string& bytes);
 
 /// The face lines of an OFF text (comments removed), read as Assimp's OFF reader finds them: each

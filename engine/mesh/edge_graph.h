@@ -1,9 +1,10 @@
 // The edge graph of a triangle mesh, as the Laplacian-based terms read it.
 #pragma once
 
-#include <Eigen/Core>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace atlas {
 

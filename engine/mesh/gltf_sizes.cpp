@@ -1,11 +1,11 @@
 #include "engine/mesh/gltf_sizes.h"
 
-#include <nlohmann/json.hpp>
-
 #include <cstdint>
 #include <optional>
 #include <string_view>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "engine/io/base64.h"
 #include "engine/io/confined_path.h"
@@ -41,7 +41,8 @@ uint32_t le32(const std::string& b, size_t at) {
 /// content, then the body), each length checked against the bytes that follow it.
 Container glb_container(const std::string& path, const std::string& b) {
   const auto fail = [&](const std::string& what) { throw MeshError(path, what); };
-  if (b.size() < 12) fail("is too short for a GLB (its header alone is 12 bytes; the file has " + std::to_string(b.size()) + ")");
+  if (b.size() < 12)
+    fail("is too short for a GLB (its header alone is 12 bytes; the file has " + std::to_string(b.size()) + ")");
   if (b.compare(0, 4, "glTF") != 0) fail("is not a GLB: it does not start with the magic 'glTF'");
   const uint32_t version = le32(b, 4), length = le32(b, 8);
   if (length > b.size())
@@ -50,7 +51,8 @@ Container glb_container(const std::string& path, const std::string& b) {
   if (length < 20) fail("its GLB header declares " + std::to_string(length) + " bytes, too few for a chunk");
   const uint32_t first = le32(b, 12);
   if (first > length - 20)
-    fail("its JSON chunk declares " + std::to_string(first) + " bytes but only " + std::to_string(length - 20) + " follow");
+    fail("its JSON chunk declares " + std::to_string(first) + " bytes but only " + std::to_string(length - 20) +
+         " follow");
   Container c;
   c.json = std::string_view(b).substr(20, first);
   if (version == 1) {
@@ -62,7 +64,8 @@ Container glb_container(const std::string& path, const std::string& b) {
   if (at + 8 <= length && le32(b, at + 4) == kBinChunk) {
     const uint32_t bin = le32(b, at);
     if (bin > length - at - 8)
-      fail("its BIN chunk declares " + std::to_string(bin) + " bytes but only " + std::to_string(length - at - 8) + " follow");
+      fail("its BIN chunk declares " + std::to_string(bin) + " bytes but only " + std::to_string(length - at - 8) +
+           " follow");
     c.bin = std::string_view(b).substr(at + 8, bin);
   }
   return c;
@@ -72,7 +75,12 @@ Container glb_container(const std::string& path, const std::string& b) {
 std::string percent_decoded(std::string_view uri) {
   std::string out;
   for (size_t i = 0; i < uri.size(); ++i) {
-    const auto hex = [](char c) { return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1; };
+    const auto hex = [](char c) {
+      return c >= '0' && c <= '9'   ? c - '0'
+             : c >= 'a' && c <= 'f' ? c - 'a' + 10
+             : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                    : -1;
+    };
     if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
       out += static_cast<char>(hex(uri[i + 1]) * 16 + hex(uri[i + 2]));
       i += 2;
@@ -134,7 +142,8 @@ class GltfCheck {
       fail(where + " has no \"" + key + "\"");
     }
     const Json& v = j[key];
-    if (!v.is_number_unsigned()) fail(where + ": \"" + key + "\" must be a whole number >= 0, got " + quoted_excerpt(json_text(v, -1), 24));
+    if (!v.is_number_unsigned())
+      fail(where + ": \"" + key + "\" must be a whole number >= 0, got " + quoted_excerpt(json_text(v, -1), 24));
     return v.get<uint64_t>();
   }
 
@@ -152,7 +161,8 @@ class GltfCheck {
     if (!b.contains("uri")) {
       if (!may_be_bin || !bin_) fail(where + " has no uri and is not the GLB's BIN chunk");
       if (length > bin_->size())
-        fail(where + " declares " + std::to_string(length) + " bytes but the BIN chunk holds " + std::to_string(bin_->size()));
+        fail(where + " declares " + std::to_string(length) + " bytes but the BIN chunk holds " +
+             std::to_string(bin_->size()));
       out.bytes = *bin_;
       return out;
     }
@@ -171,7 +181,8 @@ class GltfCheck {
         out.owned = percent_decoded(payload);
       }
       if (length > out.owned.size())
-        fail(where + " declares " + std::to_string(length) + " bytes but its data URI holds " + std::to_string(out.owned.size()));
+        fail(where + " declares " + std::to_string(length) + " bytes but its data URI holds " +
+             std::to_string(out.owned.size()));
     } else {
       const std::string file = resolve_reference(path_, percent_decoded(uri), where + "'s uri");
       const RegularFile opened = open_regular_file(file);
@@ -231,7 +242,8 @@ class GltfCheck {
     const u128 need = u128(offset) + u128(stride) * (count - 1) + element;
     if (need > views_[v].length)
       fail(where + " declares " + std::to_string(count) + " elements of " + std::to_string(element) +
-           " bytes, which need " + (need > UINT64_MAX ? std::string("more than 2^64") : std::to_string(uint64_t(need))) +
+           " bytes, which need " +
+           (need > UINT64_MAX ? std::string("more than 2^64") : std::to_string(uint64_t(need))) +
            " bytes of bufferView " + std::to_string(v) + ", but it holds " + std::to_string(views_[v].length));
   }
 
@@ -246,15 +258,25 @@ class GltfCheck {
       Accessor acc;
       acc.component_type = static_cast<int>(whole(a, "componentType", where, std::nullopt));
       switch (acc.component_type) {
-        case 5120: case 5121: acc.component = 1; break;
-        case 5122: case 5123: acc.component = 2; break;
-        case 5125: case 5126: acc.component = 4; break;
-        default: fail(where + ": componentType " + std::to_string(acc.component_type) + " is not one glTF defines");
+        case 5120:
+        case 5121:
+          acc.component = 1;
+          break;
+        case 5122:
+        case 5123:
+          acc.component = 2;
+          break;
+        case 5125:
+        case 5126:
+          acc.component = 4;
+          break;
+        default:
+          fail(where + ": componentType " + std::to_string(acc.component_type) + " is not one glTF defines");
       }
       if (!a.contains("type") || !a["type"].is_string()) fail(where + " has no string \"type\"");
       acc.type = a["type"];
       static const std::pair<const char*, uint64_t> kTypes[] = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4},
-                                                                 {"MAT2", 4},   {"MAT3", 9}, {"MAT4", 16}};
+                                                                {"MAT2", 4},   {"MAT3", 9}, {"MAT4", 16}};
       for (const auto& [name, n] : kTypes)
         if (acc.type == name) acc.components = n;
       if (acc.components == 0) fail(where + ": type " + quoted_excerpt(acc.type) + " is not one glTF defines");
@@ -319,11 +341,13 @@ class GltfCheck {
           fail(where + " has no \"attributes\" object");
         for (const auto& [name, a] : prim["attributes"].items()) {
           (void)a;
-          index(prim["attributes"], name.c_str(), where + "'s attribute " + quoted_excerpt(name), accessors_.size(), "accessor");
+          index(prim["attributes"], name.c_str(), where + "'s attribute " + quoted_excerpt(name), accessors_.size(),
+                "accessor");
         }
         if (!prim.contains("indices")) continue;
         const Accessor& idx = accessors_[index(prim, "indices", where, accessors_.size(), "accessor")];
-        if (idx.type != "SCALAR" || (idx.component_type != 5121 && idx.component_type != 5123 && idx.component_type != 5125))
+        if (idx.type != "SCALAR" ||
+            (idx.component_type != 5121 && idx.component_type != 5123 && idx.component_type != 5125))
           fail(where + ": its indices must be unsigned integer scalars");
         if (!prim["attributes"].contains("POSITION") || !idx.view) continue;
         const uint64_t vertices = accessors_[prim["attributes"]["POSITION"].get<uint64_t>()].count;
@@ -331,7 +355,9 @@ class GltfCheck {
         for (uint64_t k = 0; k < idx.count; ++k) {
           const uint64_t v = index_value(idx, k);
           if (v < vertices) continue;
-          fail(where + ": " + (triangles ? "face " + std::to_string(k / 3 + 1) + " (index " + std::to_string(k) + ")" : "index " + std::to_string(k)) +
+          fail(where + ": " +
+               (triangles ? "face " + std::to_string(k / 3 + 1) + " (index " + std::to_string(k) + ")"
+                          : "index " + std::to_string(k)) +
                " refers to vertex " + std::to_string(v) + " but " + std::to_string(vertices) + " are defined");
         }
       }

@@ -1,20 +1,20 @@
 #include "engine/mesh/load_mesh.h"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
-#include <assimp/Importer.hpp>
 #include <memory>
 #include <vector>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 
 #include "engine/io/file_error.h"
 #include "engine/io/regular_file.h"
 #include "engine/mesh/confined_io_system.h"
 #include "engine/mesh/declared_sizes.h"
 #include "engine/mesh/file_extension.h"
+#include "engine/mesh/gltf_sizes.h"
 #include "engine/mesh/load_obj.h"
 #include "engine/mesh/mesh_error.h"
-#include "engine/mesh/gltf_sizes.h"
 #include "engine/mesh/off_text.h"
 
 namespace atlas {
@@ -72,15 +72,15 @@ Mesh load_checked(const std::string& path, const std::string& bytes) {
   // topology (closedness, manifoldness) can be read off the index buffer; node transforms are
   // baked in so a glTF scene arrives in its own world frame.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                         aiProcess_SortByPType | aiProcess_PreTransformVertices |
-                         aiProcess_ValidateDataStructure;
+  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                         aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
   // Every file Assimp opens goes through the confined system (the importer owns and deletes it).
   auto io = std::make_unique<ConfinedIOSystem>(path, served);
   const ConfinedIOSystem& files = *io;
   importer.SetIOHandler(io.release());
   const aiScene* scene = importer.ReadFile(path, flags);
-  if (const std::string* refused = files.first_refusal(scene == nullptr)) throw MeshError(path, "refers to " + *refused);
+  if (const std::string* refused = files.first_refusal(scene == nullptr))
+    throw MeshError(path, "refers to " + *refused);
   if (scene == nullptr) {
     const std::string why = assimp_reason(importer.GetErrorString());
     throw MeshError(path, why.rfind("point cloud", 0) == 0 ? why : "unreadable: " + why);
@@ -123,8 +123,8 @@ Mesh load_checked(const std::string& path, const std::string& bytes) {
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;
-      out.F.row(fcount++) << static_cast<int>(vbase + face.mIndices[0]),
-          static_cast<int>(vbase + face.mIndices[1]), static_cast<int>(vbase + face.mIndices[2]);
+      out.F.row(fcount++) << static_cast<int>(vbase + face.mIndices[0]), static_cast<int>(vbase + face.mIndices[1]),
+          static_cast<int>(vbase + face.mIndices[2]);
     }
     vbase += mesh->mNumVertices;
   }

@@ -207,17 +207,22 @@ Mesh load_obj(const std::string& path, const std::string& bytes) {
         long v = 0, t = 0, n = 0;
         bool ok = parse_index(token.substr(0, s1), v);
         if (ok && s1 != std::string_view::npos) {
-          const std::string_view tt = token.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
+          const std::string_view tt =
+              token.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
           ok = tt.empty() ? s2 != std::string_view::npos : parse_index(tt, t);
           if (ok && s2 != std::string_view::npos) ok = parse_index(token.substr(s2 + 1), n);
         }
         if (!ok) fail_at(w[i].column, "face corner " + quoted(token) + " is not an index (v, v/t, v//n or v/t/n)");
         const long vi = resolve(v, positions.size());
-        if (vi < 0) fail("face refers to vertex " + std::to_string(v) + " but " + std::to_string(positions.size()) + " are defined");
+        if (vi < 0)
+          fail("face refers to vertex " + std::to_string(v) + " but " + std::to_string(positions.size()) +
+               " are defined");
         long ti = -1;
         if (t != 0) {
           ti = resolve(t, texcoords.size());
-          if (ti < 0) fail("face refers to texture coordinate " + std::to_string(t) + " but " + std::to_string(texcoords.size()) + " are defined");
+          if (ti < 0)
+            fail("face refers to texture coordinate " + std::to_string(t) + " but " + std::to_string(texcoords.size()) +
+                 " are defined");
         }
         corners.emplace_back(vi, ti);
       }
@@ -264,13 +269,15 @@ Mesh load_obj(const std::string& path, const std::string& bytes) {
   if (any_uv) {
     out.UV = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(V.size()), 2);
     for (size_t i = 0; i < V.size(); ++i)
-      if (tex_of[i] >= 0) out.UV.row(static_cast<Eigen::Index>(i)) = texcoords[static_cast<size_t>(tex_of[i])].transpose();
+      if (tex_of[i] >= 0)
+        out.UV.row(static_cast<Eigen::Index>(i)) = texcoords[static_cast<size_t>(tex_of[i])].transpose();
   }
   if (!colours.empty()) {
     colours.resize(n, Eigen::Vector3d::Constant(0.5));
     out.C.resize(static_cast<Eigen::Index>(V.size()), 3);
     for (size_t i = 0; i < V.size(); ++i)
-      out.C.row(static_cast<Eigen::Index>(i)) = colours[static_cast<size_t>(i < n ? long(i) : copy_of[i - n])].transpose();
+      out.C.row(static_cast<Eigen::Index>(i)) =
+          colours[static_cast<size_t>(i < n ? long(i) : copy_of[i - n])].transpose();
   }
   if (!mtllib.empty()) out.texture = diffuse_map(path, mtllib, material);
   if (!out.V.allFinite()) throw MeshError(path, "has non-finite (NaN or infinite) vertex coordinates");

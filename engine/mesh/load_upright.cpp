@@ -27,8 +27,8 @@ Mesh load_upright(const std::string& path, const std::string& up, MassConvention
   // mesh that is the ground point under the file's origin. A closed surface's centroid does not
   // depend on the point, so there the vertex mean's ground point is taken, which keeps precision
   // for files far from their origin.
-  const Eigen::Vector3d about = boundary_loops(mesh.F).empty() ? Eigen::Vector3d(mesh.V.colwise().mean().transpose())
-                                                                : mesh.centroid_origin;
+  const Eigen::Vector3d about =
+      boundary_loops(mesh.F).empty() ? Eigen::Vector3d(mesh.V.colwise().mean().transpose()) : mesh.centroid_origin;
   mesh.centroid_origin = {about.x(), about.y(), mesh.V.col(2).minCoeff()};
   place_upright(mesh, mass_properties(mesh, convention, 1.0).com);
   return mesh;

@@ -1,12 +1,12 @@
 #include "engine/mesh/mass_properties.h"
 
-#include <Eigen/Dense>
 #include <cmath>
+
+#include <Eigen/Dense>
 
 namespace atlas {
 
-MassProperties exact_mass_properties(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                     double density) {
+MassProperties exact_mass_properties(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double density) {
   // Integrals are taken about the vertex mean so that far-from-origin meshes lose no precision.
   const Eigen::RowVector3d origin = V.colwise().mean();
   double vol = 0;
@@ -54,8 +54,8 @@ Eigen::Vector3d signed_volume_centroid(const Eigen::MatrixX3d& V, const Eigen::M
   return about + first / vol;
 }
 
-MassProperties atlas3d_mass_properties(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                       double density, const Eigen::Vector3d& about) {
+MassProperties atlas3d_mass_properties(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double density,
+                                       const Eigen::Vector3d& about) {
   const Eigen::Vector3d mean = V.colwise().mean().transpose();
   const double alpha = std::sqrt(5.0) / 5.0;  // quadrature points at m_T + (v_k - m_T)/sqrt(5)
   double vol = 0;

@@ -1,8 +1,9 @@
 // The triangle mesh every stage of the harness shares (libigl's data model).
 #pragma once
 
-#include <Eigen/Core>
 #include <string>
+
+#include <Eigen/Core>
 
 namespace atlas {
 

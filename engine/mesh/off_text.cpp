@@ -58,7 +58,8 @@ std::string off_geometry(const std::string& path, const std::string& text) {
     try {
       k = std::stol(words[0]);
     } catch (const std::exception&) {
-      throw MeshError(path, "line " + std::to_string(line) + ": a face starts with its corner count, not " + quoted_excerpt(words[0]));
+      throw MeshError(path, "line " + std::to_string(line) + ": a face starts with its corner count, not " +
+                                quoted_excerpt(words[0]));
     }
     if (k < 0 || size_t(k) + 1 > words.size())
       throw MeshError(path, "line " + std::to_string(line) + ": a face of " + std::to_string(k) + " corners lists " +

@@ -38,7 +38,8 @@ PlaneCut cut_below_plane(const Mesh& mesh, double z) {
   std::vector<int> index(size_t(n), -1);
   for (Eigen::Index i = 0; i < n; ++i)
     if (mesh.V(i, 2) > z) index[size_t(i)] = out.kept_vertices++;
-  if (out.kept_vertices == 0) throw std::invalid_argument(mesh.source + ": nothing lies above the cut at z = " + std::to_string(z));
+  if (out.kept_vertices == 0)
+    throw std::invalid_argument(mesh.source + ": nothing lies above the cut at z = " + std::to_string(z));
   const bool uv = mesh.UV.rows() == n, colour = mesh.C.rows() == n;
   std::vector<Eigen::Vector3d> V;
   std::vector<Eigen::Vector2d> UV;
@@ -130,7 +131,8 @@ PlaneCut cut_below_plane(const Mesh& mesh, double z) {
     loop_vertices.push_back(vs);
   }
   if (open_chains > 0)
-    out.notes.push_back(std::to_string(open_chains) + " chains of cut edges did not close (an open or non-manifold surface): left uncapped");
+    out.notes.push_back(std::to_string(open_chains) +
+                        " chains of cut edges did not close (an open or non-manifold surface): left uncapped");
   const auto cap = triangulate_cap(loops);
   for (const auto& t : cap) {
     const int a = loop_vertices[size_t(t[0][0])][size_t(t[0][1])], b = loop_vertices[size_t(t[1][0])][size_t(t[1][1])],

@@ -11,13 +11,13 @@ namespace atlas {
 
 /// The mesh above the plane and what the cut did.
 struct PlaneCut {
-  Mesh mesh;                 ///< the vertices above the plane in their order, then the new ones on it
-  double z = 0;              ///< the plane used (moved up by up to 1e-6 of the height when a vertex lay on it)
-  int kept_vertices = 0;     ///< input vertices above the plane
-  int new_vertices = 0;      ///< appended on the cut edges
-  int cap_loops = 0;         ///< closed loops the cap fills (outer boundaries and holes)
+  Mesh mesh;              ///< the vertices above the plane in their order, then the new ones on it
+  double z = 0;           ///< the plane used (moved up by up to 1e-6 of the height when a vertex lay on it)
+  int kept_vertices = 0;  ///< input vertices above the plane
+  int new_vertices = 0;   ///< appended on the cut edges
+  int cap_loops = 0;      ///< closed loops the cap fills (outer boundaries and holes)
   int cap_triangles = 0;
-  double cap_area = 0;       ///< m^2
+  double cap_area = 0;             ///< m^2
   std::vector<std::string> notes;  ///< loops that did not close (an open or non-manifold surface)
 };
 

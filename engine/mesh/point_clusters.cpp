@@ -15,7 +15,8 @@ namespace {
 constexpr int kParallelRange = 8192;
 
 /// The corners of the bounding box of the points ids[begin, end).
-std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds(const Eigen::MatrixX3d& P, const std::vector<int>& ids, int begin, int end) {
+std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds(const Eigen::MatrixX3d& P, const std::vector<int>& ids, int begin,
+                                                   int end) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   for (int i = begin; i < end; ++i) {
@@ -51,9 +52,8 @@ void cluster_points(const Eigen::MatrixX3d& P, std::vector<int>& ids, int begin,
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
   const int mid = begin + (end - begin) / 2;
-  std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end, [&](int a, int b) {
-    return P(a, axis) < P(b, axis) || (P(a, axis) == P(b, axis) && a < b);
-  });
+  std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end,
+                   [&](int a, int b) { return P(a, axis) < P(b, axis) || (P(a, axis) == P(b, axis) && a < b); });
   if (end - begin < kParallelRange) {
     cluster_points(P, ids, begin, mid, leaf_size, out);
     cluster_points(P, ids, mid, end, leaf_size, out);
@@ -63,8 +63,10 @@ void cluster_points(const Eigen::MatrixX3d& P, std::vector<int>& ids, int begin,
   // sequential recursion appends them.
   std::vector<PointCluster> halves[2];
   parallel_for(2, [&](size_t k) {
-    if (k == 0) cluster_points(P, ids, begin, mid, leaf_size, halves[0]);
-    else cluster_points(P, ids, mid, end, leaf_size, halves[1]);
+    if (k == 0)
+      cluster_points(P, ids, begin, mid, leaf_size, halves[0]);
+    else
+      cluster_points(P, ids, mid, end, leaf_size, halves[1]);
   });
   for (const std::vector<PointCluster>& h : halves) out.insert(out.end(), h.begin(), h.end());
 }

@@ -2,8 +2,9 @@
 // (contact culling in every step, hull-band queries when a model is built).
 #pragma once
 
-#include <Eigen/Core>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace atlas {
 

@@ -1,10 +1,10 @@
 #include "engine/mesh/save_glb.h"
 
-#include <assimp/material.h>
-#include <assimp/scene.h>
+#include <stdexcept>
 
 #include <assimp/Exporter.hpp>
-#include <stdexcept>
+#include <assimp/material.h>
+#include <assimp/scene.h>
 
 #include "engine/io/write_atomic.h"
 
@@ -19,9 +19,9 @@ std::string glb_bytes(const Mesh& mesh) {
   scene.mRootNode->mNumMeshes = 1;
   scene.mRootNode->mMeshes = new unsigned[1]{0};
   scene.mNumMaterials = 1;
-  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
   scene.mNumMeshes = 1;
-  scene.mMeshes = new aiMesh*[1]{new aiMesh()};
+  scene.mMeshes = new aiMesh* [1] { new aiMesh() };
   aiMesh& m = *scene.mMeshes[0];
   m.mMaterialIndex = 0;
   m.mPrimitiveTypes = aiPrimitiveType_TRIANGLE;

@@ -3,7 +3,6 @@
 #include <stdexcept>
 
 #include "engine/mesh/file_extension.h"
-
 #include "engine/mesh/save_glb.h"
 #include "engine/mesh/save_obj.h"
 #include "engine/mesh/save_ply.h"

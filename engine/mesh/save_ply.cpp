@@ -14,7 +14,8 @@ std::string ply_text(const Mesh& mesh) {
   if (uv) out += "property double u\nproperty double v\n";
   out += "element face " + std::to_string(mesh.F.rows()) + "\n";
   out += "property list uchar int vertex_indices\nend_header\n";
-  out.reserve(out.size() + static_cast<size_t>(mesh.V.rows()) * (uv ? 100 : 64) + static_cast<size_t>(mesh.F.rows()) * 24);
+  out.reserve(out.size() + static_cast<size_t>(mesh.V.rows()) * (uv ? 100 : 64) +
+              static_cast<size_t>(mesh.F.rows()) * 24);
   char line[200];
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) {
     if (uv)

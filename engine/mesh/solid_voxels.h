@@ -2,8 +2,9 @@
 // column by column from where a vertical line through each column crosses the triangles (parity).
 #pragma once
 
-#include <Eigen/Core>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "engine/mesh/mesh.h"
 

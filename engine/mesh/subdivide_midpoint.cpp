@@ -51,7 +51,8 @@ Mesh subdivide_once(const Mesh& m) {
 }  // namespace
 
 Mesh subdivide_midpoint(const Mesh& mesh, int levels) {
-  if (levels < 0) throw std::invalid_argument("subdivide_midpoint: levels must be at least 0, got " + std::to_string(levels));
+  if (levels < 0)
+    throw std::invalid_argument("subdivide_midpoint: levels must be at least 0, got " + std::to_string(levels));
   Mesh out = mesh;
   for (int l = 0; l < levels; ++l) out = subdivide_once(out);
   return out;
@@ -64,7 +65,8 @@ int subdivision_levels_for(const Mesh& mesh, long vertices, int max_levels) {
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
     for (int k = 0; k < 3; ++k) keys.push_back(edge_key(mesh.F(f, k), mesh.F(f, (k + 1) % 3)));
   std::sort(keys.begin(), keys.end());
-  long v = static_cast<long>(mesh.V.rows()), e = static_cast<long>(std::unique(keys.begin(), keys.end()) - keys.begin()),
+  long v = static_cast<long>(mesh.V.rows()),
+       e = static_cast<long>(std::unique(keys.begin(), keys.end()) - keys.begin()),
        faces = static_cast<long>(mesh.F.rows());
   int levels = 0;
   while (v < vertices && levels < max_levels) {

@@ -1,9 +1,10 @@
 #include "engine/mesh/up_axis.h"
 
-#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 namespace atlas {
 
@@ -59,7 +60,8 @@ Eigen::Matrix3d parse_orientation(const std::string& text) {
   char* end = nullptr;
   const double degrees = number.empty() ? 0 : std::strtod(number.c_str(), &end);
   if ((axis != "x" && axis != "y") || number.empty() || *end != '\0' || !(std::fabs(degrees) <= 90))
-    throw std::invalid_argument("orientation '" + text + "': the lean after '@' must be x:DEGREES or y:DEGREES with "
+    throw std::invalid_argument("orientation '" + text +
+                                "': the lean after '@' must be x:DEGREES or y:DEGREES with "
                                 "DEGREES a number within ±90, e.g. '+y@x:8'");
   const Eigen::Vector3d about = axis == "x" ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   return Eigen::AngleAxisd(degrees * M_PI / 180.0, about).toRotationMatrix() * up;

@@ -1,8 +1,9 @@
 // The declared up axis of a mesh file and the proper rotation that makes it +z (docs/protocol.md §1.2).
 #pragma once
 
-#include <Eigen/Core>
 #include <string>
+
+#include <Eigen/Core>
 
 #include "engine/mesh/mesh.h"
 

@@ -1,13 +1,14 @@
 #include "engine/mesh/validate_mesh.h"
 
-#include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <map>
 #include <numeric>
-#include <nlohmann/json.hpp>
 #include <tuple>
 #include <unordered_map>
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 namespace {
@@ -38,7 +39,8 @@ int find_root(std::vector<int>& parent, int x) {
 int count_non_manifold_vertices(const Eigen::MatrixX3i& F, const std::vector<int>& w, int vertices) {
   std::vector<std::vector<std::pair<int, int>>> link(static_cast<size_t>(vertices));
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const int t[3] = {w[static_cast<size_t>(F(f, 0))], w[static_cast<size_t>(F(f, 1))], w[static_cast<size_t>(F(f, 2))]};
+    const int t[3] = {w[static_cast<size_t>(F(f, 0))], w[static_cast<size_t>(F(f, 1))],
+                      w[static_cast<size_t>(F(f, 2))]};
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
     for (int k = 0; k < 3; ++k) link[static_cast<size_t>(t[k])].emplace_back(t[(k + 1) % 3], t[(k + 2) % 3]);
   }
@@ -77,7 +79,9 @@ ValidationReport validate_mesh(const Mesh& mesh) {
   const double area_eps = 1e-14 * diag * diag;
 
   // Directed edge counts keyed by the undirected welded edge (lo, hi).
-  struct EdgeUse { int forward = 0, backward = 0, first_face = -1; };
+  struct EdgeUse {
+    int forward = 0, backward = 0, first_face = -1;
+  };
   std::unordered_map<long long, EdgeUse> edges;
   edges.reserve(static_cast<size_t>(mesh.F.rows()) * 2);
   std::vector<int> parent(static_cast<size_t>(mesh.F.rows()));
@@ -118,7 +122,8 @@ ValidationReport validate_mesh(const Mesh& mesh) {
   r.closed = r.boundary_edges == 0 && r.non_manifold_edges == 0 && !edges.empty();
 
   if (r.boundary_edges > 0)
-    r.warnings.push_back("open surface: " + std::to_string(r.boundary_edges) + " boundary edges; volume and mass are approximate");
+    r.warnings.push_back("open surface: " + std::to_string(r.boundary_edges) +
+                         " boundary edges; volume and mass are approximate");
   if (r.non_manifold_edges > 0)
     r.warnings.push_back(std::to_string(r.non_manifold_edges) + " non-manifold edges (shared by 3+ faces)");
   if (r.non_manifold_vertices > 0)
@@ -126,8 +131,7 @@ ValidationReport validate_mesh(const Mesh& mesh) {
                          " non-manifold vertices (two or more fans of faces meet at one vertex, e.g. a bowtie)");
   if (r.inconsistent_edges > 0)
     r.warnings.push_back(std::to_string(r.inconsistent_edges) + " edges with inconsistent face orientation");
-  if (r.degenerate_faces > 0)
-    r.warnings.push_back(std::to_string(r.degenerate_faces) + " degenerate faces");
+  if (r.degenerate_faces > 0) r.warnings.push_back(std::to_string(r.degenerate_faces) + " degenerate faces");
   if (r.signed_volume < 0) r.warnings.push_back("negative signed volume: faces wound inside out");
   if (r.signed_volume == 0) r.warnings.push_back("zero signed volume: the surface bounds no solid");
   return r;
@@ -153,7 +157,8 @@ std::string no_volume_reason(const Mesh& mesh) {
   const Eigen::RowVector3d mean = mesh.V.colwise().mean();
   const Eigen::MatrixX3d centred = mesh.V.rowwise() - mean;
   const Eigen::Vector3d spread = Eigen::JacobiSVD<Eigen::MatrixX3d>(centred).singularValues();
-  if (!(spread(2) > 1e-12 * std::max(spread(0), 1e-300))) return "is flat (every vertex lies in one plane), so it bounds no volume";
+  if (!(spread(2) > 1e-12 * std::max(spread(0), 1e-300)))
+    return "is flat (every vertex lies in one plane), so it bounds no volume";
   const ValidationReport r = validate_mesh(mesh);
   if (r.degenerate_faces == mesh.F.rows()) return "has faces without area only, so it bounds no volume";
   if (!r.closed)

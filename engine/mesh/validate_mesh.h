@@ -2,9 +2,10 @@
 // volume does it bound.
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "engine/mesh/mesh.h"
 
@@ -16,15 +17,15 @@ struct ValidationReport {
   int vertices = 0;
   int faces = 0;
   int welded_vertices = 0;
-  bool closed = false;               ///< every edge is shared by exactly two faces
-  int boundary_edges = 0;            ///< edges of one face
-  int non_manifold_edges = 0;        ///< edges of three or more faces
-  int non_manifold_vertices = 0;     ///< vertices where two or more fans of faces meet (a bowtie)
-  int inconsistent_edges = 0;        ///< edges two faces traverse in the same direction
-  int degenerate_faces = 0;          ///< repeated vertex or (near) zero area
-  int components = 0;                ///< face-connected components
-  double signed_volume = 0;          ///< sum of signed tetrahedron volumes (negative: inside out)
-  std::vector<std::string> warnings; ///< one readable sentence per problem found
+  bool closed = false;                ///< every edge is shared by exactly two faces
+  int boundary_edges = 0;             ///< edges of one face
+  int non_manifold_edges = 0;         ///< edges of three or more faces
+  int non_manifold_vertices = 0;      ///< vertices where two or more fans of faces meet (a bowtie)
+  int inconsistent_edges = 0;         ///< edges two faces traverse in the same direction
+  int degenerate_faces = 0;           ///< repeated vertex or (near) zero area
+  int components = 0;                 ///< face-connected components
+  double signed_volume = 0;           ///< sum of signed tetrahedron volumes (negative: inside out)
+  std::vector<std::string> warnings;  ///< one readable sentence per problem found
 };
 
 /// Checks the topology and orientation of `mesh`.

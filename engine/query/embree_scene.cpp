@@ -1,7 +1,5 @@
 #include "engine/query/embree_scene.h"
 
-#include <Eigen/Geometry>
-#include <embree3/rtcore.h>
 #include <xmmintrin.h>
 
 #include <algorithm>
@@ -11,6 +9,9 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <Eigen/Geometry>
+#include <embree3/rtcore.h>
 
 namespace atlas {
 namespace {
@@ -24,7 +25,9 @@ using RowsX3i = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 RTCDevice device() {
   static RTCDevice d = [] {
     RTCDevice made = rtcNewDevice("threads=1,set_affinity=0");
-    if (!made) throw std::runtime_error("Embree: rtcNewDevice failed (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+    if (!made)
+      throw std::runtime_error("Embree: rtcNewDevice failed (error " + std::to_string(rtcGetDeviceError(nullptr)) +
+                               ")");
     return made;
   }();
   return d;
@@ -63,9 +66,11 @@ struct EmbreeScene::Impl {
   double margin = 0;
 };
 
-EmbreeScene::EmbreeScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& T, BvhBuild build) : impl_(std::make_unique<Impl>()) {
+EmbreeScene::EmbreeScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& T, BvhBuild build)
+    : impl_(std::make_unique<Impl>()) {
   if (T.rows() == 0) throw std::invalid_argument("EmbreeScene: no triangles");
-  if (T.minCoeff() < 0 || T.maxCoeff() >= V.rows()) throw std::invalid_argument("EmbreeScene: a triangle indexes outside V");
+  if (T.minCoeff() < 0 || T.maxCoeff() >= V.rows())
+    throw std::invalid_argument("EmbreeScene: a triangle indexes outside V");
   impl_->V = V;
   impl_->T = T;
   RTCGeometry g = rtcNewGeometry(device(), RTC_GEOMETRY_TYPE_TRIANGLE);

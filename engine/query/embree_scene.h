@@ -1,25 +1,26 @@
 // A triangle surface in an Embree BVH: exact closest-point queries (surface distances, answered in
 // double precision: the float BVH only culls) and ray casts (the renderer, Embree's own float
-// answer: a few parts in 10^8 of the distance); one process-wide Embree device. Every Embree call of the project is in this file's .cpp, so a move to Embree 4
-// (whose rtcIntersect1 takes other arguments) is one edit.
+// answer: a few parts in 10^8 of the distance); one process-wide Embree device. Every Embree call of the project is in
+// this file's .cpp, so a move to Embree 4 (whose rtcIntersect1 takes other arguments) is one edit.
 #pragma once
 
-#include <Eigen/Core>
 #include <memory>
+
+#include <Eigen/Core>
 
 namespace atlas {
 
 /// The nearest point of a surface to a query point.
 struct ClosestPoint {
-  double distance = 0;          ///< Euclidean distance in the surface's units
-  Eigen::Vector3d point;        ///< the nearest point on the surface
-  int triangle = -1;            ///< index of its triangle in the rows given to the scene
+  double distance = 0;    ///< Euclidean distance in the surface's units
+  Eigen::Vector3d point;  ///< the nearest point on the surface
+  int triangle = -1;      ///< index of its triangle in the rows given to the scene
 };
 
 /// Where a ray first meets a surface.
 struct RayHit {
-  double t = 0;       ///< distance from the origin to the hit (whatever the direction's length)
-  int triangle = -1;  ///< the row of T it hit; -1: it missed
+  double t = 0;         ///< distance from the origin to the hit (whatever the direction's length)
+  int triangle = -1;    ///< the row of T it hit; -1: it missed
   double u = 0, v = 0;  ///< barycentric weights of the triangle's second and third corners
 };
 

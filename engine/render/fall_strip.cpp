@@ -1,11 +1,11 @@
 #include "engine/render/fall_strip.h"
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 #include "engine/image/contact_sheet.h"
 #include "engine/render/orbit_cameras.h"
@@ -15,7 +15,8 @@
 namespace atlas {
 
 Image fall_strip(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile, const Platform& platform,
-                 ContactSet contacts, const SimSettings& sim, const FallStripSettings& s, std::vector<std::string>* warnings) {
+                 ContactSet contacts, const SimSettings& sim, const FallStripSettings& s,
+                 std::vector<std::string>* warnings) {
   constexpr double kStripSample = 0.01;
   if (s.times.empty()) throw std::invalid_argument("fall strip: no times");
   std::vector<int> samples;
@@ -52,7 +53,8 @@ Image fall_strip(const Mesh& mesh, const MassProperties& mp, const PhysicsProfil
 
   std::vector<Image> frames;
   for (int k : samples) {
-    const SimState<double>& state = recorded.trajectory.states.at(size_t(std::min<size_t>(size_t(k), recorded.trajectory.states.size() - 1)));
+    const SimState<double>& state =
+        recorded.trajectory.states.at(size_t(std::min<size_t>(size_t(k), recorded.trajectory.states.size() - 1)));
     Mesh posed = mesh;
     const Eigen::Matrix3d R = state.q.toRotationMatrix();
     posed.V = ((mesh.V.rowwise() - mp.com.transpose()) * R.transpose()).rowwise() + state.x_com.transpose();

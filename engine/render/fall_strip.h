@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/image/image.h"
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/mesh.h"
-#include "engine/image/image.h"
 #include "engine/sim/build_sim_model.h"
 #include "engine/sim/physics_profile.h"
 #include "engine/sim/platform.h"
@@ -18,8 +18,8 @@ namespace atlas {
 /// The moments and the camera.
 struct FallStripSettings {
   std::vector<double> times{0, 0.25, 0.5, 1, 2};  ///< seconds; multiples of 0.01 s
-  int size = 256;              ///< each frame is size x size pixels
-  double azimuth_deg = -90;    ///< the camera's side: -90 looks from -y, so +x runs to the right
+  int size = 256;                                 ///< each frame is size x size pixels
+  double azimuth_deg = -90;                       ///< the camera's side: -90 looks from -y, so +x runs to the right
   double elevation_deg = 15;
   double fovy_deg = 40;
   int spp = 4;

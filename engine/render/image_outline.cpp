@@ -39,7 +39,9 @@ Eigen::MatrixX3d outline_points(const Eigen::MatrixX3d& V, int cells) {
   const auto cell_of = [&](int a, double x) { return std::clamp(int(std::floor((x - lo(a)) / side)), 0, n(a) - 1); };
   // Corners of the grid (n + 1 per axis) that belong to a cell holding a vertex.
   std::vector<char> used(size_t(n.x() + 1) * size_t(n.y() + 1) * size_t(n.z() + 1), 0);
-  const auto corner = [&](int i, int j, int k) { return (size_t(k) * size_t(n.y() + 1) + size_t(j)) * size_t(n.x() + 1) + size_t(i); };
+  const auto corner = [&](int i, int j, int k) {
+    return (size_t(k) * size_t(n.y() + 1) + size_t(j)) * size_t(n.x() + 1) + size_t(i);
+  };
   for (Eigen::Index v = 0; v < V.rows(); ++v) {
     const int i = cell_of(0, V(v, 0)), j = cell_of(1, V(v, 1)), k = cell_of(2, V(v, 2));
     for (int c = 0; c < 8; ++c) used[corner(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1))] = 1;
@@ -56,7 +58,8 @@ Eigen::MatrixX3d outline_points(const Eigen::MatrixX3d& V, int cells) {
 
 ImageOutline::ImageOutline(const Camera& camera, const Eigen::MatrixX3d& V) {
   const Eigen::Vector3d o = camera.position();
-  const Eigen::Vector3d right = camera.c2w.block<3, 1>(0, 0), up = camera.c2w.block<3, 1>(0, 1), back = camera.c2w.block<3, 1>(0, 2);
+  const Eigen::Vector3d right = camera.c2w.block<3, 1>(0, 0), up = camera.c2w.block<3, 1>(0, 1),
+                        back = camera.c2w.block<3, 1>(0, 2);
   std::array<Eigen::Vector2d, kDirections> u;
   for (int k = 0; k < kDirections; ++k) u[size_t(k)] = direction(k);  // local: the inner loop's constants
   // Each chunk's farthest reach per direction, then the largest over chunks (the same for any

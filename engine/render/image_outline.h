@@ -5,9 +5,10 @@
 // and the renderer gives it no traversal.
 #pragma once
 
-#include <Eigen/Core>
 #include <array>
 #include <utility>
+
+#include <Eigen/Core>
 
 #include "engine/render/orbit_cameras.h"
 

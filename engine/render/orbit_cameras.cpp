@@ -1,11 +1,11 @@
 #include "engine/render/orbit_cameras.h"
 
-#include <Eigen/Geometry>
-
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include <Eigen/Geometry>
 
 namespace atlas {
 
@@ -21,7 +21,8 @@ Camera orbit_camera(double azimuth_deg, double elevation_deg, double distance, d
   c.width = width;
   c.height = height;
   c.focal = height / (2 * std::tan(0.5 * fovy_deg * std::numbers::pi / 180));
-  const Eigen::Vector3d position = centre + distance * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+  const Eigen::Vector3d position =
+      centre + distance * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
   const Eigen::Vector3d lookat = (centre - position).normalized();
   const Eigen::Vector3d side = lookat.cross(Eigen::Vector3d::UnitZ());
   if (side.norm() < 1e-9)
@@ -40,7 +41,8 @@ std::vector<Camera> orbit_cameras(const OrbitRig& rig, const Eigen::Vector3d& ce
   std::vector<Camera> out;
   out.reserve(size_t(rig.views));
   for (int k = 0; k < rig.views; ++k)
-    out.push_back(orbit_camera(360.0 * k / rig.views, rig.elevation_deg, rig.distance, rig.fovy_deg, centre, width, height));
+    out.push_back(
+        orbit_camera(360.0 * k / rig.views, rig.elevation_deg, rig.distance, rig.fovy_deg, centre, width, height));
   return out;
 }
 
@@ -55,8 +57,12 @@ nlohmann::json cameras_json(const std::vector<Camera>& cameras) {
                      {"elevation_deg", c.elevation_deg},
                      {"c2w", m},
                      {"intrinsics",
-                      {{"fx", c.focal}, {"fy", c.focal}, {"cx", 0.5 * c.width}, {"cy", 0.5 * c.height},
-                       {"width", c.width}, {"height", c.height}}}});
+                      {{"fx", c.focal},
+                       {"fy", c.focal},
+                       {"cx", 0.5 * c.width},
+                       {"cy", 0.5 * c.height},
+                       {"width", c.width},
+                       {"height", c.height}}}});
   }
   return {{"convention", "OpenGL: the camera looks along its -z; c2w columns are right, up, back, position"},
           {"views", views}};

@@ -3,9 +3,10 @@
 // (the camera looks along its own -z).
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
-#include <vector>
 
 namespace atlas {
 

@@ -1,11 +1,11 @@
 #include "engine/render/render_view.h"
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 #include "engine/parallel/task_pool.h"
 #include "engine/render/image_outline.h"
@@ -52,12 +52,13 @@ double ground_albedo(const Ground& g, const Eigen::Vector3d& p) {
 
 RenderScene::RenderScene(const Mesh& mesh, std::vector<std::string>* warnings, std::optional<Ground> ground,
                          BvhBuild build)
-    : bvh_([&]() -> const Eigen::MatrixX3d& {
-             if (mesh.F.rows() == 0 || mesh.V.rows() == 0)
-               throw std::invalid_argument(mesh.source + ": the mesh has no triangles to render");
-             return mesh.V;
-           }(),
-           mesh.F, build),
+    : bvh_(
+          [&]() -> const Eigen::MatrixX3d& {
+            if (mesh.F.rows() == 0 || mesh.V.rows() == 0)
+              throw std::invalid_argument(mesh.source + ": the mesh has no triangles to render");
+            return mesh.V;
+          }(),
+          mesh.F, build),
       look_(mesh, warnings),
       ground_(ground) {
   outline_ = outline_points(mesh.V);
@@ -90,7 +91,8 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
   const ImageOutline outline(camera, scene.outline());
   std::vector<long long> traced_in_tile(size_t(tiles_x) * tiles_y, 0);
   // camera.direction(x, y) = d0 + dx x + dy y, without its divisions per ray.
-  const Eigen::Vector3d dx = camera.c2w.block<3, 1>(0, 0) / camera.focal, dy = -camera.c2w.block<3, 1>(0, 1) / camera.focal;
+  const Eigen::Vector3d dx = camera.c2w.block<3, 1>(0, 0) / camera.focal,
+                        dy = -camera.c2w.block<3, 1>(0, 1) / camera.focal;
   const Eigen::Vector3d d0 = -camera.c2w.block<3, 1>(0, 2) - dx * (0.5 * W) - dy * (0.5 * H);
   // Each pixel's sample points (offsets from its corner): the stratified grid, then the centre
   // when the depth pass needs it and the grid has none.
@@ -167,7 +169,8 @@ Frame render_view(const RenderScene& scene, const Camera& camera, const ShadeSet
       double centre_t = std::numeric_limits<double>::infinity();
       for (int k = 0; k < per_pixel; ++k) {
         const RayHit* h = sample_hits[size_t(k)];
-        const Eigen::Vector3d d = (d0 + dx * (i + offsets[size_t(k)].first) + dy * (j + offsets[size_t(k)].second)).normalized();
+        const Eigen::Vector3d d =
+            (d0 + dx * (i + offsets[size_t(k)].first) + dy * (j + offsets[size_t(k)].second)).normalized();
         double t = h != nullptr ? h->t : std::numeric_limits<double>::infinity();
         Eigen::Vector3d n, albedo;
         bool on_ground = false;

@@ -2,11 +2,12 @@
 // for pictures of the physics, the platform under it), stratified supersampling, deterministic.
 #pragma once
 
-#include <Eigen/Core>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "engine/mesh/mesh.h"
 #include "engine/query/embree_scene.h"
@@ -51,10 +52,10 @@ class RenderScene {
 
 /// How a view is shaded and sampled.
 struct ShadeSettings {
-  int spp = 4;                     ///< samples per pixel on a stratified grid (a x b cells, a*b = spp)
+  int spp = 4;  ///< samples per pixel on a stratified grid (a x b cells, a*b = spp)
   Eigen::Vector3d background{1, 1, 1};
-  double ambient = 0.3;            ///< colour = albedo (ambient + (1 - ambient) |n·d|): a head light
-  bool depth = true;               ///< trace the pixel-centre ray for the depth pass
+  double ambient = 0.3;  ///< colour = albedo (ambient + (1 - ambient) |n·d|): a head light
+  bool depth = true;     ///< trace the pixel-centre ray for the depth pass
 };
 
 /// A traced view: W*H pixels, row-major from the top-left.
@@ -65,7 +66,8 @@ struct Frame {
   std::vector<float> mask;    ///< 1 per pixel: the share of the pixel's samples that hit the surface
   std::vector<float> depth;   ///< 1 per pixel: distance along the pixel-centre ray, metres; inf for background
   long long rays = 0;         ///< primary rays resolved: W * H * (samples per pixel, and the depth pass's centre ray)
-  long long traced = 0;       ///< of those, the rays given to Embree (the rest pass outside the mesh's projected convex hull: background)
+  long long traced =
+      0;  ///< of those, the rays given to Embree (the rest pass outside the mesh's projected convex hull: background)
 };
 
 /// Traces `camera`'s view of `scene`. Pixels are independent and split over the process's task

@@ -2,20 +2,20 @@
 
 #include <algorithm>
 #include <cctype>
-#include <filesystem>
 #include <chrono>
-#include <map>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/image/contact_sheet.h"
+#include "engine/image/write_image.h"
 #include "engine/io/json_text.h"
 #include "engine/io/write_atomic.h"
 #include "engine/parallel/task_pool.h"
-#include "engine/image/contact_sheet.h"
-#include "engine/image/write_image.h"
 
 namespace atlas {
 namespace {
@@ -75,8 +75,10 @@ RenderedViews render_views(const Mesh& mesh, const ViewSettings& s, const std::s
   const RenderScene scene(mesh, &out.warnings);
   out.bvh_seconds = since(t0);
   out.albedo_source = scene.look().albedo_source();
-  const Eigen::Vector3d centre = s.centre_at_origin ? Eigen::Vector3d::Zero()
-                                                    : Eigen::Vector3d(0.5 * (mesh.V.colwise().minCoeff() + mesh.V.colwise().maxCoeff()).transpose());
+  const Eigen::Vector3d centre =
+      s.centre_at_origin
+          ? Eigen::Vector3d::Zero()
+          : Eigen::Vector3d(0.5 * (mesh.V.colwise().minCoeff() + mesh.V.colwise().maxCoeff()).transpose());
   const std::vector<Camera> cameras = orbit_cameras(s.rig, centre, s.size, s.size);
   auto has = [&](const char* pass) { return std::find(s.passes.begin(), s.passes.end(), pass) != s.passes.end(); };
   ShadeSettings shade = s.shade;
@@ -135,7 +137,8 @@ RenderedViews render_views(const Mesh& mesh, const ViewSettings& s, const std::s
   };
   for (const std::string& pass : s.passes) {
     const std::vector<Image>& views = sheet[pass];
-    put("sheet_" + pass + ".png", contact_sheet(views, std::min<int>(int(views.size()), 6), 0, pass == "depth" ? 0.f : 1.f),
+    put("sheet_" + pass + ".png",
+        contact_sheet(views, std::min<int>(int(views.size()), 6), 0, pass == "depth" ? 0.f : 1.f),
         pass == "depth" ? PixelFormat::kUint16 : PixelFormat::kUint8);
   }
   write_file_atomic(dir + "/cameras.json", json_text(cameras_json(cameras)) + "\n");

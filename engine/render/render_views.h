@@ -17,8 +17,9 @@ struct ViewSettings {
   int size = 512;  ///< square images of size x size pixels
   std::vector<std::string> passes{"rgb", "normal", "depth", "mask"};
   ShadeSettings shade;
-  bool centre_at_origin = false;  ///< true: look at the origin (a threestudio export as it is); false: the bounding-box centre
-  int sheet_every = 10;           ///< the contact sheets hold views 0, k, 2k, ...
+  bool centre_at_origin =
+      false;             ///< true: look at the origin (a threestudio export as it is); false: the bounding-box centre
+  int sheet_every = 10;  ///< the contact sheets hold views 0, k, 2k, ...
 };
 
 /// What was written, and where the time went.
@@ -27,9 +28,9 @@ struct RenderedViews {
   std::vector<std::string> warnings;  ///< e.g. a texture that could not be read
   std::string albedo_source;          ///< "texture", "vertex colours" or "grey"
   long long rays = 0;                 ///< primary rays cast
-  double bvh_seconds = 0;     ///< wall time of the BVH build
-  double trace_seconds = 0;   ///< tracing and shading, summed over views (CPU time when views run at once)
-  double encode_seconds = 0;  ///< image encoding, summed the same way
+  double bvh_seconds = 0;             ///< wall time of the BVH build
+  double trace_seconds = 0;           ///< tracing and shading, summed over views (CPU time when views run at once)
+  double encode_seconds = 0;          ///< image encoding, summed the same way
 };
 
 /// The passes a comma-separated list names (rgb, normal, depth, mask); throws std::invalid_argument

@@ -1,11 +1,11 @@
 #include "engine/render/surface_look.h"
 
-#include <Eigen/Geometry>
-
 #include <array>
 #include <filesystem>
 #include <map>
 #include <optional>
+
+#include <Eigen/Geometry>
 
 #include "engine/image/oiio_library.h"
 
@@ -13,7 +13,7 @@ namespace atlas {
 
 struct SurfaceLook::Impl {
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> V, C;  // row by row: a face's corners are read together
-  std::vector<Eigen::Vector3d> N;  // 3 per face: its corners' normals
+  std::vector<Eigen::Vector3d> N;                                  // 3 per face: its corners' normals
   Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> F;
   Eigen::MatrixX2d UV;
   std::unique_ptr<OiioTexture> texture;  // read whole into memory, so lookups are const and thread-safe
@@ -31,7 +31,8 @@ std::vector<Eigen::Vector3d> corner_normals(const Eigen::MatrixX3d& V, const Eig
   std::map<std::array<double, 3>, int> position_of;
   std::vector<int> group(size_t(V.rows()));
   for (Eigen::Index i = 0; i < V.rows(); ++i)
-    group[size_t(i)] = position_of.emplace(std::array<double, 3>{V(i, 0), V(i, 1), V(i, 2)}, int(position_of.size())).first->second;
+    group[size_t(i)] =
+        position_of.emplace(std::array<double, 3>{V(i, 0), V(i, 1), V(i, 2)}, int(position_of.size())).first->second;
   Eigen::MatrixX3d face_n(F.rows(), 3);  // twice the area times the unit normal
   std::vector<std::vector<int>> faces_at(position_of.size());
   for (Eigen::Index f = 0; f < F.rows(); ++f) {

@@ -3,10 +3,11 @@
 // colours, else a neutral grey.
 #pragma once
 
-#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "engine/mesh/mesh.h"
 

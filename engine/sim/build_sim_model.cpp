@@ -1,6 +1,5 @@
 #include "engine/sim/build_sim_model.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cstdio>
 #include <limits>
@@ -8,10 +7,12 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Dense>
+
 #include "engine/mesh/convex_hull.h"
 #include "engine/mesh/mesh_error.h"
-#include "engine/mesh/validate_mesh.h"
 #include "engine/mesh/point_clusters.h"
+#include "engine/mesh/validate_mesh.h"
 #include "engine/sim/no_verdict.h"
 
 namespace atlas {
@@ -41,7 +42,8 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
                   side, kSmallestSide);
     throw ScaleError(mesh.source + ": " + text);
   }
-  if (!(mp.mass > 0) || !std::isfinite(mp.mass)) throw MeshError(mesh.source, no_volume_reason(mesh) + "; the body has no mass");
+  if (!(mp.mass > 0) || !std::isfinite(mp.mass))
+    throw MeshError(mesh.source, no_volume_reason(mesh) + "; the body has no mass");
   SimModel<double> m;
   m.mass = mp.mass;
   m.com_body = mp.com;
@@ -53,12 +55,14 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
   const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(mp.inertia).eigenvalues();
   if (!(moments.minCoeff() > 0)) {
     char text[160];
-    std::snprintf(text, sizeof text, "has an inertia tensor that is not positive definite (principal moments %.4g, %.4g, %.4g kg m^2)",
+    std::snprintf(text, sizeof text,
+                  "has an inertia tensor that is not positive definite (principal moments %.4g, %.4g, %.4g kg m^2)",
                   moments(0), moments(1), moments(2));
     std::string why = text;
     if (mp.capped_loops > 0)
       why += ": profile exact weighs this open surface as the solid its " + std::to_string(mp.capped_loops) +
-             " boundary loops' caps close, and that is not a physical solid; close the surface, or judge it under profile atlas3d";
+             " boundary loops' caps close, and that is not a physical solid; close the surface, or judge it under "
+             "profile atlas3d";
     throw MeshError(mesh.source, why);
   }
   m.inv_inertia_body = mp.inertia.inverse();
@@ -68,8 +72,8 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
   m.gravity = Eigen::Vector3d(0, 0, -profile.gravity);
   m.platform = platform;
 
-  const bool use_hull = contacts == ContactSet::kHull ||
-                        (contacts == ContactSet::kAuto && platform.hull_contacts_suffice());
+  const bool use_hull =
+      contacts == ContactSet::kHull || (contacts == ContactSet::kAuto && platform.hull_contacts_suffice());
   std::vector<int> ids;
   m.contacts = "all";
   if (use_hull) {
@@ -88,7 +92,8 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
   const ClusterHierarchy h = cluster_hierarchy(rel, std::move(ids), kBlockSize, kContactClusterSize);
   for (const PointCluster& c : h.fine) m.clusters.push_back(ContactCluster{c.center, c.radius, 0.0, c.begin, c.end});
   for (size_t b = 0; b < h.coarse.size(); ++b)
-    m.blocks.push_back(ContactCluster{h.coarse[b].center, h.coarse[b].radius, 0.0, h.fine_range[b].first, h.fine_range[b].second});
+    m.blocks.push_back(
+        ContactCluster{h.coarse[b].center, h.coarse[b].radius, 0.0, h.fine_range[b].first, h.fine_range[b].second});
   // Groups are runs of blocks, which the median cuts laid out side by side; the group's ball is
   // centred on the middle of its blocks' bounding box and holds every block ball.
   for (int first = 0; first < static_cast<int>(m.blocks.size()); first += kBlocksPerGroup) {
@@ -109,7 +114,8 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
   ids = h.order;
   m.contact_points.resize(3, static_cast<Eigen::Index>(ids.size()));
   m.contact_vertex = ids;
-  for (size_t i = 0; i < ids.size(); ++i) m.contact_points.col(static_cast<Eigen::Index>(i)) = rel.row(ids[i]).transpose();
+  for (size_t i = 0; i < ids.size(); ++i)
+    m.contact_points.col(static_cast<Eigen::Index>(i)) = rel.row(ids[i]).transpose();
   m.contact_xyz = m.contact_points.transpose();
   m.reach = m.contact_points.colwise().norm().maxCoeff();
   m.height = mesh.V.col(2).maxCoeff() - mesh.V.col(2).minCoeff();
@@ -119,11 +125,14 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
   for (size_t i = 0; i < ids.size(); ++i)
     m.pivot_reach[i] = (m.contact_points.col(static_cast<Eigen::Index>(i)) - m.pivot).norm();
   for (ContactCluster& c : m.clusters)
-    for (int i = c.begin; i < c.end; ++i) c.pivot_reach = std::max(c.pivot_reach, m.pivot_reach[static_cast<size_t>(i)]);
+    for (int i = c.begin; i < c.end; ++i)
+      c.pivot_reach = std::max(c.pivot_reach, m.pivot_reach[static_cast<size_t>(i)]);
   for (ContactCluster& b : m.blocks)
-    for (int k = b.begin; k < b.end; ++k) b.pivot_reach = std::max(b.pivot_reach, m.clusters[static_cast<size_t>(k)].pivot_reach);
+    for (int k = b.begin; k < b.end; ++k)
+      b.pivot_reach = std::max(b.pivot_reach, m.clusters[static_cast<size_t>(k)].pivot_reach);
   for (ContactCluster& g : m.groups)
-    for (int b = g.begin; b < g.end; ++b) g.pivot_reach = std::max(g.pivot_reach, m.blocks[static_cast<size_t>(b)].pivot_reach);
+    for (int b = g.begin; b < g.end; ++b)
+      g.pivot_reach = std::max(g.pivot_reach, m.blocks[static_cast<size_t>(b)].pivot_reach);
   return m;
 }
 

@@ -2,14 +2,15 @@
 // candidate against the platform, summed into a force and a torque about the centre of mass.
 #pragma once
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
-#include <Eigen/Geometry>
 #include <type_traits>
 #include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "engine/sim/scalar_part.h"
 #include "engine/sim/sim_model.h"
@@ -60,9 +61,11 @@ struct ContactScratch {
       block_of.assign(m.clusters.size(), 0);
       group_of.assign(m.blocks.size(), 0);
       for (size_t b = 0; b < m.blocks.size(); ++b)
-        for (int k = m.blocks[b].begin; k < m.blocks[b].end; ++k) block_of[static_cast<size_t>(k)] = static_cast<int>(b);
+        for (int k = m.blocks[b].begin; k < m.blocks[b].end; ++k)
+          block_of[static_cast<size_t>(k)] = static_cast<int>(b);
       for (size_t g = 0; g < m.groups.size(); ++g)
-        for (int b = m.groups[g].begin; b < m.groups[g].end; ++b) group_of[static_cast<size_t>(b)] = static_cast<int>(g);
+        for (int b = m.groups[g].begin; b < m.groups[g].end; ++b)
+          group_of[static_cast<size_t>(b)] = static_cast<int>(g);
     } else {
       double rotation;
       if (plane) {
@@ -87,8 +90,8 @@ template <class T>
 struct ContactWrench {
   Eigen::Matrix<T, 3, 1> force = Eigen::Matrix<T, 3, 1>::Zero();
   Eigen::Matrix<T, 3, 1> torque = Eigen::Matrix<T, 3, 1>::Zero();
-  int active = 0;          ///< candidates in contact this step
-  double max_depth = 0;    ///< deepest penetration below the platform, m
+  int active = 0;        ///< candidates in contact this step
+  double max_depth = 0;  ///< deepest penetration below the platform, m
 };
 
 /// Where a body-frame candidate `c` (about the centre of mass) is against the platform: the
@@ -137,9 +140,8 @@ Eigen::Matrix<T, 3, 1> contact_force(const ContactMaterial& mat, const Eigen::Ma
 /// Adds one touching contact's force (contact_force at the point's velocity v + w x r) and its
 /// torque r x f about the centre of mass, r = contact point - x_com.
 template <class T>
-void add_contact_force(const ContactMaterial& mat, const Eigen::Matrix<T, 3, 1>& x_com,
-                       const Eigen::Matrix<T, 3, 1>& v, const Eigen::Matrix<T, 3, 1>& w, const ContactPoint<T>& t,
-                       ContactWrench<T>& out) {
+void add_contact_force(const ContactMaterial& mat, const Eigen::Matrix<T, 3, 1>& x_com, const Eigen::Matrix<T, 3, 1>& v,
+                       const Eigen::Matrix<T, 3, 1>& w, const ContactPoint<T>& t, ContactWrench<T>& out) {
   using Vec3 = Eigen::Matrix<T, 3, 1>;
   const Vec3 r = t.point - x_com;
   const Vec3 vel = v + w.cross(r);
@@ -190,7 +192,8 @@ ContactWrench<T> contact_forces(const SimModel<T>& m, const SimState<T>& s, Cont
       const double* const X = m.contact_xyz.col(0).data() + cl.begin;
       const double* const Y = m.contact_xyz.col(1).data() + cl.begin;
       const double* const Z = m.contact_xyz.col(2).data() + cl.begin;
-      for (int j = 0; j < n; ++j) height[j] = height0 + normal_body.x() * X[j] + normal_body.y() * Y[j] + normal_body.z() * Z[j];
+      for (int j = 0; j < n; ++j)
+        height[j] = height0 + normal_body.x() * X[j] + normal_body.y() * Y[j] + normal_body.z() * Z[j];
     }
     double least = kNever;
     for (int j = 0; j < n; ++j) {
@@ -294,7 +297,8 @@ ContactWrench<T> contact_forces(const SimModel<T>& m, const SimState<T>& s, Cont
       });
     }
   }
-  std::sort(order.begin(), order.end(), [](const std::array<int, 3>& a, const std::array<int, 3>& b) { return a[0] < b[0]; });
+  std::sort(order.begin(), order.end(),
+            [](const std::array<int, 3>& a, const std::array<int, 3>& b) { return a[0] < b[0]; });
   for (const std::array<int, 3>& o : order) {
     add_contact_force(m.material, s.x_com, s.v, s.w, found[static_cast<size_t>(o[1])], out);
     if (scratch && scratch->record_touches) scratch->touched.push_back(o[2]);

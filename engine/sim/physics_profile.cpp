@@ -20,12 +20,9 @@ PhysicsProfile physics_profile(const std::string& name) {
     p.mass = MassConvention::kExact;
     return p;
   }
-  throw std::invalid_argument("unknown physics profile '" + name +
-                              "' (known: atlas3d, atlas3d-paper-params, exact)");
+  throw std::invalid_argument("unknown physics profile '" + name + "' (known: atlas3d, atlas3d-paper-params, exact)");
 }
 
-std::vector<std::string> physics_profile_names() {
-  return {"atlas3d", "atlas3d-paper-params", "exact"};
-}
+std::vector<std::string> physics_profile_names() { return {"atlas3d", "atlas3d-paper-params", "exact"}; }
 
 }  // namespace atlas

@@ -22,10 +22,10 @@ struct PhysicsProfile {
   std::string name;
   MassConvention mass = MassConvention::kAtlas3d;
   ContactMaterial material;
-  double thickness = 1e-5;         ///< shape thickness subtracted from each contact distance, m
-  double angular_damping = 0.05;   ///< 1/s, applied after the rotation update
-  double density = 1000;           ///< kg/m^3
-  double gravity = 9.81;           ///< m/s^2, along -z
+  double thickness = 1e-5;        ///< shape thickness subtracted from each contact distance, m
+  double angular_damping = 0.05;  ///< 1/s, applied after the rotation update
+  double density = 1000;          ///< kg/m^3
+  double gravity = 9.81;          ///< m/s^2, along -z
 };
 
 /// The profile called `name`: "atlas3d", "atlas3d-paper-params" or "exact".

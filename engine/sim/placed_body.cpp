@@ -1,7 +1,5 @@
 #include "engine/sim/placed_body.h"
 
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +7,8 @@
 #include <stdexcept>
 #include <tuple>
 #include <vector>
+
+#include <Eigen/Eigenvalues>
 
 #include "engine/mesh/convex_hull.h"
 #include "engine/sim/no_verdict.h"
@@ -42,11 +42,12 @@ PlacedBody::PlacedBody(const Mesh& upright, const MassProperties& mp, const Phys
   const double height = upright.V.col(2).maxCoeff() - upright.V.col(2).minCoeff();
   if (sink_ > kLargestSinkFraction * height) {
     char text[400];
-    std::snprintf(text, sizeof text,
-                  "scale_error: the contact springs let this %.4g kg body sink %.3g m at rest, more than half its %.3g m "
-                  "height (ke = %g N/m per contact is set for objects about 1 m tall), so no simulated verdict would mean "
-                  "anything; scale it with --extent 1",
-                  mp.mass, sink_, height, profile.material.ke);
+    std::snprintf(
+        text, sizeof text,
+        "scale_error: the contact springs let this %.4g kg body sink %.3g m at rest, more than half its %.3g m "
+        "height (ke = %g N/m per contact is set for objects about 1 m tall), so no simulated verdict would mean "
+        "anything; scale it with --extent 1",
+        mp.mass, sink_, height, profile.material.ke);
     throw ScaleError(upright.source + ": " + text);
   }
 }
@@ -82,7 +83,8 @@ std::pair<double, int> PlacedBody::settling() const {
   const SimState<double> s = start(0, 0);
   const Eigen::Matrix3Xd p = (s.q.toRotationMatrix() * all_points_).colwise() + s.x_com;
   std::vector<double> z(static_cast<size_t>(p.cols()));
-  for (Eigen::Index i = 0; i < p.cols(); ++i) z[static_cast<size_t>(i)] = platform_.signed_distance(Eigen::Vector3d(p.col(i)));
+  for (Eigen::Index i = 0; i < p.cols(); ++i)
+    z[static_cast<size_t>(i)] = platform_.signed_distance(Eigen::Vector3d(p.col(i)));
   std::sort(z.begin(), z.end());
   const Eigen::Vector3d n = platform_.kind == Platform::Kind::kPlane ? platform_.normal : Eigen::Vector3d::UnitZ();
   const double load = all_.mass * std::abs(all_.gravity.dot(n)) / all_.material.ke;  // Σ depths the springs need

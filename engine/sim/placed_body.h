@@ -84,10 +84,10 @@ class PlacedBody {
   Platform platform_;
   bool use_hull_ = true;
   double band_ = 0;
-  SimModel<double> hull_;       // candidates near the hull (the plane's shortcut); empty when unused
-  SimModel<double> all_;        // every vertex
-  Eigen::Matrix3Xd top_points_; // hull vertices relative to the COM: the top is always one of them
-  Eigen::Matrix3Xd all_points_; // every vertex relative to the COM
+  SimModel<double> hull_;        // candidates near the hull (the plane's shortcut); empty when unused
+  SimModel<double> all_;         // every vertex
+  Eigen::Matrix3Xd top_points_;  // hull vertices relative to the COM: the top is always one of them
+  Eigen::Matrix3Xd all_points_;  // every vertex relative to the COM
 
   double sink_ = 0;   // settled_sink(), computed once
   int contacts_ = 1;  // settled_contacts()

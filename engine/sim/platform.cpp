@@ -1,7 +1,8 @@
 #include "engine/sim/platform.h"
 
-#include <Eigen/Geometry>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 namespace atlas {
 namespace {
@@ -43,7 +44,8 @@ Platform parse_platform(const std::string& text) {
   if (text == "plane") return ground_plane();
   if (text.rfind("incline:", 0) == 0) {
     const double deg = parameter_of(text, "incline", "degrees");
-    if (!(deg >= 0 && deg < 90)) throw std::invalid_argument("platform '" + text + "': the incline must be in [0, 90) degrees");
+    if (!(deg >= 0 && deg < 90))
+      throw std::invalid_argument("platform '" + text + "': the incline must be in [0, 90) degrees");
     Platform p = incline(deg);
     p.name = text;
     return p;

@@ -3,9 +3,10 @@
 // above the surface it is, and which way the surface faces there.
 #pragma once
 
-#include <Eigen/Core>
 #include <cmath>
 #include <string>
+
+#include <Eigen/Core>
 
 namespace atlas {
 

@@ -23,8 +23,12 @@ LoopShape loop_shape(const SimSettings& settings) {
   if (!(settings.dt > 0)) throw std::invalid_argument("dt must be positive");
   const long stride = whole_multiple(settings.sample_dt, settings.dt);
   const long samples = whole_multiple(settings.T, settings.sample_dt);
-  if (stride < 1) throw std::invalid_argument("sample step " + std::to_string(settings.sample_dt) + " s is not a whole number of dt = " + std::to_string(settings.dt) + " s");
-  if (samples < 1) throw std::invalid_argument("T = " + std::to_string(settings.T) + " s is not a whole number of sample steps " + std::to_string(settings.sample_dt) + " s");
+  if (stride < 1)
+    throw std::invalid_argument("sample step " + std::to_string(settings.sample_dt) +
+                                " s is not a whole number of dt = " + std::to_string(settings.dt) + " s");
+  if (samples < 1)
+    throw std::invalid_argument("T = " + std::to_string(settings.T) + " s is not a whole number of sample steps " +
+                                std::to_string(settings.sample_dt) + " s");
   return {stride, samples};
 }
 
@@ -66,8 +70,10 @@ double energy_gain(const SimModel<double>& m, const SimState<double>& s0, const 
 std::string integration_unstable_message(double mass, double height, double dt, const LoopEnd& end, double stable_dt) {
   char bound[160] = "";
   if (stable_dt > 0)
-    std::snprintf(bound, sizeof bound, " is stable for this body up to dt = %.3g s (kd n dt / m < 2 and "
-                                       "dt sqrt(ke n / m) < 2, each halved)", stable_dt);
+    std::snprintf(bound, sizeof bound,
+                  " is stable for this body up to dt = %.3g s (kd n dt / m < 2 and "
+                  "dt sqrt(ke n / m) < 2, each halved)",
+                  stable_dt);
   else
     std::snprintf(bound, sizeof bound, " is unstable when kd n dt / m > 2 or dt sqrt(ke n / m) > 2");
   char text[720];

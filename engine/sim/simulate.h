@@ -10,9 +10,9 @@ namespace atlas {
 
 /// Run length and sampling. `sample_dt` must be a whole number of steps, and `T` of samples.
 struct SimSettings {
-  double dt = 1e-3;        ///< integration step, s
-  double T = 2.0;          ///< simulated time, s
-  double sample_dt = 0.02; ///< spacing of the kept samples (TRD's quadrature step), s
+  double dt = 1e-3;         ///< integration step, s
+  double T = 2.0;           ///< simulated time, s
+  double sample_dt = 0.02;  ///< spacing of the kept samples (TRD's quadrature step), s
 };
 
 /// States at t = 0, sample_dt, 2 sample_dt, ..., T, and what the contacts did on the way.
@@ -20,8 +20,8 @@ struct Trajectory {
   std::vector<double> t;
   std::vector<SimState<double>> states;
   int steps = 0;
-  double max_depth = 0;      ///< deepest penetration seen, m
-  int max_active = 0;        ///< most candidates touching in one step
+  double max_depth = 0;  ///< deepest penetration seen, m
+  int max_active = 0;    ///< most candidates touching in one step
 };
 
 /// The body at rest in its placed pose: rotation identity, centre of mass where the model has it.

@@ -13,8 +13,8 @@ namespace atlas {
 
 /// The linear half of the step: v <- v + dt (F / m + g), then x <- x + dt v (massless: no gravity).
 template <class T, class M>
-void integrate_linear(const M& mass, const Eigen::Vector3d& gravity, const Eigen::Matrix<T, 3, 1>& force,
-                      double dt, Eigen::Matrix<T, 3, 1>& x_com, Eigen::Matrix<T, 3, 1>& v) {
+void integrate_linear(const M& mass, const Eigen::Vector3d& gravity, const Eigen::Matrix<T, 3, 1>& force, double dt,
+                      Eigen::Matrix<T, 3, 1>& x_com, Eigen::Matrix<T, 3, 1>& v) {
   using Vec3 = Eigen::Matrix<T, 3, 1>;
   const T h(dt);
   const bool dynamic = scalar_part(mass) > 0;

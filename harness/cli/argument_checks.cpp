@@ -27,12 +27,24 @@ CLI::Validator parsed_by(const std::string& kind, const std::function<void(const
       kind);
 }
 
-CLI::Validator profile_name() { return parsed_by("PROFILE", [](const std::string& t) { physics_profile(t); }); }
-CLI::Validator contact_set_name() { return parsed_by("SET", [](const std::string& t) { parse_contact_set(t); }); }
-CLI::Validator platform_spec() { return parsed_by("PLATFORM", [](const std::string& t) { parse_platform(t); }); }
-CLI::Validator up_axis_spec() { return parsed_by("AXIS", [](const std::string& t) { parse_orientation(t); }); }
-CLI::Validator success_rule_name() { return parsed_by("RULE", [](const std::string& t) { parse_success_rule(t); }); }
-CLI::Validator dso_engine_name() { return parsed_by("ENGINE", [](const std::string& t) { parse_dso_engine(t); }); }
+CLI::Validator profile_name() {
+  return parsed_by("PROFILE", [](const std::string& t) { physics_profile(t); });
+}
+CLI::Validator contact_set_name() {
+  return parsed_by("SET", [](const std::string& t) { parse_contact_set(t); });
+}
+CLI::Validator platform_spec() {
+  return parsed_by("PLATFORM", [](const std::string& t) { parse_platform(t); });
+}
+CLI::Validator up_axis_spec() {
+  return parsed_by("AXIS", [](const std::string& t) { parse_orientation(t); });
+}
+CLI::Validator success_rule_name() {
+  return parsed_by("RULE", [](const std::string& t) { parse_success_rule(t); });
+}
+CLI::Validator dso_engine_name() {
+  return parsed_by("ENGINE", [](const std::string& t) { parse_dso_engine(t); });
+}
 
 CLI::Validator step_spec() {
   return parsed_by("SECONDS|auto", [](const std::string& t) {
@@ -44,7 +56,8 @@ CLI::Validator step_spec() {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != t.size() || !(dt > 0)) throw std::invalid_argument("expected a positive number of seconds or auto, got '" + t + "'");
+    if (used != t.size() || !(dt > 0))
+      throw std::invalid_argument("expected a positive number of seconds or auto, got '" + t + "'");
   });
 }
 

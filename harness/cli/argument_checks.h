@@ -2,11 +2,11 @@
 // mesh is read, so a bad value exits 2 naming its option instead of failing every mesh with exit 1.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
 #include <stdexcept>
 #include <string>
 
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

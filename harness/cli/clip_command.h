@@ -2,8 +2,9 @@
 // clip-tokenize` (the 77 token ids of a prompt).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

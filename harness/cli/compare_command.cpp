@@ -1,10 +1,9 @@
 #include "harness/cli/compare_command.h"
 
-#include "harness/cli/exit_status.h"
-
 #include <cstdio>
 #include <memory>
 
+#include "harness/cli/exit_status.h"
 #include "reports/compare_runs.h"
 
 namespace atlas {
@@ -22,7 +21,8 @@ std::function<int()> add_compare_command(CLI::App& app) {
       "metric parameters or physics) or bad arguments.");
   cmd->add_option("base", a->base, "the reference run (store folder or summary file)")->required();
   cmd->add_option("new", a->fresh, "the run to check (store folder or summary file)")->required();
-  cmd->add_option("--gate", a->gate, "tolerances (JSON; default: the built-in values, documented in reports/gate.json)");
+  cmd->add_option("--gate", a->gate,
+                  "tolerances (JSON; default: the built-in values, documented in reports/gate.json)");
   auto status = std::make_shared<int>(0);  // 1 on a regression: a result, not an error
   auto run = when_parsed(cmd, "compare", [a, status] {
     const Gate gate = a->gate.empty() ? Gate{} : load_gate(a->gate);

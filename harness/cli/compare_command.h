@@ -1,8 +1,9 @@
 // `atlas-bench compare BASE NEW`: the regression gate of nightly runs.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

@@ -5,15 +5,15 @@
 #include <memory>
 #include <set>
 
-#include "harness/cli/exit_status.h"
 #include "engine/io/json_text.h"
 #include "engine/io/read_json.h"
 #include "engine/io/write_atomic.h"
+#include "harness/cli/exit_status.h"
+#include "harness/run/provenance.h"
 #include "reports/criteria.h"
 #include "reports/elo_board.h"
 #include "reports/judging/judge_plan.h"
 #include "reports/judgments.h"
-#include "harness/run/provenance.h"
 
 namespace atlas {
 
@@ -32,22 +32,27 @@ std::function<int()> add_elo_command(CLI::App& app) {
       "without an anchor), by Newton's method; 95 % intervals by bootstrap over prompts. Writes RUN/judging/elo.json "
       "(the report's Elo column) and prints one table per criterion.");
   cmd->add_option("run", a->store, "results store with judging/judgments.jsonl (or give --judgments)");
-  cmd->add_option("--judgments", a->judgments,
-                  "rate this file instead: judgments.jsonl (ours) or .json (GPTEval3D's {criterion: [{m1, m2, result}]})");
+  cmd->add_option(
+      "--judgments", a->judgments,
+      "rate this file instead: judgments.jsonl (ours) or .json (GPTEval3D's {criterion: [{m1, m2, result}]})");
   cmd->add_option("--criteria", a->criteria, "comma-separated criteria to rate (default: every one judged)");
   cmd->add_option("--anchor", a->anchors, "METHOD=ELO held fixed (repeatable), e.g. --anchor given/baseline=1000");
   cmd->add_option("--frozen", a->frozen, "an earlier board (elo.json): its ratings stay fixed while new methods join");
   cmd->add_option("--judge", a->judge,
                   "only this judge's records; 'all' pools every judge (needed when more than one judged)");
   cmd->add_option("--bootstrap", a->resamples, "bootstrap resamples over prompts (0: no interval)")
-      ->capture_default_str()->check(CLI::Range(0, 1000000));
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
   cmd->add_option("--seed", a->seed, "bootstrap seed")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--json", a->json, "also write the board here: {\"criteria\": {C: {\"ratings\": {M: {\"elo\", \"ci\", \"games\"}}}}}");
+  cmd->add_option("--json", a->json,
+                  "also write the board here: {\"criteria\": {C: {\"ratings\": {M: {\"elo\", \"ci\", \"games\"}}}}}");
   return when_parsed(cmd, "elo", [=] {
     namespace fs = std::filesystem;
-    if (a->store.empty() == a->judgments.empty()) throw std::invalid_argument("give a results store or --judgments FILE (one of them)");
+    if (a->store.empty() == a->judgments.empty())
+      throw std::invalid_argument("give a results store or --judgments FILE (one of them)");
     std::vector<Judgment> js;
-    const std::string source = a->judgments.empty() ? (fs::path(a->store) / "judging" / "judgments.jsonl").string() : a->judgments;
+    const std::string source =
+        a->judgments.empty() ? (fs::path(a->store) / "judging" / "judgments.jsonl").string() : a->judgments;
     if (!fs::is_regular_file(source))
       throw std::invalid_argument(source + ": no judgments (run `atlas-bench judge run` or `judge import` first)");
     if (fs::path(source).extension() == ".json") {
@@ -59,7 +64,8 @@ std::function<int()> add_elo_command(CLI::App& app) {
     }
     if (js.empty()) throw std::invalid_argument(source + ": holds no judgments");
     BoardSettings s;
-    for (const Criterion& c : a->criteria.empty() ? std::vector<Criterion>{} : parse_criteria(a->criteria)) s.criteria.push_back(c.id);
+    for (const Criterion& c : a->criteria.empty() ? std::vector<Criterion>{} : parse_criteria(a->criteria))
+      s.criteria.push_back(c.id);
     std::set<std::string> judges;
     for (const Judgment& j : js) judges.insert(j.judge);
     if (a->judge.empty() && judges.size() > 1) {
@@ -69,7 +75,8 @@ std::function<int()> add_elo_command(CLI::App& app) {
                                   "): rate one with --judge NAME, or pool them with --judge all");
     }
     s.judge = a->judge == "all" ? "" : a->judge;
-    if (!s.judge.empty() && !judges.count(s.judge)) throw std::invalid_argument("--judge: no records by '" + s.judge + "'");
+    if (!s.judge.empty() && !judges.count(s.judge))
+      throw std::invalid_argument("--judge: no records by '" + s.judge + "'");
     // The rated judge's judgments of results the store has recomputed since are out of date.
     if (!a->store.empty() && fs::is_regular_file(fs::path(a->store) / "judging" / "plan.json")) {
       std::vector<Judgment> rated;
@@ -78,9 +85,12 @@ std::function<int()> add_elo_command(CLI::App& app) {
       int stale = 0;
       js = current_judgments(rated, read_bundles(a->store), &stale);
       if (stale > 0)
-        std::fprintf(stderr, "atlas-bench elo: left out %d judgment(s) of results the store has recomputed since "
-                             "(`atlas-bench judge run` judges the new ones)\n", stale);
-      if (js.empty()) throw std::invalid_argument(source + ": every judgment is of results the store has recomputed since");
+        std::fprintf(stderr,
+                     "atlas-bench elo: left out %d judgment(s) of results the store has recomputed since "
+                     "(`atlas-bench judge run` judges the new ones)\n",
+                     stale);
+      if (js.empty())
+        throw std::invalid_argument(source + ": every judgment is of results the store has recomputed since");
     }
     for (const std::string& an : a->anchors) {
       const size_t eq = an.rfind('=');

@@ -1,8 +1,9 @@
 // `atlas-bench elo`: Bradley-Terry ratings of a run's judgments (or any judgments file), per criterion.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

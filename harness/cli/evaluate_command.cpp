@@ -35,7 +35,8 @@ std::vector<MeshItem> items_of(const EvaluateArgs& a) {
   for (const std::string& path : a.meshes)
     items.push_back(MeshItem{std::filesystem::path(path).stem().string(), path, a.up, "", a.extent, ""});
   if (!a.manifest.empty())
-    for (MeshItem& m : load_manifest(a.manifest, a.corpus_dir.empty() ? default_corpus_dir() : a.corpus_dir)) items.push_back(m);
+    for (MeshItem& m : load_manifest(a.manifest, a.corpus_dir.empty() ? default_corpus_dir() : a.corpus_dir))
+      items.push_back(m);
   if (items.empty()) throw std::invalid_argument("no meshes given (name files or --manifest)");
   return items;
 }
@@ -49,12 +50,12 @@ int run_evaluate(EvaluateArgs a) {
     const std::vector<MeshItem> items = items_of(a);
     const std::string run_name = a.manifest.empty() ? "meshes" : std::filesystem::path(a.manifest).stem().string();
     set_worker_threads(a.jobs);
-    const EvaluateRun run = evaluate_meshes(items, o, run_name, [&](size_t n, size_t total, const MeshItem& item,
-                                                                    const nlohmann::json& record, double s) {
-      if (!a.quiet)
-        std::fprintf(stderr, "[%zu/%zu] %-24s %s (%.2f s)\n", n, total, item.id.c_str(),
-                     record["error"].is_null() ? "ok" : "FAILED", s);
-    });
+    const EvaluateRun run = evaluate_meshes(
+        items, o, run_name, [&](size_t n, size_t total, const MeshItem& item, const nlohmann::json& record, double s) {
+          if (!a.quiet)
+            std::fprintf(stderr, "[%zu/%zu] %-24s %s (%.2f s)\n", n, total, item.id.c_str(),
+                         record["error"].is_null() ? "ok" : "FAILED", s);
+        });
     std::cout << evaluate_table(run.doc);
     const std::string out = a.json.empty() ? "results/evaluate-" + run_name + ".json" : a.json;
     write_file_atomic(out, json_text(run.doc) + "\n");
@@ -73,16 +74,25 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
       "Does each mesh stand? Static stability (support polygon, margin), TRD over a 2 s simulation as "
       "Atlas3D's Warp run computes it, final tilt, and the DSO protocol angle. Prints a table and writes JSON.");
   cmd->add_option("meshes", args->meshes, "mesh files (OBJ, PLY, OFF, STL, GLB/GLTF)");
-  cmd->add_option("--up", args->up, "up axis of the named mesh files: +x -x +y -y +z -z, optionally leaning after it, e.g. +y@x:8 (8 degrees about +x)")->capture_default_str()
+  cmd->add_option("--up", args->up,
+                  "up axis of the named mesh files: +x -x +y -y +z -z, optionally leaning after it, e.g. +y@x:8 (8 "
+                  "degrees about +x)")
+      ->capture_default_str()
       ->check(up_axis_spec());
-  cmd->add_option("--profile", args->request.profile, "physics: atlas3d (the authors' Warp run), atlas3d-paper-params, exact")
+  cmd->add_option("--profile", args->request.profile,
+                  "physics: atlas3d (the authors' Warp run), atlas3d-paper-params, exact")
       ->capture_default_str()
       ->check(profile_name());
-  cmd->add_option("--json", args->json, "result file (default results/evaluate-<manifest name, or 'meshes' for named files>.json, relative to the "
-                  "current directory)");
-  cmd->add_option("--manifest", args->manifest, "evaluate every mesh of a corpus manifest, e.g. prompts/figurines.json");
-  cmd->add_option("--corpus-dir", args->corpus_dir, "directory manifest paths are relative to (default: the setup cache)");
-  cmd->add_option("--contacts", args->request.contacts, "contact candidates: all vertices, hull vertices, or auto (hull on planes)")
+  cmd->add_option(
+      "--json", args->json,
+      "result file (default results/evaluate-<manifest name, or 'meshes' for named files>.json, relative to the "
+      "current directory)");
+  cmd->add_option("--manifest", args->manifest,
+                  "evaluate every mesh of a corpus manifest, e.g. prompts/figurines.json");
+  cmd->add_option("--corpus-dir", args->corpus_dir,
+                  "directory manifest paths are relative to (default: the setup cache)");
+  cmd->add_option("--contacts", args->request.contacts,
+                  "contact candidates: all vertices, hull vertices, or auto (hull on planes)")
       ->capture_default_str()
       ->check(contact_set_name());
   cmd->add_option("--platform", args->request.platform,
@@ -94,13 +104,19 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
                   "integration step of TRD and perturbation runs, s, or auto: the largest step stable for each body's "
                   "mass and contacts (default: auto for profile exact, the authors' 0.001 for atlas3d)")
       ->check(step_spec());
-  cmd->add_option("--T", args->request.T, "simulated time for TRD, s")->capture_default_str()
+  cmd->add_option("--T", args->request.T, "simulated time for TRD, s")
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--density", args->request.density, "density, kg/m^3 (default: the profile's, 1000)")->check(CLI::PositiveNumber);
-  cmd->add_option("--ke", args->request.ke, "contact normal stiffness, N/m (default: the profile's)")->check(CLI::PositiveNumber);
-  cmd->add_option("--kd", args->request.kd, "contact normal damping, N s/m (default: the profile's)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--kf", args->request.kf, "friction stiffness, N s/m (default: the profile's)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--mu", args->request.mu, "Coulomb friction coefficient (default: the profile's)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--density", args->request.density, "density, kg/m^3 (default: the profile's, 1000)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--ke", args->request.ke, "contact normal stiffness, N/m (default: the profile's)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--kd", args->request.kd, "contact normal damping, N s/m (default: the profile's)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--kf", args->request.kf, "friction stiffness, N s/m (default: the profile's)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--mu", args->request.mu, "Coulomb friction coefficient (default: the profile's)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--extent", args->extent,
                   "scale the named mesh files so their largest side is this many metres (0: keep the file's units)")
       ->capture_default_str()
@@ -112,7 +128,8 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
                   "extra metrics beyond static, TRD and DSO: perturbation (success rate per phi_max, paper Table 2)")
       ->delimiter(',')
       ->check(CLI::IsMember({"perturbation"}));
-  cmd->add_option("--trials", args->request.trials, "perturbation trials per phi_max")->capture_default_str()
+  cmd->add_option("--trials", args->request.trials, "perturbation trials per phi_max")
+      ->capture_default_str()
       ->check(CLI::Range(1, 100000000));
   cmd->add_option("--seed", args->request.seed, "perturbation seed (draws depend on mesh id, phi_max, trial, seed)")
       ->capture_default_str()
@@ -132,7 +149,8 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
                   "(every sample against the tilted start)")
       ->capture_default_str()
       ->check(success_rule_name());
-  cmd->add_option("-j,--jobs", args->jobs, "threads shared by meshes and their perturbation trials (default: all cores)")
+  cmd->add_option("-j,--jobs", args->jobs,
+                  "threads shared by meshes and their perturbation trials (default: all cores)")
       ->check(CLI::Range(0, 4096));
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   return [cmd, args] { return cmd->parsed() ? run_evaluate(*args) : -1; };

@@ -1,8 +1,9 @@
 // `atlas-bench evaluate`: static stability, TRD and the DSO angle for meshes or a manifest.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

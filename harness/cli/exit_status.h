@@ -1,11 +1,12 @@
 // How a subcommand's failures become exit statuses and one readable line on stderr.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <exception>
 #include <functional>
 #include <iostream>
 #include <stdexcept>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

@@ -27,15 +27,16 @@ void run_ingest_threestudio(const IngestArgs& a) {
   if (a.quiet) return;
   size_t meshes = 0;
   for (const IngestedPrompt& e : built.entries) meshes += e.sources.size();
-  std::cerr << "atlas-bench ingest threestudio: " << built.entries.size() << " prompts, " << meshes
-            << " meshes from " << built.experiments.size() << " experiments; wrote " << a.out << "\n";
+  std::cerr << "atlas-bench ingest threestudio: " << built.entries.size() << " prompts, " << meshes << " meshes from "
+            << built.experiments.size() << " experiments; wrote " << a.out << "\n";
 }
 
 }  // namespace
 
 std::function<int()> add_ingest_command(CLI::App& app) {
   auto a = std::make_shared<IngestArgs>();
-  CLI::App* ingest = app.add_subcommand("ingest", "Turn a text-to-3D generator's outputs folder into a benchmark suite.");
+  CLI::App* ingest =
+      app.add_subcommand("ingest", "Turn a text-to-3D generator's outputs folder into a benchmark suite.");
   ingest->require_subcommand(1);
   CLI::App* cmd = ingest->add_subcommand(
       "threestudio",

@@ -1,8 +1,9 @@
 // `atlas-bench ingest threestudio`: turn a generator's outputs folder into a benchmark suite.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

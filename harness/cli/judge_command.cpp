@@ -4,14 +4,14 @@
 #include <filesystem>
 #include <memory>
 
-#include "harness/cli/exit_status.h"
 #include "engine/parallel/task_pool.h"
+#include "harness/cli/exit_status.h"
+#include "harness/run/provenance.h"
 #include "reports/judging/judge_page.h"
 #include "reports/judging/judge_plan.h"
 #include "reports/judging/judge_run.h"
 #include "reports/judging/judgment_exchange.h"
 #include "reports/judgments.h"
-#include "harness/run/provenance.h"
 
 namespace atlas {
 
@@ -35,9 +35,11 @@ std::function<int()> add_judge_command(CLI::App& app) {
   judge->require_subcommand(1);
 
   CLI::App* plan = judge->add_subcommand(
-      "plan", "Write RUN/judging/plan.json and one bundle (PNG + JSON) per (prompt, pair) from the run's render metric");
+      "plan",
+      "Write RUN/judging/plan.json and one bundle (PNG + JSON) per (prompt, pair) from the run's render metric");
   plan->add_option("run", a->store, "results store of `atlas-bench run` (with the render metric)")->required();
-  plan->add_option("--pairs", a->pairs, "A:B[,C:D]: each side source/method or method (a method: within each source)")->required();
+  plan->add_option("--pairs", a->pairs, "A:B[,C:D]: each side source/method or method (a method: within each source)")
+      ->required();
   plan->add_option("--criteria", a->criteria,
                    "comma-separated criteria (default GPTEval3D's six: text-asset-alignment, 3d-plausibility, "
                    "text-geometry-alignment, texture-details, geometry-details, overall)");
@@ -46,13 +48,16 @@ std::function<int()> add_judge_command(CLI::App& app) {
       ->expected(4)
       ->check(CLI::Range(0, 119))
       ->capture_default_str();
-  plan->add_option("--seed", a->seed, "draws which object is shown left")->capture_default_str()->check(CLI::NonNegativeNumber);
+  plan->add_option("--seed", a->seed, "draws which object is shown left")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   plan->add_option("-j,--jobs", a->jobs, "threads (default: all cores)")->check(CLI::Range(0, 4096));
 
   CLI::App* run = judge->add_subcommand(
-      "run", "Judge every planned bundle this judge has not judged yet; verdicts go to RUN/judging/judgments.jsonl, "
-             "failures (malformed output, timeout, non-zero exit) to judge_errors.jsonl and are tried again next run. "
-             "Exit status 0 all judged, 1 some failed, 2 bad arguments.");
+      "run",
+      "Judge every planned bundle this judge has not judged yet; verdicts go to RUN/judging/judgments.jsonl, "
+      "failures (malformed output, timeout, non-zero exit) to judge_errors.jsonl and are tried again next run. "
+      "Exit status 0 all judged, 1 some failed, 2 bad arguments.");
   run->add_option("run", a->store, "results store with a judging plan")->required();
   run->add_option("--judge-command", a->command,
                   "shell command of an external judge: bundle JSON on stdin (with image_path), one line "
@@ -62,18 +67,21 @@ std::function<int()> add_judge_command(CLI::App& app) {
                   "(higher perturbation success at phi_max = 0.02 wins; 3D plausibility only)")
       ->check(CLI::IsMember({"clip", "physics"}));
   run->add_option("--name", a->name, "the judge's name in the records (default command:<program> or proxy:<kind>)");
-  run->add_option("--timeout", a->timeout, "seconds an external judge may take per bundle")->capture_default_str()
+  run->add_option("--timeout", a->timeout, "seconds an external judge may take per bundle")
+      ->capture_default_str()
       ->check(CLI::Range(0.001, 1e7));
   run->add_option("-j,--jobs", a->jobs, "bundles judged at once (default: all cores)")->check(CLI::Range(0, 4096));
 
   CLI::App* page = judge->add_subcommand(
-      "page", "Write RUN/judging/judge.html: a static page for human judges (buttons and keys, progress kept in the "
-              "browser, Export writes judgments.jsonl for `judge import`)");
+      "page",
+      "Write RUN/judging/judge.html: a static page for human judges (buttons and keys, progress kept in the "
+      "browser, Export writes judgments.jsonl for `judge import`)");
   page->add_option("run", a->store, "results store with a judging plan")->required();
 
   CLI::App* import = judge->add_subcommand(
-      "import", "Merge a judgments file (the page's export, another machine's judgments.jsonl, or GPTEval3D's file "
-                "with --gpteval3d) into RUN/judging/judgments.jsonl");
+      "import",
+      "Merge a judgments file (the page's export, another machine's judgments.jsonl, or GPTEval3D's file "
+      "with --gpteval3d) into RUN/judging/judgments.jsonl");
   import->add_option("run", a->store, "results store")->required();
   import->add_option("file", a->file, "judgments.jsonl (or GPTEval3D's JSON with --gpteval3d)")->required();
   import->add_flag("--gpteval3d", a->gpteval3d, "FILE is GPTEval3D's judgment file ({criterion: [{m1, m2, result}]})");
@@ -81,7 +89,8 @@ std::function<int()> add_judge_command(CLI::App& app) {
 
   CLI::App* exp = judge->add_subcommand("export", "Write RUN's judgments as GPTEval3D's judgment file");
   exp->add_option("run", a->store, "results store")->required();
-  exp->add_option("--gpteval3d", a->out, "output file ({criterion: [{m1, m2, result}]}, m1 the left object)")->required();
+  exp->add_option("--gpteval3d", a->out, "output file ({criterion: [{m1, m2, result}]}, m1 the left object)")
+      ->required();
   exp->add_option("--name", a->name, "only this judge's records (default: all)");
 
   return [=]() -> int {
@@ -111,8 +120,8 @@ std::function<int()> add_judge_command(CLI::App& app) {
         s.name = a->name;
         s.timeout_seconds = a->timeout;
         s.progress = [](int done, int total, const std::string& bundle, const std::string& error) {
-          std::fprintf(stderr, "[%d/%d] %s %s%s\n", done, total, bundle.c_str(), error.empty() ? "ok" : "FAILED: ",
-                       error.c_str());
+          std::fprintf(stderr, "[%d/%d] %s %s%s\n", done, total, bundle.c_str(),
+                       error.empty() ? "ok" : "FAILED: ", error.c_str());
         };
         const JudgeRunResult r = run_judge(a->store, s);
         std::printf("judge run: %s: %d bundles, %d judged before, %d judged now, %d failed (tried again next run)\n",
@@ -122,7 +131,8 @@ std::function<int()> add_judge_command(CLI::App& app) {
       return bad != 0 ? bad : status;
     }
     if (page->parsed())
-      return exit_status_of("judge page", [&] { std::printf("judge page: open %s\n", write_judge_page(a->store).c_str()); });
+      return exit_status_of("judge page",
+                            [&] { std::printf("judge page: open %s\n", write_judge_page(a->store).c_str()); });
     if (import->parsed())
       return exit_status_of("judge import", [&] {
         std::vector<std::string> rejected;

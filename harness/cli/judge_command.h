@@ -2,8 +2,9 @@
 // and judgment files in and out (ours and GPTEval3D's).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

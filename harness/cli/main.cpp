@@ -1,7 +1,8 @@
 // atlas-bench: does a generated 3-D model stand? The command-line entry point.
-#include <CLI/CLI.hpp>
 #include <csignal>
 #include <iostream>
+
+#include <CLI/CLI.hpp>
 
 #include "harness/cli/argument_checks.h"
 #include "harness/cli/clip_command.h"
@@ -27,14 +28,12 @@ int main(int argc, char** argv) {
   CLI::App app{"atlas-bench: physical self-support benchmark for text-to-3D meshes (Atlas3D's evaluation)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", atlas::version_line());
-  std::vector<std::function<int()>> commands = {atlas::add_evaluate_command(app), atlas::add_place_command(app),
-                                                atlas::add_replay_command(app), atlas::add_refine_command(app),
-                                                atlas::add_run_command(app), atlas::add_ingest_command(app),
-                                                atlas::add_prompts_command(app), atlas::add_report_command(app),
-                                                atlas::add_compare_command(app), atlas::add_tally_command(app),
-                                                atlas::add_render_command(app), atlas::add_clip_score_command(app),
-                                                atlas::add_clip_tokenize_command(app), atlas::add_judge_command(app),
-                                                atlas::add_elo_command(app)};
+  std::vector<std::function<int()>> commands = {
+      atlas::add_evaluate_command(app),      atlas::add_place_command(app),  atlas::add_replay_command(app),
+      atlas::add_refine_command(app),        atlas::add_run_command(app),    atlas::add_ingest_command(app),
+      atlas::add_prompts_command(app),       atlas::add_report_command(app), atlas::add_compare_command(app),
+      atlas::add_tally_command(app),         atlas::add_render_command(app), atlas::add_clip_score_command(app),
+      atlas::add_clip_tokenize_command(app), atlas::add_judge_command(app),  atlas::add_elo_command(app)};
   atlas::require_finite_floats(app);
   try {
     app.parse(argc, argv);

@@ -2,12 +2,12 @@
 
 #include <memory>
 
-#include "harness/cli/argument_checks.h"
-#include "harness/cli/exit_status.h"
 #include "engine/mesh/file_extension.h"
+#include "engine/mesh/load_upright.h"
 #include "engine/mesh/save_obj.h"
 #include "engine/sim/physics_profile.h"
-#include "engine/mesh/load_upright.h"
+#include "harness/cli/argument_checks.h"
+#include "harness/cli/exit_status.h"
 
 namespace atlas {
 
@@ -18,8 +18,9 @@ std::function<int()> add_place_command(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "place", "Write MESH rotated to z-up and placed upright (lowest vertex on z = 0, centre of mass over the "
-               "origin) as OBJ: the exact input a reference simulator needs to reproduce our run.");
+      "place",
+      "Write MESH rotated to z-up and placed upright (lowest vertex on z = 0, centre of mass over the "
+      "origin) as OBJ: the exact input a reference simulator needs to reproduce our run.");
   cmd->add_option("mesh", a->mesh, "mesh file")->required();
   cmd->add_option("--up", a->up, "up axis of the file")->capture_default_str()->check(up_axis_spec());
   cmd->add_option("--profile", a->profile, "whose centre of mass is put over the origin")

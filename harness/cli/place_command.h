@@ -1,8 +1,9 @@
 // `atlas-bench place`: write a mesh as the simulator sees it (z up, standing on z = 0).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

@@ -1,8 +1,9 @@
 // `atlas-bench prompts select`: draw a prompt set from a prompt library the way Atlas3D did.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

@@ -5,15 +5,15 @@
 #include <filesystem>
 #include <memory>
 
+#include "engine/io/json_text.h"
+#include "engine/io/write_atomic.h"
+#include "engine/mesh/load_upright.h"
+#include "engine/mesh/save_mesh.h"
 #include "harness/cli/argument_checks.h"
 #include "harness/cli/exit_status.h"
-#include "engine/io/json_text.h"
-#include "engine/mesh/save_mesh.h"
 #include "harness/run/method_registry.h"
 #include "harness/run/provenance.h"
 #include "harness/run/refine_cost.h"
-#include "engine/mesh/load_upright.h"
-#include "engine/io/write_atomic.h"
 
 namespace atlas {
 namespace {
@@ -58,21 +58,28 @@ void run_refine(const RefineArgs& a) {
   nlohmann::json doc = to_json(log);
   doc["config"] = used;
   doc.update(provenance("refine"));
-  doc.update({{"mesh", a.mesh}, {"up", a.up}, {"extent", a.extent}, {"profile", a.profile},
+  doc.update({{"mesh", a.mesh},
+              {"up", a.up},
+              {"extent", a.extent},
+              {"profile", a.profile},
               {"config_file", a.config.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.config)},
-              {"out", a.out}, {"frame", "upright: z up, lowest input vertex on z = 0, input centre of mass over the origin"},
-              {"vertices", refined.V.rows()}, {"faces", refined.F.rows()}, {"metrics", metrics},
+              {"out", a.out},
+              {"frame", "upright: z up, lowest input vertex on z = 0, input centre of mass over the origin"},
+              {"vertices", refined.V.rows()},
+              {"faces", refined.F.rows()},
+              {"metrics", metrics},
               {"total_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}});
   const std::string log_path = a.log.empty() ? default_log_path(a.out) : a.log;
   write_file_atomic(log_path, json_text(doc) + "\n");
   if (!a.quiet)
-    std::fprintf(stderr,
-                 "%s: %s; %zu iterations, %.1f s; TRD %.4f -> %.4f, Chamfer %.3g %% / Hausdorff %.3g %% of the diagonal; "
-                 "wrote %s and %s\n",
-                 a.method.c_str(), log.stop_reason.c_str(), log.iterations.size(), log.seconds,
-                 metrics["before"]["trd"].get<double>(), metrics["after"]["trd"].get<double>(),
-                 100 * metrics["chamfer_fraction_of_diagonal"].get<double>(),
-                 100 * metrics["hausdorff_fraction_of_diagonal"].get<double>(), a.out.c_str(), log_path.c_str());
+    std::fprintf(
+        stderr,
+        "%s: %s; %zu iterations, %.1f s; TRD %.4f -> %.4f, Chamfer %.3g %% / Hausdorff %.3g %% of the diagonal; "
+        "wrote %s and %s\n",
+        a.method.c_str(), log.stop_reason.c_str(), log.iterations.size(), log.seconds,
+        metrics["before"]["trd"].get<double>(), metrics["after"]["trd"].get<double>(),
+        100 * metrics["chamfer_fraction_of_diagonal"].get<double>(),
+        100 * metrics["hausdorff_fraction_of_diagonal"].get<double>(), a.out.c_str(), log_path.c_str());
 }
 
 }  // namespace

@@ -2,8 +2,9 @@
 // JSON log of the losses per iteration.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

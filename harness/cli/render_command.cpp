@@ -4,17 +4,17 @@
 #include <memory>
 #include <sstream>
 
-#include "harness/cli/argument_checks.h"
-#include "harness/cli/exit_status.h"
+#include "engine/image/write_image.h"
 #include "engine/mesh/load_mesh.h"
 #include "engine/mesh/load_upright.h"
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/up_axis.h"
 #include "engine/render/fall_strip.h"
 #include "engine/render/render_views.h"
-#include "engine/image/write_image.h"
 #include "engine/sim/physics_profile.h"
 #include "engine/sim/platform.h"
+#include "harness/cli/argument_checks.h"
+#include "harness/cli/exit_status.h"
 
 namespace atlas {
 namespace {
@@ -44,21 +44,27 @@ std::function<int()> add_render_command(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "render", "Render MESH with Embree from threestudio's test cameras (views on a circle at one elevation, "
-                "OpenGL convention) into DIR: <pass>_<view>.png per pass and view, depth_<view>.exr in metres, "
-                "sheet_<pass>.png (every 10th view) and cameras.json. With --fall, write fall.png instead: the "
-                "TRD run's body at t = 0, 0.25, 0.5, 1 and 2 s on its platform.");
-  cmd->add_option("mesh", a->mesh, "mesh file (OBJ with its MTL texture, PLY with vertex colours, OFF, ...)")->required();
+      "render",
+      "Render MESH with Embree from threestudio's test cameras (views on a circle at one elevation, "
+      "OpenGL convention) into DIR: <pass>_<view>.png per pass and view, depth_<view>.exr in metres, "
+      "sheet_<pass>.png (every 10th view) and cameras.json. With --fall, write fall.png instead: the "
+      "TRD run's body at t = 0, 0.25, 0.5, 1 and 2 s on its platform.");
+  cmd->add_option("mesh", a->mesh, "mesh file (OBJ with its MTL texture, PLY with vertex colours, OFF, ...)")
+      ->required();
   cmd->add_option("--out", a->out, "folder to write")->required();
-  cmd->add_option("--views", a->views, "views at azimuths 0, 360/N, ... degrees")->check(CLI::Range(1, 3600))->capture_default_str();
+  cmd->add_option("--views", a->views, "views at azimuths 0, 360/N, ... degrees")
+      ->check(CLI::Range(1, 3600))
+      ->capture_default_str();
   cmd->add_option("--size", a->size, "image side in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   cmd->add_option("--passes", a->passes, "comma-separated: rgb, normal, depth, mask")
       ->capture_default_str()
       ->check(parsed_by("PASSES", [](const std::string& t) { parse_passes(t); }));
   cmd->add_option("--elevation", a->elevation, "camera elevation, degrees")->capture_default_str();
-  cmd->add_option("--distance", a->distance, "camera distance from the centre, metres")->capture_default_str()
+  cmd->add_option("--distance", a->distance, "camera distance from the centre, metres")
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--fovy", a->fovy, "vertical field of view, degrees")->capture_default_str()
+  cmd->add_option("--fovy", a->fovy, "vertical field of view, degrees")
+      ->capture_default_str()
       ->check(CLI::Range(0.001, 179.9));
   cmd->add_option("--center", a->center,
                   "bbox: place the mesh upright and look at its bounding-box centre; origin: keep the file's "
@@ -124,9 +130,10 @@ std::function<int()> add_render_command(CLI::App& app) {
     const RenderedViews r = render_views(mesh, s, a->out);
     for (const std::string& w : r.warnings) std::fprintf(stderr, "atlas-bench render: warning: %s\n", w.c_str());
     const double mrays = r.trace_seconds > 0 ? 1e-6 * double(r.rays) / r.trace_seconds : 0;
-    std::printf("wrote %zu files to %s (albedo: %s; %.1f M rays, %.1f Mrays/s; bvh %.2f s, trace %.2f s, encode %.2f s)\n",
-                r.files.size(), a->out.c_str(), r.albedo_source.c_str(), 1e-6 * double(r.rays), mrays, r.bvh_seconds,
-                r.trace_seconds, r.encode_seconds);
+    std::printf(
+        "wrote %zu files to %s (albedo: %s; %.1f M rays, %.1f Mrays/s; bvh %.2f s, trace %.2f s, encode %.2f s)\n",
+        r.files.size(), a->out.c_str(), r.albedo_source.c_str(), 1e-6 * double(r.rays), mrays, r.bvh_seconds,
+        r.trace_seconds, r.encode_seconds);
   });
 }
 

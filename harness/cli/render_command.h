@@ -2,8 +2,9 @@
 // cameras.json, or the filmstrip of its TRD run.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

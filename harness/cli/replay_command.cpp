@@ -4,12 +4,12 @@
 #include <cstdio>
 #include <memory>
 
+#include "engine/mesh/load_upright.h"
+#include "engine/sim/build_sim_model.h"
 #include "harness/cli/argument_checks.h"
 #include "harness/cli/exit_status.h"
 #include "harness/run/evaluate_mesh.h"
 #include "metrics/perturbation_success.h"
-#include "engine/mesh/load_upright.h"
-#include "engine/sim/build_sim_model.h"
 
 namespace atlas {
 
@@ -20,8 +20,9 @@ std::function<int()> add_replay_command(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "replay", "Replay one perturbation trial: tilt MESH by R_y(phi_y) R_x(phi_x), drop it, and print its top "
-                "height and tilt every 0.1 s and the verdict under --success-rule.");
+      "replay",
+      "Replay one perturbation trial: tilt MESH by R_y(phi_y) R_x(phi_x), drop it, and print its top "
+      "height and tilt every 0.1 s and the verdict under --success-rule.");
   cmd->add_option("mesh", a->mesh, "mesh file")->required();
   cmd->add_option("--phi-x", a->phi_x, "tilt about x, rad")->required();
   cmd->add_option("--phi-y", a->phi_y, "tilt about y, rad")->required();
@@ -29,9 +30,10 @@ std::function<int()> add_replay_command(CLI::App& app) {
   cmd->add_option("--profile", a->profile, "physics profile")->capture_default_str()->check(profile_name());
   cmd->add_option("--extent", a->extent, "scale so the largest side is this many metres (0: keep units)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--T", a->T, "simulated time, s")->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--platform", a->platform, "plane, incline:DEG or sphere:RADIUS")->capture_default_str()->check(platform_spec());
+  cmd->add_option("--T", a->T, "simulated time, s")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--platform", a->platform, "plane, incline:DEG or sphere:RADIUS")
+      ->capture_default_str()
+      ->check(platform_spec());
   cmd->add_option("--success-rule", a->success_rule, "upright-end, tilted-end or tilted-all")
       ->capture_default_str()
       ->check(success_rule_name());
@@ -51,11 +53,15 @@ std::function<int()> add_replay_command(CLI::App& app) {
     const TrialResult r = run_trial(body, a->phi_x, a->phi_y, st);
     std::printf("%8s %12s %10s\n", "t_s", "top_m", "tilt_deg");
     for (size_t k = 0; k < r.samples.size(); ++k)
-      if ((k + 1) % 5 == 0) std::printf("%8.2f %12.6f %10.4f\n", r.samples[k].t, r.samples[k].height, r.samples[k].tilt_deg);
+      if ((k + 1) % 5 == 0)
+        std::printf("%8.2f %12.6f %10.4f\n", r.samples[k].t, r.samples[k].height, r.samples[k].tilt_deg);
     std::printf("platform %s\n", platform.name.c_str());
-    std::printf("initial top %.6f m, reference top %.6f m (%s, settled), worst judged deviation %.4f %%, final tilt %.4f deg, contacts %s: %s\n",
-                r.initial_height, r.reference_height, success_rule_name(st.rule), 100 * r.worst_deviation, r.final_tilt_deg,
-                r.hull_fallback ? "all (hull band exceeded)" : body.first().contacts.c_str(), r.success ? "SUCCESS" : "FAILURE");
+    std::printf(
+        "initial top %.6f m, reference top %.6f m (%s, settled), worst judged deviation %.4f %%, final tilt %.4f deg, "
+        "contacts %s: %s\n",
+        r.initial_height, r.reference_height, success_rule_name(st.rule), 100 * r.worst_deviation, r.final_tilt_deg,
+        r.hull_fallback ? "all (hull band exceeded)" : body.first().contacts.c_str(),
+        r.success ? "SUCCESS" : "FAILURE");
   });
 }
 

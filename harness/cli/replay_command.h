@@ -1,8 +1,9 @@
 // `atlas-bench replay`: one perturbation trial, replayed alone, with its trajectory summary.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <memory>
 
-#include "harness/cli/exit_status.h"
 #include "engine/io/json_text.h"
 #include "engine/io/write_atomic.h"
+#include "harness/cli/exit_status.h"
 #include "reports/compare_runs.h"
 #include "reports/write_report.h"
 
@@ -27,13 +27,16 @@ std::function<int()> add_report_command(CLI::App& app) {
   cmd->add_option("run", a->store, "results store of `atlas-bench run`")->required();
   cmd->add_option("--out", a->out, "report folder (default RUN/report)");
   cmd->add_option("--seed", a->seed, "bootstrap seed")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--resamples", a->resamples, "bootstrap resamples")->capture_default_str()
+  cmd->add_option("--resamples", a->resamples, "bootstrap resamples")
+      ->capture_default_str()
       ->check(CLI::Range(1, 100000000));
-  cmd->add_option("--criterion", a->criterion,
-                  "the Elo column's criterion, from RUN/judging/elo.json (`atlas-bench elo`; default: overall, else its first)");
+  cmd->add_option(
+      "--criterion", a->criterion,
+      "the Elo column's criterion, from RUN/judging/elo.json (`atlas-bench elo`; default: overall, else its first)");
   cmd->add_flag("--no-figures", a->no_figures, "skip the matplotlib figures");
-  cmd->add_option("--summary-out", a->summary_out,
-                  "also write the store's summary (run.json and each row's numbers) to this file: a baseline for compare");
+  cmd->add_option(
+      "--summary-out", a->summary_out,
+      "also write the store's summary (run.json and each row's numbers) to this file: a baseline for compare");
   return when_parsed(cmd, "report", [=] {
     if (a->resamples < 10) throw std::invalid_argument("--resamples must be at least 10");
     ReportSettings s;

@@ -1,8 +1,9 @@
 // `atlas-bench report RUN`: the paper's tables and figures and an HTML page from a results store.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

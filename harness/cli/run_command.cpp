@@ -1,8 +1,8 @@
 #include "harness/cli/run_command.h"
 
-#include <algorithm>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -10,15 +10,15 @@
 #include <memory>
 #include <sstream>
 
-#include "harness/cli/argument_checks.h"
-#include "harness/cli/exit_status.h"
 #include "engine/io/read_json.h"
 #include "engine/parallel/task_pool.h"
-#include "reports/tally.h"
+#include "harness/cli/argument_checks.h"
+#include "harness/cli/exit_status.h"
 #include "harness/run/benchmark_run.h"
-#include "harness/run/run_request.h"
-#include "harness/run/method_registry.h"
 #include "harness/run/manifest.h"
+#include "harness/run/method_registry.h"
+#include "harness/run/run_request.h"
+#include "reports/tally.h"
 
 namespace atlas {
 namespace {
@@ -32,9 +32,12 @@ struct RunArgs {
 
 std::string duration_text(double s) {
   char b[32];
-  if (s < 60) std::snprintf(b, sizeof b, "%.0f s", s);
-  else if (s < 3600) std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  else std::snprintf(b, sizeof b, "%dh%02dm", static_cast<int>(s) / 3600, static_cast<int>(s) / 60 % 60);
+  if (s < 60)
+    std::snprintf(b, sizeof b, "%.0f s", s);
+  else if (s < 3600)
+    std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  else
+    std::snprintf(b, sizeof b, "%dh%02dm", static_cast<int>(s) / 3600, static_cast<int>(s) / 60 % 60);
   return b;
 }
 
@@ -52,16 +55,20 @@ class Progress {
     if (e.kind == RowEvent::Kind::kStarted) current_ = row;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
     const size_t left = e.total - e.finished;
-    const std::string eta = computed_ > 0 ? duration_text(elapsed / static_cast<double>(computed_) * static_cast<double>(left)) : "?";
+    const std::string eta =
+        computed_ > 0 ? duration_text(elapsed / static_cast<double>(computed_) * static_cast<double>(left)) : "?";
     if (tty_) {
       std::fprintf(stderr, "\r\033[K[%zu/%zu] %s  cached %zu, failed %zu, ETA %s", e.finished, e.total,
                    current_.c_str(), cached_, failed_, eta.c_str());
-      if (e.kind == RowEvent::Kind::kFailed) std::fprintf(stderr, "\r\033[KFAILED %s: %s\n", row.c_str(), e.error.c_str());
+      if (e.kind == RowEvent::Kind::kFailed)
+        std::fprintf(stderr, "\r\033[KFAILED %s: %s\n", row.c_str(), e.error.c_str());
       if (e.finished == e.total && e.kind != RowEvent::Kind::kStarted) std::fprintf(stderr, "\n");
       return;
     }
     if (e.kind == RowEvent::Kind::kStarted) return;
-    const char* what = e.kind == RowEvent::Kind::kCached ? "cached" : e.kind == RowEvent::Kind::kFailed ? "FAILED" : "ok";
+    const char* what = e.kind == RowEvent::Kind::kCached   ? "cached"
+                       : e.kind == RowEvent::Kind::kFailed ? "FAILED"
+                                                           : "ok";
     std::fprintf(stderr, "[%zu/%zu] %-40s %s", e.finished, e.total, row.c_str(), what);
     if (e.kind != RowEvent::Kind::kCached) std::fprintf(stderr, " (%.1f s, ETA %s)", e.seconds, eta.c_str());
     if (e.kind == RowEvent::Kind::kFailed) std::fprintf(stderr, ": %s", e.error.c_str());
@@ -122,8 +129,10 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("suite", a->suite, "suite file, e.g. prompts/figurines.json (a manifest; entries may carry sources)")
       ->required();
   cmd->add_option("--out", a->out, "results store folder (default results/<suite name>)");
-  cmd->add_option("--methods", a->request.methods, "methods to run (default: the suite's, else baseline,atlas3d)")->delimiter(',');
-  cmd->add_option("--metrics", a->request.metrics, "metrics: static, trd, perturbation, dso, render, clip (default: the suite's, else the first four)")
+  cmd->add_option("--methods", a->request.methods, "methods to run (default: the suite's, else baseline,atlas3d)")
+      ->delimiter(',');
+  cmd->add_option("--metrics", a->request.metrics,
+                  "metrics: static, trd, perturbation, dso, render, clip (default: the suite's, else the first four)")
       ->delimiter(',');
   cmd->add_option("--config", a->request.configs, "METHOD=FILE: a method's JSON config (repeatable)");
   cmd->add_option("--metric-params", a->request.metric_params,
@@ -139,16 +148,19 @@ std::function<int()> add_run_command(CLI::App& app) {
       ->capture_default_str()
       ->check(contact_set_name());
   cmd->add_option("--corpus-dir", a->corpus_dir, "where a suite's corpus paths resolve (default: the setup cache)");
-  cmd->add_option("--shard", a->request.shard, "take rows k-1, k-1+n, ... of the run (K/N, 1 <= K <= N)")->capture_default_str();
+  cmd->add_option("--shard", a->request.shard, "take rows k-1, k-1+n, ... of the run (K/N, 1 <= K <= N)")
+      ->capture_default_str();
   cmd->add_option("--dso-engine", a->request.dso_engine,
                   "mujoco (default: DSO's protocol in MuJoCo itself, the native angle beside it) or native; sets "
                   "dso.engine over the suite's parameters")
       ->check(dso_engine_name());
-  cmd->add_option("--success-rule", a->request.success_rule,
-                  "how perturbation trials are judged: upright-end (default), tilted-end or tilted-all (docs/commands.md); "
-                  "sets perturbation.success_rule over the suite's parameters")
+  cmd->add_option(
+         "--success-rule", a->request.success_rule,
+         "how perturbation trials are judged: upright-end (default), tilted-end or tilted-all (docs/commands.md); "
+         "sets perturbation.success_rule over the suite's parameters")
       ->check(success_rule_name());
-  cmd->add_option("--clip-model", a->request.clip_model, "combined CLIP model (.onnx) for the clip metric (metric_params.clip.model)")
+  cmd->add_option("--clip-model", a->request.clip_model,
+                  "combined CLIP model (.onnx) for the clip metric (metric_params.clip.model)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--clip-image-model", a->request.clip_image_model, "CLIP image encoder (.onnx) for the clip metric")
       ->check(CLI::ExistingFile);
@@ -159,8 +171,9 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_flag("--force", a->request.force,
                 "recompute every row, even those the store already holds; in a store of another configuration "
                 "(run.json), first remove its items and refined meshes");
-  cmd->add_flag("--any-profile", a->request.any_profile,
-                "run methods under a profile other than the one they must be judged under (make-it-stand outside exact)");
+  cmd->add_flag(
+      "--any-profile", a->request.any_profile,
+      "run methods under a profile other than the one they must be judged under (make-it-stand outside exact)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");
   return [cmd, a]() -> int { return cmd->parsed() ? run_run(*a) : -1; };
 }

@@ -1,8 +1,9 @@
 // `atlas-bench run`: a suite's prompts x sources x methods through the metrics into a results store.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

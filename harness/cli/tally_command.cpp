@@ -6,8 +6,8 @@
 #include <memory>
 #include <sstream>
 
-#include "harness/cli/exit_status.h"
 #include "engine/io/write_atomic.h"
+#include "harness/cli/exit_status.h"
 #include "reports/tally.h"
 
 namespace atlas {
@@ -30,7 +30,8 @@ std::function<int()> add_tally_command(CLI::App& app) {
   return when_parsed(cmd, "tally", [=] {
     std::error_code ec;
     std::ifstream in(a->trials, std::ios::binary);
-    if (!in || !std::filesystem::is_regular_file(a->trials, ec)) throw std::invalid_argument(a->trials + ": cannot open the trials file");
+    if (!in || !std::filesystem::is_regular_file(a->trials, ec))
+      throw std::invalid_argument(a->trials + ": cannot open the trials file");
     std::ostringstream text;
     text << in.rdbuf();
     const TrialTally tally = tally_trials(parse_trials(text.str(), a->trials));

@@ -2,8 +2,9 @@
 // robot arm) as Markdown and LaTeX tables.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace atlas {
 

@@ -2,9 +2,10 @@
 
 #include <filesystem>
 #include <istream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+
+#include <nlohmann/json.hpp>
 
 #include "engine/io/file_error.h"
 #include "engine/io/read_json.h"

@@ -79,7 +79,8 @@ PromptSelection select_prompts(const PromptSelectionRequest& request) {
     throw std::invalid_argument(request.library_path + ": count " + std::to_string(request.count) +
                                 " is more than the " + std::to_string(library.size()) + " prompts under '" +
                                 request.key + "'");
-  const std::vector<size_t> drawn = draw_prompt_indices(library.size(), static_cast<size_t>(request.count), request.seed);
+  const std::vector<size_t> drawn =
+      draw_prompt_indices(library.size(), static_cast<size_t>(request.count), request.seed);
 
   std::vector<std::string> exclusions;
   if (!request.exclude_path.empty()) exclusions = load_prompt_exclusions(request.exclude_path);

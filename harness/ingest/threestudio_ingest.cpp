@@ -16,8 +16,8 @@
 #include "engine/io/write_atomic.h"
 #include "engine/mesh/up_axis.h"
 #include "harness/ingest/prompt_slug.h"
-#include "harness/run/suite.h"
 #include "harness/ingest/threestudio_trial.h"
+#include "harness/run/suite.h"
 
 namespace atlas {
 namespace {
@@ -55,15 +55,17 @@ std::map<std::string, PromptTrials> collect_trials(const fs::path& outputs, std:
   for (const fs::path& experiment : subfolders(outputs)) {
     const std::string label = experiment.filename().string();
     if (!is_store_name(label)) {
-      warnings.push_back(experiment.string() + ": the folder name cannot be a source label (letters, digits, '.', "
-                                               "'_' or '-'); experiment skipped");
+      warnings.push_back(experiment.string() +
+                         ": the folder name cannot be a source label (letters, digits, '.', "
+                         "'_' or '-'); experiment skipped");
       continue;
     }
     for (const fs::path& dir : subfolders(experiment)) {
       // A suite is UTF-8 text: a name of other bytes could not be written into it as it is.
       if (!is_valid_utf8(dir.filename().string())) {
-        warnings.push_back(valid_utf8(dir.string()) + ": the folder name is not valid UTF-8, so a suite cannot name it "
-                                                     "exactly; rename it; skipped");
+        warnings.push_back(valid_utf8(dir.string()) +
+                           ": the folder name is not valid UTF-8, so a suite cannot name it "
+                           "exactly; rename it; skipped");
         continue;
       }
       ThreestudioTrial trial = read_threestudio_trial(dir);
@@ -86,8 +88,9 @@ std::map<std::string, PromptTrials> collect_trials(const fs::path& outputs, std:
 /// The error for an outputs folder without meshes: a hint when it looks like one experiment's
 /// folder, else the first reasons trials were skipped (the caller never sees the warnings).
 std::runtime_error no_meshes_error(const fs::path& outputs, const std::vector<std::string>& skipped) {
-  std::string msg = outputs.string() + ": no threestudio meshes found (expected <experiment>/<prompt>@<timestamp>/"
-                                       "save/it<N>-export/model.obj)";
+  std::string msg = outputs.string() +
+                    ": no threestudio meshes found (expected <experiment>/<prompt>@<timestamp>/"
+                    "save/it<N>-export/model.obj)";
   for (const fs::path& sub : subfolders(outputs)) {
     std::error_code ec;
     if (fs::is_regular_file(sub / "configs" / "parsed.yaml", ec))
@@ -113,8 +116,9 @@ std::vector<IngestedPrompt> make_entries(const std::map<std::string, PromptTrial
     IngestedPrompt entry;
     const SetPrompt* match = options.prompt_set ? find_set_prompt(*options.prompt_set, group.text) : nullptr;
     if (match != nullptr && !is_store_name(match->id))
-      throw std::runtime_error(options.prompt_set->path + ": id '" + match->id +
-                               "' cannot name a suite entry (1-100 letters, digits, '.', '_' or '-', not starting with '.')");
+      throw std::runtime_error(
+          options.prompt_set->path + ": id '" + match->id +
+          "' cannot name a suite entry (1-100 letters, digits, '.', '_' or '-', not starting with '.')");
     entry.id = match != nullptr ? match->id : unique_slug(prompt_slug(group.text), taken);
     entry.prompt = match != nullptr ? match->prompt : group.text;
     for (const auto& [label, trial] : group.latest)
@@ -128,7 +132,8 @@ std::vector<IngestedPrompt> make_entries(const std::map<std::string, PromptTrial
     }
     entries.push_back(std::move(entry));
   }
-  std::sort(entries.begin(), entries.end(), [](const IngestedPrompt& a, const IngestedPrompt& b) { return a.id < b.id; });
+  std::sort(entries.begin(), entries.end(),
+            [](const IngestedPrompt& a, const IngestedPrompt& b) { return a.id < b.id; });
   return entries;
 }
 
@@ -176,9 +181,11 @@ ThreestudioSuite ingest_threestudio(const ThreestudioIngestOptions& options) {
 
   // The suite's name names its results store's folder: the outputs folder's name, made one if need be.
   if (!options.name.empty() && !is_store_name(options.name))
-    throw std::invalid_argument("--name '" + options.name + "': a suite name must be 1-100 letters, digits, '.', '_' or '-', "
+    throw std::invalid_argument("--name '" + options.name +
+                                "': a suite name must be 1-100 letters, digits, '.', '_' or '-', "
                                 "not starting with '.'");
-  std::string name = !options.name.empty() ? options.name : fs::weakly_canonical(fs::absolute(outputs), ec).filename().string();
+  std::string name =
+      !options.name.empty() ? options.name : fs::weakly_canonical(fs::absolute(outputs), ec).filename().string();
   if (!is_store_name(name)) name = prompt_slug(name);
   built.suite = suite_document(built, options, name);
   return built;
@@ -186,8 +193,7 @@ ThreestudioSuite ingest_threestudio(const ThreestudioIngestOptions& options) {
 
 ThreestudioSuite write_threestudio_suite(const ThreestudioIngestOptions& options) {
   ThreestudioSuite built = ingest_threestudio(options);
-  write_file_atomic(options.suite_path,
-                    json_text(built.suite) + "\n");
+  write_file_atomic(options.suite_path, json_text(built.suite) + "\n");
   return built;
 }
 

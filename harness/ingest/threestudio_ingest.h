@@ -3,10 +3,11 @@
 // source per experiment.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "harness/ingest/prompt_set.h"
 
@@ -14,11 +15,11 @@ namespace atlas {
 
 /// What to ingest and how to name it.
 struct ThreestudioIngestOptions {
-  std::string outputs_dir;               ///< threestudio's outputs folder (one folder per experiment)
-  std::string suite_path;                ///< where the suite goes; mesh paths are written relative to its folder
-  std::string name;                      ///< the suite's name; empty: the outputs folder's name
-  std::string up = "+z";                 ///< up axis of every mesh (threestudio exports are z-up)
-  std::optional<PromptSet> prompt_set;   ///< when set, entries take the ids of its prompts
+  std::string outputs_dir;              ///< threestudio's outputs folder (one folder per experiment)
+  std::string suite_path;               ///< where the suite goes; mesh paths are written relative to its folder
+  std::string name;                     ///< the suite's name; empty: the outputs folder's name
+  std::string up = "+z";                ///< up axis of every mesh (threestudio exports are z-up)
+  std::optional<PromptSet> prompt_set;  ///< when set, entries take the ids of its prompts
 };
 
 /// One experiment's mesh for a prompt: the latest export of its latest trial.
@@ -38,10 +39,10 @@ struct IngestedPrompt {
 
 /// A suite built from an outputs folder, with what was skipped on the way.
 struct ThreestudioSuite {
-  std::vector<IngestedPrompt> entries;        ///< sorted by id
-  std::vector<std::string> experiments;   ///< labels that gave at least one mesh, sorted
-  std::vector<std::string> warnings;      ///< skipped folders (with the reason), prompts not in the set
-  nlohmann::ordered_json suite;           ///< the suite document (format in the .cpp's header comment)
+  std::vector<IngestedPrompt> entries;   ///< sorted by id
+  std::vector<std::string> experiments;  ///< labels that gave at least one mesh, sorted
+  std::vector<std::string> warnings;     ///< skipped folders (with the reason), prompts not in the set
+  nlohmann::ordered_json suite;          ///< the suite document (format in the .cpp's header comment)
 };
 
 /// Scans `options.outputs_dir` and builds the suite. Per (experiment, prompt) the trial with the

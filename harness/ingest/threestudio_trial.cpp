@@ -1,9 +1,9 @@
 #include "harness/ingest/threestudio_trial.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <charconv>
 #include <system_error>
+
+#include <yaml-cpp/yaml.h>
 
 #include "engine/io/file_error.h"
 #include "engine/io/read_json.h"

@@ -10,13 +10,13 @@ namespace atlas {
 
 /// What a trial folder offers to a suite, or why it offers nothing.
 struct ThreestudioTrial {
-  std::string folder;           ///< the folder's name, "<prompt-slug>@<timestamp>"
-  std::string timestamp;        ///< "YYYYMMDD-HHMMSS" after the name's last '@'; "" when there is none of that form
-  std::string prompt;           ///< system.prompt_processor.prompt of configs/parsed.yaml
-  std::string export_name;      ///< "it<N>-export" with the highest N that holds a model.obj
-  uint64_t iteration = 0;       ///< that N
-  std::filesystem::path mesh;   ///< <dir>/save/it<N>-export/model.obj
-  std::string skip_reason;      ///< why the folder gives no mesh; empty when it gives one
+  std::string folder;          ///< the folder's name, "<prompt-slug>@<timestamp>"
+  std::string timestamp;       ///< "YYYYMMDD-HHMMSS" after the name's last '@'; "" when there is none of that form
+  std::string prompt;          ///< system.prompt_processor.prompt of configs/parsed.yaml
+  std::string export_name;     ///< "it<N>-export" with the highest N that holds a model.obj
+  uint64_t iteration = 0;      ///< that N
+  std::filesystem::path mesh;  ///< <dir>/save/it<N>-export/model.obj
+  std::string skip_reason;     ///< why the folder gives no mesh; empty when it gives one
 };
 
 /// The threestudio timestamp of a trial folder name: the text after its last '@' when it has the

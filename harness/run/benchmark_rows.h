@@ -11,10 +11,10 @@ namespace atlas {
 
 /// One row: the method applied to one source mesh of one entry.
 struct BenchmarkRow {
-  size_t index = 0;                      ///< position among all rows of the run
+  size_t index = 0;  ///< position among all rows of the run
   const SuiteEntry* entry = nullptr;
-  const SuiteSource* source = nullptr;   ///< null when the entry itself is unusable
-  std::string source_label;              ///< the source's label ("given" for an unusable entry)
+  const SuiteSource* source = nullptr;  ///< null when the entry itself is unusable
+  std::string source_label;             ///< the source's label ("given" for an unusable entry)
   std::string method;
 };
 

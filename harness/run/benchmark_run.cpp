@@ -1,9 +1,9 @@
 #include "harness/run/benchmark_run.h"
 
 #include <algorithm>
-#include <filesystem>
 #include <chrono>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -17,15 +17,15 @@
 #include "engine/mesh/load_upright.h"
 #include "engine/mesh/place_upright.h"
 #include "engine/mesh/save_mesh.h"
+#include "engine/parallel/task_pool.h"
+#include "engine/sim/step_loop.h"
 #include "harness/run/method_registry.h"
 #include "harness/run/metric_registry.h"
-#include "engine/parallel/task_pool.h"
 #include "harness/run/provenance.h"
 #include "harness/run/refine_cost.h"
 #include "harness/run/results_store.h"
 #include "harness/run/shared_records.h"
 #include "harness/run/store_claim.h"
-#include "engine/sim/step_loop.h"
 
 namespace atlas {
 namespace {
@@ -57,7 +57,8 @@ RunPlan plan_of(const RunOptions& o) {
   }
   for (const auto& [name, config] : o.configs)
     if (!plan.methods.count(name))
-      throw std::invalid_argument("--config " + name + "=" + config.source + ": '" + name + "' is not a method of this run");
+      throw std::invalid_argument("--config " + name + "=" + config.source + ": '" + name +
+                                  "' is not a method of this run");
   if (!o.metric_params.is_object())
     throw std::invalid_argument(o.params_source + ": metric parameters must be an object {metric: {parameter: value}}");
   const std::vector<std::string> known = metric_names();
@@ -89,25 +90,31 @@ nlohmann::json run_document(const Suite& suite, size_t rows, const RunOptions& o
   for (const SuiteEntry& e : suite.entries)
     if (!e.kind.empty()) kinds[e.id] = e.kind;
   nlohmann::json doc = provenance("run");
-  doc.update({{"suite", {{"name", suite.name}, {"path", suite.path}, {"sha256", suite.sha256},
-                         {"entries", suite.entries.size()}}},
-              {"rows", rows},
-              {"kinds", kinds},
-              {"row_order", "entries in suite order, each entry's sources by label, methods in the order given"},
-              {"methods", methods},
-              {"method_order", o.methods},
-              {"metrics", metric_names_used},
-              {"metric_parameters", plan.metric_parameters},
-              {"physics", to_json(o.physics)},
-              {"reference_engines",
-               {{"warp", {{"version", "1.0.2"},
-                          {"role", "the atlas3d profile reproduces warp.sim's semi-implicit Euler as the Atlas3D authors ran "
-                                   "it; the warp_parity test checks it against Warp 1.0.2 itself"}}},
-                {"mujoco", {{"version", "as installed by scripts/setup_reference.sh (the mujoco_dso_parity report names it)"},
-                            {"role", "the dso metric is a native approximation of DSO's MuJoCo protocol; its agreement is "
-                                     "measured by the mujoco_dso_parity test"}}}}},
-              {"layout", {{"items", "items/<source>/<method>/<id>.json"},
-                          {"refined_meshes", "meshes/<source>/<method>/<id>.obj and <id>.log.json"}}}});
+  doc.update(
+      {{"suite",
+        {{"name", suite.name}, {"path", suite.path}, {"sha256", suite.sha256}, {"entries", suite.entries.size()}}},
+       {"rows", rows},
+       {"kinds", kinds},
+       {"row_order", "entries in suite order, each entry's sources by label, methods in the order given"},
+       {"methods", methods},
+       {"method_order", o.methods},
+       {"metrics", metric_names_used},
+       {"metric_parameters", plan.metric_parameters},
+       {"physics", to_json(o.physics)},
+       {"reference_engines",
+        {{"warp",
+          {{"version", "1.0.2"},
+           {"role",
+            "the atlas3d profile reproduces warp.sim's semi-implicit Euler as the Atlas3D authors ran "
+            "it; the warp_parity test checks it against Warp 1.0.2 itself"}}},
+         {"mujoco",
+          {{"version", "as installed by scripts/setup_reference.sh (the mujoco_dso_parity report names it)"},
+           {"role",
+            "the dso metric is a native approximation of DSO's MuJoCo protocol; its agreement is "
+            "measured by the mujoco_dso_parity test"}}}}},
+       {"layout",
+        {{"items", "items/<source>/<method>/<id>.json"},
+         {"refined_meshes", "meshes/<source>/<method>/<id>.obj and <id>.log.json"}}}});
   return doc;
 }
 
@@ -152,8 +159,14 @@ nlohmann::json row_config_sha256(const BenchmarkRow& row, const nlohmann::json& 
 nlohmann::json row_header(const BenchmarkRow& row, const std::string& key, const RunOptions& o,
                           const nlohmann::json& run_doc) {
   nlohmann::json r = provenance("run");
-  r.update({{"id", row.entry->id}, {"prompt", row.entry->prompt}, {"source", row.source_label}, {"method", row.method},
-            {"profile", o.physics.profile.name}, {"key", key}, {"refined_mesh", nullptr}, {"refine", nullptr},
+  r.update({{"id", row.entry->id},
+            {"prompt", row.entry->prompt},
+            {"source", row.source_label},
+            {"method", row.method},
+            {"profile", o.physics.profile.name},
+            {"key", key},
+            {"refined_mesh", nullptr},
+            {"refine", nullptr},
             {"refine_cost", nullptr}});
   r["config_sha256"] = row_config_sha256(row, run_doc);
   return r;
@@ -240,7 +253,8 @@ RunSummary run_benchmark(const Suite& suite, const std::string& store_dir, const
   nlohmann::json run_doc = run_document(suite, all.size(), o, plan);
   run_doc["tally"] = nullptr;
   const std::string trials = suite.tally.empty() ? "" : tally_bytes(suite);
-  if (!suite.tally.empty()) run_doc["tally"] = {{"file", kTallyName}, {"source", suite.tally}, {"sha256", sha256_hex(trials)}};
+  if (!suite.tally.empty())
+    run_doc["tally"] = {{"file", kTallyName}, {"source", suite.tally}, {"sha256", sha256_hex(trials)}};
   // Held until the last row is written: another configuration cannot take the store meanwhile.
   const StoreClaim claim = claim_store(store.root(), run_doc, o.force);
   if (!suite.tally.empty()) {
@@ -300,7 +314,9 @@ RunSummary run_benchmark(const Suite& suite, const std::string& store_dir, const
     } catch (const std::exception& e) {  // compute_row records its failures; this is the last guard
       record = row_header(row, key, o, run_doc);
       null_record_keys(plan.metrics, record);
-      record.update({{"error", std::string(e.what())}, {"error_kind", "error"}, {"stage_seconds", nlohmann::json::object()},
+      record.update({{"error", std::string(e.what())},
+                     {"error_kind", "error"},
+                     {"stage_seconds", nlohmann::json::object()},
                      {"seconds", 0.0}});
     }
     std::string error = record["error"].is_null() ? "" : valid_utf8(record["error"].get<std::string>());

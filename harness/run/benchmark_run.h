@@ -4,14 +4,15 @@
 
 #include <functional>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "methods/method.h"
+#include <nlohmann/json.hpp>
+
 #include "harness/run/benchmark_rows.h"
 #include "harness/run/record.h"
 #include "harness/run/suite.h"
+#include "methods/method.h"
 
 namespace atlas {
 
@@ -31,16 +32,16 @@ struct RunOptions {
 struct RowEvent {
   const BenchmarkRow* row = nullptr;
   enum class Kind { kStarted, kComputed, kCached, kFailed } kind = Kind::kStarted;
-  size_t finished = 0;   ///< rows of this process finished so far (computed, cached or failed)
-  size_t total = 0;      ///< rows this process takes
-  double seconds = 0;    ///< the row's own time (computed or failed rows)
-  std::string error;     ///< the record's error (failed rows)
+  size_t finished = 0;  ///< rows of this process finished so far (computed, cached or failed)
+  size_t total = 0;     ///< rows this process takes
+  double seconds = 0;   ///< the row's own time (computed or failed rows)
+  std::string error;    ///< the record's error (failed rows)
 };
 
 /// The run's totals, and where its time went.
 struct RunSummary {
-  size_t rows = 0;       ///< rows of the whole run (every shard)
-  size_t taken = 0;      ///< rows this process took
+  size_t rows = 0;   ///< rows of the whole run (every shard)
+  size_t taken = 0;  ///< rows this process took
   size_t computed = 0, cached = 0, failed = 0;
   int stale_temporaries_removed = 0;
   double seconds = 0;

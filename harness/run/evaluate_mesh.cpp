@@ -6,11 +6,11 @@
 #include <stdexcept>
 
 #include "engine/mesh/load_upright.h"
-#include "metrics/standard_metrics.h"
 #include "engine/parallel/task_pool.h"
 #include "engine/sim/step_loop.h"
 #include "harness/run/provenance.h"
 #include "metrics/mujoco_dso.h"
+#include "metrics/standard_metrics.h"
 
 namespace atlas {
 namespace {
@@ -33,7 +33,8 @@ nlohmann::json to_json(const EvaluateOptions& o) {
   j.update(TrdMetric(o.sim).parameters());
   j.update(StaticMetric(o.support_tolerance).parameters());
   j["dso"] = o.dso ? DsoMetric(o.dso_settings).parameters() : nlohmann::json(nullptr);
-  j["perturbation"] = o.perturbation ? PerturbationMetric(o.perturbation_settings).parameters() : nlohmann::json(nullptr);
+  j["perturbation"] =
+      o.perturbation ? PerturbationMetric(o.perturbation_settings).parameters() : nlohmann::json(nullptr);
   return j;
 }
 
@@ -93,8 +94,10 @@ EvaluateOptions evaluate_options(const EvaluateRequest& r) {
   if (r.kf >= 0) o.profile.material.kf = r.kf;
   if (r.mu >= 0) o.profile.material.mu = r.mu;
   // --dt: the profile's when not given (exact: each body's stable step, else the authors' 1 ms).
-  if (r.dt == "auto" || (r.dt.empty() && o.profile.mass == MassConvention::kExact)) o.sim.dt = 0;
-  else if (!r.dt.empty()) o.sim.dt = std::stod(r.dt);  // the option's validator read it already
+  if (r.dt == "auto" || (r.dt.empty() && o.profile.mass == MassConvention::kExact))
+    o.sim.dt = 0;
+  else if (!r.dt.empty())
+    o.sim.dt = std::stod(r.dt);  // the option's validator read it already
   o.perturbation_settings.sim.dt = o.sim.dt;
   o.sim.T = r.T;
   check_run_shape(o.sim);
@@ -103,8 +106,9 @@ EvaluateOptions evaluate_options(const EvaluateRequest& r) {
   o.dso = r.dso;
   o.dso_settings.engine = parse_dso_engine(r.dso_engine);
   if (o.dso && o.dso_settings.engine == DsoEngine::kMujoco && !mujoco_available())
-    throw std::invalid_argument("--dso-engine: this build has no MuJoCo (run scripts/setup.sh, then scripts/build.sh), or "
-                                "pass native or --no-dso");
+    throw std::invalid_argument(
+        "--dso-engine: this build has no MuJoCo (run scripts/setup.sh, then scripts/build.sh), or "
+        "pass native or --no-dso");
   o.perturbation = r.perturbation;
   o.perturbation_settings.rule = parse_success_rule(r.success_rule);
   o.perturbation_settings.trials = r.trials;

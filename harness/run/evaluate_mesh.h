@@ -3,15 +3,16 @@
 
 #include <cstdint>
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "metrics/dso_protocol.h"
-#include "metrics/perturbation_success.h"
+#include <nlohmann/json.hpp>
+
+#include "engine/sim/simulate.h"
 #include "harness/run/mesh_item.h"
 #include "harness/run/record.h"
-#include "engine/sim/simulate.h"
+#include "metrics/dso_protocol.h"
+#include "metrics/perturbation_success.h"
 
 namespace atlas {
 
@@ -19,12 +20,12 @@ namespace atlas {
 struct EvaluateOptions {
   PhysicsProfile profile = physics_profile("atlas3d");
   ContactSet contacts = ContactSet::kAuto;
-  Platform platform = ground_plane(); ///< what the TRD run and the perturbation trials stand on
-  SimSettings sim;                    ///< the TRD run: dt 1e-3 s, T 2 s, samples every 0.02 s
-  double support_tolerance = 0.005;   ///< support polygon band, as a fraction of the mesh height
-  bool dso = true;                    ///< also run the 10 s DSO protocol
+  Platform platform = ground_plane();  ///< what the TRD run and the perturbation trials stand on
+  SimSettings sim;                     ///< the TRD run: dt 1e-3 s, T 2 s, samples every 0.02 s
+  double support_tolerance = 0.005;    ///< support polygon band, as a fraction of the mesh height
+  bool dso = true;                     ///< also run the 10 s DSO protocol
   DsoSettings dso_settings;
-  bool perturbation = false;          ///< also run the perturbation sweep (docs/protocol.md §3.2)
+  bool perturbation = false;  ///< also run the perturbation sweep (docs/protocol.md §3.2)
   PerturbationSettings perturbation_settings;
 };
 
@@ -49,9 +50,9 @@ struct EvaluateRequest {
   std::string profile = "atlas3d";
   std::string contacts = "auto";
   std::string platform = "plane";
-  std::string dt;  ///< seconds, "auto", or "" for the profile's (exact: auto, else the authors' 1 ms)
-  double T = 2.0;  ///< s
-  double density = 0;                         ///< kg/m^3; 0: the profile's
+  std::string dt;      ///< seconds, "auto", or "" for the profile's (exact: auto, else the authors' 1 ms)
+  double T = 2.0;      ///< s
+  double density = 0;  ///< kg/m^3; 0: the profile's
   double ke = -1, kd = -1, kf = -1, mu = -1;  ///< the contact law's; negative: the profile's
   double support_tolerance = 0.005;           ///< fraction of the height
   bool dso = true;
@@ -75,8 +76,8 @@ struct EvaluateRun {
 };
 
 /// Called as each mesh finishes: how many are done of how many, the mesh, its record, its seconds.
-using EvaluateProgress = std::function<void(size_t done, size_t total, const MeshItem& item,
-                                            const nlohmann::json& record, double seconds)>;
+using EvaluateProgress =
+    std::function<void(size_t done, size_t total, const MeshItem& item, const nlohmann::json& record, double seconds)>;
 
 /// Evaluates `items` under `options` on the process's task pool (records in the items' order);
 /// `run_name` names the run in the file; `progress` (may be empty) is called under a lock.

@@ -1,14 +1,13 @@
 #include "harness/run/metric_registry.h"
 
-#include "metrics/mujoco_dso.h"
-
 #include <stdexcept>
 
-#include "metrics/image/clip_metric.h"
-#include "metrics/metric_params.h"
-#include "metrics/image/render_metric.h"
-#include "metrics/standard_metrics.h"
 #include "engine/sim/step_loop.h"
+#include "metrics/image/clip_metric.h"
+#include "metrics/image/render_metric.h"
+#include "metrics/metric_params.h"
+#include "metrics/mujoco_dso.h"
+#include "metrics/standard_metrics.h"
 
 namespace atlas {
 
@@ -52,7 +51,8 @@ std::unique_ptr<Metric> make_metric(const std::string& name, const nlohmann::jso
       throw std::invalid_argument(source + ": dso.engine: " + e.what());
     }
     if (s.engine == DsoEngine::kMujoco && !mujoco_available())
-      throw std::invalid_argument(source + ": dso.engine mujoco: this build has no MuJoCo (run scripts/setup.sh, "
+      throw std::invalid_argument(source +
+                                  ": dso.engine mujoco: this build has no MuJoCo (run scripts/setup.sh, "
                                   "then scripts/build.sh) or use engine native");
     metric = std::make_unique<DsoMetric>(s);
   } else if (name == "perturbation") {
@@ -104,9 +104,12 @@ std::unique_ptr<Metric> make_metric(const std::string& name, const nlohmann::jso
     c.batch = static_cast<int>(p.whole("batch", c.batch));
     read_views(p, c.rig, c.size, c.shade.spp);
     const std::string background = p.text("background", "white");
-    if (background == "white") c.shade.background = Eigen::Vector3d::Ones();
-    else if (background == "black") c.shade.background = Eigen::Vector3d::Zero();
-    else throw std::invalid_argument(source + ": clip.background: white or black");
+    if (background == "white")
+      c.shade.background = Eigen::Vector3d::Ones();
+    else if (background == "black")
+      c.shade.background = Eigen::Vector3d::Zero();
+    else
+      throw std::invalid_argument(source + ": clip.background: white or black");
     if (p.text("center", "bbox") != "bbox") throw std::invalid_argument(source + ": clip.center: only bbox in a run");
     try {
       metric = std::make_unique<ClipMetric>(c);

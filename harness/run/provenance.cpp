@@ -1,12 +1,15 @@
 #include "harness/run/provenance.h"
 
-#include "metrics/mujoco_dso.h"
 #include "harness/run/version.h"
+#include "metrics/mujoco_dso.h"
 
 namespace atlas {
 
 nlohmann::json provenance(const std::string& command) {
-  return {{"tool", "atlas-bench"}, {"version", kVersion}, {"git_commit", kGitCommit}, {"command", command},
+  return {{"tool", "atlas-bench"},
+          {"version", kVersion},
+          {"git_commit", kGitCommit},
+          {"command", command},
           {"mujoco_version", mujoco_version()}};
 }
 

@@ -1,8 +1,9 @@
 // The header every result file of the harness starts with: which tool, version and commit wrote it.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 

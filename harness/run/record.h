@@ -3,15 +3,16 @@
 
 #include <map>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/mesh/mesh.h"
-#include "metrics/metric.h"
 #include "engine/sim/build_sim_model.h"
 #include "engine/sim/physics_profile.h"
 #include "engine/sim/platform.h"
+#include "metrics/metric.h"
 
 namespace atlas {
 

@@ -4,10 +4,10 @@
 
 #include "engine/mesh/convention_mass_properties.h"
 #include "engine/mesh/place_upright.h"
+#include "engine/sim/placed_body.h"
 #include "metrics/static_stability.h"
 #include "metrics/surface_distance.h"
 #include "metrics/trd.h"
-#include "engine/sim/placed_body.h"
 
 namespace atlas {
 namespace {
@@ -27,8 +27,10 @@ nlohmann::json stand_summary(Mesh m, const PhysicsProfile& profile) {
   const MassProperties mp = mass_properties(m, profile.mass, profile.density);
   const StaticStability st = static_stability_in_band(m.V, mp.com, 0.005);
   const BodyRun run = simulate_body(m, mp, profile, ground_plane(), ContactSet::kAuto, SimSettings{});
-  return {{"trd", trd(run.trajectory)}, {"standable_static", st.standable},
-          {"stability_margin_rad", st.margin_rad}, {"volume", enclosed_volume(m)}};
+  return {{"trd", trd(run.trajectory)},
+          {"standable_static", st.standable},
+          {"stability_margin_rad", st.margin_rad},
+          {"volume", enclosed_volume(m)}};
 }
 
 nlohmann::json refine_cost(const Mesh& input, const Mesh& refined, const PhysicsProfile& profile) {

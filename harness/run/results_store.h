@@ -3,9 +3,10 @@
 // written whole (temporary name, then rename), so N processes may fill one store at once.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 

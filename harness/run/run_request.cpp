@@ -23,18 +23,18 @@ nlohmann::json metric_params_argument(const std::string& text) {
   if (!is_inline_json(text)) return read_json_object(text, "metric parameters");
   nlohmann::json doc = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded() || !doc.is_object())
-  throw std::invalid_argument("--metric-params: not a JSON object {metric: {parameter: value}}: " + text.substr(0, 80));
+    throw std::invalid_argument("--metric-params: not a JSON object {metric: {parameter: value}}: " +
+                                text.substr(0, 80));
   return doc;
 }
-
 
 /// parse(), with a std::invalid_argument it throws prefixed by `option`.
 template <class Parse>
 auto named(const char* option, Parse&& parse) -> decltype(parse()) {
   try {
-  return parse();
+    return parse();
   } catch (const std::invalid_argument& e) {
-  throw std::invalid_argument(std::string(option) + ": " + e.what());
+    throw std::invalid_argument(std::string(option) + ": " + e.what());
   }
 }
 
@@ -45,7 +45,8 @@ RunOptions run_options(const RunRequest& a, const Suite& suite) {
   o.methods = !a.methods.empty() ? a.methods : !suite.methods.empty() ? suite.methods : o.methods;
   o.metrics = !a.metrics.empty() ? a.metrics : !suite.metrics.empty() ? suite.metrics : o.metrics;
   const bool clip_flags = !a.clip_model.empty() || !a.clip_image_model.empty() || !a.clip_text_model.empty();
-  if (clip_flags && std::find(o.metrics.begin(), o.metrics.end(), "clip") == o.metrics.end()) o.metrics.push_back("clip");
+  if (clip_flags && std::find(o.metrics.begin(), o.metrics.end(), "clip") == o.metrics.end())
+    o.metrics.push_back("clip");
   o.metric_params = suite.metric_params;
   o.params_source = suite.path + ": metric_params";
   if (!a.metric_params.empty()) {
@@ -96,8 +97,10 @@ RunOptions run_options(const RunRequest& a, const Suite& suite) {
     const std::string wants = make_method(m)->judged_under();
     if (!wants.empty() && wants != o.physics.profile.name && !a.any_profile)
       throw std::invalid_argument("method " + m + " must be judged under profile " + wants + ", not " +
-                                  o.physics.profile.name + " (e.g. Warp's unsigned tetrahedra count its cavity as extra "
-                                  "volume): run it with --profile " + wants + ", or pass --any-profile to judge it anyway");
+                                  o.physics.profile.name +
+                                  " (e.g. Warp's unsigned tetrahedra count its cavity as extra "
+                                  "volume): run it with --profile " +
+                                  wants + ", or pass --any-profile to judge it anyway");
   }
   return o;
 }

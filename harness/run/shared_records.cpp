@@ -20,8 +20,8 @@ std::string content_key(const std::string& id, const Mesh& m) {
 }  // namespace
 
 void SharedRecords::fill(const std::string& id, const Mesh& upright, const Physics& physics, const MetricList& metrics,
-                          nlohmann::json& record, std::map<std::string, double>* seconds,
-                          const std::string& files_root, const std::string& prompt) {
+                         nlohmann::json& record, std::map<std::string, double>* seconds, const std::string& files_root,
+                         const std::string& prompt) {
   const std::string key = content_key(id, upright);
   std::promise<nlohmann::json> mine;
   std::shared_future<nlohmann::json> result;

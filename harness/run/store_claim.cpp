@@ -1,13 +1,13 @@
 #include "harness/run/store_claim.h"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <sys/file.h>
 
 #include "engine/io/json_text.h"
 #include "engine/io/read_json.h"
@@ -41,8 +41,8 @@ class CheckLock {
     if (lock(fd_, LOCK_EX) != 0) {
       const int error = errno;
       ::close(fd_);
-      throw std::runtime_error(path.string() + ": cannot lock the store (is its file system's locking on?): " +
-                               std::strerror(error));
+      throw std::runtime_error(path.string() +
+                               ": cannot lock the store (is its file system's locking on?): " + std::strerror(error));
     }
   }
   ~CheckLock() { ::close(fd_); }  // closing releases the lock
@@ -91,7 +91,8 @@ nlohmann::json run_configuration(const nlohmann::json& run_doc) {
           {"methods", part("methods")}};
 }
 
-std::vector<std::string> configuration_differences(const nlohmann::json& store, const nlohmann::json& run, size_t limit) {
+std::vector<std::string> configuration_differences(const nlohmann::json& store, const nlohmann::json& run,
+                                                   size_t limit) {
   std::vector<std::string> out;
   differ(store, run, "", out, limit);
   return out;
@@ -125,12 +126,16 @@ StoreClaim claim_store(const std::string& root, const nlohmann::json& run_doc, b
       std::string what;
       for (const std::string& d : diff) what += "\n  " + d;
       if (others_active)
-        throw std::invalid_argument(run_json.string() + ": another run of a different configuration is writing this "
-                                    "store now; use another --out. The configurations differ in:" + what);
+        throw std::invalid_argument(run_json.string() +
+                                    ": another run of a different configuration is writing this "
+                                    "store now; use another --out. The configurations differ in:" +
+                                    what);
       if (holds_items(dir) && !force)
-        throw std::invalid_argument(run_json.string() + ": the store holds results of a different configuration, so "
+        throw std::invalid_argument(run_json.string() +
+                                    ": the store holds results of a different configuration, so "
                                     "this run would mix the two. Use another --out, or --force to remove them and "
-                                    "start over. The configurations differ in:" + what);
+                                    "start over. The configurations differ in:" +
+                                    what);
       if (force) {
         fs::remove_all(dir / "items", ec);
         fs::remove_all(dir / "meshes", ec);

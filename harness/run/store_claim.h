@@ -6,9 +6,10 @@
 // the store now. Both are flock(2) locks, which the kernel releases when a process dies.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 

@@ -27,7 +27,8 @@ std::vector<std::string> string_list(const nlohmann::json& doc, const char* key,
   const nlohmann::json& v = doc[key];
   if (!v.is_array()) throw std::invalid_argument(where + ": \"" + key + "\" must be an array of names");
   for (const auto& x : v) {
-    if (!x.is_string()) throw std::invalid_argument(where + ": \"" + key + "\" must hold names (strings), got " + json_text(x, -1));
+    if (!x.is_string())
+      throw std::invalid_argument(where + ": \"" + key + "\" must hold names (strings), got " + json_text(x, -1));
     out.push_back(x.get<std::string>());
   }
   return out;
@@ -50,7 +51,8 @@ SuiteSource source_of(const std::string& label, const nlohmann::json& v, const s
     throw std::runtime_error("source '" + label + "' must be a path or an object with a string \"path\"");
   s.path = resolve(v["path"].get<std::string>(), base);
   if (v.contains("up")) {
-    if (!v["up"].is_string()) throw std::runtime_error("source '" + label + "': \"up\" must be a string such as \"+z\"");
+    if (!v["up"].is_string())
+      throw std::runtime_error("source '" + label + "': \"up\" must be a string such as \"+z\"");
     s.up = v["up"];
   }
   if (v.contains("extent")) {
@@ -66,7 +68,8 @@ SuiteSource source_of(const std::string& label, const nlohmann::json& v, const s
 bool is_store_name(const std::string& name) {
   if (name.empty() || name.size() > 100 || name[0] == '.') return false;
   return std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+           c == '-';
   });
 }
 
@@ -92,9 +95,10 @@ Suite load_suite(const std::string& path, const std::string& corpus_dir, PathBas
   if (doc.contains("name")) {
     // The name is the store's folder under results/: it must be one folder name, not a path.
     if (!doc["name"].is_string() || !is_store_name(doc["name"].get<std::string>()))
-      throw std::invalid_argument(path + ": \"name\" " + quoted_excerpt(json_text(doc["name"], -1), 40) +
-                                  " must be 1-100 characters of letters, digits, '.', '_' or '-', not starting with '.' "
-                                  "(it names the results store's folder)");
+      throw std::invalid_argument(
+          path + ": \"name\" " + quoted_excerpt(json_text(doc["name"], -1), 40) +
+          " must be 1-100 characters of letters, digits, '.', '_' or '-', not starting with '.' "
+          "(it names the results store's folder)");
     suite.name = doc["name"];
   }
   suite.methods = string_list(doc, "methods", path);
@@ -132,7 +136,8 @@ Suite load_suite(const std::string& path, const std::string& corpus_dir, PathBas
   for (const auto& e : doc["meshes"]) {
     SuiteEntry entry;
     entry.id = "entry-" + std::to_string(index++);
-    for (int k = 2; given.count(entry.id) != 0; ++k) entry.id = "entry-" + std::to_string(index - 1) + "-" + std::to_string(k);
+    for (int k = 2; given.count(entry.id) != 0; ++k)
+      entry.id = "entry-" + std::to_string(index - 1) + "-" + std::to_string(k);
     try {
       if (!e.is_object()) throw std::runtime_error("is not an object");
       // An id that cannot name a file, or that an earlier entry took, leaves the entry-N name.
@@ -140,14 +145,16 @@ Suite load_suite(const std::string& path, const std::string& corpus_dir, PathBas
         if (!e["id"].is_string()) throw std::runtime_error("\"id\" must be a string");
         const std::string id = e["id"];
         if (!is_store_name(id))
-          throw std::runtime_error("id '" + id + "' must be 1-100 characters of letters, digits, '.', '_' or '-', not starting with '.'");
+          throw std::runtime_error(
+              "id '" + id + "' must be 1-100 characters of letters, digits, '.', '_' or '-', not starting with '.'");
         if (ids.count(id)) throw std::runtime_error("id '" + id + "' is used by an earlier entry");
         entry.id = id;
       }
       ids.insert(entry.id);
       if (e.contains("prompt") && e["prompt"].is_string()) entry.prompt = e["prompt"];
       if (e.contains("kind")) {
-        if (!e["kind"].is_string() || e["kind"].get<std::string>().empty()) throw std::runtime_error("\"kind\" must be a non-empty string");
+        if (!e["kind"].is_string() || e["kind"].get<std::string>().empty())
+          throw std::runtime_error("\"kind\" must be a non-empty string");
         entry.kind = e["kind"];
       }
       const std::string up = e.contains("up") && e["up"].is_string() ? e["up"].get<std::string>() : "+z";
@@ -159,8 +166,9 @@ Suite load_suite(const std::string& path, const std::string& corpus_dir, PathBas
           throw std::runtime_error("\"paths_relative_to\" must be \"corpus\" or \"suite\"");
         entry_base = e["paths_relative_to"] == "corpus" ? fs::path(corpus_dir) : fs::path(path).parent_path();
       }
-      const double entry_extent =
-          e.contains("normalize_extent") && e["normalize_extent"].is_number() ? e["normalize_extent"].get<double>() : extent;
+      const double entry_extent = e.contains("normalize_extent") && e["normalize_extent"].is_number()
+                                      ? e["normalize_extent"].get<double>()
+                                      : extent;
       if (e.contains("path")) entry.sources.push_back(source_of("given", e["path"], up, entry_extent, entry_base));
       if (e.contains("sources")) {
         if (!e["sources"].is_object()) throw std::runtime_error("\"sources\" must be an object {label: mesh path}");

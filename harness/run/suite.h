@@ -3,18 +3,19 @@
 // is a suite whose entries each have the one source "given".
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace atlas {
 
 /// One mesh of an entry: which generator made it and where it is.
 struct SuiteSource {
-  std::string label;    ///< "given" for an entry's "path"; a key of its "sources" otherwise
-  std::string path;     ///< resolved file path
+  std::string label;  ///< "given" for an entry's "path"; a key of its "sources" otherwise
+  std::string path;   ///< resolved file path
   std::string up = "+z";
-  double extent = 0;    ///< scale so the largest side is this many metres (0: keep units)
+  double extent = 0;  ///< scale so the largest side is this many metres (0: keep units)
 };
 
 /// One prompt of a suite and the meshes generated for it.
@@ -22,17 +23,17 @@ struct SuiteEntry {
   std::string id;
   std::string prompt;
   std::vector<SuiteSource> sources;  ///< sorted by label
-  std::string kind;                  ///< the entry's "kind" (e.g. figure or shape; empty: none), for the report's counts
-  std::string error;                 ///< set when the entry itself is unusable (no mesh, bad id)
+  std::string kind;   ///< the entry's "kind" (e.g. figure or shape; empty: none), for the report's counts
+  std::string error;  ///< set when the entry itself is unusable (no mesh, bad id)
 };
 
 /// A whole suite file.
 struct Suite {
   std::string name;
-  std::string path;                   ///< the file as given
-  std::string sha256;                 ///< of the file's bytes
-  std::vector<std::string> methods;   ///< empty when the file names none
-  std::vector<std::string> metrics;   ///< empty when the file names none
+  std::string path;                                         ///< the file as given
+  std::string sha256;                                       ///< of the file's bytes
+  std::vector<std::string> methods;                         ///< empty when the file names none
+  std::vector<std::string> metrics;                         ///< empty when the file names none
   nlohmann::json metric_params = nlohmann::json::object();  ///< {metric: {parameter: value}}
   std::string tally;  ///< the "tally" CSV of real-world trials, resolved against the suite's folder; empty: none
   std::vector<SuiteEntry> entries;

@@ -72,25 +72,28 @@ std::string describe(const StopReason& why, const RefineConfig& c) {
   std::string text;
   switch (why.kind) {
     case StopReason::Kind::kAlreadyStands:
-      return formatted("already stands: L_stand(T_max = %g s) = %.3g < %g, statically standable (L_stable = %.3g); "
-                       "returned unchanged",
-                       c.T_max, why.stand, c.skip_stand_below, why.stable);
+      return formatted(
+          "already stands: L_stand(T_max = %g s) = %.3g < %g, statically standable (L_stable = %.3g); "
+          "returned unchanged",
+          c.T_max, why.stand, c.skip_stand_below, why.stable);
     case StopReason::Kind::kStands:
-      text = formatted("stands: L_stand(T_max) < %g and L_stable = 0%s on %d check(s), iteration %d", c.stop_stand_below,
-                       c.weights.margin != 0 ? " and L_margin = 0" : "", c.stop_checks, why.iteration);
+      text =
+          formatted("stands: L_stand(T_max) < %g and L_stable = 0%s on %d check(s), iteration %d", c.stop_stand_below,
+                    c.weights.margin != 0 ? " and L_margin = 0" : "", c.stop_checks, why.iteration);
       break;
     case StopReason::Kind::kBudgetExhausted:
-      text = formatted("fidelity budget: Chamfer %.4g of the diagonal > %g at iteration %d%s; returned iteration %d's vertices",
-                       why.chamfer, c.chamfer_budget, why.iteration,
-                       why.backoffs > 0 ? (" after " + std::to_string(why.backoffs) + " backoff(s)").c_str() : "",
-                       why.returned);
+      text = formatted(
+          "fidelity budget: Chamfer %.4g of the diagonal > %g at iteration %d%s; returned iteration %d's vertices",
+          why.chamfer, c.chamfer_budget, why.iteration,
+          why.backoffs > 0 ? (" after " + std::to_string(why.backoffs) + " backoff(s)").c_str() : "", why.returned);
       break;
     case StopReason::Kind::kIterationLimit:
       text = "iteration limit (" + std::to_string(c.iterations) + ")";
       break;
   }
   if (why.worse)
-    text += formatted("; L_stand(T_max) %.3g is above the input's %.3g: returned unchanged", why.worse_result, why.worse_input);
+    text += formatted("; L_stand(T_max) %.3g is above the input's %.3g: returned unchanged", why.worse_result,
+                      why.worse_input);
   return text;
 }
 
@@ -149,9 +152,11 @@ bool Atlas3dLoop::already_stands() {
   // A mesh that settles onto another foot barely turns but is not standable as placed (cow): it is
   // refined, not skipped. The support band is evaluate's, 0.5 % of the height.
   const bool standable =
-      static_stability_in_band(V, mass_properties(upright_, stand_.profile.mass, stand_.profile.density).com, 0.005).standable;
+      static_stability_in_band(V, mass_properties(upright_, stand_.profile.mass, stand_.profile.density).com, 0.005)
+          .standable;
   if (!(s.value < c_.skip_stand_below && standable)) return false;
-  const LossValue st = timed(times_, "stable", [&] { return L_stable(V, cur_.F, c_.stable, upright_.centroid_origin); });
+  const LossValue st =
+      timed(times_, "stable", [&] { return L_stable(V, cur_.F, c_.stable, upright_.centroid_origin); });
   StopReason why;
   why.kind = StopReason::Kind::kAlreadyStands;
   why.stand = s.value;
@@ -175,7 +180,8 @@ void Atlas3dLoop::prepare_step() {
     timed(times_, "setup", [&] {
       const Eigen::SparseMatrix<double> M = smoothing_operator(cur_.F, V.rows(), c_.smoothing);
       smoothing_.compute(M);
-      if (smoothing_.info() != Eigen::Success) throw std::runtime_error(upright_.source + ": smoothing operator did not factor");
+      if (smoothing_.info() != Eigen::Success)
+        throw std::runtime_error(upright_.source + ": smoothing operator did not factor");
       U_ = M * V;
       return 0;
     });
@@ -205,12 +211,15 @@ void Atlas3dLoop::evaluate_terms(int it) {
   const Eigen::MatrixX3i& F = cur_.F;
   Terms& t = terms_;
   auto budget_and_stand = [&](Timings* h) {
-    if (budget_due_) t.budget = timed(h, "budget", [&] { return budget_measure(*budget_reference_, cur_, c_.chamfer_budget, ref_.diagonal); });
+    if (budget_due_)
+      t.budget = timed(h, "budget",
+                       [&] { return budget_measure(*budget_reference_, cur_, c_.chamfer_budget, ref_.diagonal); });
     if (stand_due_) t.stand = timed(h, "stand", [&] { return stand_of(V, T_); });
   };
   auto stability_terms = [&](Timings* h) {
     t.stable = timed(h, "stable", [&] { return L_stable(V, F, c_.stable, upright_.centroid_origin); });
-    if (c_.weights.margin != 0) t.margin = timed(h, "margin", [&] { return L_margin(V, F, c_.margin, upright_.centroid_origin); });
+    if (c_.weights.margin != 0)
+      t.margin = timed(h, "margin", [&] { return L_margin(V, F, c_.margin, upright_.centroid_origin); });
   };
   auto b_lap_term = [&](Timings* h) { t.b_lap = timed(h, "b_lap", [&] { return L_b_lap(V, F, c_.b_lap); }); };
   auto laplacian_term = [&](Timings* h) { t.laplacian = timed(h, "laplacian", [&] { return L_laplacian(V, ref_); }); };
@@ -400,7 +409,8 @@ Mesh Atlas3dLoop::run() {
       finish(why);
       return cur_;
     }
-    if (!G_.allFinite()) throw std::runtime_error(upright_.source + ": non-finite gradient at iteration " + std::to_string(it));
+    if (!G_.allFinite())
+      throw std::runtime_error(upright_.source + ": non-finite gradient at iteration " + std::to_string(it));
     take_step(lr);
   }
   return not_worse(StopReason{});

@@ -4,12 +4,12 @@
 // the terms, handle L_stand (backtrack, adapt T), test the stop rule, take the Adam step.
 #pragma once
 
-#include <Eigen/SparseCholesky>
-
 #include <chrono>
 #include <map>
 #include <memory>
 #include <string>
+
+#include <Eigen/SparseCholesky>
 
 #include "engine/mesh/mesh.h"
 #include "engine/mesh/point_clusters.h"
@@ -33,13 +33,13 @@ struct StopReason {
     kBudgetExhausted,  ///< the fidelity budget was exceeded with no backoff left
     kIterationLimit,   ///< `iterations` steps taken
   } kind = Kind::kIterationLimit;
-  double stand = 0;        ///< kAlreadyStands: L_stand(T_max) of the input
-  double stable = 0;       ///< kAlreadyStands: its L_stable
-  double chamfer = 0;      ///< kBudgetExhausted: the measure that exceeded the budget
-  int iteration = 0;       ///< kStands, kBudgetExhausted: the iteration it ended on
-  int returned = 0;        ///< kBudgetExhausted: the iteration whose vertices are returned
-  int backoffs = 0;        ///< kBudgetExhausted: backoffs taken before
-  bool worse = false;      ///< the result turned further after T_max than the input: returned unchanged
+  double stand = 0;    ///< kAlreadyStands: L_stand(T_max) of the input
+  double stable = 0;   ///< kAlreadyStands: its L_stable
+  double chamfer = 0;  ///< kBudgetExhausted: the measure that exceeded the budget
+  int iteration = 0;   ///< kStands, kBudgetExhausted: the iteration it ended on
+  int returned = 0;    ///< kBudgetExhausted: the iteration whose vertices are returned
+  int backoffs = 0;    ///< kBudgetExhausted: backoffs taken before
+  bool worse = false;  ///< the result turned further after T_max than the input: returned unchanged
   double worse_result = 0, worse_input = 0;  ///< with `worse`: their L_stand(T_max)
 };
 
@@ -71,18 +71,18 @@ class Atlas3dLoop {
   enum class Budget { kWithin, kBackedOff, kExhausted };
 
   // Steps, in the order an iteration takes them.
-  bool already_stands();                   ///< the skip test before iteration 0
-  void prepare_step();                     ///< Adam and (smooth steps) the factored smoothing operator
-  void evaluate_terms(int it);             ///< every term due at `it`, in two halves on the task pool
-  Budget check_budget(int it);             ///< the fidelity budget: within, backed off, or exhausted
-  void add_terms(IterationRecord& rec);    ///< the weighted terms into rec and the gradient
-  bool handle_stand(IterationRecord& rec);  ///< L_stand: true when it overshot and the loop backtracked
-  double step_size(int it) const;          ///< Adam's lr at `it`
-  bool stop_rule_met() const;              ///< stop_checks consecutive passing L_stand iterations
-  void take_step(double lr);               ///< the Adam step (on U with smooth steps)
-  Mesh not_worse(StopReason why);          ///< the result, or the input when the result fell further
-  void finish(const StopReason& why);      ///< the stop reason and the time into the log
-  void emit(IterationRecord& rec);         ///< the iteration's record into the log, stamped
+  bool already_stands();                                    ///< the skip test before iteration 0
+  void prepare_step();                                      ///< Adam and (smooth steps) the factored smoothing operator
+  void evaluate_terms(int it);                              ///< every term due at `it`, in two halves on the task pool
+  Budget check_budget(int it);                              ///< the fidelity budget: within, backed off, or exhausted
+  void add_terms(IterationRecord& rec);                     ///< the weighted terms into rec and the gradient
+  bool handle_stand(IterationRecord& rec);                  ///< L_stand: true when it overshot and the loop backtracked
+  double step_size(int it) const;                           ///< Adam's lr at `it`
+  bool stop_rule_met() const;                               ///< stop_checks consecutive passing L_stand iterations
+  void take_step(double lr);                                ///< the Adam step (on U with smooth steps)
+  Mesh not_worse(StopReason why);                           ///< the result, or the input when the result fell further
+  void finish(const StopReason& why);                       ///< the stop reason and the time into the log
+  void emit(IterationRecord& rec);                          ///< the iteration's record into the log, stamped
   LossValue stand_of(const Eigen::MatrixX3d& X, double T);  ///< L_stand of X placed on the ground
   /// f(), its wall time added to `times` (when not null) under `name`.
   template <typename F>
@@ -105,7 +105,7 @@ class Atlas3dLoop {
   std::unique_ptr<Adam> adam_;
   bool smooth_ = false;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> smoothing_;
-  Eigen::MatrixX3d U_;  ///< with smooth steps, (I + smoothing K) V
+  Eigen::MatrixX3d U_;                                  ///< with smooth steps, (I + smoothing K) V
   std::unique_ptr<SurfaceReference> budget_reference_;  ///< the input's surface, prepared on first use
   // The loop's state.
   double stand_input_ = -1;  ///< L_stand(T_max) of the input, once simulated
@@ -113,7 +113,7 @@ class Atlas3dLoop {
   int passed_ = 0;  ///< consecutive L_stand iterations meeting the stop rule
   Eigen::MatrixX3d G_;
   ChamferPairs pairs_;
-  Eigen::MatrixX3d stand_gradient_;  ///< the last L_stand's, weighted
+  Eigen::MatrixX3d stand_gradient_;                   ///< the last L_stand's, weighted
   Eigen::MatrixX3d within_budget_, within_budget_U_;  ///< the last iterate measured within the budget
   int within_budget_iteration_ = 0;
   int backoffs_ = 0;

@@ -7,13 +7,13 @@
 
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/subdivide_midpoint.h"
-#include "metrics/static_stability.h"
-#include "metrics/surface_distance.h"
 #include "engine/sim/step_loop.h"
 #include "methods/atlas3d/pull_back.h"
 #include "methods/atlas3d/refine_atlas3d.h"
 #include "methods/atlas3d/refine_config.h"
 #include "methods/atlas3d/stand_check.h"
+#include "metrics/static_stability.h"
+#include "metrics/surface_distance.h"
 
 namespace atlas {
 namespace {
@@ -31,8 +31,8 @@ void bound_chamfer(const Mesh& upright, const Mesh& m, double at_most, StandChec
 /// perturbation success of at least room.success_at_least, a static margin of at least
 /// room.margin_at_least (evaluate's support band) and the check's Chamfer bound. A blend the
 /// simulation cannot step, or one with no mass, fails.
-StandCheck check_blend(const Mesh& upright, const Mesh& b, const PhysicsProfile& profile, const StandCheckSettings& check,
-                       const PullBackSettings& room) {
+StandCheck check_blend(const Mesh& upright, const Mesh& b, const PhysicsProfile& profile,
+                       const StandCheckSettings& check, const PullBackSettings& room) {
   StandCheck out;
   try {
     out = check_standing(b, profile, check);
@@ -82,10 +82,12 @@ Mesh Atlas3dMethod::refine_impl(const Mesh& upright, const MethodConfig& config,
           {"vertices_before", upright.V.rows()},
           {"vertices_after", subdivided.V.rows()},
           {"faces_after", subdivided.F.rows()},
-          {"note", "no attempt on the input as given passed, so they ran again on its midpoint subdivision "
-                   "(subdivide_below " + std::to_string(base.subdivide_below) +
-                   "); a result from there has more vertices and other faces: the input's vertices keep their "
-                   "indices, new ones are appended, UVs and colours interpolated"}};
+          {"note",
+           "no attempt on the input as given passed, so they ran again on its midpoint subdivision "
+           "(subdivide_below " +
+               std::to_string(base.subdivide_below) +
+               "); a result from there has more vertices and other faces: the input's vertices keep their "
+               "indices, new ones are appended, UVs and colours interpolated"}};
     const RefineConfig c = k == 0 ? base : restart_config(base, static_cast<size_t>(k - 1), config.source);
     const double offset = elapsed();
     RefineLog attempt;
@@ -104,9 +106,11 @@ Mesh Atlas3dMethod::refine_impl(const Mesh& upright, const MethodConfig& config,
       // attempt fails with that reason and the next one runs; with none left, the row's error.
       if (a == total - 1 && !have_best) throw;
       for (const auto& [stage, t] : attempt.timings) log.timings[stage] += t;
-      log.attempts.push_back({{"attempt", a}, {"input", on_subdivision ? "subdivided" : "as given"},
+      log.attempts.push_back({{"attempt", a},
+                              {"input", on_subdivision ? "subdivided" : "as given"},
                               {"stop_reason", std::string("failed: ") + e.what()},
-                              {"iterations", attempt.iterations.size()}, {"seconds", elapsed() - offset}});
+                              {"iterations", attempt.iterations.size()},
+                              {"seconds", elapsed() - offset}});
       // The subdivision itself cannot be stepped (a flat bottom's new contacts on a light body):
       // its other attempts would fail the same way.
       if (on_subdivision && k == 0 && attempt.iterations.empty()) {
@@ -134,24 +138,32 @@ Mesh Atlas3dMethod::refine_impl(const Mesh& upright, const MethodConfig& config,
       log.iterations.push_back(r);
     }
     for (const auto& [stage, t] : attempt.timings) log.timings[stage] += t;
-    nlohmann::json entry = {{"attempt", a}, {"input", on_subdivision ? "subdivided" : "as given"},
+    nlohmann::json entry = {{"attempt", a},
+                            {"input", on_subdivision ? "subdivided" : "as given"},
                             {"stop_reason", attempt.stop_reason},
-                            {"iterations", attempt.iterations.size()}, {"seconds", attempt.seconds}};
+                            {"iterations", attempt.iterations.size()},
+                            {"seconds", attempt.seconds}};
     if (!skipped)
-      entry["check"] = {{"trd", check.trd}, {"success", check.success},
+      entry["check"] = {{"trd", check.trd},
+                        {"success", check.success},
                         {"chamfer", chamfer_measured ? nlohmann::json(check.chamfer) : nlohmann::json(nullptr)},
                         {"passed", check.passed}};
     if (pb.blends > 0)
-      entry["pull_back"] = {{"alpha", pb.alpha}, {"blends", pb.blends}, {"folded", pb.folded},
-                            {"margin_at_least", c.pull_back.margin_at_least}, {"success_at_least", c.pull_back.success_at_least},
-                            {"note", pb.alpha < 1 ? "the result was moved back toward the attempt's input: input + alpha (result - input)"
-                                                  : "no blend closer to the input passed; the result is returned as it ended"}};
+      entry["pull_back"] = {
+          {"alpha", pb.alpha},
+          {"blends", pb.blends},
+          {"folded", pb.folded},
+          {"margin_at_least", c.pull_back.margin_at_least},
+          {"success_at_least", c.pull_back.success_at_least},
+          {"note", pb.alpha < 1 ? "the result was moved back toward the attempt's input: input + alpha (result - input)"
+                                : "no blend closer to the input passed; the result is returned as it ended"}};
     if (k > 0) entry["config"] = base.restarts[static_cast<size_t>(k - 1)];
     log.attempts.push_back(entry);
     // A result that did not move (returned unchanged) never wins over the input as given.
     const bool unmoved = on_subdivision && out.V == subdivided.V;
-    const bool better = !have_best || (!unmoved && std::make_tuple(check.passed, check.success, -check.trd) >
-                                                       std::make_tuple(best_check.passed, best_check.success, -best_check.trd));
+    const bool better =
+        !have_best || (!unmoved && std::make_tuple(check.passed, check.success, -check.trd) >
+                                       std::make_tuple(best_check.passed, best_check.success, -best_check.trd));
     if (better) {
       best = unmoved ? upright : std::move(out);
       best_check = check;
@@ -168,11 +180,12 @@ Mesh Atlas3dMethod::refine_impl(const Mesh& upright, const MethodConfig& config,
     if (check.passed) break;
   }
   if (log.changes.contains("subdivided"))
-    log.changes["subdivided"]["returned"] = best_subdivided ? "the subdivision's result" : "a result on the input as given";
+    log.changes["subdivided"]["returned"] =
+        best_subdivided ? "the subdivision's result" : "a result on the input as given";
   if (log.attempts.size() > 1) {
     char why[160];
-    std::snprintf(why, sizeof why, " (attempt %d of %zu; check: TRD %.4f, success %.2f at %g rad)", log.returned_attempt,
-                  log.attempts.size(), best_check.trd, best_check.success, base.check.phi_max);
+    std::snprintf(why, sizeof why, " (attempt %d of %zu; check: TRD %.4f, success %.2f at %g rad)",
+                  log.returned_attempt, log.attempts.size(), best_check.trd, best_check.success, base.check.phi_max);
     log.stop_reason += why;
   }
   return best;

@@ -1,12 +1,12 @@
 #include "methods/atlas3d/l_b_lap.h"
 
-#include <ceres/jet.h>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <ceres/jet.h>
 
 namespace atlas {
 namespace {

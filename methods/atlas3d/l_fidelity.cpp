@@ -1,12 +1,12 @@
 #include "methods/atlas3d/l_fidelity.h"
 
-#include "engine/mesh/edge_graph.h"
-
 #include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "engine/mesh/edge_graph.h"
 
 namespace atlas {
 namespace {
@@ -28,8 +28,8 @@ Eigen::SparseMatrix<double> uniform_laplacian(const Eigen::MatrixX3i& F, Eigen::
 
 void check_rows(const Eigen::MatrixX3d& V, const FidelityReference& ref, const char* what) {
   if (V.rows() != ref.delta0.rows())
-    throw std::invalid_argument(std::string(what) + ": V has " + std::to_string(V.rows()) +
-                                " rows, the reference " + std::to_string(ref.delta0.rows()));
+    throw std::invalid_argument(std::string(what) + ": V has " + std::to_string(V.rows()) + " rows, the reference " +
+                                std::to_string(ref.delta0.rows()));
 }
 
 }  // namespace

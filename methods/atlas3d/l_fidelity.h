@@ -8,9 +8,10 @@
 //                report's metrics/surface_distance measures the true surfaces).
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
-#include <vector>
 
 #include "methods/atlas3d/loss_value.h"
 #include "methods/atlas3d/point_grid.h"
@@ -21,9 +22,9 @@ namespace atlas {
 struct FidelityReference {
   Eigen::SparseMatrix<double> L;  ///< #V by #V uniform Laplacian: (L V)_i = mean of i's neighbours - x_i
   Eigen::SparseMatrix<double, Eigen::RowMajor> L_rows;  ///< the same L stored row by row
-  Eigen::MatrixX3d delta0;        ///< #V by 3 Laplacian coordinates L V0 of the input
-  PointGrid grid0;                ///< the input's vertices V0, for nearest-vertex queries
-  double diagonal = 1;            ///< bounding-box diagonal of V0 (the normaliser), m
+  Eigen::MatrixX3d delta0;                              ///< #V by 3 Laplacian coordinates L V0 of the input
+  PointGrid grid0;                                      ///< the input's vertices V0, for nearest-vertex queries
+  double diagonal = 1;                                  ///< bounding-box diagonal of V0 (the normaliser), m
 };
 
 /// The reference of the input V0 (#V by 3) with faces F (#F by 3); neighbours are along edges of F.

@@ -11,8 +11,8 @@ namespace atlas {
 
 /// The support polygon and the margin L_margin asks for.
 struct MarginSettings {
-  double target_rad = 0.1;   ///< toppling angle asked for over every support edge, rad
-  double band = 0.005;       ///< support vertices: within this fraction of the height of the lowest (evaluate's band)
+  double target_rad = 0.1;  ///< toppling angle asked for over every support edge, rad
+  double band = 0.005;      ///< support vertices: within this fraction of the height of the lowest (evaluate's band)
   /// true: the gradient also moves the polygon's corners outward (widening the base); false: they
   /// are held, and only the centre of mass (through every vertex) and the height are moved.
   bool move_corners = true;

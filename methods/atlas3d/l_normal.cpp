@@ -1,7 +1,5 @@
 #include "methods/atlas3d/l_normal.h"
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,6 +7,8 @@
 #include <string>
 #include <tuple>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 namespace atlas {
 
@@ -31,9 +31,8 @@ FaceAdjacency face_adjacency(const Eigen::MatrixX3i& F) {
       edges.push_back({std::min(u, v), std::max(u, v), static_cast<int>(f), k});
     }
   }
-  std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) {
-    return std::tie(a.lo, a.hi, a.face) < std::tie(b.lo, b.hi, b.face);
-  });
+  std::sort(edges.begin(), edges.end(),
+            [](const Edge& a, const Edge& b) { return std::tie(a.lo, a.hi, a.face) < std::tie(b.lo, b.hi, b.face); });
 
   for (size_t begin = 0; begin < edges.size();) {
     size_t end = begin + 1;
@@ -143,8 +142,6 @@ LossValue L_normal(const Eigen::MatrixX3d& V, const FaceAdjacency& adjacency) {
   return out;
 }
 
-LossValue L_normal(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
-  return L_normal(V, face_adjacency(F));
-}
+LossValue L_normal(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) { return L_normal(V, face_adjacency(F)); }
 
 }  // namespace atlas

@@ -2,9 +2,10 @@
 // with its gradient with respect to every vertex.
 #pragma once
 
-#include <Eigen/Core>
 #include <array>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "methods/atlas3d/loss_value.h"
 
@@ -15,8 +16,8 @@ struct FacePair {
   std::array<int, 2> faces{};     ///< face indices (f, g), f < g
   std::array<int, 4> vertices{};  ///< (p, q, r, s): f is (p, q, r) in its own winding; (p, q) is
                                   ///< the shared edge; s is g's vertex off that edge
-  bool opposed = true;  ///< g runs (q, p, s), crossing the shared edge the other way as a
-                        ///< consistently wound surface does; false when g runs (p, q, s)
+  bool opposed = true;            ///< g runs (q, p, s), crossing the shared edge the other way as a
+                                  ///< consistently wound surface does; false when g runs (p, q, s)
 };
 
 /// The adjacent face pairs of a triangle mesh: depends on F only, so a refinement loop that moves

@@ -1,14 +1,14 @@
 #include "methods/atlas3d/l_stable.h"
 
-#include "engine/mesh/mass_properties.h"
-#include "methods/atlas3d/mass_properties_vjp.h"
-
-#include <Eigen/Geometry>
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <Eigen/Geometry>
+
+#include "engine/mesh/mass_properties.h"
+#include "methods/atlas3d/mass_properties_vjp.h"
 
 namespace atlas {
 namespace {
@@ -24,11 +24,10 @@ std::vector<Eigen::Index> argmin_ties(const Eigen::VectorXd& p, double tol) {
 
 void check_inputs(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const StableSettings& s) {
   if (s.azimuths < 1 || s.tilts < 1)
-    throw std::invalid_argument("L_stable: azimuths and tilts must be positive (got " +
-                                std::to_string(s.azimuths) + ", " + std::to_string(s.tilts) + ")");
+    throw std::invalid_argument("L_stable: azimuths and tilts must be positive (got " + std::to_string(s.azimuths) +
+                                ", " + std::to_string(s.tilts) + ")");
   if (F.size() > 0 && (F.minCoeff() < 0 || F.maxCoeff() >= V.rows()))
-    throw std::invalid_argument("L_stable: F indexes a vertex outside V (" + std::to_string(V.rows()) +
-                                " rows)");
+    throw std::invalid_argument("L_stable: F indexes a vertex outside V (" + std::to_string(V.rows()) + " rows)");
 }
 
 }  // namespace
@@ -104,12 +103,12 @@ LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const S
       // d(gap) = (e_z - d) . dc - dz_low0 + d . dx_low
       grad_c += weight * (Eigen::Vector3d::UnitZ() - d);
       const std::vector<Eigen::Index> low = argmin_ties(p, tol);
-      for (Eigen::Index i : low) out.gradient.row(bottom[static_cast<size_t>(i)]) += (weight / double(low.size())) * d.transpose();
+      for (Eigen::Index i : low)
+        out.gradient.row(bottom[static_cast<size_t>(i)]) += (weight / double(low.size())) * d.transpose();
     }
   }
   if (active == 0) return out;
-  for (Eigen::Index i : low0)
-    out.gradient(i, 2) -= active * weight / double(low0.size());
+  for (Eigen::Index i : low0) out.gradient(i, 2) -= active * weight / double(low0.size());
 
   // Through the centre of mass.
   signed_volume_centroid_vjp(V, F, grad_c, out.gradient, about);

@@ -32,7 +32,7 @@ struct StableSettings {
 /// falls back to the vertex mean for c, as signed_volume_centroid does, with its gradient.
 /// Vertices not referenced by F still take part in the minima (as in the authors' code).
 /// `about` is the point the centroid is taken about (the mesh's centroid_origin).
-LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                   const StableSettings& settings = {}, const Eigen::Vector3d& about = Eigen::Vector3d::Zero());
+LossValue L_stable(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const StableSettings& settings = {},
+                   const Eigen::Vector3d& about = Eigen::Vector3d::Zero());
 
 }  // namespace atlas

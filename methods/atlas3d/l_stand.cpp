@@ -1,20 +1,20 @@
 #include "methods/atlas3d/l_stand.h"
 
-#include <ceres/jet.h>
-
-#include <Eigen/Geometry>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
 
-#include "methods/atlas3d/mass_properties_vjp.h"
-#include "engine/sim/build_sim_model.h"
-#include "engine/sim/simulate.h"
+#include <Eigen/Geometry>
+#include <ceres/jet.h>
+
 #include "engine/mesh/boundary_loops.h"
+#include "engine/sim/build_sim_model.h"
 #include "engine/sim/placed_body.h"
+#include "engine/sim/simulate.h"
 #include "engine/sim/step_loop.h"
+#include "methods/atlas3d/mass_properties_vjp.h"
 
 namespace atlas {
 namespace {
@@ -25,9 +25,9 @@ using StateVec = Eigen::Matrix<double, 13, 1>;
 // What the forward run keeps for the reverse pass.
 struct Recording {
   SimModel<double> model;
-  std::vector<SimState<double>> states;  // s_0 .. s_N
-  std::vector<int> touched;              // candidate columns touching, step after step
-  std::vector<size_t> offsets;           // step k's columns: touched[offsets[k] .. offsets[k+1])
+  std::vector<SimState<double>> states;         // s_0 .. s_N
+  std::vector<int> touched;                     // candidate columns touching, step after step
+  std::vector<size_t> offsets;                  // step k's columns: touched[offsets[k] .. offsets[k+1])
   std::vector<ContactWrench<double>> wrenches;  // step k's summed contact force and torque
   double max_depth = 0;
 };
@@ -56,7 +56,8 @@ struct Recorder : StepObserver {
 // platform allows it, falling back to every vertex (the one stepping loop's rule).
 Recording forward(const Mesh& placed, const MassProperties& mp, const StandSettings& st, double band, long steps,
                   ClusterHierarchy* hull_layout) {
-  Recording r{build_sim_model(placed, mp, st.profile, st.platform, ContactSet::kAuto, band, hull_layout), {}, {}, {0}, {}, 0.0};
+  Recording r{
+      build_sim_model(placed, mp, st.profile, st.platform, ContactSet::kAuto, band, hull_layout), {}, {}, {0}, {}, 0.0};
   r.wrenches.reserve(static_cast<size_t>(steps));
   r.states.reserve(static_cast<size_t>(steps) + 1);
   r.offsets.reserve(static_cast<size_t>(steps) + 1);
@@ -81,8 +82,8 @@ Recording forward(const Mesh& placed, const MassProperties& mp, const StandSetti
   if (end.diverged)
     throw std::runtime_error(placed.source + ": L_stand simulation diverged at t = " + std::to_string(end.t) + " s");
   if (end.unstable)
-    throw IntegrationUnstable(placed.source + ": L_stand: " +
-                              integration_unstable_message(mp.mass, r.model.height, st.dt, end));
+    throw IntegrationUnstable(placed.source +
+                              ": L_stand: " + integration_unstable_message(mp.mass, r.model.height, st.dt, end));
   if (fell_back) r.model = std::move(*all);
   r.max_depth = end.max_depth;
   return r;
@@ -155,8 +156,9 @@ StateVec terminal_adjoint(const Eigen::Quaterniond& q_end, double* value) {
 
 /// The linear half of step k (v1 = v + dt (F / m + g), x1 = x + dt v1), pulled back by hand:
 /// into the step's state adjoint and the force's (g_wrench.head), and onto the mass.
-void pull_back_linear_half(const SimModel<double>& m, const ContactWrench<double>& wrench, double dt, const StateVec& adjoint,
-                           StateVec& g_state, Eigen::Matrix<double, 6, 1>& g_wrench, double& g_mass) {
+void pull_back_linear_half(const SimModel<double>& m, const ContactWrench<double>& wrench, double dt,
+                           const StateVec& adjoint, StateVec& g_state, Eigen::Matrix<double, 6, 1>& g_wrench,
+                           double& g_mass) {
   const Eigen::Vector3d g_v1 = adjoint.segment<3>(7) + dt * adjoint.head<3>();
   g_state.head<3>() = adjoint.head<3>();
   g_state.segment<3>(7) = g_v1;
@@ -312,8 +314,8 @@ void vertex_gradient(const Mesh& placed, const SimModel<double>& m, const StandS
 LossValue L_stand(const Mesh& placed, const StandSettings& st, ClusterHierarchy* hull_layout) {
   const long steps = std::lround(st.T / st.dt);
   if (!(st.dt > 0) || steps < 1 || std::abs(steps * st.dt - st.T) > 1e-9 * st.T)
-    throw std::invalid_argument("L_stand: T = " + std::to_string(st.T) + " s is not a positive whole number of dt = " +
-                                std::to_string(st.dt) + " s");
+    throw std::invalid_argument("L_stand: T = " + std::to_string(st.T) +
+                                " s is not a positive whole number of dt = " + std::to_string(st.dt) + " s");
   // Mass and inertia are differentiated only in the exact profile, and only when not held.
   const bool through_inertia = st.profile.mass == MassConvention::kExact && !st.held_mass_inertia;
   MassProperties mp = mass_properties(placed, st.profile.mass, st.profile.density);

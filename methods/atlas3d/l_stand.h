@@ -8,17 +8,17 @@
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/mesh.h"
 #include "engine/mesh/point_clusters.h"
-#include "methods/atlas3d/loss_value.h"
 #include "engine/sim/physics_profile.h"
 #include "engine/sim/platform.h"
+#include "methods/atlas3d/loss_value.h"
 
 namespace atlas {
 
 /// The simulation behind L_stand. Training T runs 0.5 to 2 s (the authors' adaptive rule lives in
 /// the refinement loop); dt and the profile are the evaluation's.
 struct StandSettings {
-  double T = 2.0;   ///< simulated time, s (a whole number of dt)
-  double dt = 1e-3; ///< s
+  double T = 2.0;    ///< simulated time, s (a whole number of dt)
+  double dt = 1e-3;  ///< s
   PhysicsProfile profile = physics_profile("atlas3d");
   Platform platform = ground_plane();
   /// When set, the body's mass and inertia are taken from here instead of from the mesh (the centre

@@ -1,8 +1,7 @@
 #include "methods/atlas3d/mass_properties_vjp.h"
 
-#include <ceres/jet.h>
-
 #include <Eigen/Geometry>
+#include <ceres/jet.h>
 
 namespace atlas {
 namespace {
@@ -93,9 +92,8 @@ void signed_volume_centroid_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
   grad = G;
 }
 
-void exact_mass_properties_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double density,
-                               double g_mass, const Eigen::Vector3d& g_com, const Eigen::Matrix3d& g_inertia,
-                               Eigen::MatrixX3d& grad) {
+void exact_mass_properties_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double density, double g_mass,
+                               const Eigen::Vector3d& g_com, const Eigen::Matrix3d& g_inertia, Eigen::MatrixX3d& grad) {
   // The result does not depend on the origin of the integrals (a closed surface), so it is held
   // fixed at the vertex mean, as exact_mass_properties takes it.
   const Eigen::Vector3d origin = V.colwise().mean().transpose();

@@ -14,8 +14,7 @@ void signed_volume_centroid_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
 
 /// Adds the vertex gradient of g_mass dm + g_com . dc + <g_inertia, dI> to `grad`, for the mass,
 /// centre of mass and inertia (about the centre of mass) of exact_mass_properties(V, F, density).
-void exact_mass_properties_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double density,
-                               double g_mass, const Eigen::Vector3d& g_com, const Eigen::Matrix3d& g_inertia,
-                               Eigen::MatrixX3d& grad);
+void exact_mass_properties_vjp(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double density, double g_mass,
+                               const Eigen::Vector3d& g_com, const Eigen::Matrix3d& g_inertia, Eigen::MatrixX3d& grad);
 
 }  // namespace atlas

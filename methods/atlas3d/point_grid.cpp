@@ -21,8 +21,7 @@ PointGrid::PointGrid(const Eigen::MatrixX3d& P, double per_cell) : P_(P) {
   const double volume = std::max(extent[0], 1e-12) * std::max(extent[1], 1e-12) * std::max(extent[2], 1e-12);
   cell_ = std::max(cell_, std::cbrt(volume / double(P.rows())));
   if (!(cell_ > 0)) cell_ = std::max(extent.maxCoeff(), 1.0);
-  for (int k = 0; k < 3; ++k)
-    dims_[k] = std::clamp(static_cast<int>(std::floor(extent[k] / cell_)) + 1, 1, 1024);
+  for (int k = 0; k < 3; ++k) dims_[k] = std::clamp(static_cast<int>(std::floor(extent[k] / cell_)) + 1, 1, 1024);
   const size_t cells = size_t(dims_[0]) * dims_[1] * dims_[2];
   std::vector<int> cell_index(P.rows());
   start_.assign(cells + 1, 0);
@@ -42,8 +41,7 @@ PointGrid::PointGrid(const Eigen::MatrixX3d& P, double per_cell) : P_(P) {
 
 Eigen::Vector3i PointGrid::cell_of(const Eigen::Vector3d& p) const {
   Eigen::Vector3i c;
-  for (int k = 0; k < 3; ++k)
-    c[k] = std::clamp(static_cast<int>(std::floor((p[k] - lo_[k]) / cell_)), 0, dims_[k] - 1);
+  for (int k = 0; k < 3; ++k) c[k] = std::clamp(static_cast<int>(std::floor((p[k] - lo_[k]) / cell_)), 0, dims_[k] - 1);
   return c;
 }
 

@@ -2,8 +2,9 @@
 // Chamfer fidelity term (rebuilt for the moving vertices every iteration, so it must be cheap).
 #pragma once
 
-#include <Eigen/Core>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace atlas {
 
@@ -30,8 +31,8 @@ class PointGrid {
   Eigen::Vector3d lo_ = Eigen::Vector3d::Zero();
   double cell_ = 1;
   Eigen::Vector3i dims_ = Eigen::Vector3i::Ones();
-  std::vector<int> start_;   ///< cell c holds order_[start_[c] .. start_[c + 1])
-  std::vector<int> order_;   ///< point indices sorted by cell
+  std::vector<int> start_;      ///< cell c holds order_[start_[c] .. start_[c + 1])
+  std::vector<int> order_;      ///< point indices sorted by cell
   std::vector<double> sorted_;  ///< the points' coordinates in order_'s order, x y z together
 
   Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const;

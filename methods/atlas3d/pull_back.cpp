@@ -1,8 +1,8 @@
 #include "methods/atlas3d/pull_back.h"
 
-#include <Eigen/Geometry>
-
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 namespace atlas {
 namespace {

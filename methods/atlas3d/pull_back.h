@@ -12,8 +12,8 @@ namespace atlas {
 
 /// How far back a result is pulled.
 struct PullBackSettings {
-  int steps = 0;                 ///< bisection halvings of alpha's interval (0: off)
-  double margin_at_least = 0.05; ///< rad, the static margin a pulled-back blend must keep
+  int steps = 0;                  ///< bisection halvings of alpha's interval (0: off)
+  double margin_at_least = 0.05;  ///< rad, the static margin a pulled-back blend must keep
   /// A blend must also pass the check's perturbation trials with room: a success rate of at least
   /// this (the check asks 0.95 of its 20 trials; the benchmark draws 100 others).
   double success_at_least = 1.0;
@@ -21,10 +21,10 @@ struct PullBackSettings {
 
 /// Where the pull-back ended, and what it measured there.
 struct PullBack {
-  double alpha = 1;   ///< the blend returned: input + alpha (result - input); 1: the result itself
-  int blends = 0;     ///< blends made
-  int folded = 0;     ///< of them, blends refused unchecked because a face folded over
-  StandCheck check;   ///< the check's measurements of the blend returned (of the result when alpha = 1)
+  double alpha = 1;  ///< the blend returned: input + alpha (result - input); 1: the result itself
+  int blends = 0;    ///< blends made
+  int folded = 0;    ///< of them, blends refused unchecked because a face folded over
+  StandCheck check;  ///< the check's measurements of the blend returned (of the result when alpha = 1)
 };
 
 /// Checks a blend: its stand check, with `passed` false when it must not be returned.

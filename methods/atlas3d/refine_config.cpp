@@ -6,9 +6,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "engine/sim/physics_profile.h"
 #include "methods/config_reader.h"
 #include "methods/config_writer.h"
-#include "engine/sim/physics_profile.h"
 
 namespace atlas {
 namespace {

@@ -1,9 +1,10 @@
 // The settings of Atlas3D's refinement loop in post-processing mode, and their JSON config file.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "methods/atlas3d/l_b_lap.h"
 #include "methods/atlas3d/l_margin.h"
@@ -34,8 +35,8 @@ struct RefineWeights {
 /// Everything the loop uses; every field has a default, and to_json writes all of them.
 struct RefineConfig {
   RefineWeights weights;
-  int iterations = 1000;          ///< most Adam steps (the stop rule usually ends the loop earlier)
-  int chamfer_pairs_every = 10;   ///< L_chamfer's nearest-vertex pairs are searched anew every this many iterations
+  int iterations = 1000;         ///< most Adam steps (the stop rule usually ends the loop earlier)
+  int chamfer_pairs_every = 10;  ///< L_chamfer's nearest-vertex pairs are searched anew every this many iterations
   /// Coarse meshes (ours): when no attempt on an input of fewer vertices than this passes the
   /// check, the attempts run again on its midpoint subdivision (subdivide_midpoint, at most 4
   /// levels, until it has at least this many): the same surface, its vertices keeping their indices,
@@ -57,12 +58,12 @@ struct RefineConfig {
   /// lr decays geometrically over `iterations` to lr_decay times its first value (1: constant).
   double lr_decay = 1;
   // L_stand and the authors' adaptive simulation time.
-  int stand_every = 10;           ///< L_stand evaluated on iterations 0, 10, 20, ...
+  int stand_every = 10;              ///< L_stand evaluated on iterations 0, 10, 20, ...
   bool stand_reuse_gradient = true;  ///< true: its last gradient is applied on every iteration (ours: ten
                                      ///< times the push); false: on those iterations only (the authors')
-  double T_min = 0.5;             ///< s, the first L_stand's T
-  double T_max = 2.0;             ///< s
-  double T_step = 0.1;            ///< s, added after an L_stand below T_adapt_below while T < T_max
+  double T_min = 0.5;                ///< s, the first L_stand's T
+  double T_max = 2.0;                ///< s
+  double T_step = 0.1;               ///< s, added after an L_stand below T_adapt_below while T < T_max
   double T_adapt_below = 1e-3;
   /// Backtracking (ours): an L_stand above stand_backtrack times the lowest one seen at the same T
   /// (and above the bar that T must pass: T_adapt_below, or stop_stand_below at T_max) means the
@@ -70,13 +71,13 @@ struct RefineConfig {
   /// lr by stand_backtrack_lr, until T next grows (lr is then restored). 0: off (the authors' loop).
   double stand_backtrack = 0;
   double stand_backtrack_lr = 0.5;
-  double dt = 1e-3;               ///< s
+  double dt = 1e-3;  ///< s
   std::string profile = "atlas3d";
   // Stop rule, checked on L_stand iterations.
-  double stop_stand_below = 1e-4; ///< stop when L_stand at T_max is below this and L_stable is 0 ...
-  int stop_checks = 1;            ///< ... on this many consecutive L_stand iterations
-  bool skip_if_standing = true;   ///< before iteration 0, simulate T_max: an input with L_stand below
-  double skip_stand_below = 1e-3; ///< this (about 0.02 rad turned after T_max) is returned as is
+  double stop_stand_below = 1e-4;  ///< stop when L_stand at T_max is below this and L_stable is 0 ...
+  int stop_checks = 1;             ///< ... on this many consecutive L_stand iterations
+  bool skip_if_standing = true;    ///< before iteration 0, simulate T_max: an input with L_stand below
+  double skip_stand_below = 1e-3;  ///< this (about 0.02 rad turned after T_max) is returned as is
   /// Fidelity budget: every chamfer_budget_every iterations the symmetric surface Chamfer distance
   /// to the input (metrics/surface_distance, chamfer_budget_samples samples a side) is measured; when
   /// it exceeds this fraction of the diagonal the loop stops and returns the last measured iterate
@@ -104,7 +105,9 @@ struct RefineConfig {
   /// 4000 iterations and backs off from the fidelity budget 8 times (lr x 0.7, fidelity x 2 each
   /// time) instead of stopping at it. (L_margin's weight: tuned on the tuning part, docs/tuning-log.md.)
   std::vector<nlohmann::json> restarts = {
-      nlohmann::json{{"iterations", 2000}, {"stand", {{"backtrack", 10.0}}}, {"weights", {{"stable", 5e5}, {"margin", 1e5}}},
+      nlohmann::json{{"iterations", 2000},
+                     {"stand", {{"backtrack", 10.0}}},
+                     {"weights", {{"stable", 5e5}, {"margin", 1e5}}},
                      {"pull_back", {{"steps", 4}}}},
       nlohmann::json{{"iterations", 4000},
                      {"stop", {{"budget_backoffs", 8}, {"budget_backoff_lr", 0.7}, {"budget_backoff_fidelity", 2.0}}},

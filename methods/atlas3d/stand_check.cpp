@@ -2,10 +2,10 @@
 
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/place_upright.h"
-#include "metrics/perturbation_success.h"
-#include "metrics/trd.h"
 #include "engine/sim/build_sim_model.h"
 #include "engine/sim/placed_body.h"
+#include "metrics/perturbation_success.h"
+#include "metrics/trd.h"
 
 namespace atlas {
 

@@ -7,12 +7,12 @@
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/place_upright.h"
 #include "engine/mesh/plane_cut.h"
+#include "engine/sim/physics_profile.h"
+#include "engine/sim/placed_body.h"
 #include "methods/config_reader.h"
 #include "methods/config_writer.h"
 #include "metrics/static_stability.h"
 #include "metrics/trd.h"
-#include "engine/sim/placed_body.h"
-#include "engine/sim/physics_profile.h"
 
 namespace atlas {
 namespace {
@@ -94,7 +94,9 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
       cand.error = e.what();
       cand.margin_rad = -1e9;
     }
-    it.terms = {{"h", h, h}, {"margin_rad", cand.margin_rad, cand.margin_rad}, {"cap_area", cut.cap_area, cut.cap_area},
+    it.terms = {{"h", h, h},
+                {"margin_rad", cand.margin_rad, cand.margin_rad},
+                {"cap_area", cut.cap_area, cut.cap_area},
                 {"trd", cand.trd, cand.trd}};
     it.total = cand.trd;
     it.stand_evaluated = cand.trd >= 0;
@@ -114,15 +116,17 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
                    {"vertices_appended", cut.new_vertices},
                    {"vertex_order", "the kept vertices in their input order, then the new ones on the cut"},
                    {"notes", cut.notes}};
-      finish("stands: cut at h = " + fixed_text(h, 4) + " m (" + fixed_text(100 * h / height, 1) + " % of the height), cap " +
-             fixed_text(cut.cap_area * 1e4, 1) + " cm^2, TRD " + fixed_text(cand.trd, 4) + ", margin " + fixed_text(cand.margin_rad, 3) + " rad");
+      finish("stands: cut at h = " + fixed_text(h, 4) + " m (" + fixed_text(100 * h / height, 1) +
+             " % of the height), cap " + fixed_text(cut.cap_area * 1e4, 1) + " cm^2, TRD " + fixed_text(cand.trd, 4) +
+             ", margin " + fixed_text(cand.margin_rad, 3) + " rad");
       return cut.mesh;
     }
   }
   L.changes = {{"cut", false}};
   if (best_margin <= 0)
-    finish("not fixable: the centre of mass projects outside every cap up to " + fixed_text(100 * c.max_height_fraction, 0) +
-           " % of the height (best margin " + fixed_text(best_margin, 3) + " rad at h = " + fixed_text(best_h, 4) + " m)");
+    finish("not fixable: the centre of mass projects outside every cap up to " +
+           fixed_text(100 * c.max_height_fraction, 0) + " % of the height (best margin " + fixed_text(best_margin, 3) +
+           " rad at h = " + fixed_text(best_h, 4) + " m)");
   else
     finish("not fixable: caps that hold the centre of mass up to " + fixed_text(100 * c.max_height_fraction, 0) +
            " % of the height still move in simulation (TRD at or above " + fixed_text(c.trd_below, 3) + ")");

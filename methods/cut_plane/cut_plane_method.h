@@ -8,11 +8,12 @@ namespace atlas {
 
 /// What the cut-plane search tries.
 struct CutPlaneConfig {
-  std::string profile = "atlas3d";   ///< physics the result must stand under
-  double max_height_fraction = 0.10; ///< cut heights h in (0, this x height]
-  int steps = 20;                    ///< ... tried at h_k = k / steps x that, k = 1..steps, smallest first
-  double trd_below = 0.02;           ///< the result stands: TRD over 2 s below this ...
-  double support_tolerance = 0.005;  ///< ... and the COM inside the support polygon (vertices within this x height of the lowest)
+  std::string profile = "atlas3d";    ///< physics the result must stand under
+  double max_height_fraction = 0.10;  ///< cut heights h in (0, this x height]
+  int steps = 20;                     ///< ... tried at h_k = k / steps x that, k = 1..steps, smallest first
+  double trd_below = 0.02;            ///< the result stands: TRD over 2 s below this ...
+  double support_tolerance =
+      0.005;  ///< ... and the COM inside the support polygon (vertices within this x height of the lowest)
 };
 
 /// Cut-plane: the smallest h of the search whose cut stands (static margin > 0 on the cap, then

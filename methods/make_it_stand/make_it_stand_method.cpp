@@ -10,10 +10,10 @@
 #include "engine/io/number_text.h"
 #include "engine/mesh/convention_mass_properties.h"
 #include "engine/mesh/solid_voxels.h"
+#include "engine/sim/physics_profile.h"
 #include "methods/config_reader.h"
 #include "methods/config_writer.h"
 #include "metrics/static_stability.h"
-#include "engine/sim/physics_profile.h"
 
 namespace atlas {
 namespace {
@@ -111,8 +111,8 @@ std::vector<int> depth_in_voxels(const SolidVoxels& g) {
 
 /// The voxels that may be carved (inside, deeper than `shell`) on the centre of mass's side of the
 /// plane through `target` across `away`, farthest first.
-std::vector<size_t> carving_order(const SolidVoxels& g, const std::vector<int>& depth, int shell, const Eigen::Vector2d& target,
-                                  const Eigen::Vector2d& away) {
+std::vector<size_t> carving_order(const SolidVoxels& g, const std::vector<int>& depth, int shell,
+                                  const Eigen::Vector2d& target, const Eigen::Vector2d& away) {
   std::vector<std::pair<double, size_t>> order;
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
@@ -140,8 +140,8 @@ struct Carving {
 /// Empties the voxels of `order` one by one, updating the mass and its first moment, until the
 /// toppling angle (`margin_of` the centre of mass) reaches theta or no mass would be left.
 template <class MarginOf>
-Carving carve(const SolidVoxels& g, const std::vector<size_t>& order, const MassProperties& mp, double voxel_mass, double theta,
-              const MarginOf& margin_of) {
+Carving carve(const SolidVoxels& g, const std::vector<size_t>& order, const MassProperties& mp, double voxel_mass,
+              double theta, const MarginOf& margin_of) {
   Carving c;
   c.carved.assign(g.inside.size(), 0);
   c.mass = mp.mass;
@@ -149,7 +149,8 @@ Carving carve(const SolidVoxels& g, const std::vector<size_t>& order, const Mass
   c.margin = margin_of(mp.com);
   for (const size_t v : order) {
     if (c.mass - voxel_mass <= 0) break;
-    const int i = int(v % size_t(g.nx)), j = int(v / size_t(g.nx) % size_t(g.ny)), k = int(v / (size_t(g.nx) * size_t(g.ny)));
+    const int i = int(v % size_t(g.nx)), j = int(v / size_t(g.nx) % size_t(g.ny)),
+              k = int(v / (size_t(g.nx) * size_t(g.ny)));
     c.carved[v] = 1;
     ++c.count;
     c.mass -= voxel_mass;
@@ -243,8 +244,11 @@ Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& con
   const double zmin = upright.V.col(2).minCoeff();
   const StaticStability st = static_stability_in_band(upright.V, mp.com, c.support_tolerance);
   const std::vector<Eigen::Vector2d>& P = st.support_polygon;
-  auto margin_of = [&](const Eigen::Vector3d& com) { return std::atan2(inside_distance(P, com.head<2>()), com.z() - zmin); };
-  L.changes = {{"carved", false}, {"judge_under", "exact"},
+  auto margin_of = [&](const Eigen::Vector3d& com) {
+    return std::atan2(inside_distance(P, com.head<2>()), com.z() - zmin);
+  };
+  L.changes = {{"carved", false},
+               {"judge_under", "exact"},
                {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
   if (margin_of(mp.com) >= c.theta) {
     L.stop_reason = "already stands: toppling angle " + fixed_text(margin_of(mp.com), 3) + " rad >= theta: not carved";
@@ -266,8 +270,9 @@ Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& con
   L.iterations.push_back(it);
   if (cv.margin < c.theta) {
     L.stop_reason = "not fixable by carving: with every voxel beyond the " + std::to_string(shell) +
-                    "-voxel shell on the heavy side emptied (" + std::to_string(cv.count) + "), the toppling angle reaches " +
-                    fixed_text(cv.margin, 3) + " rad < theta " + fixed_text(c.theta, 3);
+                    "-voxel shell on the heavy side emptied (" + std::to_string(cv.count) +
+                    "), the toppling angle reaches " + fixed_text(cv.margin, 3) + " rad < theta " +
+                    fixed_text(c.theta, 3);
     return upright;
   }
   const Cavity cavity = cavity_surface(g, cv.carved, upright.V.rows());
@@ -286,8 +291,8 @@ Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& con
                {"judge_under", "exact"},
                {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
   L.stop_reason = "stands: " + std::to_string(cv.count) + " voxels of " + fixed_text(g.size * 100, 2) + " cm carved (" +
-                  fixed_text(100 * (1 - cv.mass / mp.mass), 1) + " % of the mass), toppling angle " + fixed_text(margin_of(mp.com), 3) +
-                  " -> " + fixed_text(cv.margin, 3) + " rad";
+                  fixed_text(100 * (1 - cv.mass / mp.mass), 1) + " % of the mass), toppling angle " +
+                  fixed_text(margin_of(mp.com), 3) + " -> " + fixed_text(cv.margin, 3) + " rad";
   return with_cavity(upright, cavity);
 }
 

@@ -34,16 +34,23 @@ Image8 to_image8(const Frame& f) {
 ClipMetric::ClipMetric(const ClipSettings& s) : s_(s) {
   if (s_.rig.views < 1 || s_.size < 1 || s_.shade.spp < 1 || s_.batch < 1 || s_.threads < 1)
     throw std::invalid_argument("clip: views, size, spp, batch and threads must be at least 1");
-  parameters_ = {{"model", s_.files.combined},       {"image_model", s_.files.image},
-                 {"text_model", s_.files.text},      {"model_sha256", file_sha256(s_.files.combined)},
+  parameters_ = {{"model", s_.files.combined},
+                 {"image_model", s_.files.image},
+                 {"text_model", s_.files.text},
+                 {"model_sha256", file_sha256(s_.files.combined)},
                  {"image_model_sha256", file_sha256(s_.files.image)},
                  {"text_model_sha256", file_sha256(s_.files.text)},
-                 {"views", s_.rig.views},            {"size", s_.size},
-                 {"elevation", s_.rig.elevation_deg}, {"distance", s_.rig.distance},
-                 {"fovy", s_.rig.fovy_deg},          {"spp", s_.shade.spp},
+                 {"views", s_.rig.views},
+                 {"size", s_.size},
+                 {"elevation", s_.rig.elevation_deg},
+                 {"distance", s_.rig.distance},
+                 {"fovy", s_.rig.fovy_deg},
+                 {"spp", s_.shade.spp},
                  {"background", {s_.shade.background.x(), s_.shade.background.y(), s_.shade.background.z()}},
-                 {"center", "bbox"},                 {"batch", s_.batch},
-                 {"threads", s_.threads},            {"onnxruntime", clip_runtime_version()},
+                 {"center", "bbox"},
+                 {"batch", s_.batch},
+                 {"threads", s_.threads},
+                 {"onnxruntime", clip_runtime_version()},
                  {"score", "100 * cos(image embedding, text embedding), mean over views"}};
 }
 
@@ -60,7 +67,8 @@ const ClipTokenizer& ClipMetric::tokenizer() const {
 }
 
 nlohmann::json ClipMetric::evaluate(const MetricInput& in) const {
-  nlohmann::json out = {{"clip_score", nullptr}, {"clip_scores", nullptr}, {"clip_status", ""}, {"clip_model", nullptr}};
+  nlohmann::json out = {
+      {"clip_score", nullptr}, {"clip_scores", nullptr}, {"clip_status", ""}, {"clip_model", nullptr}};
   if (!configured()) {
     out["clip_status"] = "not configured";
     return out;
@@ -77,7 +85,8 @@ nlohmann::json ClipMetric::evaluate(const MetricInput& in) const {
   const std::vector<int64_t> tokens = tokenizer().tokenize(in.prompt);
   std::vector<std::string> warnings;
   const RenderScene scene(in.upright, &warnings);
-  const Eigen::Vector3d centre = 0.5 * (in.upright.V.colwise().minCoeff() + in.upright.V.colwise().maxCoeff()).transpose();
+  const Eigen::Vector3d centre =
+      0.5 * (in.upright.V.colwise().minCoeff() + in.upright.V.colwise().maxCoeff()).transpose();
   std::vector<Image8> views;
   for (const Camera& c : orbit_cameras(s_.rig, centre, s_.size, s_.size)) {
     ShadeSettings shade = s_.shade;

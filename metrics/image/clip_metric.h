@@ -7,21 +7,21 @@
 
 #include "engine/clip/clip_model.h"
 #include "engine/clip/clip_tokenizer.h"
-#include "metrics/metric.h"
 #include "engine/render/orbit_cameras.h"
 #include "engine/render/render_view.h"
+#include "metrics/metric.h"
 
 namespace atlas {
 
 /// What the clip metric renders and which model scores it.
 struct ClipSettings {
-  ClipModelFiles files;   ///< none: the metric reports "not configured"
-  std::string vocabulary; ///< empty: default_clip_vocabulary_path()
-  int threads = 1;        ///< ONNX Runtime intra-op threads
-  int batch = 8;          ///< views per model call
-  OrbitRig rig;           ///< 120 views at 15 degrees, 2.0 m, fovy 70 (threestudio's test cameras)
-  int size = 512;         ///< rendered views are size x size, then preprocessed to the model's S
-  ShadeSettings shade;    ///< 4 spp over a white background
+  ClipModelFiles files;    ///< none: the metric reports "not configured"
+  std::string vocabulary;  ///< empty: default_clip_vocabulary_path()
+  int threads = 1;         ///< ONNX Runtime intra-op threads
+  int batch = 8;           ///< views per model call
+  OrbitRig rig;            ///< 120 views at 15 degrees, 2.0 m, fovy 70 (threestudio's test cameras)
+  int size = 512;          ///< rendered views are size x size, then preprocessed to the model's S
+  ShadeSettings shade;     ///< 4 spp over a white background
 };
 
 /// clip_score (mean over views), clip_scores (per view), clip_status ("scored", "not configured",

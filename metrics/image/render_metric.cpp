@@ -4,10 +4,10 @@
 #include <fstream>
 #include <system_error>
 
+#include "engine/image/write_image.h"
 #include "engine/io/json_text.h"
 #include "engine/io/sha256.h"
 #include "engine/io/write_atomic.h"
-#include "engine/image/write_image.h"
 #include "engine/sim/step_loop.h"
 
 namespace atlas {
@@ -33,11 +33,16 @@ ViewSettings RenderMetric::gallery_views() {
 nlohmann::json RenderMetric::parameters() const {
   std::string passes;
   for (const std::string& p : views_.passes) passes += (passes.empty() ? "" : ",") + p;
-  return {{"views", views_.rig.views},         {"size", views_.size},
-          {"elevation", views_.rig.elevation_deg}, {"distance", views_.rig.distance},
-          {"fovy", views_.rig.fovy_deg},        {"spp", views_.shade.spp},
-          {"passes", passes},                   {"fall", fall_},
-          {"center", "bbox"},                   {"fall_dt", "auto"}};
+  return {{"views", views_.rig.views},
+          {"size", views_.size},
+          {"elevation", views_.rig.elevation_deg},
+          {"distance", views_.rig.distance},
+          {"fovy", views_.rig.fovy_deg},
+          {"spp", views_.shade.spp},
+          {"passes", passes},
+          {"fall", fall_},
+          {"center", "bbox"},
+          {"fall_dt", "auto"}};
 }
 
 std::vector<std::string> RenderMetric::keys() const {
@@ -45,10 +50,14 @@ std::vector<std::string> RenderMetric::keys() const {
 }
 
 nlohmann::json RenderMetric::evaluate(const MetricInput& in) const {
-  nlohmann::json out = {{"render_dir", nullptr}, {"render_sheets", nullptr}, {"render_fall", nullptr},
-                        {"render_albedo", nullptr}, {"render_warnings", nlohmann::json::array()}};
+  nlohmann::json out = {{"render_dir", nullptr},
+                        {"render_sheets", nullptr},
+                        {"render_fall", nullptr},
+                        {"render_albedo", nullptr},
+                        {"render_warnings", nlohmann::json::array()}};
   if (in.files_root.empty()) {
-    out["render_warnings"].push_back("no results store to write renders into (the render metric runs in atlas-bench run)");
+    out["render_warnings"].push_back(
+        "no results store to write renders into (the render metric runs in atlas-bench run)");
     return out;
   }
   const Mesh& m = in.upright;
@@ -71,14 +80,18 @@ nlohmann::json RenderMetric::evaluate(const MetricInput& in) const {
     std::filesystem::remove_all(tmp, ec);
     try {
       const RenderedViews r = render_views(m, views_, tmp);
-      made = {{"albedo", r.albedo_source}, {"warnings", r.warnings}, {"fall", nullptr}, {"sheets", nlohmann::json::object()}};
+      made = {{"albedo", r.albedo_source},
+              {"warnings", r.warnings},
+              {"fall", nullptr},
+              {"sheets", nlohmann::json::object()}};
       for (const std::string& p : views_.passes) made["sheets"][p] = "sheet_" + p + ".png";
       if (fall_) {
         SimSettings sim;
         sim.dt = 0;  // the body's stable step
         std::vector<std::string> warnings;
         try {
-          write_image(tmp + "/fall.png", fall_strip(m, in.mass, in.profile, in.platform, in.contacts, sim, FallStripSettings{}, &warnings));
+          write_image(tmp + "/fall.png", fall_strip(m, in.mass, in.profile, in.platform, in.contacts, sim,
+                                                    FallStripSettings{}, &warnings));
           made["fall"] = "fall.png";
         } catch (const IntegrationUnstable& e) {
           made["warnings"].push_back(std::string("no filmstrip: ") + e.what());
@@ -88,7 +101,8 @@ nlohmann::json RenderMetric::evaluate(const MetricInput& in) const {
       std::filesystem::rename(tmp, dir, ec);
       if (ec) {  // another process finished the same folder first: theirs is the same
         std::filesystem::remove_all(tmp, ec);
-        if (!std::filesystem::is_regular_file(summary)) throw std::runtime_error(dir.string() + ": cannot be put in place");
+        if (!std::filesystem::is_regular_file(summary))
+          throw std::runtime_error(dir.string() + ": cannot be put in place");
       }
     } catch (...) {
       std::filesystem::remove_all(tmp, ec);

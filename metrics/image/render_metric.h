@@ -2,9 +2,9 @@
 // filmstrip of its TRD run, written into the results store for the report's gallery.
 #pragma once
 
-#include "metrics/metric.h"
 #include "engine/render/fall_strip.h"
 #include "engine/render/render_views.h"
+#include "metrics/metric.h"
 
 namespace atlas {
 

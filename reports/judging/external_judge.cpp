@@ -3,15 +3,16 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cstring>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
 
 #include "engine/io/json_text.h"
 #include "engine/io/text_excerpt.h"
@@ -60,7 +61,8 @@ std::map<std::string, std::string> parse_verdicts(const std::string& out, const 
   for (const nlohmann::json& j : items) {
     if (!j.is_object() || !j.contains("criterion") || !j["criterion"].is_string() || !j.contains("winner") ||
         !j["winner"].is_string())
-      throw JudgeFailure("malformed output: a verdict needs string \"criterion\" and \"winner\": " + excerpt(json_text(j, -1)));
+      throw JudgeFailure("malformed output: a verdict needs string \"criterion\" and \"winner\": " +
+                         excerpt(json_text(j, -1)));
     const std::string c = j["criterion"], w = j["winner"];
     if (!wanted.count(c)) throw JudgeFailure("malformed output: criterion '" + c + "' was not asked");
     if (w != "left" && w != "right" && w != "tie")
@@ -75,7 +77,8 @@ std::map<std::string, std::string> parse_verdicts(const std::string& out, const 
 }  // namespace
 
 std::map<std::string, std::string> ask_external_judge(const std::string& command, const std::string& input,
-                                                      const std::vector<std::string>& criteria, double timeout_seconds) {
+                                                      const std::vector<std::string>& criteria,
+                                                      double timeout_seconds) {
   Pipe in, out, err;
   const pid_t pid = ::fork();
   if (pid < 0) throw JudgeFailure(std::string("cannot start the judge: ") + std::strerror(errno));
@@ -98,7 +101,8 @@ std::map<std::string, std::string> ask_external_judge(const std::string& command
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_seconds);
   bool timed_out = false;
   while (out.fd[0] >= 0 || err.fd[0] >= 0) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
       timed_out = true;
       break;
@@ -123,7 +127,10 @@ std::map<std::string, std::string> ask_external_judge(const std::string& command
         (fds[k].fd == out.fd[0] ? stdout_text : stderr_text).append(buffer, size_t(r));
         if (stdout_text.size() > (16u << 20)) throw JudgeFailure("malformed output: more than 16 MB");
       } else if (r == 0 || (errno != EAGAIN && errno != EINTR)) {
-        if (fds[k].fd == out.fd[0]) out.close_end(0); else err.close_end(0);
+        if (fds[k].fd == out.fd[0])
+          out.close_end(0);
+        else
+          err.close_end(0);
       }
     }
   }
@@ -140,14 +147,18 @@ std::map<std::string, std::string> ask_external_judge(const std::string& command
     if (std::chrono::steady_clock::now() >= deadline) {
       ::kill(-pid, SIGKILL);
       ::waitpid(pid, &status, 0);
-      throw JudgeFailure("timeout: the judge closed its output but did not exit within " + std::to_string(int(timeout_seconds)) + " s (killed)");
+      throw JudgeFailure("timeout: the judge closed its output but did not exit within " +
+                         std::to_string(int(timeout_seconds)) + " s (killed)");
     }
     ::usleep(2000);
   }
   ::kill(-pid, SIGKILL);  // leftovers of the judge's group
-  if (WIFSIGNALED(status)) throw JudgeFailure("the judge was killed by signal " + std::to_string(WTERMSIG(status)) + "; stderr " + excerpt(stderr_text));
+  if (WIFSIGNALED(status))
+    throw JudgeFailure("the judge was killed by signal " + std::to_string(WTERMSIG(status)) + "; stderr " +
+                       excerpt(stderr_text));
   if (WEXITSTATUS(status) != 0)
-    throw JudgeFailure("the judge exited with status " + std::to_string(WEXITSTATUS(status)) + "; stderr " + excerpt(stderr_text));
+    throw JudgeFailure("the judge exited with status " + std::to_string(WEXITSTATUS(status)) + "; stderr " +
+                       excerpt(stderr_text));
   return parse_verdicts(stdout_text, criteria);
 }
 

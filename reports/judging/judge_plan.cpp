@@ -9,15 +9,15 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "engine/image/contact_sheet.h"
+#include "engine/image/oiio_library.h"
+#include "engine/image/write_image.h"
 #include "engine/io/json_text.h"
 #include "engine/io/read_json.h"
 #include "engine/io/sha256.h"
 #include "engine/io/write_atomic.h"
 #include "engine/parallel/task_pool.h"
 #include "engine/random/counter_rng.h"
-#include "engine/image/contact_sheet.h"
-#include "engine/image/oiio_library.h"
-#include "engine/image/write_image.h"
 #include "reports/criteria.h"
 #include "reports/store_rows.h"
 
@@ -51,7 +51,8 @@ int stored_view(const fs::path& dir, int v, const nlohmann::json& cameras) {
   for (size_t k = 0; k < views.size(); ++k)
     if (std::abs(views[k]["azimuth_deg"].get<double>() - want) < 1e-6) return int(k);
   std::string have;
-  for (const auto& c : views) have += (have.empty() ? "" : ", ") + std::to_string(int(std::lround(c["azimuth_deg"].get<double>())));
+  for (const auto& c : views)
+    have += (have.empty() ? "" : ", ") + std::to_string(int(std::lround(c["azimuth_deg"].get<double>())));
   throw std::invalid_argument((dir / "cameras.json").string() + ": no view at azimuth " + std::to_string(int(want)) +
                               " degrees (view " + std::to_string(v) + " of 120); the run rendered azimuths " + have +
                               " (set metric_params.render.views to render more)");
@@ -93,7 +94,8 @@ std::vector<std::pair<std::string, std::string>> resolve_pairs(const std::string
     if (a == b) throw std::invalid_argument("--pairs: '" + pair + "' compares a method with itself");
     const std::vector<std::string> as = matching(a, labels), bs = matching(b, labels);
     for (const auto& [name, found] : {std::pair{a, as}, std::pair{b, bs}})
-      if (found.empty()) throw std::invalid_argument("--pairs: '" + name + "' names no source/method of the run (it has " + all + ")");
+      if (found.empty())
+        throw std::invalid_argument("--pairs: '" + name + "' names no source/method of the run (it has " + all + ")");
     size_t before = out.size();
     for (const std::string& la : as)
       for (const std::string& lb : bs)
@@ -109,8 +111,10 @@ std::vector<std::pair<std::string, std::string>> resolve_pairs(const std::string
 
 std::string bundle_rows(const Image& left, const Image& right) {
   auto digest = [](const Image& im) {
-    const std::string shape = std::to_string(im.width) + "x" + std::to_string(im.height) + "x" + std::to_string(im.channels) + ":";
-    return sha256_hex(shape + std::string(reinterpret_cast<const char*>(im.pixels.data()), im.pixels.size() * sizeof(float)))
+    const std::string shape =
+        std::to_string(im.width) + "x" + std::to_string(im.height) + "x" + std::to_string(im.channels) + ":";
+    return sha256_hex(shape +
+                      std::string(reinterpret_cast<const char*>(im.pixels.data()), im.pixels.size() * sizeof(float)))
         .substr(0, 16);
   };
   return digest(left) + "+" + digest(right);
@@ -174,9 +178,11 @@ Plan write_plan(const std::string& store, const PlanSettings& s) {
     doc["right"] = it.right;
     doc["rows"] = bundle_rows(left, right);
     doc["views"] = s.views;
-    doc["layout"] = "left object | right object; each: RGB views in a 2 x 2 grid above the normal maps of the same views";
+    doc["layout"] =
+        "left object | right object; each: RGB views in a 2 x 2 grid above the normal maps of the same views";
     doc["criteria"] = questions;
-    doc["answer"] = "one JSON object per line and criterion: {\"criterion\": ID, \"winner\": \"left\" | \"right\" | \"tie\"}";
+    doc["answer"] =
+        "one JSON object per line and criterion: {\"criterion\": ID, \"winner\": \"left\" | \"right\" | \"tie\"}";
     write_file_atomic((dir / "bundles" / (it.name + ".json")).string(), json_text(doc) + "\n");
   });
   nlohmann::ordered_json p;
@@ -207,7 +213,8 @@ Plan write_plan(const std::string& store, const PlanSettings& s) {
 std::vector<nlohmann::json> read_bundles(const std::string& store) {
   const fs::path path = fs::path(store) / "judging" / "plan.json";
   if (!fs::is_regular_file(path))
-    throw std::invalid_argument(path.string() + ": no judging plan (run `atlas-bench judge plan " + store + " --pairs A:B` first)");
+    throw std::invalid_argument(path.string() + ": no judging plan (run `atlas-bench judge plan " + store +
+                                " --pairs A:B` first)");
   const nlohmann::json plan = read_json_object(path.string(), "judging plan");
   std::vector<nlohmann::json> out;
   for (const auto& b : plan["bundles"])
@@ -220,7 +227,8 @@ std::vector<Judgment> current_judgments(const std::vector<Judgment>& js, const s
   // (prompt, left, right) -> rows, with each bundle also under its sides swapped (and its rows' halves)
   std::map<std::tuple<std::string, std::string, std::string>, std::string> rows;
   for (const nlohmann::json& b : bundles) {
-    const std::string r = b.value("rows", ""), id = b.value("prompt_id", ""), l = b.value("left", ""), rt = b.value("right", "");
+    const std::string r = b.value("rows", ""), id = b.value("prompt_id", ""), l = b.value("left", ""),
+                      rt = b.value("right", "");
     const size_t plus = r.find('+');
     rows[{id, l, rt}] = r;
     rows[{id, rt, l}] = plus == std::string::npos ? r : r.substr(plus + 1) + "+" + r.substr(0, plus);

@@ -5,23 +5,24 @@
 #pragma once
 
 #include <cstdint>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "reports/judgments.h"
+#include <nlohmann/json.hpp>
+
 #include "engine/image/image.h"
+#include "reports/judgments.h"
 
 namespace atlas {
 
 /// What to plan.
 struct PlanSettings {
-  std::string pairs;             ///< "A:B[,C:D]", each side "source/method" or "method"
-  std::string criteria;          ///< comma-separated criterion ids (empty: GPTEval3D's six)
+  std::string pairs;                      ///< "A:B[,C:D]", each side "source/method" or "method"
+  std::string criteria;                   ///< comma-separated criterion ids (empty: GPTEval3D's six)
   std::vector<int> views{0, 30, 60, 90};  ///< in the 120-view numbering (azimuth 3 v degrees), four of them
   uint64_t seed = 0;
-  std::string tool_version;      ///< recorded in plan.json
+  std::string tool_version;  ///< recorded in plan.json
 };
 
 /// What was planned.

@@ -35,12 +35,15 @@ std::string proxy_criterion(const std::string& proxy) {
 std::string proxy_verdict(const std::string& proxy, const ReportRow& left, const ReportRow& right) {
   auto value = [&](const ReportRow& r) -> double {
     if (proxy == "clip") {
-      if (!r.clip) throw JudgeFailure(row_label(r) + "/" + r.id + " has no CLIP score (clip_status: " +
-                                      (r.clip_status.empty() ? "the clip metric did not run" : r.clip_status) + ")");
+      if (!r.clip)
+        throw JudgeFailure(row_label(r) + "/" + r.id + " has no CLIP score (clip_status: " +
+                           (r.clip_status.empty() ? "the clip metric did not run" : r.clip_status) + ")");
       return *r.clip;
     }
     const std::optional<double> s = success_at(r, 0.02);
-    if (!s) throw JudgeFailure(row_label(r) + "/" + r.id + " has no perturbation success at phi_max = 0.02 (add the perturbation metric)");
+    if (!s)
+      throw JudgeFailure(row_label(r) + "/" + r.id +
+                         " has no perturbation success at phi_max = 0.02 (add the perturbation metric)");
     return *s;
   };
   const double a = value(left), b = value(right);
@@ -60,7 +63,8 @@ std::string judge_name(const JudgeRunSettings& s) {
 }
 
 JudgeRunResult run_judge(const std::string& store, const JudgeRunSettings& s) {
-  if (s.command.empty() == s.proxy.empty()) throw std::invalid_argument("name one judge: --judge-command CMD or --judge clip|physics");
+  if (s.command.empty() == s.proxy.empty())
+    throw std::invalid_argument("name one judge: --judge-command CMD or --judge clip|physics");
   if (!s.proxy.empty()) proxy_criterion(s.proxy);
   if (!(s.timeout_seconds > 0)) throw std::invalid_argument("--timeout must be positive");
   ::signal(SIGPIPE, SIG_IGN);  // a judge that exits before reading its input must not end this process
@@ -111,7 +115,8 @@ JudgeRunResult run_judge(const std::string& store, const JudgeRunSettings& s) {
       std::map<std::string, std::string> verdicts;
       if (!s.proxy.empty()) {
         const std::string id = b["prompt_id"];
-        const auto l = rows.find(b["left"].get<std::string>() + "/" + id), r = rows.find(b["right"].get<std::string>() + "/" + id);
+        const auto l = rows.find(b["left"].get<std::string>() + "/" + id),
+                   r = rows.find(b["right"].get<std::string>() + "/" + id);
         if (l == rows.end() || r == rows.end()) throw JudgeFailure("the store has no record for one side");
         verdicts[pending[k].criteria[0]] = proxy_verdict(s.proxy, *l->second, *r->second);
       } else {
@@ -126,7 +131,8 @@ JudgeRunResult run_judge(const std::string& store, const JudgeRunSettings& s) {
       std::vector<Judgment> js;
       const std::string now = utc_now();
       for (const std::string& c : pending[k].criteria)
-        js.push_back({b["prompt_id"], b["left"], b["right"], c, verdicts.at(c), result.judge, name, now, b.value("rows", "")});
+        js.push_back(
+            {b["prompt_id"], b["left"], b["right"], c, verdicts.at(c), result.judge, name, now, b.value("rows", "")});
       append_judgments(judgments, js);
       std::lock_guard<std::mutex> g(lock);
       ++result.judged;

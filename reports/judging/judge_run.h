@@ -11,19 +11,20 @@ namespace atlas {
 
 /// Which judge, and how it is run.
 struct JudgeRunSettings {
-  std::string command;         ///< an external judge's shell command (empty: `proxy` judges)
-  std::string proxy;           ///< "clip" or "physics" when no command is given
-  std::string name;            ///< the judge's name in the records (default: "command:<program>" or "proxy:<kind>")
+  std::string command;  ///< an external judge's shell command (empty: `proxy` judges)
+  std::string proxy;    ///< "clip" or "physics" when no command is given
+  std::string name;     ///< the judge's name in the records (default: "command:<program>" or "proxy:<kind>")
   double timeout_seconds = 600;
-  std::function<void(int done, int total, const std::string& bundle, const std::string& error)> progress;  ///< after each bundle (may be empty)
+  std::function<void(int done, int total, const std::string& bundle, const std::string& error)>
+      progress;  ///< after each bundle (may be empty)
 };
 
 /// What a run did.
 struct JudgeRunResult {
   std::string judge;
-  int bundles = 0;             ///< in the plan
-  int already = 0;             ///< judged before this run
-  int judged = 0;              ///< judged now
+  int bundles = 0;                  ///< in the plan
+  int already = 0;                  ///< judged before this run
+  int judged = 0;                   ///< judged now
   std::vector<std::string> errors;  ///< "bundle: why", also in judging/judge_errors.jsonl; tried again next run
 };
 

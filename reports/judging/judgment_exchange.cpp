@@ -15,7 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string judgments_path(const std::string& store) { return (fs::path(store) / "judging" / "judgments.jsonl").string(); }
+std::string judgments_path(const std::string& store) {
+  return (fs::path(store) / "judging" / "judgments.jsonl").string();
+}
 
 /// The records of `file` to import.
 std::vector<Judgment> incoming(const std::string& file, bool gpteval3d, const std::string& judge,
@@ -33,8 +35,8 @@ std::vector<Judgment> incoming(const std::string& file, bool gpteval3d, const st
 
 }  // namespace
 
-ImportResult import_judgments(const std::string& store, const std::string& file, bool gpteval3d, const std::string& judge,
-                              std::vector<std::string>* rejected) {
+ImportResult import_judgments(const std::string& store, const std::string& file, bool gpteval3d,
+                              const std::string& judge, std::vector<std::string>* rejected) {
   if (!fs::is_directory(fs::path(store) / "judging") && !fs::is_regular_file(fs::path(store) / "run.json"))
     throw std::invalid_argument(store + ": not a results store (no run.json)");
   if (!fs::is_regular_file(file)) throw std::invalid_argument(file + ": cannot open");
@@ -44,8 +46,11 @@ ImportResult import_judgments(const std::string& store, const std::string& file,
   r.into = judgments_path(store);
   // A record is the same when its prompt, sides, criterion and judge agree and so do its verdict
   // and the rows it judged.
-  std::map<std::tuple<std::string, std::string, std::string, std::string, std::string>, std::pair<std::string, std::string>> have;
-  for (const Judgment& j : read_judgments(r.into).judgments) have[{j.prompt, j.left, j.right, j.criterion, j.judge}] = {j.winner, j.rows};
+  std::map<std::tuple<std::string, std::string, std::string, std::string, std::string>,
+           std::pair<std::string, std::string>>
+      have;
+  for (const Judgment& j : read_judgments(r.into).judgments)
+    have[{j.prompt, j.left, j.right, j.criterion, j.judge}] = {j.winner, j.rows};
   std::vector<Judgment> fresh;
   for (const Judgment& j : in) {
     const auto it = have.find({j.prompt, j.left, j.right, j.criterion, j.judge});

@@ -13,10 +13,10 @@ namespace atlas {
 
 /// What judge import did.
 struct ImportResult {
-  size_t read = 0;        ///< records in the file
-  size_t added = 0;       ///< new to the store
-  size_t already = 0;     ///< the same verdict on the same pictures was there
-  std::string into;       ///< the store's judgments file
+  size_t read = 0;     ///< records in the file
+  size_t added = 0;    ///< new to the store
+  size_t already = 0;  ///< the same verdict on the same pictures was there
+  std::string into;    ///< the store's judgments file
 };
 
 /// Merges `file` into STORE/judging/judgments.jsonl: a judgments.jsonl, or with `gpteval3d`
@@ -25,8 +25,8 @@ struct ImportResult {
 /// std::invalid_argument naming the file when `store` is no results store, the file cannot be
 /// read, or any of its lines is not a judgment record (nothing is imported then); `rejected`
 /// (may be null) receives those lines' reasons.
-ImportResult import_judgments(const std::string& store, const std::string& file, bool gpteval3d, const std::string& judge,
-                              std::vector<std::string>* rejected = nullptr);
+ImportResult import_judgments(const std::string& store, const std::string& file, bool gpteval3d,
+                              const std::string& judge, std::vector<std::string>* rejected = nullptr);
 
 /// The judgments of STORE/judging/judgments.jsonl by `judge` (all when empty).
 std::vector<Judgment> store_judgments(const std::string& store, const std::string& judge = "");

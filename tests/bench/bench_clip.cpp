@@ -6,10 +6,10 @@
 //   BM_ClipModel         the model's image branch on 8 preprocessed views, when
 //                        $ATLAS_CLIP_BENCH_MODEL names a combined export (scripts/benchmark.sh
 //                        writes a small test model; its time is not CLIP-L's)
-#include <benchmark/benchmark.h>
-
 #include <cstdlib>
 #include <filesystem>
+
+#include <benchmark/benchmark.h>
 
 #include "engine/clip/clip_model.h"
 #include "engine/clip/clip_preprocess.h"
@@ -50,7 +50,8 @@ void BM_ClipTokenize(benchmark::State& state) {
     return;
   }
   const ClipTokenizer t;
-  for (auto _ : state) benchmark::DoNotOptimize(t.tokenize("a bronze statue of a knight resting both hands on a sword"));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(t.tokenize("a bronze statue of a knight resting both hands on a sword"));
 }
 BENCHMARK(BM_ClipTokenize)->Unit(benchmark::kMicrosecond);
 

@@ -13,13 +13,13 @@
 // Registered for every placed OBJ in $ATLAS_BENCH_MESHES as BM_<name>/<file stem>.
 #include <benchmark/benchmark.h>
 
+#include "engine/mesh/mass_properties.h"
+#include "engine/mesh/mesh.h"
+#include "methods/atlas3d/atlas3d_method.h"
 #include "methods/atlas3d/l_fidelity.h"
 #include "methods/atlas3d/l_normal.h"
 #include "methods/atlas3d/l_stable.h"
 #include "methods/atlas3d/mass_properties_vjp.h"
-#include "engine/mesh/mass_properties.h"
-#include "engine/mesh/mesh.h"
-#include "methods/atlas3d/atlas3d_method.h"
 #include "metrics/surface_distance.h"
 
 namespace atlas {
@@ -101,15 +101,34 @@ void BM_Refine(benchmark::State& state, const Mesh* mesh) {
 
 /// Registers the refinement-term benchmarks for `mesh` (kept alive by the caller).
 void register_refine_term_benchmarks(const std::string& id, const Mesh* mesh) {
-  benchmark::RegisterBenchmark(("BM_Centroid/" + id).c_str(), BM_Centroid, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark(("BM_CentroidVjp/" + id).c_str(), BM_CentroidVjp, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark(("BM_ChamferPairs/" + id).c_str(), BM_ChamferPairs, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark(("BM_FidelityBudget/" + id).c_str(), BM_FidelityBudget, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark(("BM_FidelityBound/" + id).c_str(), BM_FidelityBound, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark(("BM_Normal/" + id).c_str(), BM_Normal, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark(("BM_Laplacian/" + id).c_str(), BM_Laplacian, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark(("BM_Stable/" + id).c_str(), BM_Stable, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark(("BM_Refine/" + id).c_str(), BM_Refine, mesh)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+  benchmark::RegisterBenchmark(("BM_Centroid/" + id).c_str(), BM_Centroid, mesh)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_CentroidVjp/" + id).c_str(), BM_CentroidVjp, mesh)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_ChamferPairs/" + id).c_str(), BM_ChamferPairs, mesh)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_FidelityBudget/" + id).c_str(), BM_FidelityBudget, mesh)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_FidelityBound/" + id).c_str(), BM_FidelityBound, mesh)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_Normal/" + id).c_str(), BM_Normal, mesh)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_Laplacian/" + id).c_str(), BM_Laplacian, mesh)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_Stable/" + id).c_str(), BM_Stable, mesh)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_Refine/" + id).c_str(), BM_Refine, mesh)
+      ->Unit(benchmark::kSecond)
+      ->UseRealTime()
+      ->Iterations(1);
 }
 
 }  // namespace atlas

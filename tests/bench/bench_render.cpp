@@ -8,10 +8,11 @@
 //   BM_RenderViews  the whole `atlas-bench render` job at 1 spp, four passes, written to a
 //                   temporary folder; counters split it into bvh_s, trace_s and encode_s (the
 //                   latter two summed over views, which run two at a time)
-#include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <filesystem>
-#include <unistd.h>
+
+#include <benchmark/benchmark.h>
 
 #include "engine/parallel/task_pool.h"
 #include "engine/render/render_view.h"
@@ -20,7 +21,9 @@
 namespace atlas {
 namespace {
 
-Eigen::Vector3d bbox_centre(const Mesh& m) { return 0.5 * (m.V.colwise().minCoeff() + m.V.colwise().maxCoeff()).transpose(); }
+Eigen::Vector3d bbox_centre(const Mesh& m) {
+  return 0.5 * (m.V.colwise().minCoeff() + m.V.colwise().maxCoeff()).transpose();
+}
 
 void BM_RenderBvh(benchmark::State& state, const Mesh* mesh) {
   for (auto _ : state) {
@@ -61,7 +64,8 @@ void BM_RenderTrace(benchmark::State& state, const Mesh* mesh) {
 
 void BM_RenderViews(benchmark::State& state, const Mesh* mesh) {
   set_worker_threads(0);
-  const std::string dir = (std::filesystem::temp_directory_path() / ("atlas-bench-render-" + std::to_string(::getpid()))).string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("atlas-bench-render-" + std::to_string(::getpid()))).string();
   ViewSettings s;
   s.shade.spp = 1;
   RenderedViews last;
@@ -77,9 +81,17 @@ void BM_RenderViews(benchmark::State& state, const Mesh* mesh) {
 
 /// Registers the renderer benchmarks for `mesh` (z up; kept alive by the caller).
 void register_render_benchmarks(const std::string& id, const Mesh* mesh) {
-  benchmark::RegisterBenchmark(("BM_RenderBvh/" + id).c_str(), BM_RenderBvh, mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark(("BM_RenderTrace/" + id).c_str(), BM_RenderTrace, mesh)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
-  benchmark::RegisterBenchmark(("BM_RenderViews/" + id).c_str(), BM_RenderViews, mesh)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+  benchmark::RegisterBenchmark(("BM_RenderBvh/" + id).c_str(), BM_RenderBvh, mesh)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_RenderTrace/" + id).c_str(), BM_RenderTrace, mesh)
+      ->Unit(benchmark::kSecond)
+      ->UseRealTime()
+      ->Iterations(1);
+  benchmark::RegisterBenchmark(("BM_RenderViews/" + id).c_str(), BM_RenderViews, mesh)
+      ->Unit(benchmark::kSecond)
+      ->UseRealTime()
+      ->Iterations(1);
 }
 
 }  // namespace atlas

@@ -3,21 +3,21 @@
 // Meshes: a built-in 54k-vertex figure-like solid plus every placed OBJ named in
 // $ATLAS_BENCH_MESHES (comma-separated), registered as BM_Trd/<contacts>/<file stem>; the sweep
 // runs on the named OBJs only (BM_PerturbationSweep/<file stem>/threads:<n>).
-#include <benchmark/benchmark.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
-#include "metrics/perturbation_success.h"
-#include "metrics/trd.h"
+#include <benchmark/benchmark.h>
+
 #include "engine/mesh/load_mesh.h"
 #include "engine/mesh/place_upright.h"
-#include "tests/support/shapes.h"
 #include "engine/parallel/task_pool.h"
 #include "engine/sim/build_sim_model.h"
 #include "engine/sim/placed_body.h"
 #include "engine/sim/step.h"
+#include "metrics/perturbation_success.h"
+#include "metrics/trd.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 void register_stand_benchmarks(const std::string& id, const Mesh* mesh);        // bench_l_stand.cpp
@@ -34,7 +34,8 @@ Mesh figure_54k() {
   Mesh head = test::sphere(0.18, 4);
   head.V.col(2).array() += 0.6;
   m = test::merge(m, head, false);
-  for (const auto& [x, y] : {std::pair{0.25, 0.25}, std::pair{-0.25, 0.25}, std::pair{0.25, -0.25}, std::pair{-0.25, -0.25}}) {
+  for (const auto& [x, y] :
+       {std::pair{0.25, 0.25}, std::pair{-0.25, 0.25}, std::pair{0.25, -0.25}, std::pair{-0.25, -0.25}}) {
     Mesh foot = test::sphere(0.12, 4);
     foot.V.rowwise() += Eigen::RowVector3d(x, y, -0.5);
     m = test::merge(m, foot, false);
@@ -59,7 +60,8 @@ void BM_Trd(benchmark::State& state, const Mesh* mesh, ContactSet contacts) {
   state.counters["vertices"] = static_cast<double>(mesh->V.rows());
   state.counters["candidates"] = static_cast<double>(m.contact_points.cols());
   state.counters["trd"] = value;
-  state.counters["steps_per_s"] = benchmark::Counter(2000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(2000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_BuildModel(benchmark::State& state, const Mesh* mesh, ContactSet contacts) {
@@ -97,9 +99,11 @@ void register_mesh(const std::string& name, Mesh mesh) {
   const Mesh* m = meshes().back().get();
   for (const auto& [label, c] : {std::pair{"all", ContactSet::kAll}, std::pair{"hull", ContactSet::kHull}}) {
     benchmark::RegisterBenchmark(("BM_Trd/" + std::string(label) + "/" + name).c_str(), BM_Trd, m, c)
-        ->Unit(benchmark::kMillisecond)->UseRealTime();
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     benchmark::RegisterBenchmark(("BM_BuildModel/" + std::string(label) + "/" + name).c_str(), BM_BuildModel, m, c)
-        ->Unit(benchmark::kMillisecond)->UseRealTime();
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
   }
 }
 
@@ -120,7 +124,12 @@ int main(int argc, char** argv) {
       atlas::register_refine_term_benchmarks(id, atlas::meshes().back().get());
       benchmark::RegisterBenchmark(("BM_PerturbationSweep/" + id).c_str(), atlas::BM_PerturbationSweep,
                                    atlas::meshes().back().get(), id)
-          ->Arg(1)->Arg(2)->ArgName("threads")->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+          ->Arg(1)
+          ->Arg(2)
+          ->ArgName("threads")
+          ->Iterations(1)
+          ->Unit(benchmark::kSecond)
+          ->UseRealTime();
     }
   }
   benchmark::Initialize(&argc, argv);

@@ -3,7 +3,6 @@
 // evaluate` reads a file. Any exception is a refused file; a crash, a sanitizer report or a leak is
 // a finding. The input lives in a folder of its own, beside one 4 kB buffer.bin, so that a glTF's
 // references resolve (or are refused) the same way on every run.
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstddef>
@@ -13,6 +12,7 @@
 #include <exception>
 #include <filesystem>
 #include <string>
+#include <sys/stat.h>
 
 #include "engine/mesh/load_mesh.h"
 #include "engine/mesh/validate_mesh.h"

@@ -1,15 +1,15 @@
 // Physical ground truth for the metrics: a box stands with margin atan(w/h); tipped past it, it
 // falls onto its side; a cone on its apex falls.
-#include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
 #include <cmath>
 
-#include "metrics/static_stability.h"
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "engine/sim/placed_body.h"
 #include "engine/sim/tilt.h"
+#include "metrics/static_stability.h"
 #include "metrics/trd.h"
 #include "tests/support/sim_fixture.h"
-#include "engine/sim/placed_body.h"
 
 namespace atlas {
 namespace {
@@ -23,7 +23,8 @@ Outcome simulate_tipped(const Mesh& upright, double tilt_rad, ContactSet contact
   const Eigen::Matrix3d R = Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Mesh m = test::placed(test::rotated(upright, R));
   const PhysicsProfile p = physics_profile("atlas3d");
-  const BodyRun run = simulate_body(m, mass_properties(m, p.mass, p.density), p, ground_plane(), contacts, SimSettings{});
+  const BodyRun run =
+      simulate_body(m, mass_properties(m, p.mass, p.density), p, ground_plane(), contacts, SimSettings{});
   const Eigen::Vector3d own_up = run.trajectory.states.back().q * (R * Eigen::Vector3d::UnitZ());
   return {trd(run.trajectory), std::acos(std::clamp(own_up.z(), -1.0, 1.0)) * 180 / M_PI};
 }
@@ -52,7 +53,8 @@ TEST(BoxStability, BoxTippedPastItsMarginFallsOnItsSide) {
 
 TEST(BoxStability, TippedBoxStaticVerdictIsNegative) {
   const double w = 0.4, h = 0.8, tilt = std::atan(w / h) + 0.15;
-  const Mesh m = test::placed(test::rotated(test::box(w, w, h), Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix()));
+  const Mesh m = test::placed(
+      test::rotated(test::box(w, w, h), Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix()));
   const StaticStability st = static_stability(m.V, exact_mass_properties(m.V, m.F, 1000).com, 1e-6);
   EXPECT_FALSE(st.standable);
   EXPECT_LT(st.margin_rad, 0);

@@ -1,10 +1,10 @@
 // DSO's protocol in MuJoCo's C API (metrics/mujoco_dso): the scene DSO's script builds (welded,
 // normalised, printed as it prints), a box that stands and a cone on its apex that falls.
-#include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
 #include <regex>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
 
 #include "metrics/mujoco_dso.h"
 #include "tests/support/sim_fixture.h"
@@ -57,7 +57,8 @@ TEST(MujocoDso, ABoxStandsAndAConeOnItsApexFalls) {
   EXPECT_LT(box.angle_deg, 1.0);
   EXPECT_FALSE(box.unstable);
   const Eigen::Matrix3d tilt = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  const DsoResult cone = dso_protocol_mujoco(test::placed(test::rotated(test::cone(0.3, 0.8, 48), tilt)), DsoSettings{});
+  const DsoResult cone =
+      dso_protocol_mujoco(test::placed(test::rotated(test::cone(0.3, 0.8, 48), tilt)), DsoSettings{});
   EXPECT_GT(cone.tilt_deg, 45.0);
   EXPECT_TRUE(cone.unstable);
 }

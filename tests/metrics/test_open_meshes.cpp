@@ -1,22 +1,22 @@
 // Open surfaces (docs/protocol.md §2.3): one body model on every path. The TRD run is the φ = (0, 0) trial step
 // for step, at any file offset; the atlas3d centroid is taken about the ground point under the
 // file's origin and moves with every placement; profile exact weighs the capped solid.
-#include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
 #include <string>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
 
 #include "engine/mesh/boundary_loops.h"
 #include "engine/mesh/convention_mass_properties.h"
 #include "engine/mesh/load_upright.h"
 #include "engine/mesh/place_upright.h"
 #include "engine/mesh/save_obj.h"
-#include "tests/support/shapes.h"
-#include "metrics/perturbation_success.h"
 #include "engine/sim/place_on_platform.h"
 #include "engine/sim/placed_body.h"
+#include "metrics/perturbation_success.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {
@@ -48,9 +48,9 @@ Mesh open_cup(double r, double h, int segments) {
   m.F.resize(3 * segments, 3);
   for (int i = 0; i < segments; ++i) {
     const int j = (i + 1) % segments;
-    m.F.row(3 * i) << i, j, segments + j;                  // wall, outward
+    m.F.row(3 * i) << i, j, segments + j;  // wall, outward
     m.F.row(3 * i + 1) << i, segments + j, segments + i;
-    m.F.row(3 * i + 2) << 2 * segments, j, i;              // bottom, facing down
+    m.F.row(3 * i + 2) << 2 * segments, j, i;  // bottom, facing down
   }
   return m;
 }

@@ -1,15 +1,15 @@
 // Success under perturbation: box success curves against the quasi-static prediction, identical
 // sweeps for any thread count (and equal to the trials replayed alone), and early exit never
 // changing a verdict.
-#include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cstdio>
 #include <vector>
 
-#include "metrics/perturbation_success.h"
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
 #include "engine/parallel/task_pool.h"
+#include "metrics/perturbation_success.h"
 #include "metrics/static_stability.h"
 #include "tests/support/sim_fixture.h"
 
@@ -26,8 +26,9 @@ PlacedBody body_of(const Mesh& upright, const std::string& profile = "atlas3d") 
 // Returns the static margin of that projection (static_stability's margin_rad: the toppling angle
 // left, negative by the angle past the balance when the centre of mass projects outside).
 double predicted_margin(double w, double h, const TrialTilt& t) {
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(t.phi_y, Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(t.phi_x, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(t.phi_y, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(t.phi_x, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   Eigen::MatrixX3d base(4, 3);
   base << -w / 2, -w / 2, -h / 2, w / 2, -w / 2, -h / 2, w / 2, w / 2, -h / 2, -w / 2, w / 2, -h / 2;
   const Eigen::MatrixX3d rotated = base * R.transpose();
@@ -74,10 +75,11 @@ TEST(Perturbation, BoxCurvesMatchQuasiStaticPrediction) {
         inside += margin[i] >= 0;
         in_band += margin[i] < 0 && margin[i] > -kBand;
         if (margin[i] >= 0 || margin[i] <= -kBand)
-          EXPECT_EQ(bool(stood[i]), margin[i] >= 0) << "w " << w << " phi_max " << st.phi_max[p] << " trial "
-                                                    << i % st.trials << " margin " << margin[i];
+          EXPECT_EQ(bool(stood[i]), margin[i] >= 0)
+              << "w " << w << " phi_max " << st.phi_max[p] << " trial " << i % st.trials << " margin " << margin[i];
       }
-      const double low = static_cast<double>(inside) / st.trials, high = static_cast<double>(inside + in_band) / st.trials;
+      const double low = static_cast<double>(inside) / st.trials,
+                   high = static_cast<double>(inside + in_band) / st.trials;
       EXPECT_GE(r.success_rate[p], low - 1e-12) << "w " << w << " phi_max " << st.phi_max[p];
       EXPECT_LE(r.success_rate[p], high + 1e-12) << "w " << w << " phi_max " << st.phi_max[p];
       std::printf("box w=%.2f h=%.1f phi_max=%.2f simulated %.2f predicted %.2f to %.2f\n", w, h, st.phi_max[p],
@@ -122,10 +124,11 @@ TEST(Perturbation, ResultsAreIdenticalForAnyThreadCount) {
 }
 
 TEST(Perturbation, EarlyExitNeverChangesAVerdict) {
-  const std::vector<Mesh> shapes = {test::placed(test::box(0.09, 0.09, 1.0)), test::placed(test::box(0.3, 0.2, 0.5)),
-                                    test::placed(test::cone(0.3, 0.8, 48)),
-                                    test::placed(test::rotated(test::cone(0.3, 0.8, 48),
-                                                               Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix()))};
+  const std::vector<Mesh> shapes = {
+      test::placed(test::box(0.09, 0.09, 1.0)), test::placed(test::box(0.3, 0.2, 0.5)),
+      test::placed(test::cone(0.3, 0.8, 48)),
+      test::placed(test::rotated(test::cone(0.3, 0.8, 48),
+                                 Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix()))};
   PerturbationSettings fast, full;
   full.early_exit = false;
   int stopped = 0, compared = 0;

@@ -1,13 +1,13 @@
 // Bodies too light or too heavy for the authors' absolute contact constants: a light body that the
 // explicit penalty contact launches is flagged integration_unstable (no verdict) and stands under
 // --dt auto; a heavy one carries the contact-sink warning.
-#include <gtest/gtest.h>
-
 #include <cmath>
 
+#include <gtest/gtest.h>
+
+#include "engine/sim/step_loop.h"
 #include "metrics/standard_metrics.h"
 #include "tests/support/sim_fixture.h"
-#include "engine/sim/step_loop.h"
 
 namespace atlas {
 namespace {
@@ -32,7 +32,7 @@ TEST(ScaleGuard, SmallCubesAreFlaggedUnderTheAuthorsStepAndStandUnderAuto) {
       EXPECT_NE(what.find("integration_unstable"), std::string::npos) << what;
       EXPECT_NE(what.find("--extent 1"), std::string::npos) << what;
       EXPECT_NE(what.find("--dt auto"), std::string::npos) << what;
-      EXPECT_NE(what.find("too light for that step"), std::string::npos) << what;  // the likely cause
+      EXPECT_NE(what.find("too light for that step"), std::string::npos) << what;           // the likely cause
       EXPECT_NE(what.find("stable for this body up to dt = "), std::string::npos) << what;  // its bound
     }
     const nlohmann::json r = trd_of(cube, 0);  // auto
@@ -53,7 +53,8 @@ TEST(ScaleGuard, AMetreCubeKeepsTheAuthorsStep) {
   const PhysicsProfile p = physics_profile("atlas3d");
   const Mesh cube = test::placed(test::box(1, 1, 1));
   const MassProperties mp = mass_properties(cube, p.mass, 100);
-  const nlohmann::json light = TrdMetric().evaluate(MetricInput{"cube", cube, mp, p, ground_plane(), ContactSet::kAuto});
+  const nlohmann::json light =
+      TrdMetric().evaluate(MetricInput{"cube", cube, mp, p, ground_plane(), ContactSet::kAuto});
   EXPECT_TRUE(light["warnings"].empty()) << light["warnings"].dump();
 }
 

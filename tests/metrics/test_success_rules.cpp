@@ -1,9 +1,9 @@
 // The success rule's readings (metrics/perturbation_success): a wide, low box that rights itself
 // succeeds under upright-end and fails under tilted-all; a tall, thin box gets the same rates under
 // every rule; reference heights are taken on the settled body, so contact sink is not falling.
-#include <gtest/gtest.h>
-
 #include <stdexcept>
+
+#include <gtest/gtest.h>
 
 #include "metrics/perturbation_success.h"
 #include "tests/support/sim_fixture.h"

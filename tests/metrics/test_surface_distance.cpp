@@ -1,14 +1,14 @@
 // Chamfer and Hausdorff distances between surfaces (metrics/surface_distance): identical meshes
 // give 0, concentric spheres give the difference of their radii; the Embree closest-point search
 // finds the same minimum as a search over every triangle.
-#include <gtest/gtest.h>
-
 #include <limits>
 #include <random>
 
-#include "tests/support/shapes.h"
+#include <gtest/gtest.h>
+
 #include "engine/query/embree_scene.h"
 #include "metrics/surface_distance.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {
@@ -44,9 +44,9 @@ TEST(SurfaceDistance, ALocalBumpMovesHausdorffMoreThanChamfer) {
 TEST(ClosestOnTriangle, EachRegionGivesItsNearestPoint) {
   const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
   EXPECT_TRUE(closest_on_triangle({0.2, 0.3, 0.7}, a, b, c).isApprox(Eigen::Vector3d(0.2, 0.3, 0)));  // face
-  EXPECT_TRUE(closest_on_triangle({-1, -1, 0.5}, a, b, c).isApprox(a));                             // vertex a
-  EXPECT_TRUE(closest_on_triangle({2, -0.5, 0}, a, b, c).isApprox(b));                               // vertex b
-  EXPECT_TRUE(closest_on_triangle({-0.5, 3, 1}, a, b, c).isApprox(c));                               // vertex c
+  EXPECT_TRUE(closest_on_triangle({-1, -1, 0.5}, a, b, c).isApprox(a));                               // vertex a
+  EXPECT_TRUE(closest_on_triangle({2, -0.5, 0}, a, b, c).isApprox(b));                                // vertex b
+  EXPECT_TRUE(closest_on_triangle({-0.5, 3, 1}, a, b, c).isApprox(c));                                // vertex c
   EXPECT_TRUE(closest_on_triangle({0.5, -2, 0}, a, b, c).isApprox(Eigen::Vector3d(0.5, 0, 0)));       // edge ab
   EXPECT_TRUE(closest_on_triangle({-2, 0.5, 0}, a, b, c).isApprox(Eigen::Vector3d(0, 0.5, 0)));       // edge ac
   EXPECT_TRUE(closest_on_triangle({1, 1, 0}, a, b, c).isApprox(Eigen::Vector3d(0.5, 0.5, 0)));        // edge bc
@@ -62,7 +62,8 @@ TEST(EmbreeScene, FindsTheMinimumOverEveryTriangle) {
     const Eigen::Vector3d q(u(rng), u(rng), u(rng));
     double best = std::numeric_limits<double>::infinity();
     for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-      best = std::min(best, (closest_on_triangle(q, m.V.row(m.F(f, 0)), m.V.row(m.F(f, 1)), m.V.row(m.F(f, 2))) - q).norm());
+      best = std::min(best,
+                      (closest_on_triangle(q, m.V.row(m.F(f, 0)), m.V.row(m.F(f, 1)), m.V.row(m.F(f, 2))) - q).norm());
     const ClosestPoint c = scene.closest(q);
     ASSERT_EQ(c.distance, best) << "query " << k;
     EXPECT_NEAR((c.point - q).norm(), best, 1e-15);

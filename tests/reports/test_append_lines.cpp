@@ -1,13 +1,13 @@
 // Appends that a crash cannot turn into a half record: cut-off lines stay alone and unread.
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 
+#include <gtest/gtest.h>
+
 #include "engine/io/append_lines.h"
-#include "tests/support/scratch_dir.h"
 #include "reports/judgments.h"
+#include "tests/support/scratch_dir.h"
 
 namespace atlas {
 namespace {

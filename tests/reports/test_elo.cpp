@@ -1,8 +1,8 @@
 // The Bradley-Terry fit against closed forms, known ratings, frozen boards and hopeless methods.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "engine/random/counter_rng.h"
 #include "reports/elo_board.h"
@@ -90,7 +90,8 @@ TEST(Elo, FrozenBoardUnchangedWhenAMethodJoins) {
   const std::map<std::string, double> truth = {{"a", 1100}, {"b", 1000}, {"c", 900}};
   std::vector<Game> games = tournament(truth, 30, 7);
   std::vector<Judgment> js;
-  for (const Game& g : games) js.push_back({g.prompt, g.a, g.b, "overall", g.result == 1 ? "left" : "right", "test", "", "", ""});
+  for (const Game& g : games)
+    js.push_back({g.prompt, g.a, g.b, "overall", g.result == 1 ? "left" : "right", "test", "", "", ""});
   BoardSettings s;
   s.resamples = 50;
   const nlohmann::json first = elo_board(js, s);
@@ -102,7 +103,8 @@ TEST(Elo, FrozenBoardUnchangedWhenAMethodJoins) {
   s.frozen = first;
   const nlohmann::json second = elo_board(js, s);
   for (const std::string m : {"a", "b", "c"}) {
-    EXPECT_EQ(second["criteria"]["overall"]["ratings"][m]["elo"], first["criteria"]["overall"]["ratings"][m]["elo"]) << m;
+    EXPECT_EQ(second["criteria"]["overall"]["ratings"][m]["elo"], first["criteria"]["overall"]["ratings"][m]["elo"])
+        << m;
     EXPECT_TRUE(second["criteria"]["overall"]["ratings"][m]["fixed"].get<bool>());
   }
   const double fresh = second["criteria"]["overall"]["ratings"]["new"]["elo"].get<double>();
@@ -144,7 +146,8 @@ TEST(Judgments, GptEval3dRoundTrip) {
   std::vector<Judgment> js = {
       {"p1", "given/baseline", "given/atlas3d", "overall", "right", "human:a", "b1.json", "2026-12-17T00:00:00Z", ""},
       {"p2", "given/atlas3d", "given/baseline", "overall", "tie", "human:a", "b2.json", "2026-12-17T00:00:00Z", ""},
-      {"p1", "given/baseline", "given/atlas3d", "3d-plausibility", "left", "human:a", "b1.json", "2026-12-17T00:00:00Z", ""},
+      {"p1", "given/baseline", "given/atlas3d", "3d-plausibility", "left", "human:a", "b1.json", "2026-12-17T00:00:00Z",
+       ""},
   };
   const nlohmann::json doc = to_gpteval3d(js);
   EXPECT_EQ(doc["overall"][0]["result"], 1);
@@ -158,24 +161,30 @@ TEST(Judgments, GptEval3dRoundTrip) {
   const nlohmann::json a = elo_board(js, s), b = elo_board(back, s);
   for (const std::string c : {"overall", "3d-plausibility"})
     for (const std::string m : {"given/baseline", "given/atlas3d"}) {
-      EXPECT_NEAR(a["criteria"][c]["ratings"][m]["elo"].get<double>(), b["criteria"][c]["ratings"][m]["elo"].get<double>(), 1e-9);
+      EXPECT_NEAR(a["criteria"][c]["ratings"][m]["elo"].get<double>(),
+                  b["criteria"][c]["ratings"][m]["elo"].get<double>(), 1e-9);
       EXPECT_EQ(a["criteria"][c]["ratings"][m]["games"], b["criteria"][c]["ratings"][m]["games"]);
     }
-  EXPECT_THROW(from_gpteval3d(nlohmann::json::parse(R"({"overall": [{"m1": "a", "m2": "b", "result": 2}]})"), "x", "f.json"),
-               std::invalid_argument);
+  EXPECT_THROW(
+      from_gpteval3d(nlohmann::json::parse(R"({"overall": [{"m1": "a", "m2": "b", "result": 2}]})"), "x", "f.json"),
+      std::invalid_argument);
   EXPECT_THROW(from_gpteval3d(nlohmann::json::parse(R"({"beauty": []})"), "x", "f.json"), std::invalid_argument);
 }
 
 TEST(Judgments, LineRoundTripAndRejects) {
-  const Judgment j{"p1", "a/m", "b/m", "overall", "left", "proxy:physics", "bundles/x.json", "2026-12-17T01:02:03Z", ""};
+  const Judgment j{"p1", "a/m", "b/m", "overall", "left", "proxy:physics", "bundles/x.json", "2026-12-17T01:02:03Z",
+                   ""};
   const Judgment back = parse_judgment(judgment_line(j));
   EXPECT_EQ(judgment_line(back), judgment_line(j));
-  EXPECT_THROW(parse_judgment(R"({"prompt":"p","left":"a","right":"b","criterion":"overall","winner":"both","judge":"x"})"),
-               std::invalid_argument);
-  EXPECT_THROW(parse_judgment(R"({"prompt":"p","left":"a","right":"a","criterion":"overall","winner":"tie","judge":"x"})"),
-               std::invalid_argument);
-  EXPECT_THROW(parse_judgment(R"({"prompt":"p","left":"a","right":"b","criterion":"beauty","winner":"tie","judge":"x"})"),
-               std::invalid_argument);
+  EXPECT_THROW(
+      parse_judgment(R"({"prompt":"p","left":"a","right":"b","criterion":"overall","winner":"both","judge":"x"})"),
+      std::invalid_argument);
+  EXPECT_THROW(
+      parse_judgment(R"({"prompt":"p","left":"a","right":"a","criterion":"overall","winner":"tie","judge":"x"})"),
+      std::invalid_argument);
+  EXPECT_THROW(
+      parse_judgment(R"({"prompt":"p","left":"a","right":"b","criterion":"beauty","winner":"tie","judge":"x"})"),
+      std::invalid_argument);
   EXPECT_THROW(parse_judgment("{\"prompt\":\"p\",\"le"), std::invalid_argument);
 }
 

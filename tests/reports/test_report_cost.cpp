@@ -1,9 +1,9 @@
 // The refinement cost table: a row returned as is counts in the means over refined rows but not in
 // the mean over changed rows, and the table says how many rows changed; Table 1 shows the fidelity.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "reports/report_data.h"
 #include "reports/report_tables.h"

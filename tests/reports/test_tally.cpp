@@ -1,10 +1,10 @@
 // The real-world tallies: the paper's own counts give its overall rates, the Wilson interval
 // matches its closed form, and a bad CSV is refused with the file and line named.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "reports/tally.h"
 
@@ -20,7 +20,8 @@ std::string trials_csv(int per_figure, const std::vector<int>& baseline, const s
   for (size_t f = 0; f < kFigures.size(); ++f)
     for (const auto& [method, successes] : {std::pair{"baseline", &baseline}, std::pair{"atlas3d", &atlas3d}})
       for (int t = 0; t < per_figure; ++t)
-        text += kFigures[f] + "," + method + "," + std::to_string(t + 1) + "," + (t < (*successes)[f] ? "1" : "0") + "\n";
+        text +=
+            kFigures[f] + "," + method + "," + std::to_string(t + 1) + "," + (t < (*successes)[f] ? "1" : "0") + "\n";
   return text;
 }
 
@@ -85,7 +86,7 @@ TEST(Tally, WilsonIntervalMatchesTheClosedForm) {
     EXPECT_GT(c.high, c.rate);
   }
   // 46 of 50, as the tables print it.
-  EXPECT_NEAR(100 * wilson_interval(46, 50).low, 81.16, 0.01);  // to the two decimals written
+  EXPECT_NEAR(100 * wilson_interval(46, 50).low, 81.16, 0.01);   // to the two decimals written
   EXPECT_NEAR(100 * wilson_interval(46, 50).high, 96.85, 0.01);  // to the two decimals written
   EXPECT_THROW(wilson_interval(5, 4), std::invalid_argument);
 }
@@ -140,8 +141,8 @@ TEST(Tally, OtherBadFilesAreRefused) {
 }
 
 TEST(Tally, TablesKeepFirstAppearanceOrderAndEndWithOverall) {
-  const TrialTally t = tally_trials(parse_trials(
-      "figure,method,trial,success\nZebra,new,1,1\nAnt,old,1,0\nAnt,new,1,1\nZebra,new,2,0\n", "t.csv"));
+  const TrialTally t = tally_trials(
+      parse_trials("figure,method,trial,success\nZebra,new,1,1\nAnt,old,1,0\nAnt,new,1,1\nZebra,new,2,0\n", "t.csv"));
   EXPECT_EQ(t.figures, (std::vector<std::string>{"Zebra", "Ant"}));
   EXPECT_EQ(t.methods, (std::vector<std::string>{"new", "old"}));
   const TallyTable table = tally_table(t);

@@ -2,12 +2,12 @@
 // gradient test of the methods.
 #pragma once
 
-#include <gtest/gtest.h>
-
-#include <Eigen/Core>
 #include <cstdio>
 #include <functional>
 #include <string>
+
+#include <Eigen/Core>
+#include <gtest/gtest.h>
 
 namespace atlas::test {
 

@@ -1,7 +1,8 @@
 #include "tests/support/generic_shapes.h"
 
-#include <Eigen/Geometry>
 #include <random>
+
+#include <Eigen/Geometry>
 
 #include "tests/support/shapes.h"
 

@@ -2,10 +2,10 @@
 #pragma once
 
 #include "engine/mesh/place_upright.h"
-#include "tests/support/shapes.h"
 #include "engine/sim/build_sim_model.h"
-#include "engine/sim/simulate.h"
 #include "engine/sim/placed_body.h"
+#include "engine/sim/simulate.h"
+#include "tests/support/shapes.h"
 
 namespace atlas::test {
 

@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
       atlas::clip_preprocess(image, side, out.data());
       const std::filesystem::path file =
           std::filesystem::path(argv[2]) / (std::filesystem::path(argv[i]).stem().string() + ".f32");
-      std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(out.data()), std::streamsize(out.size() * 4));
+      std::ofstream(file, std::ios::binary)
+          .write(reinterpret_cast<const char*>(out.data()), std::streamsize(out.size() * 4));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());

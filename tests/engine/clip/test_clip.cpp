@@ -1,10 +1,10 @@
 // The CLIP pieces on cases with known answers: text cleaning and pre-tokens, token ids, the
 // bicubic resample's invariants, normalisation and the cosine score. Parity with the reference
 // implementation is in test_tokenizer_parity.py and test_preprocess_parity.py.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
+
+#include <gtest/gtest.h>
 
 #include "engine/clip/clip_model.h"
 #include "engine/clip/clip_preprocess.h"
@@ -18,12 +18,14 @@ namespace {
 TEST(ClipText, CleansAsTheReference) {
   EXPECT_EQ(clean_prompt("  A  Giraffe\t\tON one LEG  "), "a giraffe on one leg");
   EXPECT_EQ(clean_prompt("fish &amp;amp; chips"), "fish & chips");  // references resolved twice
-  EXPECT_EQ(clean_prompt("\xEF\xAC\x81sh"), "fish");                  // the fi ligature
+  EXPECT_EQ(clean_prompt("\xEF\xAC\x81sh"), "fish");                // the fi ligature
   EXPECT_EQ(clean_prompt("\xE2\x80\x98it\xE2\x80\x99s\xE2\x80\x9C"), "'it's\"");
-  EXPECT_EQ(clean_prompt("e\xCC\x81"), "\xC3\xA9");                   // NFC: e + acute -> é
-  EXPECT_EQ(clean_prompt("\xEF\xBC\xA1\xE3\x80\x80" "B"), "a b");        // full-width A, ideographic space
-  EXPECT_EQ(clean_prompt("\x1B[31mred\x1B[0m"), "red");               // terminal escapes
-  EXPECT_EQ(clean_prompt("ΟΔΟΣ"), "οδος");                            // final sigma
+  EXPECT_EQ(clean_prompt("e\xCC\x81"), "\xC3\xA9");  // NFC: e + acute -> é
+  EXPECT_EQ(clean_prompt("\xEF\xBC\xA1\xE3\x80\x80"
+                         "B"),
+            "a b");                                      // full-width A, ideographic space
+  EXPECT_EQ(clean_prompt("\x1B[31mred\x1B[0m"), "red");  // terminal escapes
+  EXPECT_EQ(clean_prompt("ΟΔΟΣ"), "οδος");               // final sigma
 }
 
 TEST(ClipText, RejectsTextThatIsNotUtf8) {

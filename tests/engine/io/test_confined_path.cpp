@@ -1,9 +1,9 @@
 // A mesh's references resolve only inside its folder: absolute paths, "..", and links that point
 // out are refused, naming the reference; a missing texture is allowed where the caller says so.
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "engine/io/confined_path.h"
 #include "engine/io/file_error.h"

@@ -1,12 +1,13 @@
 // Files are opened without blocking and checked on the descriptor: a FIFO, a device, a folder, a
 // link loop or a missing file each gets its own message at once; a size limit names itself.
-#include <gtest/gtest.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <sys/stat.h>
+
+#include <gtest/gtest.h>
 
 #include "engine/io/file_error.h"
 #include "engine/io/regular_file.h"

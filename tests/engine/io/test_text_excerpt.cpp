@@ -1,7 +1,6 @@
 // Text from files made safe for messages and JSON: invalid UTF-8 replaced, excerpts short and
 // printable, and JSON text that never throws on bytes that are not UTF-8.
 #include <gtest/gtest.h>
-
 #include <nlohmann/json.hpp>
 
 #include "engine/io/json_text.h"
@@ -12,12 +11,12 @@ namespace {
 
 TEST(TextExcerpt, InvalidUtf8BecomesTheReplacementCharacter) {
   EXPECT_EQ(valid_utf8("ok \xff!"), "ok \xEF\xBF\xBD!");
-  EXPECT_EQ(valid_utf8("\xC3\xA9t\xC3\xA9"), "\xC3\xA9t\xC3\xA9");       // é, kept
-  EXPECT_EQ(valid_utf8("\xC3"), "\xEF\xBF\xBD");                          // a cut sequence
+  EXPECT_EQ(valid_utf8("\xC3\xA9t\xC3\xA9"), "\xC3\xA9t\xC3\xA9");                // é, kept
+  EXPECT_EQ(valid_utf8("\xC3"), "\xEF\xBF\xBD");                                  // a cut sequence
   EXPECT_EQ(valid_utf8("\xED\xA0\x80"), "\xEF\xBF\xBD\xEF\xBF\xBD\xEF\xBF\xBD");  // a surrogate, per byte
-  EXPECT_EQ(valid_utf8("\xC0\xAF"), "\xEF\xBF\xBD\xEF\xBF\xBD");          // an overlong '/'
-  EXPECT_EQ(valid_utf8("\xF4\x90\x80\x80").find("\xF4"), std::string::npos);  // past U+10FFFF
-  EXPECT_TRUE(is_valid_utf8("\xF0\x9F\x98\x80"));                          // an emoji
+  EXPECT_EQ(valid_utf8("\xC0\xAF"), "\xEF\xBF\xBD\xEF\xBF\xBD");                  // an overlong '/'
+  EXPECT_EQ(valid_utf8("\xF4\x90\x80\x80").find("\xF4"), std::string::npos);      // past U+10FFFF
+  EXPECT_TRUE(is_valid_utf8("\xF0\x9F\x98\x80"));                                 // an emoji
   EXPECT_FALSE(is_valid_utf8("a\xfe"));
 }
 

@@ -1,8 +1,5 @@
 // Durable, whole writes: a failed rename keeps the old file and leaves no temporary; temporaries
 // of killed processes are cleaned up by the next write to the same path.
-#include <gtest/gtest.h>
-
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,6 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
 
 #include "engine/io/write_atomic.h"
 

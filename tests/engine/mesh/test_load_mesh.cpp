@@ -1,21 +1,19 @@
 // Loading every supported format, applying the up axis as a rotation, and clear errors for bad files.
-#include <gtest/gtest.h>
-
-#include <assimp/scene.h>
-
-#include <assimp/Exporter.hpp>
-#include <assimp/Importer.hpp>
 #include <filesystem>
 #include <fstream>
 
 #include <Eigen/Dense>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+#include <gtest/gtest.h>
 
 #include "engine/mesh/load_mesh.h"
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/mesh_error.h"
 #include "engine/mesh/save_obj.h"
-#include "tests/support/shapes.h"
 #include "engine/mesh/up_axis.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {
@@ -25,8 +23,9 @@ namespace fs = std::filesystem;
 class LoadMesh : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("atlas-load-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                                        "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ =
+        fs::temp_directory_path() / ("atlas-load-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                                     "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -85,7 +84,7 @@ TEST_F(LoadMesh, ObjKeepsTheFilesVertexOrderAndSplitsUvSeams) {
                                  "v 0.1234567890123456 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
                                  "vt 0 0\nvt 1 0\nvt 0 1\nvt 0.5 0.5\nvt 0.9 0.9\nvn 0 0 1\n"
                                  "f 4/4 2/2 3/3\nf -4/1 3/3 2/2\nf 1/1 4/4 3/5\nf 1/1/1 2/2/1 4/4/1\n"));
-  ASSERT_EQ(m.V.rows(), 5);  // the file's 4 vertices in order, then the seam copy of vertex 2
+  ASSERT_EQ(m.V.rows(), 5);                  // the file's 4 vertices in order, then the seam copy of vertex 2
   EXPECT_EQ(m.V(0, 0), 0.1234567890123456);  // full double precision
   EXPECT_EQ(m.V.row(3), Eigen::RowVector3d(0, 0, 1));
   EXPECT_EQ(m.F.row(0), Eigen::RowVector3i(3, 1, 2));
@@ -114,7 +113,8 @@ TEST_F(LoadMesh, PlyOffStlAndObjQuadsGiveTheSameSolid) {
   const int T[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   for (const auto& t : T) {
     stl += "facet normal 0 0 0\nouter loop\n";
-    for (int k : t) stl += "vertex " + std::to_string(P[k][0]) + " " + std::to_string(P[k][1]) + " " + std::to_string(P[k][2]) + "\n";
+    for (int k : t)
+      stl += "vertex " + std::to_string(P[k][0]) + " " + std::to_string(P[k][1]) + " " + std::to_string(P[k][2]) + "\n";
     stl += "endloop\nendfacet\n";
   }
   stl += "endsolid t\n";

@@ -1,8 +1,8 @@
 // Mass properties against closed forms: box, fine sphere, box with a box cavity, torus; and the
 // Atlas3D convention's documented quirks.
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "engine/mesh/mass_properties.h"
 #include "tests/support/shapes.h"
@@ -51,8 +51,8 @@ TEST(ExactMassProperties, BoxWithOffsetCavitySubtractsIt) {
   auto shifted = [](double m, const Eigen::Vector3d& d) {
     return m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
   };
-  const Eigen::Matrix3d I = box_inertia(mo, 1.0, 0.8, 0.6) + shifted(mo, -com) -
-                            (box_inertia(mi, 0.4, 0.3, 0.2) + shifted(mi, ci - com));
+  const Eigen::Matrix3d I =
+      box_inertia(mo, 1.0, 0.8, 0.6) + shifted(mo, -com) - (box_inertia(mi, 0.4, 0.3, 0.2) + shifted(mi, ci - com));
   EXPECT_NEAR((mp.inertia - I).norm(), 0, 1e-9 * mo);
 }
 
@@ -105,7 +105,8 @@ TEST(Atlas3dMassProperties, InertiaIsAboutVertexMeanNotShifted) {
   const MassProperties e = exact_mass_properties(m.V, m.F, kRho);
   const Eigen::Vector3d mean = m.V.colwise().mean().transpose();
   const Eigen::Vector3d d = mean - e.com;
-  const Eigen::Matrix3d about_mean = e.inertia + e.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+  const Eigen::Matrix3d about_mean =
+      e.inertia + e.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
   EXPECT_NEAR(a.mass, e.mass, 1e-9 * e.mass);  // star-shaped about the mean: same volume
   EXPECT_NEAR((a.inertia - about_mean).norm(), 0, 1e-9 * e.mass);
   EXPECT_GT((a.inertia - e.inertia).norm(), 1e-3 * e.mass);

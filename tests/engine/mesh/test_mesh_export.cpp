@@ -1,19 +1,19 @@
 // Writing refined meshes: OBJ, PLY and GLB by extension. The files hold the vertices in order
 // (OBJ and PLY at full double precision); read back through the loader they give the same
 // vertices, faces and UVs to float32 precision (Assimp's), and no temporary file is left.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "engine/mesh/load_mesh.h"
 #include "engine/mesh/save_mesh.h"
 #include "engine/mesh/save_obj.h"
 #include "engine/mesh/save_ply.h"
-#include "tests/support/shapes.h"
 #include "tests/support/generic_shapes.h"
 #include "tests/support/scratch_dir.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {

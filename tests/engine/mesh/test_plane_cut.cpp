@@ -1,14 +1,14 @@
 // A horizontal plane cut against closed forms: the cap of a tilted cylinder is the ellipse of area
 // pi r^2 / cos(theta), a hollow cylinder's cap is an annulus, and the result is closed and keeps
 // the order and UVs of the vertices above the plane.
-#include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
 #include <cmath>
 
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
 #include "engine/mesh/plane_cut.h"
-#include "tests/support/shapes.h"
 #include "engine/mesh/validate_mesh.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {

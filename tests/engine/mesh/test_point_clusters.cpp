@@ -1,10 +1,10 @@
 // The point clusters behind contact culling and the hull-band test: every ball holds its points,
 // a refit layout stays valid for moved points, and the hull-band test's answer does not depend on
 // the layout it culls with.
-#include <gtest/gtest.h>
-
 #include <random>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "engine/mesh/convex_hull.h"
 #include "engine/mesh/point_clusters.h"
@@ -86,8 +86,8 @@ TEST(PointClusters, TheHullBandAnswerDoesNotDependOnTheLayout) {
   const ConvexHull hull = convex_hull(P);
   const double band = 0.08;
   const std::vector<int> expected = brute_near_hull(P, hull, band);
-  ASSERT_GT(expected.size(), 2562u);                // the sphere's vertices and some of the cloud
-  ASSERT_LT(expected.size(), size_t(P.rows()));     // not all of it
+  ASSERT_GT(expected.size(), 2562u);             // the sphere's vertices and some of the cloud
+  ASSERT_LT(expected.size(), size_t(P.rows()));  // not all of it
   EXPECT_EQ(points_near_hull(P, hull, band), expected);
   // A layout built for other positions of the same points, reused: the same answer.
   Eigen::MatrixX3d earlier = P;
@@ -99,9 +99,9 @@ TEST(PointClusters, TheHullBandAnswerDoesNotDependOnTheLayout) {
   const std::vector<PointCluster> before = layout.fine;
   const std::vector<int> order = layout.order;
   EXPECT_EQ(points_near_hull(P, hull, band, &layout), expected);
-  EXPECT_EQ(layout.order, order);                                  // kept: refit, not rebuilt ...
-  EXPECT_NE(layout.fine.front().center, before.front().center);  // ... to P's positions
-  EXPECT_NE(cluster_hierarchy(P, order, 1024, 32).order, order);   // (a rebuild would reorder)
+  EXPECT_EQ(layout.order, order);                                 // kept: refit, not rebuilt ...
+  EXPECT_NE(layout.fine.front().center, before.front().center);   // ... to P's positions
+  EXPECT_NE(cluster_hierarchy(P, order, 1024, 32).order, order);  // (a rebuild would reorder)
   // A layout of another point set is replaced by one of P's.
   ClusterHierarchy other;
   points_near_hull(P.topRows(100), convex_hull(P.topRows(100)), band, &other);

@@ -1,9 +1,9 @@
 // Midpoint subdivision: the same surface (volume, area, closedness) with the input's vertices first
 // and a midpoint per distinct edge appended, UVs interpolated, winding kept.
-#include <gtest/gtest.h>
+#include <set>
 
 #include <Eigen/Geometry>
-#include <set>
+#include <gtest/gtest.h>
 
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/subdivide_midpoint.h"
@@ -27,8 +27,7 @@ TEST(SubdivideMidpoint, SameSurfaceWithTheInputsVerticesFirst) {
   box.UV = box.V.leftCols(2);  // UVs that a midpoint must interpolate
   std::set<std::pair<int, int>> edges;
   for (Eigen::Index f = 0; f < box.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k)
-      edges.insert(std::minmax(box.F(f, k), box.F(f, (k + 1) % 3)));
+    for (int k = 0; k < 3; ++k) edges.insert(std::minmax(box.F(f, k), box.F(f, (k + 1) % 3)));
   const Mesh one = subdivide_midpoint(box, 1);
   EXPECT_EQ(one.V.rows(), box.V.rows() + Eigen::Index(edges.size()));  // 8 + 18
   EXPECT_EQ(one.F.rows(), 4 * box.F.rows());

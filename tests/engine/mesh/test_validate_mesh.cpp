@@ -1,8 +1,8 @@
 // The validation report finds each kind of defect it names, and only it.
 #include <gtest/gtest.h>
 
-#include "tests/support/shapes.h"
 #include "engine/mesh/validate_mesh.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {
@@ -49,7 +49,8 @@ TEST(ValidateMesh, OpenFlippedNonManifoldDegenerateAndSplit) {
   const Mesh two = test::merge(test::box(1, 1, 1), test::box(1, 1, 1, Eigen::Vector3d(5, 0, 0)), false);
   EXPECT_EQ(validate_mesh(two).components, 2);
 
-  const Mesh inside_out = test::merge(Mesh{Eigen::MatrixX3d(0, 3), Eigen::MatrixX3i(0, 3), {}, ""}, test::box(1, 1, 1), true);
+  const Mesh inside_out =
+      test::merge(Mesh{Eigen::MatrixX3d(0, 3), Eigen::MatrixX3i(0, 3), {}, ""}, test::box(1, 1, 1), true);
   EXPECT_LT(validate_mesh(inside_out).signed_volume, 0);
   EXPECT_FALSE(validate_mesh(inside_out).warnings.empty());
 }

@@ -1,13 +1,13 @@
 // The process's one scheduler: every index runs once, nested loops never run more threads than
 // the pool was given, errors reach the caller, and one thread runs indices in order.
-#include <gtest/gtest.h>
-
 #include <atomic>
 #include <mutex>
 #include <set>
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "engine/parallel/task_pool.h"
 

@@ -1,26 +1,25 @@
 // The renderer against geometric truth: camera frames from the formulas, a sphere's silhouette
 // area, a plane's normal colour and ray distance, texels through UVs, which side view 0 sees,
 // and byte-identical output whatever the thread count.
-#include <gtest/gtest.h>
-
-#include <OpenImageIO/imagebuf.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 
+#include <OpenImageIO/imagebuf.h>
+#include <gtest/gtest.h>
+
+#include "engine/image/write_image.h"
 #include "engine/mesh/mass_properties.h"
-#include "tests/support/shapes.h"
 #include "engine/parallel/task_pool.h"
 #include "engine/render/fall_strip.h"
 #include "engine/render/image_outline.h"
 #include "engine/render/orbit_cameras.h"
 #include "engine/render/render_view.h"
 #include "engine/render/render_views.h"
-#include "engine/image/write_image.h"
 #include "engine/sim/physics_profile.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {
@@ -64,7 +63,8 @@ TEST(OrbitCameras, FramesFollowThreestudiosFormulas) {
   ASSERT_EQ(cams.size(), 120u);
   for (int k : {0, 1, 30, 77, 119}) {
     const double a = 3.0 * k * kPi / 180, e = 15 * kPi / 180;
-    const Eigen::Vector3d pos = centre + 2.0 * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+    const Eigen::Vector3d pos =
+        centre + 2.0 * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
     const Eigen::Vector3d f = (centre - pos).normalized();
     const Eigen::Vector3d r = f.cross(Eigen::Vector3d::UnitZ()).normalized();
     const Eigen::Vector3d u = r.cross(f);
@@ -106,7 +106,8 @@ TEST(Render, SphereSilhouetteCoversTheProjectedDisc) {
 
 TEST(Render, OutlineCullingDropsNoHit) {
   // A torus with a box beside it: concave, asymmetric, and much of the image is empty.
-  const Mesh m = test::merge(test::torus(0.35, 0.1, 48, 24), test::box(0.2, 0.2, 0.5, Eigen::Vector3d(0.6, 0, 0.1)), false);
+  const Mesh m =
+      test::merge(test::torus(0.35, 0.1, 48, 24), test::box(0.2, 0.2, 0.5, Eigen::Vector3d(0.6, 0, 0.1)), false);
   const RenderScene scene(m, nullptr);
   ShadeSettings shade;
   shade.spp = 1;
@@ -300,7 +301,8 @@ TEST(FallStrip, StandingBoxStaysAndTippingSlabFalls) {
   // A cube on its face stands; a slab on its thin edge, tipped 20 degrees, falls over.
   Mesh cube = test::box(0.4, 0.4, 0.4, Eigen::Vector3d(0, 0, 0.2));
   const double a = 20 * kPi / 180;
-  Mesh slab = test::rotated(test::box(0.1, 0.4, 0.8), Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix());
+  Mesh slab =
+      test::rotated(test::box(0.1, 0.4, 0.8), Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix());
   slab.V.col(2).array() -= slab.V.col(2).minCoeff();
   EXPECT_LT(frames_differ(cube), 0.002);
   EXPECT_GT(frames_differ(slab), 0.01);

@@ -1,19 +1,19 @@
 // The contact law on the plane: resting penetration from the spring law, hull-only contact
 // candidates giving exactly the all-vertex trajectory, and the fallback past the band being the
 // all-vertex run.
-#include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
 #include "engine/mesh/mesh_error.h"
-#include "tests/support/sim_fixture.h"
-#include "engine/sim/platform.h"
 #include "engine/sim/placed_body.h"
+#include "engine/sim/platform.h"
 #include "engine/sim/step.h"
+#include "tests/support/sim_fixture.h"
 
 namespace atlas {
 namespace {
@@ -134,9 +134,9 @@ TEST(Contacts, RememberedClearancesChangeNothing) {
   const PhysicsProfile p = physics_profile("exact");
   Platform ball = sphere_platform(0.1);
   ball.point.x() -= 0.01;
-  const SimModel<double> models[] = {
-      test::model_of(torus, "atlas3d", ContactSet::kHull),
-      build_sim_model(cube, mass_properties(cube, p.mass, p.density), p, ball, ContactSet::kAll, default_hull_band(cube))};
+  const SimModel<double> models[] = {test::model_of(torus, "atlas3d", ContactSet::kHull),
+                                     build_sim_model(cube, mass_properties(cube, p.mass, p.density), p, ball,
+                                                     ContactSet::kAll, default_hull_band(cube))};
   for (const SimModel<double>& m : models) {
     long touched_with = 0, touched_without = 0;
     const auto with = stepped(m, 1500, true, &touched_with);

@@ -1,8 +1,8 @@
 // A body with no contact follows the integrator's discrete free-fall law exactly.
 #include <gtest/gtest.h>
 
-#include "tests/support/sim_fixture.h"
 #include "engine/sim/step.h"
+#include "tests/support/sim_fixture.h"
 
 namespace atlas {
 namespace {

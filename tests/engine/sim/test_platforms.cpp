@@ -3,17 +3,17 @@
 // 5/7 g sin θ, and a cube on a sphere is stable when its centre of mass lies below the sphere's
 // radius above the contact (h < R): far from the boundary with the profile's friction, and near it
 // as rigid rolling predicts once the friction does not creep.
-#include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "engine/sim/tilt.h"
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
 #include "engine/sim/place_on_platform.h"
-#include "tests/support/sim_fixture.h"
 #include "engine/sim/step.h"
+#include "engine/sim/tilt.h"
+#include "tests/support/sim_fixture.h"
 
 namespace atlas {
 namespace {
@@ -94,7 +94,7 @@ TEST(Platforms, BoxHeldByFrictionOnTenDegreeIncline) {
   const double v = (downhill(slope, t, 100) - downhill(slope, t, 50)) / 1.0;
   std::printf("incline 10 deg, mu 0.5: creep %.5f m/s (viscous prediction %.5f)\n", v, creep);
   EXPECT_NEAR(v, creep, 0.02 * creep);
-  EXPECT_LT(downhill(slope, t, 100), 0.03);  // under 3 cm in 2 s
+  EXPECT_LT(downhill(slope, t, 100), 0.03);                         // under 3 cm in 2 s
   EXPECT_NEAR(fitted_acceleration(slope, t, 0.5, 2.0), 0.0, 1e-3);  // it does not speed up
   EXPECT_LT(tilt_deg(t.states.front().q, t.states.back().q), 0.1);
 }
@@ -105,7 +105,8 @@ TEST(Platforms, BoxSlidesWithCoulombAccelerationAtLowFriction) {
   const double mu = 0.1, theta = 10 * M_PI / 180;
   const PlatformRun r = run_on(test::placed(test::box(0.3, 0.3, 0.3)), slope, mu, 2.0);
   const double a = fitted_acceleration(slope, r.trajectory, 0.5, 2.0);
-  std::printf("incline 10 deg, mu 0.1: a = %.5f m/s^2 (g (sin - mu cos) = %.5f)\n", a, kG * (std::sin(theta) - mu * std::cos(theta)));
+  std::printf("incline 10 deg, mu 0.1: a = %.5f m/s^2 (g (sin - mu cos) = %.5f)\n", a,
+              kG * (std::sin(theta) - mu * std::cos(theta)));
   EXPECT_NEAR(a, kG * (std::sin(theta) - mu * std::cos(theta)), 1e-3 * kG);
   EXPECT_LT(tilt_deg(r.trajectory.states.front().q, r.trajectory.states.back().q), 0.5);  // slides, no tumble
 }
@@ -127,7 +128,7 @@ TEST(Platforms, BallRollsDownTheIncline) {
   const Eigen::Vector3d down = (Eigen::Vector3d(0, 0, -1) + std::cos(theta) * slope.normal).normalized();
   const double v = t.states.back().v.dot(down);
   const double spin = t.states.back().w.dot(slope.normal.cross(down));
-  EXPECT_GT(v, 0.85 * rolling * 2.0);  // it got going: 5/7 g sin θ · 2 s = 2.4 m/s
+  EXPECT_GT(v, 0.85 * rolling * 2.0);       // it got going: 5/7 g sin θ · 2 s = 2.4 m/s
   EXPECT_NEAR(spin * radius, v, 0.02 * v);  // rolling, not sliding
 }
 
@@ -146,8 +147,8 @@ CubeOnSphere cube_on_sphere(double R, int n = 20, double kf = -1, double dt = 1e
   Platform sphere = sphere_platform(R);
   const Mesh on = place_on_platform(cube, mass_properties(cube, p.mass, p.density).com, sphere);
   sphere.point.x() -= 2e-3;  // the face is flat, so the moved sphere still touches it
-  const SimModel<double> m = build_sim_model(on, mass_properties(on, p.mass, p.density), p, sphere, ContactSet::kAuto,
-                                             default_hull_band(on));
+  const SimModel<double> m =
+      build_sim_model(on, mass_properties(on, p.mass, p.density), p, sphere, ContactSet::kAuto, default_hull_band(on));
   EXPECT_EQ(m.contacts, "all") << "the hull shortcut is not exact on a sphere";
   const Trajectory t = simulate(m, rest_state(m), SimSettings{dt, T, 0.02});
   CubeOnSphere out;
@@ -159,8 +160,10 @@ CubeOnSphere cube_on_sphere(double R, int n = 20, double kf = -1, double dt = 1e
     }
   }
   out.final_deg = tilt_deg(t.states[0].q, t.states.back().q);
-  std::printf("cube (h = 0.15 m, %dx%d grid) on sphere R = %.3f m (h/R %.3f), kf %g, dt %g: largest tilt %.2f deg at %.2f s, %.2f deg at %.1f s\n",
-              n, n, R, 0.15 / R, p.material.kf, dt, out.worst_deg, out.worst_t, out.final_deg, T);
+  std::printf(
+      "cube (h = 0.15 m, %dx%d grid) on sphere R = %.3f m (h/R %.3f), kf %g, dt %g: largest tilt %.2f deg at %.2f s, "
+      "%.2f deg at %.1f s\n",
+      n, n, R, 0.15 / R, p.material.kf, dt, out.worst_deg, out.worst_t, out.final_deg, T);
   return out;
 }
 

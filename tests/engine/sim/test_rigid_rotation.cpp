@@ -1,11 +1,11 @@
 // Torque-free rotation: world angular momentum is conserved (first-order drift in dt), and a spin
 // about the middle principal axis is unstable (the tennis-racket flip).
-#include <gtest/gtest.h>
-
 #include <cmath>
 
-#include "tests/support/sim_fixture.h"
+#include <gtest/gtest.h>
+
 #include "engine/sim/step.h"
+#include "tests/support/sim_fixture.h"
 
 namespace atlas {
 namespace {

@@ -1,22 +1,23 @@
 // `ingest threestudio` on a fake outputs folder: latest trial and export chosen, bad folders
 // skipped, prompts grouped across experiments, ids from a prompt set, relative paths, same bytes
 // twice; prompt set loading and the slug rule.
-#include <gtest/gtest.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <sys/stat.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "engine/io/text_excerpt.h"
 #include "harness/ingest/prompt_set.h"
 #include "harness/ingest/prompt_slug.h"
-#include "harness/run/suite.h"
 #include "harness/ingest/threestudio_ingest.h"
 #include "harness/ingest/threestudio_trial.h"
+#include "harness/run/suite.h"
 
 namespace atlas {
 namespace {
@@ -55,7 +56,8 @@ class IngestThreestudio : public ::testing::Test {
     write(outputs_ / "magic3d-coarse" / "a_red_apple@20230921-120000" / "save" / "it9999-export" / "model.mtl", "");
     trial("magic3d-coarse", "a_broken@20230922-000000", "", {"it5000"});  // no parsed.yaml
     // The same owl, written with other case and spacing.
-    trial("mymethod", "a_ceramic_owl@20240101-000000", "    prompt: \"A ceramic  owl: sitting on a book \"\n", {"it2000"});
+    trial("mymethod", "a_ceramic_owl@20240101-000000", "    prompt: \"A ceramic  owl: sitting on a book \"\n",
+          {"it2000"});
     trial("mymethod", "a_lonely_teapot@20240101-000000", "    prompt: a lonely teapot\n", {});  // no export
     write(outputs_ / "mymethod" / "a_lonely_teapot@20240101-000000" / "save" / "it100-0.png", "png");
     trial("mymethod", "a_keyless@20240101-000000", "    prompt_typo: a keyless prompt\n", {"it1000"});
@@ -75,7 +77,8 @@ class IngestThreestudio : public ::testing::Test {
     fs::create_directories(t / "ckpts");
     if (!prompt_line.empty()) write(t / "configs" / "parsed.yaml", parsed_yaml(prompt_line));
     for (const std::string& it : iterations)
-      write(t / "save" / (it + "-export") / "model.obj", "# " + folder + " " + it + "\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+      write(t / "save" / (it + "-export") / "model.obj",
+            "# " + folder + " " + it + "\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   }
   ThreestudioIngestOptions options(const std::string& suite = "suites/suite.json") const {
     ThreestudioIngestOptions o;
@@ -123,7 +126,8 @@ TEST_F(IngestThreestudio, LatestTrialAndHighestIterationWithAMesh) {
   ASSERT_EQ(apple.sources.size(), 1u);
   EXPECT_EQ(apple.sources[0].trial, "a_red_apple@20230921-120000");
   EXPECT_EQ(apple.sources[0].export_name, "it5000-export");
-  EXPECT_EQ(apple.sources[0].path, "../outputs/magic3d-coarse/a_red_apple@20230921-120000/save/it5000-export/model.obj");
+  EXPECT_EQ(apple.sources[0].path,
+            "../outputs/magic3d-coarse/a_red_apple@20230921-120000/save/it5000-export/model.obj");
 }
 
 TEST_F(IngestThreestudio, OlderTrialIsUsedWhenTheNewerHasNoExport) {
@@ -174,10 +178,11 @@ TEST_F(IngestThreestudio, SuiteFileHasTheDocumentedShape) {
   EXPECT_EQ(apple["id"], "a-red-apple");
   EXPECT_EQ(apple["prompt"], "a red apple");
   EXPECT_EQ(apple["up"], "+y");
-  EXPECT_EQ(apple["sources"]["magic3d-coarse"],
-            nlohmann::json({{"path", "../outputs/magic3d-coarse/a_red_apple@20230921-120000/save/it5000-export/model.obj"},
-                            {"export", "it5000-export"},
-                            {"trial", "a_red_apple@20230921-120000"}}));
+  EXPECT_EQ(
+      apple["sources"]["magic3d-coarse"],
+      nlohmann::json({{"path", "../outputs/magic3d-coarse/a_red_apple@20230921-120000/save/it5000-export/model.obj"},
+                      {"export", "it5000-export"},
+                      {"trial", "a_red_apple@20230921-120000"}}));
 }
 
 TEST_F(IngestThreestudio, TheSuiteLoadsWithEveryMeshFoundEvenWhenReadAsAManifest) {
@@ -214,7 +219,8 @@ TEST_F(IngestThreestudio, HostileTrialFoldersAreSkippedWithTheirRealReason) {
   const fs::path pear = outputs_ / "magic3d-coarse" / "a_pear@20240101-000000" / "configs";
   fs::create_directories(pear);
   ASSERT_EQ(::mkfifo((pear / "parsed.yaml").c_str(), 0600), 0);
-  trial("magic3d-coarse", "a_fig@20240101-000000", "    prompt: a fig\n" + std::string(2 * 1024 * 1024, '#') + "\n", {"it1"});
+  trial("magic3d-coarse", "a_fig@20240101-000000", "    prompt: a fig\n" + std::string(2 * 1024 * 1024, '#') + "\n",
+        {"it1"});
   const ThreestudioSuite s = ingest_threestudio(options());
   EXPECT_EQ(s.entries.size(), 3u);  // none of the three
   std::string all;

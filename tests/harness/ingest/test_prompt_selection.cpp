@@ -1,14 +1,15 @@
 // `prompts select`: a seeded draw without replacement from a prompt library, the same on every
 // platform and run, minus an exclusion list; errors that name the file.
-#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "harness/ingest/prompt_exclusions.h"
 #include "harness/ingest/prompt_selection.h"
@@ -114,7 +115,8 @@ TEST(DrawPromptIndices, GoldenDraws) {
             (std::vector<size_t>{2, 3, 7, 8, 9, 10, 16, 17, 18, 20, 23, 24, 25, 34, 38}));
   const std::vector<size_t> paper = draw_prompt_indices(415, 150, 0);
   ASSERT_EQ(paper.size(), 150u);
-  EXPECT_EQ(std::vector<size_t>(paper.begin(), paper.begin() + 10), (std::vector<size_t>{6, 9, 11, 16, 18, 20, 21, 23, 26, 28}));
+  EXPECT_EQ(std::vector<size_t>(paper.begin(), paper.begin() + 10),
+            (std::vector<size_t>{6, 9, 11, 16, 18, 20, 21, 23, 26, 28}));
 }
 
 TEST(DrawPromptIndices, DrawingEverythingGivesEveryIndex) {
@@ -131,18 +133,17 @@ TEST_F(PromptSelect, ExcludingThreeDrawnPromptsLeavesTwelve) {
   const std::vector<size_t> drawn = indices(select_prompts(request()));
   // One as written, one with other case and spacing, one in a comment (not excluded), then one more.
   PromptSelectionRequest r = request();
-  r.exclude_path = write("exclude.txt", "# removed by hand\n\n" + prompt(static_cast<int>(drawn[0])) + "\n  A DSLR  PHOTO of object " +
-                                            std::to_string(drawn[4]) + ": on a table \r\n# " +
-                                            prompt(static_cast<int>(drawn[5])) + "\n" +
-                                            prompt(static_cast<int>(drawn[9])) + "\n");
+  r.exclude_path =
+      write("exclude.txt", "# removed by hand\n\n" + prompt(static_cast<int>(drawn[0])) +
+                               "\n  A DSLR  PHOTO of object " + std::to_string(drawn[4]) + ": on a table \r\n# " +
+                               prompt(static_cast<int>(drawn[5])) + "\n" + prompt(static_cast<int>(drawn[9])) + "\n");
   const PromptSelection s = select_prompts(r);
   EXPECT_EQ(s.excluded, 3u);
   EXPECT_EQ(s.set["recipe"]["excluded"], 3);
   EXPECT_EQ(s.set["recipe"]["drawn"], 15);
   const std::vector<size_t> kept = indices(s);
   ASSERT_EQ(kept.size(), 12u);
-  for (const size_t gone : {drawn[0], drawn[4], drawn[9]})
-    EXPECT_EQ(std::count(kept.begin(), kept.end(), gone), 0);
+  for (const size_t gone : {drawn[0], drawn[4], drawn[9]}) EXPECT_EQ(std::count(kept.begin(), kept.end(), gone), 0);
   EXPECT_EQ(std::count(kept.begin(), kept.end(), drawn[5]), 1);
   EXPECT_TRUE(s.warnings.empty());
 }
@@ -153,16 +154,18 @@ TEST_F(PromptSelect, JsonExclusionListsAndUndrawnExclusionsAreWarnedAbout) {
   size_t undrawn = 0;
   while (drawn_set.count(undrawn) != 0) ++undrawn;
   PromptSelectionRequest r = request();
-  r.exclude_path = write("exclude.json", nlohmann::json({prompt(static_cast<int>(drawn[1])),
-                                                         prompt(static_cast<int>(undrawn)), "a typo prompt"})
-                                             .dump());
+  r.exclude_path = write(
+      "exclude.json",
+      nlohmann::json({prompt(static_cast<int>(drawn[1])), prompt(static_cast<int>(undrawn)), "a typo prompt"}).dump());
   PromptSelection s = select_prompts(r);
   EXPECT_EQ(s.excluded, 1u);
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_NE(s.warnings[0].find(prompt(static_cast<int>(undrawn))), std::string::npos) << s.warnings[0];
   EXPECT_NE(s.warnings[0].find("a typo prompt\" (not in the library at all)"), std::string::npos) << s.warnings[0];
 
-  r.exclude_path = write("exclude_set.json", nlohmann::json({{"prompts", {{{"id", "x"}, {"prompt", prompt(static_cast<int>(drawn[2]))}}}}}).dump());
+  r.exclude_path =
+      write("exclude_set.json",
+            nlohmann::json({{"prompts", {{{"id", "x"}, {"prompt", prompt(static_cast<int>(drawn[2]))}}}}}).dump());
   s = select_prompts(r);
   EXPECT_EQ(s.excluded, 1u);
   EXPECT_EQ(indices(s).size(), 14u);

@@ -1,8 +1,8 @@
 // The method registry names every method and refuses an unknown one, listing the known.
-#include <gtest/gtest.h>
-
 #include <stdexcept>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "harness/run/method_registry.h"
 

@@ -4,9 +4,9 @@
 
 #include "engine/mesh/convention_mass_properties.h"
 #include "engine/mesh/place_upright.h"
-#include "tests/support/shapes.h"
 #include "harness/run/record.h"
 #include "harness/run/refine_cost.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {

@@ -1,14 +1,14 @@
 // Metrics computed once per judged mesh in a run (run/shared_records): rows that judge the same
 // mesh share one computation and get the same part; another mesh is computed anew; a failure
 // reaches every row that shares it.
-#include <gtest/gtest.h>
-
 #include <atomic>
 #include <stdexcept>
 
-#include "tests/support/shapes.h"
+#include <gtest/gtest.h>
+
 #include "engine/parallel/task_pool.h"
 #include "harness/run/shared_records.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {

@@ -1,10 +1,10 @@
 // Suites and rows: sources and paths as the file gives them, errors that name the file and the
 // entry, and shards that split the rows into disjoint parts covering them all.
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "harness/run/benchmark_rows.h"
 #include "harness/run/suite.h"
@@ -99,7 +99,8 @@ TEST(Suite, AnEntryMayResolveItsPathsAgainstTheOtherBase) {
   ASSERT_EQ(s.entries.size(), 3u);
   EXPECT_EQ(s.entries[0].sources[0].path, "/corpus/m/c.off");
   EXPECT_EQ(s.entries[1].sources[0].path, (dir / "shapes/s.obj").string());
-  EXPECT_NE(s.entries[2].error.find("entry 'x' \"paths_relative_to\" must be"), std::string::npos) << s.entries[2].error;
+  EXPECT_NE(s.entries[2].error.find("entry 'x' \"paths_relative_to\" must be"), std::string::npos)
+      << s.entries[2].error;
   fs::remove_all(dir);
 }
 
@@ -114,7 +115,8 @@ TEST(Suite, AnEntrysKindIsKeptAndABadOneIsTheEntrysError) {
   EXPECT_EQ(s.entries[0].kind, "figure");
   EXPECT_TRUE(s.entries[1].kind.empty());
   EXPECT_TRUE(s.entries[1].error.empty());
-  EXPECT_NE(s.entries[2].error.find("entry 'b' \"kind\" must be a non-empty string"), std::string::npos) << s.entries[2].error;
+  EXPECT_NE(s.entries[2].error.find("entry 'b' \"kind\" must be a non-empty string"), std::string::npos)
+      << s.entries[2].error;
   fs::remove_all(dir);
 }
 
@@ -123,7 +125,8 @@ TEST(Suite, TallyResolvesBesideTheSuiteEvenForCorpusPaths) {
   const Suite none = load_suite(write_file(dir, "n.json", R"({"meshes": [{"path": "a.obj"}]})"), "/corpus");
   EXPECT_TRUE(none.tally.empty());
   const Suite s = load_suite(
-      write_file(dir, "s.json", R"({"paths_relative_to": "corpus", "tally": "trials/user_study.csv", "meshes": [{"path": "a.obj"}]})"),
+      write_file(dir, "s.json",
+                 R"({"paths_relative_to": "corpus", "tally": "trials/user_study.csv", "meshes": [{"path": "a.obj"}]})"),
       "/corpus");
   EXPECT_EQ(s.tally, (dir / "trials/user_study.csv").string());
   EXPECT_EQ(s.entries[0].sources[0].path, "/corpus/a.obj");
@@ -161,7 +164,8 @@ TEST(Rows, ShardsAreDisjointAndCoverEveryRow) {
   }
   EXPECT_EQ(parse_shard("2/4").k, 2);
   EXPECT_EQ(parse_shard("2/4").n, 4);
-  for (const char* bad : {"0/3", "4/3", "3", "a/b", "1/0", "1/2x", "-1/2"}) EXPECT_THROW(parse_shard(bad), std::invalid_argument) << bad;
+  for (const char* bad : {"0/3", "4/3", "3", "a/b", "1/0", "1/2x", "-1/2"})
+    EXPECT_THROW(parse_shard(bad), std::invalid_argument) << bad;
   fs::remove_all(dir);
 }
 

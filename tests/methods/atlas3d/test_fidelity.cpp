@@ -1,16 +1,16 @@
 // The fidelity term that stands in for SDS (L_laplacian, L_chamfer): zero at the input, central
 // finite differences of both gradients on a generic mesh, translation behaviour, and the
 // nearest-point grid behind L_chamfer against brute force.
-#include <gtest/gtest.h>
-
 #include <cstdio>
 #include <random>
 
-#include "tests/support/shapes.h"
+#include <gtest/gtest.h>
+
 #include "methods/atlas3d/l_fidelity.h"
-#include "tests/support/finite_difference.h"
 #include "methods/atlas3d/point_grid.h"
+#include "tests/support/finite_difference.h"
 #include "tests/support/generic_shapes.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {

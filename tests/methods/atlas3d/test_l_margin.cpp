@@ -1,15 +1,15 @@
 // L_margin, the static margin as a loss: the closed form of a box, agreement with the metrics'
 // static stability, central finite differences, and translation invariance.
-#include <gtest/gtest.h>
-
 #include <cmath>
 
+#include <gtest/gtest.h>
+
 #include "engine/mesh/mass_properties.h"
-#include "tests/support/shapes.h"
 #include "methods/atlas3d/l_margin.h"
+#include "metrics/static_stability.h"
 #include "tests/support/finite_difference.h"
 #include "tests/support/generic_shapes.h"
-#include "metrics/static_stability.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {

@@ -1,21 +1,21 @@
 // L_stand's reverse-mode gradient against central finite differences: a tall box balanced just
 // past its edge (it tips slowly on two fixed corners, so no contact switches inside the stencil)
 // at T = 0.05, 0.5 and 2 s in both mass conventions, and a corpus mesh along random directions.
-#include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <random>
 
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "engine/mesh/load_upright.h"
 #include "engine/mesh/place_upright.h"
-#include "tests/support/shapes.h"
+#include "engine/sim/build_sim_model.h"
 #include "methods/atlas3d/l_stand.h"
 #include "tests/support/finite_difference.h"
-#include "engine/mesh/load_upright.h"
-#include "engine/sim/build_sim_model.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {
@@ -24,7 +24,8 @@ namespace {
 // on its lower edge: gravity tips it over slowly.
 Mesh tipping_box(double past) {
   const double balance = std::atan(0.2 / 1.0);
-  Mesh m = test::rotated(test::box(0.2, 0.2, 1.0), Eigen::AngleAxisd(balance + past, Eigen::Vector3d::UnitX()).toRotationMatrix());
+  Mesh m = test::rotated(test::box(0.2, 0.2, 1.0),
+                         Eigen::AngleAxisd(balance + past, Eigen::Vector3d::UnitX()).toRotationMatrix());
   place_upright(m, exact_mass_properties(m.V, m.F, 1000).com);
   return m;
 }
@@ -42,7 +43,8 @@ double relative_fd_error(const Mesh& mesh, const StandSettings& st, double h) {
       test::central_difference([&](const Eigen::MatrixX3d& V) { return loss_at(mesh, V, st); }, mesh.V, h);
   EXPECT_GT(fd.cwiseAbs().maxCoeff(), 0.0);
   const double error = test::relative_error(lv.gradient, fd);
-  std::printf("L_stand FD: T = %g s, profile %s: L = %.6g, relative error %.2e\n", st.T, st.profile.name.c_str(), lv.value, error);
+  std::printf("L_stand FD: T = %g s, profile %s: L = %.6g, relative error %.2e\n", st.T, st.profile.name.c_str(),
+              lv.value, error);
   return error;
 }
 

@@ -1,24 +1,23 @@
 // Atlas3D's geometric losses (docs/protocol.md §5): closed forms, the independent reading of the authors'
 // L_stable, central finite differences of every gradient on generic meshes, and the invariances
 // the losses must have (translation, and rotation or scale where they hold).
-#include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
-#include <ceres/jet.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <vector>
 
+#include <Eigen/Geometry>
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
 #include "engine/mesh/mass_properties.h"
-#include "tests/support/shapes.h"
 #include "methods/atlas3d/l_b_lap.h"
 #include "methods/atlas3d/l_normal.h"
 #include "methods/atlas3d/l_stable.h"
 #include "tests/support/finite_difference.h"
 #include "tests/support/generic_shapes.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {
@@ -132,7 +131,8 @@ TEST(LStable, VerticesAtTheBottomFiltersThresholdCountAsTheyShould) {
   Eigen::MatrixX3d V(egg.V.rows() + Eigen::Index(offsets.size()), 3);
   V.topRows(egg.V.rows()) = egg.V;
   for (size_t k = 0; k < offsets.size(); ++k)
-    V.row(egg.V.rows() + Eigen::Index(k)) = Eigen::RowVector3d(-r, 1e-4 * double(k), r * std::tan(t) * (1 + offsets[k]));
+    V.row(egg.V.rows() + Eigen::Index(k)) =
+        Eigen::RowVector3d(-r, 1e-4 * double(k), r * std::tan(t) * (1 + offsets[k]));
   const double value = L_stable(V, egg.F).value, reference = stable_reference(V, egg.F).value;
   EXPECT_NEAR(value, reference, 1e-14);
   // The points matter: without them the value differs by a thousand times that.
@@ -147,13 +147,13 @@ TEST(LStable, GradientMatchesCentralDifferences) {
   const StableReference ref = stable_reference(m.V, m.F);
   ASSERT_GT(ref.hinge_margin, 200 * h);
   ASSERT_GT(ref.argmin_margin, 200 * h);
-  ASSERT_GT(ref.active, 20);   // both hinge branches are exercised
+  ASSERT_GT(ref.active, 20);  // both hinge branches are exercised
   ASSERT_LT(ref.active, 180);
   const LossValue L = L_stable(m.V, m.F);
   // Every vertex is reached through the centre of mass.
   EXPECT_EQ((L.gradient.rowwise().norm().array() > 0).count(), m.V.rows());
-  const double error =
-      gradient_error("L_stable", [&](const Eigen::MatrixX3d& W) { return L_stable(W, m.F).value; }, L.gradient, m.V, h);
+  const double error = gradient_error(
+      "L_stable", [&](const Eigen::MatrixX3d& W) { return L_stable(W, m.F).value; }, L.gradient, m.V, h);
   EXPECT_LT(error, 1e-4);
 }
 
@@ -205,8 +205,9 @@ TEST(LNormal, GradientMatchesCentralDifferences) {
     const int opposed = int(std::count_if(A.pairs.begin(), A.pairs.end(), [](const FacePair& p) { return p.opposed; }));
     EXPECT_EQ(opposed, int(A.pairs.size()) - (flip_one ? 3 : 0));
     const LossValue L = L_normal(m.V, A);
-    const double error = gradient_error(flip_one ? "L_normal (one face flipped)" : "L_normal",
-                                        [&](const Eigen::MatrixX3d& W) { return L_normal(W, A).value; }, L.gradient, m.V, 1e-6);
+    const double error = gradient_error(
+        flip_one ? "L_normal (one face flipped)" : "L_normal",
+        [&](const Eigen::MatrixX3d& W) { return L_normal(W, A).value; }, L.gradient, m.V, 1e-6);
     EXPECT_LT(error, 1e-4);
   }
 }
@@ -235,7 +236,7 @@ LossValue l_normal_per_pair_jets(const Eigen::MatrixX3d& V, const FaceAdjacency&
 
 TEST(LNormal, MatchesThePerPairJetDefinition) {
   Mesh m = test::perturbed(test::sphere(0.5, 2), 0.05, 11);
-  std::swap(m.F(3, 1), m.F(3, 2));  // a face wound the other way: its pairs take the (p, q, s) branch
+  std::swap(m.F(3, 1), m.F(3, 2));          // a face wound the other way: its pairs take the (p, q, s) branch
   m.V.row(m.F(7, 2)) = m.V.row(m.F(7, 0));  // a zero-area face (two corners at one point)
   const FaceAdjacency A = face_adjacency(m.F);
   const LossValue fast = L_normal(m.V, A), ref = l_normal_per_pair_jets(m.V, A);
@@ -308,9 +309,9 @@ TEST(LBLap, GradientMatchesCentralDifferencesForBothForms) {
     const BLapSettings settings{form};
     const LossValue L = L_b_lap(m.V, m.F, settings);
     ASSERT_GT(L.value, 0);
-    const double error = gradient_error(form == BLapForm::abs_z ? "L_b-lap |delta_z|" : "L_b-lap ||delta||",
-                                        [&](const Eigen::MatrixX3d& W) { return L_b_lap(W, m.F, settings).value; },
-                                        L.gradient, m.V, h);
+    const double error = gradient_error(
+        form == BLapForm::abs_z ? "L_b-lap |delta_z|" : "L_b-lap ||delta||",
+        [&](const Eigen::MatrixX3d& W) { return L_b_lap(W, m.F, settings).value; }, L.gradient, m.V, h);
     EXPECT_LT(error, 1e-4);
   }
 }

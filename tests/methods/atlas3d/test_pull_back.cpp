@@ -1,10 +1,10 @@
 // The pull-back's bisection over blends of a result with its input.
-#include <gtest/gtest.h>
-
 #include <vector>
 
-#include "tests/support/shapes.h"
+#include <gtest/gtest.h>
+
 #include "methods/atlas3d/pull_back.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {

@@ -3,10 +3,6 @@
 // baseline, and Atlas3D's loop on a falling shape (it must stand better afterwards and keep vertex
 // count, faces and UVs; the same bitwise on any thread count; lr_decay and smoothing doing what
 // they say to the steps).
-#include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,11 +10,14 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
 #include "engine/mesh/edge_graph.h"
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/place_upright.h"
-#include "tests/support/shapes.h"
 #include "engine/mesh/subdivide_midpoint.h"
+#include "engine/parallel/task_pool.h"
 #include "methods/atlas3d/adam.h"
 #include "methods/atlas3d/atlas3d_method.h"
 #include "methods/atlas3d/l_stable.h"
@@ -29,8 +28,8 @@
 #include "metrics/perturbation_success.h"
 #include "metrics/static_stability.h"
 #include "metrics/surface_distance.h"
-#include "engine/parallel/task_pool.h"
 #include "tests/support/scratch_dir.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {
@@ -124,7 +123,8 @@ TEST(RefineConfig, DefaultsAreDocumented) {
     ASSERT_TRUE(have.contains(key)) << key << " is documented but not in the config";
     EXPECT_EQ(have[key], value) << key;
   }
-  for (const auto& [key, value] : have.items()) EXPECT_TRUE(want.contains(key)) << key << " = " << value << " has no documented default";
+  for (const auto& [key, value] : have.items())
+    EXPECT_TRUE(want.contains(key)) << key << " = " << value << " has no documented default";
   // Spot checks on the struct itself (to_json could write the wrong field).
   EXPECT_EQ(c.weights.normal, 2e3);
   EXPECT_EQ(c.weights.b_lap, 2e6);
@@ -161,9 +161,9 @@ TEST(RefineConfig, DefaultsAreDocumented) {
 }
 
 TEST(RefineConfig, OverridesFromAFileAndRoundTrips) {
-  const MethodConfig m = load_method_config(write_temp(
-      "atlas_refine_override.json",
-      R"({"iterations": 42, "weights": {"b_lap": 1e6}, "adam": {"lr_fraction": 1e-3},
+  const MethodConfig m =
+      load_method_config(write_temp("atlas_refine_override.json",
+                                    R"({"iterations": 42, "weights": {"b_lap": 1e6}, "adam": {"lr_fraction": 1e-3},
           "stand": {"T_max": 1.5, "profile": "exact"}, "b_lap": {"form": "norm"},
           "stop": {"skip_stand_below": 1e-4, "chamfer_budget": 0.005}})"));
   const RefineConfig c = refine_config_from_json(m.values, m.source);
@@ -192,18 +192,19 @@ TEST(RefineConfig, UnknownKeysAndBadValuesNameTheFileAndKey) {
     EXPECT_NE(std::string(e.what()).find("weights.normall"), std::string::npos) << e.what();
   }
   EXPECT_THROW(refine_config_from_json(nlohmann::json::parse(R"({"iterations": "many"})"), "f"), std::invalid_argument);
-  EXPECT_THROW(refine_config_from_json(nlohmann::json::parse(R"({"stand": {"T_min": 3}})"), "f"), std::invalid_argument);
-  EXPECT_THROW(refine_config_from_json(nlohmann::json::parse(R"({"stand": {"profile": "x"}})"), "f"), std::invalid_argument);
+  EXPECT_THROW(refine_config_from_json(nlohmann::json::parse(R"({"stand": {"T_min": 3}})"), "f"),
+               std::invalid_argument);
+  EXPECT_THROW(refine_config_from_json(nlohmann::json::parse(R"({"stand": {"profile": "x"}})"), "f"),
+               std::invalid_argument);
   EXPECT_THROW(load_method_config(write_temp("atlas_refine_broken.json", "{nope")), std::invalid_argument);
   EXPECT_THROW(load_method_config("/nonexistent/config.json"), std::invalid_argument);
 }
 
 TEST(RefineConfig, RestartsAreConfigsOverTheBase) {
-  const RefineConfig c = refine_config_from_json(
-      nlohmann::json::parse(R"({"iterations": 50, "weights": {"normal": 7},
+  const RefineConfig c = refine_config_from_json(nlohmann::json::parse(R"({"iterations": 50, "weights": {"normal": 7},
                                 "restarts": [{"weights": {"stable": 3e5}}, {"iterations": 9, "stand": {"backtrack": 4}}],
                                 "check": {"trials": 5}})"),
-      "f");
+                                                 "f");
   ASSERT_EQ(c.restarts.size(), 2u);
   EXPECT_EQ(c.check.trials, 5);
   const RefineConfig r0 = restart_config(c, 0), r1 = restart_config(c, 1);
@@ -225,8 +226,10 @@ TEST(RefineConfig, RestartsAreConfigsOverTheBase) {
     EXPECT_NE(std::string(e.what()).find("cfg.json restarts[1]"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("stand.backtrak"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(refine_config_from_json(nlohmann::json::parse(R"({"restarts": {"iterations": 3}})"), "f"), std::invalid_argument);
-  EXPECT_THROW(refine_config_from_json(nlohmann::json::parse(R"({"restarts": [{"restarts": []}]})"), "f"), std::invalid_argument);
+  EXPECT_THROW(refine_config_from_json(nlohmann::json::parse(R"({"restarts": {"iterations": 3}})"), "f"),
+               std::invalid_argument);
+  EXPECT_THROW(refine_config_from_json(nlohmann::json::parse(R"({"restarts": [{"restarts": []}]})"), "f"),
+               std::invalid_argument);
 }
 
 /// A 0.2 x 0.2 x 0.4 box sheared so its top overhangs by 0.208: the centre of mass sits 0.104 off the
@@ -271,8 +274,10 @@ TEST(Atlas3d, StandsAFallingBoxBetterAndKeepsTopologyAndUVs) {
   Guidance none;
   const Mesh out = refine_atlas3d(m, c, none, &log);
   const double stable1 = L_stable(out.V, out.F).value, stand1 = stand_loss(out, 2.0), success1 = success_at(out, 0.02);
-  std::printf("[ refine   ] overhanging box: L_stable %.3e -> %.3e, L_stand(2 s) %.3e -> %.3e, success at 0.02 %.2f -> %.2f, %zu iterations (%s)\n",
-              stable0, stable1, stand0, stand1, success0, success1, log.iterations.size(), log.stop_reason.c_str());
+  std::printf(
+      "[ refine   ] overhanging box: L_stable %.3e -> %.3e, L_stand(2 s) %.3e -> %.3e, success at 0.02 %.2f -> %.2f, "
+      "%zu iterations (%s)\n",
+      stable0, stable1, stand0, stand1, success0, success1, log.iterations.size(), log.stop_reason.c_str());
   // Within the default 1000 iterations it stands up from the perturbed starts (before: none).
   // L_stable, whose gradient is small next to L_stand's and so damped by eps_relative, is not
   // bound to fall: here it rises a little.
@@ -324,7 +329,8 @@ TEST(Atlas3d, TwoRunsGiveBitwiseTheSameMesh) {
     EXPECT_EQ(a.iterations[k].total, serial_log.iterations[k].total) << k;
     ASSERT_EQ(a.iterations[k].terms.size(), serial_log.iterations[k].terms.size()) << k;
     for (size_t t = 0; t < a.iterations[k].terms.size(); ++t)
-      EXPECT_EQ(a.iterations[k].terms[t].raw, serial_log.iterations[k].terms[t].raw) << k << " " << a.iterations[k].terms[t].name;
+      EXPECT_EQ(a.iterations[k].terms[t].raw, serial_log.iterations[k].terms[t].raw)
+          << k << " " << a.iterations[k].terms[t].name;
   }
 }
 
@@ -352,7 +358,9 @@ TEST(Atlas3d, BacktrackingReturnsToTheBestIterateAtT) {
     size_t b = k;
     for (size_t j = 0; j < k; ++j) {
       const IterationRecord& q = log.iterations[j];
-      if (q.stand_evaluated && !q.backtracked && q.T == r.T && (b == k || raw(q, "stand") < raw(log.iterations[b], "stand"))) b = j;
+      if (q.stand_evaluated && !q.backtracked && q.T == r.T &&
+          (b == k || raw(q, "stand") < raw(log.iterations[b], "stand")))
+        b = j;
     }
     ASSERT_LT(b, k);
     EXPECT_GT(raw(r, "stand"), c.stand_backtrack * raw(log.iterations[b], "stand"));
@@ -444,8 +452,9 @@ TEST(Atlas3d, APassingResultIsPulledBackTowardItsInput) {
   const nlohmann::json& pb = pulled_log.attempts[0]["pull_back"];
   const double alpha = pb["alpha"].get<double>();
   const double d_plain = surface_distance(m, plain).chamfer, d_pulled = surface_distance(m, pulled).chamfer;
-  std::printf("[ refine   ] overhanging box: pulled back to alpha %.4f; margin %.3f -> %.3f rad, Chamfer %.3g -> %.3g (%s)\n",
-              alpha, static_margin(plain), static_margin(pulled), d_plain, d_pulled, pulled_log.stop_reason.c_str());
+  std::printf(
+      "[ refine   ] overhanging box: pulled back to alpha %.4f; margin %.3f -> %.3f rad, Chamfer %.3g -> %.3g (%s)\n",
+      alpha, static_margin(plain), static_margin(pulled), d_plain, d_pulled, pulled_log.stop_reason.c_str());
   EXPECT_LT(alpha, 1);
   EXPECT_EQ(pb["blends"].get<int>(), 4);
   // The returned blend's check: every one of its trials succeeded (pull_back.success_at_least 1).
@@ -602,8 +611,8 @@ TEST(Atlas3d, SmoothStepsTurnAOneVertexPushIntoASmoothUpdate) {
   // A push on one vertex: plain Adam moves that vertex alone (the others have no gradient); smooth
   // steps (Adam on (I + 4 K) V, one second moment for all coordinates) move a patch around it, less
   // and less with the graph distance, in the push's direction only, and the displacement is far
-  // less rough (by about a fifth per ring at smoothing 4); the far side of the box barely moves. A push on every vertex (a translation, in
-  // K's null space) passes unsmoothed.
+  // less rough (by about a fifth per ring at smoothing 4); the far side of the box barely moves. A push on every vertex
+  // (a translation, in K's null space) passes unsmoothed.
   const Mesh m = test::box(0.4, 0.4, 0.4, Eigen::Vector3d(0, 0, 0.2), 8);
   Eigen::Index top = 0;  // the centre of the top face, degree 6
   (m.V.rowwise() - Eigen::RowVector3d(0, 0, 0.4)).rowwise().norm().minCoeff(&top);
@@ -648,9 +657,11 @@ TEST(Atlas3d, SmoothStepsTurnAOneVertexPushIntoASmoothUpdate) {
   double far = 0;
   for (Eigen::Index i = 0; i < m.V.rows(); ++i)
     if (m.V(i, 2) < 1e-12) far = std::max(far, std::abs(smooth(i, 0)));
-  std::printf("[ smooth   ] one-vertex push, smoothing 4: x moves by ring %.4g %.4g %.4g %.4g %.4g (plain %.4g, one vertex), far side %.3g; roughness %.3g (plain %.3g)\n",
-              ring_mean[0], ring_mean[1], ring_mean[2], ring_mean[3], ring_mean[4], plain(top, 0), far, roughness(m.F, smooth),
-              roughness(m.F, plain));
+  std::printf(
+      "[ smooth   ] one-vertex push, smoothing 4: x moves by ring %.4g %.4g %.4g %.4g %.4g (plain %.4g, one vertex), "
+      "far side %.3g; roughness %.3g (plain %.3g)\n",
+      ring_mean[0], ring_mean[1], ring_mean[2], ring_mean[3], ring_mean[4], plain(top, 0), far, roughness(m.F, smooth),
+      roughness(m.F, plain));
   EXPECT_EQ(ring_count[1], 6);
   for (int d = 0; d < 4; ++d) EXPECT_GT(ring_mean[d], ring_mean[d + 1]) << "ring " << d;
   EXPECT_LT(smooth(top, 0), plain(top, 0) * (1 + 1e-9));
@@ -692,8 +703,10 @@ TEST(Atlas3d, SmoothStepsAndADecayingStepSizeOnTheLoopsOwnLosses) {
   };
   const Run plain = run(0, 1), smooth = run(4, 1), decayed = run(4, 0.1);
   const double rp = roughness(m.F, plain.moved), rs = roughness(m.F, smooth.moved);
-  std::printf("[ smooth   ] overhanging box, 39 steps: roughness of the update %.3g (smoothing 4) against %.3g (plain); "
-              "moved %.3g (lr_decay 0.1) against %.3g\n", rs, rp, decayed.moved.norm(), smooth.moved.norm());
+  std::printf(
+      "[ smooth   ] overhanging box, 39 steps: roughness of the update %.3g (smoothing 4) against %.3g (plain); "
+      "moved %.3g (lr_decay 0.1) against %.3g\n",
+      rs, rp, decayed.moved.norm(), smooth.moved.norm());
   ASSERT_GT(plain.moved.norm(), 0);
   EXPECT_LT(rs, 0.25 * rp);
   // lr: constant, or geometric from lr_fraction x diagonal down to a tenth of it at the last iteration.

@@ -1,7 +1,7 @@
 // The baseline method returns its input as it is, and takes no config.
-#include <gtest/gtest.h>
-
 #include <stdexcept>
+
+#include <gtest/gtest.h>
 
 #include "methods/baseline/baseline_method.h"
 #include "tests/support/shapes.h"

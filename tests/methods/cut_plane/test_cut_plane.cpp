@@ -1,20 +1,20 @@
 // The cut-plane baseline: a tilted cylinder that falls stands after the smallest cut of the
 // search, on a cap of the analytic ellipse's area; a prism leaning past its footprint at every
 // cut height is reported as not fixable and returned unchanged; the log says what changed.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 
+#include <gtest/gtest.h>
+
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/place_upright.h"
-#include "tests/support/shapes.h"
 #include "engine/mesh/validate_mesh.h"
+#include "engine/sim/physics_profile.h"
+#include "engine/sim/placed_body.h"
 #include "methods/cut_plane/cut_plane_method.h"
 #include "metrics/static_stability.h"
 #include "metrics/trd.h"
-#include "engine/sim/physics_profile.h"
-#include "engine/sim/placed_body.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {

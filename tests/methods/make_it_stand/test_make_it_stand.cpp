@@ -1,20 +1,20 @@
 // Make-It-Stand's carving: a box with an off-centre heavy part stands after carving, the mass it
 // loses is the emptied voxels' volume times the density, the outer surface is written to the OBJ
 // byte for byte as given, and the run refuses to judge it under atlas3d.
-#include <gtest/gtest.h>
-
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "engine/mesh/convention_mass_properties.h"
 #include "engine/mesh/place_upright.h"
 #include "engine/mesh/save_obj.h"
-#include "tests/support/shapes.h"
 #include "engine/mesh/solid_voxels.h"
+#include "engine/sim/physics_profile.h"
+#include "engine/sim/placed_body.h"
 #include "methods/make_it_stand/make_it_stand_method.h"
 #include "metrics/static_stability.h"
 #include "metrics/trd.h"
-#include "engine/sim/physics_profile.h"
-#include "engine/sim/placed_body.h"
+#include "tests/support/shapes.h"
 
 namespace atlas {
 namespace {
@@ -56,7 +56,8 @@ TEST(MakeItStand, OverhangStandsAfterCarving) {
   ASSERT_TRUE(log.changes["carved"].get<bool>()) << log.stop_reason;
   EXPECT_GE(toppling_angle(out, exact), 0.02 - 1e-9) << log.stop_reason;
   // The mass lost is the emptied voxels' volume times the density.
-  const double lost = mass_properties(in, exact.mass, exact.density).mass - mass_properties(out, exact.mass, exact.density).mass;
+  const double lost =
+      mass_properties(in, exact.mass, exact.density).mass - mass_properties(out, exact.mass, exact.density).mass;
   const double expected = exact.density * log.changes["carved_volume"].get<double>();
   EXPECT_NEAR(lost / expected, 1.0, 0.02);
   EXPECT_GT(log.changes["voxels_carved"].get<int>(), 0);
