@@ -40,11 +40,14 @@ std::string off_geometry(const std::string& path, const std::string& text) {
     nv = std::stol(header[0]);
     nf = std::stol(header[1]);
   } catch (const std::exception&) {
-    throw MeshError(path, "the header's counts '" + header[0] + " " + header[1] + "' are not whole numbers");
+    throw MeshError(path, "the header's counts " + quoted_excerpt(header[0] + " " + header[1]) + " are not whole numbers");
   }
-  if (nv < 0 || nf < 0 || size_t(nv) + size_t(nf) > lines.size())
+  // The data lines are those after the header's one or two (found by fuzzing: counts that the file's
+  // lines could hold only with the header's own read past the end).
+  const size_t data = lines.size() - next;
+  if (nv < 0 || nf < 0 || size_t(nv) + size_t(nf) > data)
     throw MeshError(path, "header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
-                              " faces but the file has " + std::to_string(lines.size()) + " lines of data");
+                              " faces but the file has " + std::to_string(data) + " lines of data");
   std::ostringstream out;
   out << "OFF\n" << nv << " " << nf << " 0\n";
   for (long v = 0; v < nv; ++v, ++next) {

@@ -70,6 +70,10 @@ TEST_F(HostileInput, OffCountsBehindCommentsAreChecked) {
   // And counts with a fraction glued on, whose digits Assimp reads as the count.
   EXPECT_HAS(error_of((fs::path(ATLAS_SOURCE_DIR) / "tests/fuzz/findings/off-count-with-fraction.off").string()),
              "declares 353535235358 vertices");
+  // Counts the data lines could hold only if the header's own lines counted (found by fuzzing: the
+  // comment rewrite read a vertex past the end of its lines).
+  EXPECT_HAS(error_of((fs::path(ATLAS_SOURCE_DIR) / "tests/fuzz/findings/off-counts-past-the-data.off").string()),
+             "declares 3 vertices and 1 faces but the file has 2 lines of data");
 }
 
 TEST_F(HostileInput, PlyListLengthsAreCheckedAgainstTheFile) {
