@@ -65,7 +65,7 @@ refine() {  # refine BINARY NAME: one refinement, its log and mesh in $work/NAME
 sweep_run() {  # sweep_run BINARY NAME: one sweep, its record in $work/NAME.json and its seconds in NAME.seconds
   local t0 t1
   t0=$(date +%s.%N)
-  "$1" evaluate "$work/placed.obj" --metrics perturbation --no-dso -q --json "$work/$2.json" > /dev/null
+  "$1" evaluate "$work/placed.obj" --metrics perturbation --no-dso -q --json "$work/$2.json" > /dev/null 2>&1
   t1=$(date +%s.%N)
   awk "BEGIN { print $t1 - $t0 }" > "$work/$2.seconds"
 }
