@@ -10,6 +10,21 @@ endif()
 
 option(ATLAS_BUILD_TESTS "Build the tests" ON)
 option(ATLAS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+# The Python extension (python/, what `pip install .` builds): needs nanobind in the Python found.
+option(ATLAS_BUILD_PYTHON "Build the Python extension _atlas_bench" OFF)
+# Every library is position-independent, so that the same archives link into the command line and
+# into the Python extension (a shared object); a build for pip reuses the release tree's objects.
+# Without semantic interposition GCC still inlines and calls them directly, as in an executable.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
+# ccache (scripts/setup.sh installs it): the package's build (pip install ., its own tree) compiles
+# the same sources with the same flags as the release build, and takes its objects from the cache.
+find_program(ATLAS_CCACHE ccache)
+if(ATLAS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${ATLAS_CCACHE})
+endif()
 # The sanitizer build (preset asan, scripts/sanitize.sh): ASan and UBSan compiled into the layers
 # that read files and step the simulator (engine/io, parallel, mesh, sim) and into the command line,
 # and with clang the libFuzzer targets of the mesh readers. With ATLAS_PLAIN_LAYERS_FROM (the preset
@@ -32,11 +47,15 @@ include(cmake/dependencies.cmake)
 #   methods/  the Method interface; one folder per method (engine and physical metrics only)
 #   harness/  run/ (suites, store, run loop, registries), ingest/ (generators' outputs), cli/
 #   reports/  documents from a results store only; reports/judging/
+#   python/   the Python extension over harness/run and reports (ATLAS_BUILD_PYTHON)
 add_subdirectory(engine)
 add_subdirectory(metrics)
 add_subdirectory(methods)
 add_subdirectory(reports)
 add_subdirectory(harness)
+if(ATLAS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(ATLAS_BUILD_TESTS)
   enable_testing()

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -240,6 +241,14 @@ std::string tally_latex(const TrialTally& tally, const std::string& title) {
   }
   out << "\\bottomrule\n\\end{tabular}\n\\end{table}\n";
   return out.str();
+}
+
+std::vector<Trial> check_trials_file(const std::string& path, const std::string& named_by) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(named_by + ": cannot open " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_trials(text.str(), path);
 }
 
 }  // namespace atlas

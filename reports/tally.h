@@ -58,6 +58,11 @@ SuccessCount wilson_interval(int successes, int trials, double z = kWilsonZ95);
 /// trials at all.
 std::vector<Trial> parse_trials(const std::string& text, const std::string& file);
 
+/// Reads the trials file `path` as parse_trials does, so that a suite's "tally" is known to read
+/// before any row runs. Throws std::invalid_argument, starting with `named_by` (e.g. the suite and
+/// its key) when the file cannot be opened.
+std::vector<Trial> check_trials_file(const std::string& path, const std::string& named_by);
+
 /// The trials counted per figure and method, and pooled per method.
 TrialTally tally_trials(const std::vector<Trial>& trials);
 

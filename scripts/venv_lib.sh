@@ -1,4 +1,4 @@
-# Sourced by the set-up scripts of Python venvs (setup_reference.sh, setup_export.sh): makes a venv
+# Sourced by the set-up scripts of Python venvs (setup_reference.sh, setup_export.sh, setup_python.sh): makes a venv
 # hold its pinned packages, idempotently. The caller sets `venv`, `python` and the array
 # `requirements`, and defines `venv_satisfied` (exit 0 when the venv imports what it must) and
 # `report_versions` (prints what it holds); it may define `pre_install`, run before the

@@ -224,7 +224,8 @@ endif()
 if(ATLAS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(atlas_benchmarks ${T}/bench/bench_simulation.cpp ${T}/bench/bench_l_stand.cpp
-                 ${T}/bench/bench_refine_terms.cpp ${T}/bench/bench_render.cpp ${T}/bench/bench_clip.cpp)
-  target_link_libraries(atlas_benchmarks PRIVATE atlas_method_atlas3d atlas_render atlas_clip atlas_test_support
+                 ${T}/bench/bench_refine_terms.cpp ${T}/bench/bench_render.cpp ${T}/bench/bench_clip.cpp
+                 ${T}/bench/bench_evaluate.cpp)
+  target_link_libraries(atlas_benchmarks PRIVATE atlas_run atlas_method_atlas3d atlas_render atlas_clip atlas_test_support
                                                  benchmark::benchmark)
 endif()

@@ -1,29 +1,14 @@
 #include "engine/image/write_image.h"
 
-#include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <system_error>
 
+#include "engine/image/quantised.h"
 #include "engine/io/write_atomic.h"
 
 namespace atlas {
-namespace {
-
-/// The image's values quantised to unsigned integers of `max` levels.
-template <class T>
-std::vector<T> quantised(const Image& image, double max) {
-  std::vector<T> out(image.pixels.size());
-  for (size_t i = 0; i < out.size(); ++i) {
-    const double v = std::isfinite(image.pixels[i]) ? std::clamp(double(image.pixels[i]), 0.0, 1.0) : 0.0;
-    out[i] = T(std::lround(v * max));
-  }
-  return out;
-}
-
-}  // namespace
 
 void write_image(const std::string& path, const Image& image, PixelFormat format) {
   if (image.width < 1 || image.height < 1 || image.channels < 1 ||
@@ -35,10 +20,10 @@ void write_image(const std::string& path, const Image& image, PixelFormat format
   const std::string tmp = temporary_name_for(path);
   try {
     if (format == PixelFormat::kUint8) {
-      const auto q = quantised<std::uint8_t>(image, 255);
+      const auto q = quantised<std::uint8_t>(image.pixels);
       oiio_write(path, tmp, image.width, image.height, image.channels, format, q.data());
     } else if (format == PixelFormat::kUint16) {
-      const auto q = quantised<std::uint16_t>(image, 65535);
+      const auto q = quantised<std::uint16_t>(image.pixels);
       oiio_write(path, tmp, image.width, image.height, image.channels, format, q.data());
     } else {
       oiio_write(path, tmp, image.width, image.height, image.channels, format, image.pixels.data());

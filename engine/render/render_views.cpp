@@ -67,19 +67,23 @@ std::vector<std::string> parse_passes(const std::string& list) {
   return out;
 }
 
-RenderedViews render_views(const Mesh& mesh, const ViewSettings& s, const std::string& dir) {
+std::vector<Camera> view_cameras(const Mesh& mesh, const ViewSettings& s) {
   if (s.size < 1) throw std::invalid_argument("render: the size must be at least 1 pixel");
+  const Eigen::Vector3d centre =
+      s.centre_at_origin
+          ? Eigen::Vector3d::Zero()
+          : Eigen::Vector3d(0.5 * (mesh.V.colwise().minCoeff() + mesh.V.colwise().maxCoeff()).transpose());
+  return orbit_cameras(s.rig, centre, s.size, s.size);
+}
+
+RenderedViews render_views(const Mesh& mesh, const ViewSettings& s, const std::string& dir) {
   if (s.sheet_every < 1) throw std::invalid_argument("render: sheet_every must be at least 1");
   RenderedViews out;
   auto t0 = std::chrono::steady_clock::now();
   const RenderScene scene(mesh, &out.warnings);
   out.bvh_seconds = since(t0);
   out.albedo_source = scene.look().albedo_source();
-  const Eigen::Vector3d centre =
-      s.centre_at_origin
-          ? Eigen::Vector3d::Zero()
-          : Eigen::Vector3d(0.5 * (mesh.V.colwise().minCoeff() + mesh.V.colwise().maxCoeff()).transpose());
-  const std::vector<Camera> cameras = orbit_cameras(s.rig, centre, s.size, s.size);
+  const std::vector<Camera> cameras = view_cameras(mesh, s);
   auto has = [&](const char* pass) { return std::find(s.passes.begin(), s.passes.end(), pass) != s.passes.end(); };
   ShadeSettings shade = s.shade;
   shade.depth = has("depth");

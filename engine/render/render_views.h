@@ -37,6 +37,10 @@ struct RenderedViews {
 /// naming an unknown one.
 std::vector<std::string> parse_passes(const std::string& list);
 
+/// The cameras of `settings` around `mesh` (z up): the rig's views around the origin, or around the
+/// bounding-box centre. Throws std::invalid_argument for a size below 1 pixel.
+std::vector<Camera> view_cameras(const Mesh& mesh, const ViewSettings& settings);
+
 /// Renders `mesh` (z up) into `dir`: <pass>_<view:03d>.png for each pass and view (rgb and normal
 /// as RGBA whose alpha is the mask; depth as 16-bit grey, near bright, far dark, background black;
 /// mask as grey), depth_<view:03d>.exr (metres, inf for background), sheet_<pass>.png and

@@ -44,6 +44,19 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
   }
   if (!(mp.mass > 0) || !std::isfinite(mp.mass))
     throw MeshError(mesh.source, no_volume_reason(mesh) + "; the body has no mass");
+  // A solid that fills almost none of its box (a triangle soup capped face by face in profile exact)
+  // has a stable step too short to simulate: refuse it rather than step it for hours.
+  const Eigen::Vector3d box = mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff();
+  if (mp.volume < kSmallestVolumeFraction * box.prod()) {
+    char text[200];
+    std::snprintf(text, sizeof text, "encloses %.3g m^3, %.2g of its bounding box: that is no solid to simulate",
+                  mp.volume, mp.volume / box.prod());
+    std::string why = text;
+    if (mp.capped_loops > 0)
+      why += " (profile exact closes its " + std::to_string(mp.capped_loops) +
+             " boundary loops one by one; a surface whose triangles share no vertices is such a case)";
+    throw MeshError(mesh.source, why);
+  }
   SimModel<double> m;
   m.mass = mp.mass;
   m.com_body = mp.com;

@@ -25,6 +25,9 @@ struct ScaleError : std::runtime_error {
 /// bodies about 1 m tall; at 10 µm the stable step is below a nanosecond).
 inline constexpr double kSmallestSide = 1e-5;
 
+/// The smallest volume, as a fraction of the bounding box's, of a body the simulator steps.
+inline constexpr double kSmallestVolumeFraction = 1e-6;
+
 /// The largest settled sink, as a fraction of the body's height, that still gives a verdict.
 inline constexpr double kLargestSinkFraction = 0.5;
 

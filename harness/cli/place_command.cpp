@@ -41,11 +41,7 @@ std::function<int()> add_place_command(CLI::App& app) {
     if (lowercase_extension(a->out) != ".obj")
       throw std::invalid_argument("--out " + a->out + ": place writes OBJ; name a .obj file");
     Mesh m = load_upright(a->mesh, a->up, profile.mass, a->extent);
-    if (a->frame == "atlas3d") {
-      const Eigen::RowVector3d shift(m.centroid_origin.x(), m.centroid_origin.y(), 0.0);
-      m.V.rowwise() -= shift;
-      m.centroid_origin -= shift.transpose();
-    }
+    if (a->frame == "atlas3d") to_atlas3d_frame(m);
     save_obj(m, a->out);
   });
 }

@@ -12,8 +12,7 @@
 #include "harness/cli/argument_checks.h"
 #include "harness/cli/exit_status.h"
 #include "harness/run/method_registry.h"
-#include "harness/run/provenance.h"
-#include "harness/run/refine_cost.h"
+#include "harness/run/refine_mesh.h"
 
 namespace atlas {
 namespace {
@@ -32,16 +31,15 @@ std::string default_log_path(const std::string& out) {
 
 void run_refine(const RefineArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::unique_ptr<Method> method = make_method(a.method);
   const MethodConfig config = a.config.empty() ? MethodConfig{} : load_method_config(a.config);
-  const nlohmann::json used = method->resolved_config(config);  // bad keys fail here, before any work
+  make_method(a.method)->resolved_config(config);  // bad keys fail here, before the mesh is read
   check_saveable(a.out);
   const PhysicsProfile profile = physics_profile(a.profile);
 
   const Mesh input = load_upright(a.mesh, a.up, profile.mass, a.extent);
-  RefineLog log;
+  std::function<void(const IterationRecord&)> progress;
   if (!a.quiet)
-    log.on_iteration = [](const IterationRecord& r) {
+    progress = [](const IterationRecord& r) {
       if (!r.stand_evaluated && r.iteration % 10 != 0) return;
       if (r.attempt > 0) std::fprintf(stderr, "restart %d  ", r.attempt);
       std::fprintf(stderr, "iter %5d  total %11.4e ", r.iteration, r.total);
@@ -49,25 +47,16 @@ void run_refine(const RefineArgs& a) {
       if (r.stand_evaluated) std::fprintf(stderr, "  T %.1f s", r.T);
       std::fprintf(stderr, "  (%.1f s)\n", r.seconds);
     };
-  const Mesh refined = method->refine(input, config, &log);
-  save_mesh(refined, a.out);
+  const RefinedMesh refined = refine_mesh(input, a.method, config, profile, progress);
+  save_mesh(refined.mesh, a.out);
 
-  nlohmann::json metrics = {{"before", stand_summary(input, profile)}, {"after", stand_summary(refined, profile)}};
-  metrics.update(refine_cost(input, refined, profile));
-
-  nlohmann::json doc = to_json(log);
-  doc["config"] = used;
-  doc.update(provenance("refine"));
+  nlohmann::json doc = refined.log;
+  const nlohmann::json& metrics = doc["metrics"];
   doc.update({{"mesh", a.mesh},
               {"up", a.up},
               {"extent", a.extent},
-              {"profile", a.profile},
               {"config_file", a.config.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.config)},
               {"out", a.out},
-              {"frame", "upright: z up, lowest input vertex on z = 0, input centre of mass over the origin"},
-              {"vertices", refined.V.rows()},
-              {"faces", refined.F.rows()},
-              {"metrics", metrics},
               {"total_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}});
   const std::string log_path = a.log.empty() ? default_log_path(a.out) : a.log;
   write_file_atomic(log_path, json_text(doc) + "\n");
@@ -76,8 +65,8 @@ void run_refine(const RefineArgs& a) {
         stderr,
         "%s: %s; %zu iterations, %.1f s; TRD %.4f -> %.4f, Chamfer %.3g %% / Hausdorff %.3g %% of the diagonal; "
         "wrote %s and %s\n",
-        a.method.c_str(), log.stop_reason.c_str(), log.iterations.size(), log.seconds,
-        metrics["before"]["trd"].get<double>(), metrics["after"]["trd"].get<double>(),
+        a.method.c_str(), doc["stop_reason"].get<std::string>().c_str(), doc["iterations"].size(),
+        doc["seconds"].get<double>(), metrics["before"]["trd"].get<double>(), metrics["after"]["trd"].get<double>(),
         100 * metrics["chamfer_fraction_of_diagonal"].get<double>(),
         100 * metrics["hausdorff_fraction_of_diagonal"].get<double>(), a.out.c_str(), log_path.c_str());
 }

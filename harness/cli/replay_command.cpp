@@ -1,15 +1,12 @@
 #include "harness/cli/replay_command.h"
 
-#include <algorithm>
 #include <cstdio>
 #include <memory>
 
 #include "engine/mesh/load_upright.h"
-#include "engine/sim/build_sim_model.h"
 #include "harness/cli/argument_checks.h"
 #include "harness/cli/exit_status.h"
-#include "harness/run/evaluate_mesh.h"
-#include "metrics/perturbation_success.h"
+#include "harness/run/replay_trial.h"
 
 namespace atlas {
 
@@ -39,29 +36,19 @@ std::function<int()> add_replay_command(CLI::App& app) {
       ->check(success_rule_name());
   return when_parsed(cmd, "replay", [=] {
     // Every value is checked before the mesh is read.
-    const PhysicsProfile profile = physics_profile(a->profile);
-    const Platform platform = parse_platform(a->platform);
-    PerturbationSettings st;
-    st.sim.T = a->T;
-    check_run_shape(st.sim);
-    st.rule = parse_success_rule(a->success_rule);
-    const Mesh mesh = load_upright(a->mesh, a->up, profile.mass, a->extent);
-    const PlacedBody body(mesh, mass_properties(mesh, profile.mass, profile.density), profile, platform);
-    st.end_window = std::min(st.end_window, st.sim.T);
-    st.early_exit = false;
-    st.record_samples = true;
-    const TrialResult r = run_trial(body, a->phi_x, a->phi_y, st);
+    const ReplaySettings st = replay_settings({a->phi_x, a->phi_y, a->T, a->profile, a->platform, a->success_rule});
+    const Replay r = replay_trial(load_upright(a->mesh, a->up, st.profile.mass, a->extent), st);
+    const TrialResult& t = r.trial;
     std::printf("%8s %12s %10s\n", "t_s", "top_m", "tilt_deg");
-    for (size_t k = 0; k < r.samples.size(); ++k)
+    for (size_t k = 0; k < t.samples.size(); ++k)
       if ((k + 1) % 5 == 0)
-        std::printf("%8.2f %12.6f %10.4f\n", r.samples[k].t, r.samples[k].height, r.samples[k].tilt_deg);
-    std::printf("platform %s\n", platform.name.c_str());
+        std::printf("%8.2f %12.6f %10.4f\n", t.samples[k].t, t.samples[k].height, t.samples[k].tilt_deg);
+    std::printf("platform %s\n", r.platform.c_str());
     std::printf(
         "initial top %.6f m, reference top %.6f m (%s, settled), worst judged deviation %.4f %%, final tilt %.4f deg, "
         "contacts %s: %s\n",
-        r.initial_height, r.reference_height, success_rule_name(st.rule), 100 * r.worst_deviation, r.final_tilt_deg,
-        r.hull_fallback ? "all (hull band exceeded)" : body.first().contacts.c_str(),
-        r.success ? "SUCCESS" : "FAILURE");
+        t.initial_height, t.reference_height, r.rule.c_str(), 100 * t.worst_deviation, t.final_tilt_deg,
+        r.contacts.c_str(), t.success ? "SUCCESS" : "FAILURE");
   });
 }
 

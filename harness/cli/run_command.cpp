@@ -1,14 +1,8 @@
 #include "harness/cli/run_command.h"
 
-#include <unistd.h>
-
-#include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <sstream>
 
 #include "engine/io/read_json.h"
 #include "engine/parallel/task_pool.h"
@@ -17,6 +11,7 @@
 #include "harness/run/benchmark_run.h"
 #include "harness/run/manifest.h"
 #include "harness/run/method_registry.h"
+#include "harness/run/run_progress.h"
 #include "harness/run/run_request.h"
 #include "reports/tally.h"
 
@@ -30,86 +25,17 @@ struct RunArgs {
   bool quiet = false;
 };
 
-std::string duration_text(double s) {
-  char b[32];
-  if (s < 60)
-    std::snprintf(b, sizeof b, "%.0f s", s);
-  else if (s < 3600)
-    std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  else
-    std::snprintf(b, sizeof b, "%dh%02dm", static_cast<int>(s) / 3600, static_cast<int>(s) / 60 % 60);
-  return b;
-}
-
-// Progress: one line rewritten in place on a terminal, a plain line per finished row otherwise.
-class Progress {
- public:
-  explicit Progress(bool quiet) : quiet_(quiet), tty_(::isatty(2) != 0), t0_(std::chrono::steady_clock::now()) {}
-
-  void operator()(const RowEvent& e) {
-    if (quiet_) return;
-    const std::string row = e.row->source_label + "/" + e.row->method + "/" + e.row->entry->id;
-    if (e.kind == RowEvent::Kind::kComputed || e.kind == RowEvent::Kind::kFailed) computed_ += 1;
-    if (e.kind == RowEvent::Kind::kFailed) ++failed_;
-    if (e.kind == RowEvent::Kind::kCached) ++cached_;
-    if (e.kind == RowEvent::Kind::kStarted) current_ = row;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    const size_t left = e.total - e.finished;
-    const std::string eta =
-        computed_ > 0 ? duration_text(elapsed / static_cast<double>(computed_) * static_cast<double>(left)) : "?";
-    if (tty_) {
-      std::fprintf(stderr, "\r\033[K[%zu/%zu] %s  cached %zu, failed %zu, ETA %s", e.finished, e.total,
-                   current_.c_str(), cached_, failed_, eta.c_str());
-      if (e.kind == RowEvent::Kind::kFailed)
-        std::fprintf(stderr, "\r\033[KFAILED %s: %s\n", row.c_str(), e.error.c_str());
-      if (e.finished == e.total && e.kind != RowEvent::Kind::kStarted) std::fprintf(stderr, "\n");
-      return;
-    }
-    if (e.kind == RowEvent::Kind::kStarted) return;
-    const char* what = e.kind == RowEvent::Kind::kCached   ? "cached"
-                       : e.kind == RowEvent::Kind::kFailed ? "FAILED"
-                                                           : "ok";
-    std::fprintf(stderr, "[%zu/%zu] %-40s %s", e.finished, e.total, row.c_str(), what);
-    if (e.kind != RowEvent::Kind::kCached) std::fprintf(stderr, " (%.1f s, ETA %s)", e.seconds, eta.c_str());
-    if (e.kind == RowEvent::Kind::kFailed) std::fprintf(stderr, ": %s", e.error.c_str());
-    std::fprintf(stderr, "\n");
-  }
-
- private:
-  bool quiet_, tty_;
-  std::chrono::steady_clock::time_point t0_;
-  size_t computed_ = 0, cached_ = 0, failed_ = 0;
-  std::string current_;
-};
-
-// A suite's "tally" must read as trials before any row runs, not fail the report afterwards.
-void check_tally(const Suite& suite) {
-  std::ifstream in(suite.tally, std::ios::binary);
-  if (!in) throw std::invalid_argument(suite.path + ": \"tally\": cannot open " + suite.tally);
-  std::ostringstream text;
-  text << in.rdbuf();
-  parse_trials(text.str(), suite.tally);
-}
-
 int run_run(const RunArgs& a) {
   int status = 0;
   const int bad = exit_status_of("run", [&] {
     const Suite suite = load_suite(a.suite, a.corpus_dir.empty() ? default_corpus_dir() : a.corpus_dir);
-    if (!suite.tally.empty()) check_tally(suite);
+    if (!suite.tally.empty()) check_trials_file(suite.tally, suite.path + ": \"tally\"");
     const RunOptions o = run_options(a.request, suite);
     set_worker_threads(a.jobs);
     const std::string out = a.out.empty() ? "results/" + suite.name : a.out;
-    Progress progress(a.quiet);
+    RunProgress progress(a.quiet);
     const RunSummary s = run_benchmark(suite, out, o, [&](const RowEvent& e) { progress(e); });
-    std::fprintf(stderr, "run %s: %zu rows", suite.name.c_str(), s.rows);
-    if (o.shard.n > 1) std::fprintf(stderr, ", shard %d/%d took %zu", o.shard.k, o.shard.n, s.taken);
-    std::fprintf(stderr, ": %zu computed, %zu cached, %zu failed in %s on %d threads; store %s\n", s.computed, s.cached,
-                 s.failed, duration_text(s.seconds).c_str(), worker_threads(), out.c_str());
-    if (!s.stage_seconds.empty()) {
-      std::fprintf(stderr, "time by stage (summed over rows):");
-      for (const auto& [stage, t] : s.stage_seconds) std::fprintf(stderr, " %s %.1f s", stage.c_str(), t);
-      std::fprintf(stderr, "\n");
-    }
+    std::fputs(summary_text(suite, o, s, out).c_str(), stderr);
     status = s.failed == 0 ? 0 : 1;
   });
   return bad != 0 ? bad : status;

@@ -7,6 +7,7 @@
 
 #include "engine/mesh/load_upright.h"
 #include "engine/parallel/task_pool.h"
+#include "engine/sim/no_verdict.h"
 #include "engine/sim/step_loop.h"
 #include "harness/run/provenance.h"
 #include "metrics/mujoco_dso.h"
@@ -21,8 +22,8 @@ Physics physics_of(const EvaluateOptions& o) { return Physics{o.profile, o.conta
 
 MetricList evaluate_metrics(const EvaluateOptions& o) {
   MetricList metrics;
-  metrics.push_back(std::make_unique<StaticMetric>(o.support_tolerance));
-  metrics.push_back(std::make_unique<TrdMetric>(o.sim));
+  if (o.static_stability) metrics.push_back(std::make_unique<StaticMetric>(o.support_tolerance));
+  if (o.trd) metrics.push_back(std::make_unique<TrdMetric>(o.sim));
   if (o.perturbation) metrics.push_back(std::make_unique<PerturbationMetric>(o.perturbation_settings));
   if (o.dso) metrics.push_back(std::make_unique<DsoMetric>(o.dso_settings));
   return metrics;
@@ -38,32 +39,64 @@ nlohmann::json to_json(const EvaluateOptions& o) {
   return j;
 }
 
-nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& o) {
+namespace {
+
+/// The record before any metric: what the item is, and every metric key null. One shape for every
+/// record (results/schema/record.schema.json): the keys of every metric evaluate can run, null for
+/// a metric not asked for (--no-dso, no --metrics perturbation) or not measured.
+nlohmann::json record_head(const MeshItem& item, const EvaluateOptions& o) {
   nlohmann::json r = {{"id", item.id}, {"mesh", item.path}, {"up", item.up}, {"profile", o.profile.name}};
   r["prompt"] = item.prompt.empty() ? nlohmann::json(nullptr) : nlohmann::json(item.prompt);
   r["normalize_extent"] = item.extent > 0 ? nlohmann::json(item.extent) : nlohmann::json(nullptr);
-  const MetricList metrics = evaluate_metrics(o);
-  // One shape for every record (results/schema/record.schema.json): the keys of every metric evaluate
-  // can run, null for a metric not asked for (--no-dso, no --metrics perturbation) or not measured.
   EvaluateOptions every = o;
-  every.dso = every.perturbation = true;
+  every.static_stability = every.trd = every.dso = every.perturbation = true;
   null_record_keys(evaluate_metrics(every), r);
   r["error"] = nullptr;
   r["error_kind"] = nullptr;
+  return r;
+}
+
+/// Records failure `e` of `item` in `r`: the message, naming the file, and its kind.
+void record_error(const MeshItem& item, const std::exception& e, nlohmann::json& r) {
+  std::string message = e.what();
+  if (message.find(item.path) == std::string::npos) message = item.path + ": " + message;
+  r["error"] = message;
+  r["error_kind"] = error_kind_of(e);
+}
+
+/// Fills `r` for the upright `mesh`; a run without a verdict is recorded, anything else thrown.
+void fill_upright(const MeshItem& item, const Mesh& mesh, const EvaluateOptions& o, nlohmann::json& r) {
+  try {
+    fill_record(item.id, mesh, physics_of(o), evaluate_metrics(o), r, nullptr, "", item.prompt);
+  } catch (const IntegrationUnstable& e) {
+    record_error(item, e, r);
+  } catch (const ScaleError& e) {
+    record_error(item, e, r);
+  }
+}
+
+}  // namespace
+
+nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& o) {
+  nlohmann::json r = record_head(item, o);
   if (!item.error.empty()) {
     r["error"] = item.error;
     r["error_kind"] = "error";
     return r;
   }
   try {
-    const Mesh mesh = load_upright(item.path, item.up, o.profile.mass, item.extent);
-    fill_record(item.id, mesh, physics_of(o), metrics, r, nullptr, "", item.prompt);
+    fill_upright(item, load_upright(item.path, item.up, o.profile.mass, item.extent), o, r);
   } catch (const std::exception& e) {
-    std::string message = e.what();
-    if (message.find(item.path) == std::string::npos) message = item.path + ": " + message;
-    r["error"] = message;
-    r["error_kind"] = error_kind_of(e);
+    record_error(item, e, r);
   }
+  return r;
+}
+
+nlohmann::json evaluate_loaded(const MeshItem& item, const Mesh& mesh, const EvaluateOptions& o) {
+  nlohmann::json r = record_head(item, o);
+  Mesh upright = mesh;
+  make_upright(upright, item.up, o.profile.mass, item.extent);
+  fill_upright(item, upright, o, r);
   return r;
 }
 

@@ -23,6 +23,8 @@ struct EvaluateOptions {
   Platform platform = ground_plane();  ///< what the TRD run and the perturbation trials stand on
   SimSettings sim;                     ///< the TRD run: dt 1e-3 s, T 2 s, samples every 0.02 s
   double support_tolerance = 0.005;    ///< support polygon band, as a fraction of the mesh height
+  bool static_stability = true;        ///< run the static metric (the command always does)
+  bool trd = true;                     ///< run the TRD metric (the command always does)
   bool dso = true;                     ///< also run the 10 s DSO protocol
   DsoSettings dso_settings;
   bool perturbation = false;  ///< also run the perturbation sweep (docs/protocol.md §3.2)
@@ -30,7 +32,7 @@ struct EvaluateOptions {
 };
 
 /// The metrics `evaluate` runs with `options`, in record order: static, trd, then perturbation
-/// and dso when asked for.
+/// and dso, each when asked for.
 MetricList evaluate_metrics(const EvaluateOptions& options);
 
 /// The run parameters as JSON (profile constants, dt, T, rules), for the result file header.
@@ -39,6 +41,12 @@ nlohmann::json to_json(const EvaluateOptions& options);
 /// Loads, orients, validates, places and simulates one mesh, returning its record (docs/protocol.md §3
 /// metrics; keys listed in docs/commands.md). Any failure becomes a record whose "error" names the file.
 nlohmann::json evaluate_mesh(const MeshItem& item, const EvaluateOptions& options);
+
+/// The record of `mesh`, a mesh as a file gives it (item.path is only its name in the record),
+/// oriented by item.up, scaled by item.extent and placed as evaluate_mesh does. A run without a
+/// verdict (integration_unstable, scale_error) is a record with its error, as evaluate_mesh
+/// writes it; anything else that fails (a mesh that cannot be placed, a bad value) is thrown.
+nlohmann::json evaluate_loaded(const MeshItem& item, const Mesh& mesh, const EvaluateOptions& options);
 
 /// Throws std::invalid_argument naming --dt or --T unless the run has a whole number of steps per
 /// sample and of samples (dt 0, "auto", checks T only).

@@ -23,6 +23,7 @@ namespace atlas {
 void register_stand_benchmarks(const std::string& id, const Mesh* mesh);        // bench_l_stand.cpp
 void register_refine_term_benchmarks(const std::string& id, const Mesh* mesh);  // bench_refine_terms.cpp
 void register_render_benchmarks(const std::string& id, const Mesh* mesh);       // bench_render.cpp
+void register_evaluate_benchmark(const std::string& id, const Mesh* mesh);      // bench_evaluate.cpp
 namespace {
 
 // A 53,772-vertex figure-like solid: a bumpy body (40,962 vertices), a head and four feet
@@ -122,6 +123,7 @@ int main(int argc, char** argv) {
       atlas::register_mesh(id, std::move(m));
       atlas::register_stand_benchmarks(id, atlas::meshes().back().get());
       atlas::register_refine_term_benchmarks(id, atlas::meshes().back().get());
+      atlas::register_evaluate_benchmark(id, atlas::meshes().back().get());
       benchmark::RegisterBenchmark(("BM_PerturbationSweep/" + id).c_str(), atlas::BM_PerturbationSweep,
                                    atlas::meshes().back().get(), id)
           ->Arg(1)

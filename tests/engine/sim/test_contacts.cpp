@@ -178,5 +178,33 @@ TEST(BodyModel, AnIndefiniteInertiaIsRefusedWithItsMoments) {
   }
 }
 
+TEST(BodyModel, ATriangleSoupUnderProfileExactIsRefusedNotSteppedForHours) {
+  // A box whose triangles share no vertices (as an STL's are before welding): profile exact caps
+  // each triangle's own loop, which encloses no volume, so the body weighs almost nothing and its
+  // stable step is near zero. It is refused at once with what it encloses; welded, it is a box.
+  const Mesh box = test::placed(test::box(0.4, 0.4, 0.8));
+  Mesh soup = box;
+  soup.V.resize(3 * box.F.rows(), 3);
+  for (Eigen::Index f = 0; f < box.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      soup.V.row(3 * f + k) = box.V.row(box.F(f, k));
+      soup.F(f, k) = static_cast<int>(3 * f + k);
+    }
+  const PhysicsProfile p = physics_profile("exact");
+  const MassProperties mp = mass_properties(soup, p.mass, p.density);
+  EXPECT_LT(mp.volume, 1e-9 * 0.4 * 0.4 * 0.8);
+  try {
+    build_sim_model(soup, mp, p, ground_plane(), ContactSet::kAll, default_hull_band(soup));
+    FAIL() << "a solid of volume " << mp.volume << " m^3 was accepted";
+  } catch (const MeshError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("of its bounding box: that is no solid"), std::string::npos) << what;
+    EXPECT_NE(what.find("12 boundary loops"), std::string::npos) << what;
+  }
+  const MassProperties welded = mass_properties(box, p.mass, p.density);
+  EXPECT_NEAR(welded.volume, 0.4 * 0.4 * 0.8, 1e-12);
+  EXPECT_NO_THROW(build_sim_model(box, welded, p, ground_plane(), ContactSet::kAll, default_hull_band(box)));
+}
+
 }  // namespace
 }  // namespace atlas
