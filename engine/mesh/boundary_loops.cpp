@@ -1,36 +1,65 @@
 #include "engine/mesh/boundary_loops.h"
 
 #include <algorithm>
-#include <map>
+#include <vector>
 #include <utility>
 
 namespace atlas {
 
 std::vector<std::vector<int>> boundary_loops(const Eigen::MatrixX3i& F) {
-  // Count every undirected edge; keep the direction a triangle runs it in.
-  std::map<std::pair<int, int>, std::pair<int, std::pair<int, int>>> edges;  // {lo, hi} -> (count, a -> b)
+  // Every directed edge a -> b of a triangle, bucketed by its smaller end lo (a counting sort)
+  // and ordered by the larger end hi within a bucket: runs of one {lo, hi} count how many
+  // triangles share the edge.
+  int vertices = 0;
+  for (Eigen::Index i = 0; i < F.size(); ++i) vertices = std::max(vertices, F.data()[i] + 1);
+  std::vector<size_t> bucket(static_cast<size_t>(vertices) + 1, 0);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
       const int a = F(f, k), b = F(f, (k + 1) % 3);
-      if (a == b) continue;
-      auto& e = edges[{std::min(a, b), std::max(a, b)}];
-      ++e.first;
-      e.second = {a, b};
+      if (a != b) ++bucket[static_cast<size_t>(std::min(a, b)) + 1];
     }
-  std::multimap<int, int> next;  // a -> b over the boundary edges
-  for (const auto& [key, e] : edges)
-    if (e.first == 1) next.emplace(e.second.first, e.second.second);
+  for (size_t v = 1; v < bucket.size(); ++v) bucket[v] += bucket[v - 1];
+  std::vector<std::pair<int, int>> edges(bucket.back());  // (hi, a) in lo's bucket
+  std::vector<size_t> fill(bucket.begin(), bucket.end() - 1);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      if (a != b) edges[fill[static_cast<size_t>(std::min(a, b))]++] = {std::max(a, b), a};
+    }
+  // The boundary edges (used once), in {lo, hi} order, then grouped by their start a (stably, so
+  // each start's edges keep that order): the walk takes a start's edges first to last.
+  std::vector<std::pair<int, int>> next;  // a -> b
+  for (int lo = 0; lo < vertices; ++lo) {
+    const auto first = edges.begin() + static_cast<std::ptrdiff_t>(bucket[static_cast<size_t>(lo)]);
+    const auto last = edges.begin() + static_cast<std::ptrdiff_t>(bucket[static_cast<size_t>(lo) + 1]);
+    std::sort(first, last, [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (auto i = first; i != last;) {
+      auto j = i + 1;
+      while (j != last && j->first == i->first) ++j;
+      if (j - i == 1) next.emplace_back(i->second, i->second == lo ? i->first : lo);
+      i = j;
+    }
+  }
+  std::stable_sort(next.begin(), next.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<size_t> cursor(static_cast<size_t>(vertices) + 1, 0), stop(static_cast<size_t>(vertices) + 1, 0);
+  for (size_t i = next.size(); i-- > 0;) cursor[static_cast<size_t>(next[i].first)] = i;
+  for (size_t i = 0; i < next.size(); ++i) stop[static_cast<size_t>(next[i].first)] = i + 1;
+  // Takes the next unused edge starting at `at`, or returns false.
+  auto take = [&](int at, int* to) {
+    size_t& c = cursor[static_cast<size_t>(at)];
+    if (c >= stop[static_cast<size_t>(at)]) return false;
+    *to = next[c++].second;
+    return true;
+  };
   std::vector<std::vector<int>> loops;
-  while (!next.empty()) {
+  for (size_t scan = 0; scan < next.size(); ++scan) {
+    const int first = next[scan].first;  // the smallest start with an unused edge, when one is left
+    if (cursor[static_cast<size_t>(first)] >= stop[static_cast<size_t>(first)]) continue;
     std::vector<int> loop;
-    const int first = next.begin()->first;
-    int at = first;
-    for (;;) {
-      auto it = next.find(at);
-      if (it == next.end()) break;  // an open chain (a non-manifold boundary): kept as walked
+    int at = first, to = 0;
+    while (take(at, &to)) {
       loop.push_back(at);
-      at = it->second;
-      next.erase(it);
+      at = to;
       if (at == first) break;
     }
     loops.push_back(std::move(loop));

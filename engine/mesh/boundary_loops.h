@@ -13,6 +13,7 @@ namespace atlas {
 /// The boundary loops of F: each loop is its vertices in the order of the triangles' own edges
 /// (a -> b as a triangle runs it, so the hole is on the right-hand side seen from outside). An
 /// edge counts when exactly one triangle has it, in either direction. Closed surfaces give none.
+/// F's indices are non-negative (as every loader and Mesh check leaves them). O(#F).
 std::vector<std::vector<int>> boundary_loops(const Eigen::MatrixX3i& F);
 
 /// `mesh` with every boundary loop of three or more vertices closed by a fan of triangles from a

@@ -18,21 +18,30 @@ FaceAdjacency face_adjacency(const Eigen::MatrixX3i& F) {
   if (F.minCoeff() < 0) throw std::invalid_argument("face_adjacency: F has a negative vertex index");
   adjacency.min_vertices = F.maxCoeff() + 1;
 
-  // Every directed edge (F(f,k), F(f,k+1)) keyed by its unordered vertex pair.
+  // Every directed edge (F(f,k), F(f,k+1)) keyed by its unordered vertex pair, in (lo, hi, face)
+  // order: a counting sort by lo (faces arrive in order), then each lo's few edges by hi, stably.
   struct Edge {
     int lo, hi, face, k;
   };
-  std::vector<Edge> edges;
-  edges.reserve(static_cast<size_t>(3 * F.rows()));
+  auto skipped = [&](Eigen::Index f) { return F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 2) == F(f, 0); };
+  std::vector<size_t> bucket(static_cast<size_t>(adjacency.min_vertices) + 1, 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (!skipped(f))
+      for (int k = 0; k < 3; ++k) ++bucket[static_cast<size_t>(std::min(F(f, k), F(f, (k + 1) % 3))) + 1];
+  for (size_t v = 1; v < bucket.size(); ++v) bucket[v] += bucket[v - 1];
+  std::vector<Edge> edges(bucket.back());
+  std::vector<size_t> fill(bucket.begin(), bucket.end() - 1);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    if (F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 2) == F(f, 0)) continue;
+    if (skipped(f)) continue;
     for (int k = 0; k < 3; ++k) {
       const int u = F(f, k), v = F(f, (k + 1) % 3);
-      edges.push_back({std::min(u, v), std::max(u, v), static_cast<int>(f), k});
+      edges[fill[static_cast<size_t>(std::min(u, v))]++] = {std::min(u, v), std::max(u, v), static_cast<int>(f), k};
     }
   }
-  std::sort(edges.begin(), edges.end(),
-            [](const Edge& a, const Edge& b) { return std::tie(a.lo, a.hi, a.face) < std::tie(b.lo, b.hi, b.face); });
+  for (size_t v = 0; v + 1 < bucket.size(); ++v)
+    std::stable_sort(edges.begin() + static_cast<std::ptrdiff_t>(bucket[v]),
+                     edges.begin() + static_cast<std::ptrdiff_t>(bucket[v + 1]),
+                     [](const Edge& a, const Edge& b) { return a.hi < b.hi; });
 
   for (size_t begin = 0; begin < edges.size();) {
     size_t end = begin + 1;
