@@ -3,14 +3,15 @@
 link. The linker checks only what is compiled and linked; this checks every include of every source
 and header, header-only code included (engine/sim/step.h, engine/random/counter_rng.h, ...).
 
-A folder is a library: each CMakeLists.txt under engine/ metrics/ methods/ harness/ reports/ that
-declares a library (atlas_library, add_library, add_executable) makes its folder that library, and
+A folder is a library: each CMakeLists.txt under engine/ metrics/ methods/ harness/ reports/ python/
+that declares a library (atlas_library, add_library, add_executable, nanobind_add_module) makes its folder that library, and
 its target_link_libraries name what it links. A file may include
   * the headers of its own library;
   * those of a library its library links (PUBLIC or PRIVATE), and those that library links PUBLIC,
     and so on down;
-and never a header of a higher layer: engine < metrics < methods < harness; reports sits above the
-engine and links neither metrics, methods nor harness.
+and never a header of a higher layer: engine < metrics < methods < harness < python (the Python
+extension, over harness/run and reports); reports sits above the engine and links neither
+metrics, methods nor harness.
 
 Usage: test_layering.py ROOT   (exit 1 with a line per bad include; first it checks itself on a
 small tree with an upward include, which it must refuse)
@@ -20,9 +21,9 @@ import re
 import sys
 import tempfile
 
-LAYERS = {"engine": 0, "metrics": 1, "methods": 2, "reports": 2, "harness": 3}
+LAYERS = {"engine": 0, "metrics": 1, "methods": 2, "reports": 2, "harness": 3, "python": 4}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
-DECLARE = re.compile(r"\b(?:atlas_library|add_library|add_executable)\(\s*([A-Za-z0-9_\-]+)")
+DECLARE = re.compile(r"\b(?:atlas_library|add_library|add_executable|nanobind_add_module)\(\s*([A-Za-z0-9_\-]+)")
 LINKS = re.compile(r"\btarget_link_libraries\(\s*([A-Za-z0-9_\-]+)([^)]*)\)", re.S)
 # Headers written into the build tree, by the folder that owns them.
 GENERATED = {"harness/run/version.h": "harness/run", "reports/store_schemas.h": "reports"}
