@@ -104,21 +104,38 @@ nlohmann::json to_gpteval3d(const std::vector<Judgment>& js) {
       const int result = j.winner == "left" ? -1 : j.winner == "right" ? 1 : 0;
       games.push_back({{"m1", j.left}, {"m2", j.right}, {"result", result}});
     }
-    if (!games.empty()) doc[c.id] = games;
+    if (!games.empty()) doc[std::to_string(gpteval3d_index(c))] = games;  // the key GPTEval3D's code reads
   }
   return nlohmann::json::parse(json_text(doc, -1));
 }
 
 std::vector<Judgment> from_gpteval3d(const nlohmann::json& doc, const std::string& judge, const std::string& source) {
   if (!doc.is_object()) throw std::invalid_argument(source + ": not GPTEval3D's judgment file (an object of criteria)");
+  // Each key names one criterion in any of its three forms; an unknown key is an error, not dropped.
+  std::vector<const nlohmann::json*> games_of(gpteval3d_criteria().size(), nullptr);
+  std::vector<std::string> key_of(games_of.size());
+  for (const auto& [key, games] : doc.items()) {
+    int i = 0;
+    try {
+      i = gpteval3d_index(criterion_from_key(key));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(source + ": " + e.what());
+    }
+    if (games_of[static_cast<size_t>(i)] != nullptr)
+      throw std::invalid_argument(source + ": keys '" + key_of[static_cast<size_t>(i)] + "' and '" + key +
+                                  "' name the same criterion");
+    games_of[static_cast<size_t>(i)] = &games;
+    key_of[static_cast<size_t>(i)] = key;
+  }
   std::vector<Judgment> out;
-  for (const Criterion& c : gpteval3d_criteria()) {  // GPTEval3D's order, whatever the file's
-    if (!doc.contains(c.id)) continue;
-    const nlohmann::json& games = doc[c.id];
-    if (!games.is_array()) throw std::invalid_argument(source + ": criterion '" + c.id + "' is not a list of games");
+  for (size_t i = 0; i < games_of.size(); ++i) {  // GPTEval3D's order, whatever the file's
+    if (games_of[i] == nullptr) continue;
+    const Criterion& c = gpteval3d_criteria()[i];
+    const nlohmann::json& games = *games_of[i];
+    if (!games.is_array()) throw std::invalid_argument(source + ": criterion '" + key_of[i] + "' is not a list of games");
     for (size_t k = 0; k < games.size(); ++k) {
       const nlohmann::json& g = games[k];
-      const std::string where = source + ": " + c.id + "[" + std::to_string(k) + "]";
+      const std::string where = source + ": " + key_of[i] + "[" + std::to_string(k) + "]";
       if (!g.is_object() || !g.contains("m1") || !g["m1"].is_string() || !g.contains("m2") || !g["m2"].is_string() ||
           !g.contains("result") || !g["result"].is_number_integer())
         throw std::invalid_argument(where + ": needs string m1, m2 and integer result");
@@ -134,14 +151,6 @@ std::vector<Judgment> from_gpteval3d(const nlohmann::json& doc, const std::strin
       j.winner = result < 0 ? "left" : result > 0 ? "right" : "tie";
       j.judge = judge;
       out.push_back(j);
-    }
-  }
-  for (const auto& [key, value] : doc.items()) {
-    (void)value;
-    try {
-      criterion(key);  // an unknown criterion is an error, not silently dropped
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(source + ": " + e.what());
     }
   }
   return out;

@@ -46,12 +46,14 @@ void append_judgments(const std::string& path, const std::vector<Judgment>& js);
 /// The current time as ISO 8601 UTC to the second ("2026-12-17T01:02:03Z").
 std::string utc_now();
 
-/// GPTEval3D's judgment file: {criterion: [{"m1", "m2", "result"}]}, result -1 when m1 won, 0 a
-/// draw, 1 when m2 won; m1 is the left object. Criteria in GPTEval3D's order.
+/// GPTEval3D's judgment file (its comparisons.json): {criterion index: [{"m1", "m2", "result"}]},
+/// result -1 when m1 won, 0 a draw, 1 when m2 won; m1 is the left object. Keyed "0" to "5" as its
+/// tournament code reads the file back (comparisons[str(cid)]).
 nlohmann::json to_gpteval3d(const std::vector<Judgment>& js);
 
-/// Judgments from GPTEval3D's file: game k of criterion C gets prompt "gpteval3d-C-k" (the file
-/// names no prompts), judge `judge`. Throws std::invalid_argument naming `source` and the entry.
+/// Judgments from GPTEval3D's file, each criterion keyed by our id, its index or its config.json
+/// name (criterion_from_key): game k of criterion C gets prompt "gpteval3d-C-k" (the file names no
+/// prompts), judge `judge`. Throws std::invalid_argument naming `source` and the entry.
 std::vector<Judgment> from_gpteval3d(const nlohmann::json& doc, const std::string& judge, const std::string& source);
 
 }  // namespace atlas

@@ -27,6 +27,7 @@ class Pool {
 
   void set_threads(int n) {
     const int threads = n > 0 ? n : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (threads == threads_ && workers_.size() == static_cast<size_t>(threads - 1)) return;  // as it is
     resize(threads - 1);
     threads_ = threads;
   }

@@ -84,12 +84,15 @@ std::function<int()> add_judge_command(CLI::App& app) {
       "with --gpteval3d) into RUN/judging/judgments.jsonl");
   import->add_option("run", a->store, "results store")->required();
   import->add_option("file", a->file, "judgments.jsonl (or GPTEval3D's JSON with --gpteval3d)")->required();
-  import->add_flag("--gpteval3d", a->gpteval3d, "FILE is GPTEval3D's judgment file ({criterion: [{m1, m2, result}]})");
+  import->add_flag("--gpteval3d", a->gpteval3d,
+                   "FILE is GPTEval3D's judgment file ({criterion: [{m1, m2, result}]}; criterion: index 0-5, "
+                   "its config name or our id)");
   import->add_option("--name", a->name, "judge name for GPTEval3D's records (default gpteval3d)");
 
   CLI::App* exp = judge->add_subcommand("export", "Write RUN's judgments as GPTEval3D's judgment file");
   exp->add_option("run", a->store, "results store")->required();
-  exp->add_option("--gpteval3d", a->out, "output file ({criterion: [{m1, m2, result}]}, m1 the left object)")
+  exp->add_option("--gpteval3d", a->out,
+                  "output file ({criterion index: [{m1, m2, result}]}, m1 the left object, as GPTEval3D's code reads it)")
       ->required();
   exp->add_option("--name", a->name, "only this judge's records (default: all)");
 

@@ -9,7 +9,10 @@ function in atlas_bench.losses, and returns a 0-dimensional tensor of V's dtype 
 backward gives dL/dV. The losses run in float64 on the CPU (the simulator's precision); only V
 and the gradient cross to and from the device. Needs torch (pip install .[torch]).
 """
-import torch
+try:
+    import torch
+except ImportError as e:  # an extra: the rest of the package works without it
+    raise ImportError("atlas_bench.torch needs PyTorch: pip install .[torch] (or pip install torch)") from e
 
 from . import losses as _losses
 

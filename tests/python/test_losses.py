@@ -102,3 +102,30 @@ def test_values_are_refines_own(tmp_path):
     assert L.stable(mesh.V, mesh.F, centroid_origin=mesh.centroid_origin)[0] == terms["stable"]["raw"]
     assert L.normal(mesh.V, mesh.F)[0] == terms["normal"]["raw"]
     assert L.b_lap(mesh.V, mesh.F)[0] == terms["b_lap"]["raw"]
+
+
+@pytest.mark.skipif(not torch.cuda.is_available(), reason="no CUDA device on this machine (CI has none)")
+@pytest.mark.parametrize("dtype", [torch.float32, torch.float64])
+def test_a_cuda_tensor_goes_to_the_cpu_and_its_gradient_comes_back(dtype):
+    """Where a GPU exists: the value and the gradient are on V's device, in V's dtype, and equal the
+    CPU's (the losses run on the CPU in float64 either way)."""
+    for name, loss in LOSSES.items():
+        grads = {}
+        for device in ("cpu", "cuda"):
+            V = torch.tensor(V0, dtype=dtype, device=device, requires_grad=True)
+            value = loss(V, torch.tensor(F0, device=device))
+            assert value.device.type == device and value.dtype == dtype, name
+            value.backward()
+            assert V.grad.device.type == device and V.grad.dtype == dtype, name
+            grads[device] = V.grad.cpu()
+        torch.testing.assert_close(grads["cuda"], grads["cpu"], rtol=0, atol=0)
+
+
+def test_the_gradient_is_returned_in_the_inputs_dtype_and_layout():
+    """A float32 view with strides (a slice of a larger tensor) gives a gradient of its own shape."""
+    big = torch.tensor(np.hstack([V0, V0]), dtype=torch.float32, requires_grad=True)
+    V = big[:, 3:]
+    assert not V.is_contiguous()
+    StandLoss(V, torch.tensor(F0), T=0.3).backward()
+    assert big.grad.dtype == torch.float32
+    assert torch.count_nonzero(big.grad[:, :3]) == 0 and torch.count_nonzero(big.grad[:, 3:]) > 0

@@ -150,9 +150,11 @@ TEST(Judgments, GptEval3dRoundTrip) {
        ""},
   };
   const nlohmann::json doc = to_gpteval3d(js);
-  EXPECT_EQ(doc["overall"][0]["result"], 1);
-  EXPECT_EQ(doc["overall"][1]["result"], 0);
-  EXPECT_EQ(doc["3d-plausibility"][0]["result"], -1);
+  // Keyed by GPTEval3D's criterion index, as its get_elo_scores reads comparisons[str(cid)].
+  EXPECT_EQ(doc.size(), 2u);
+  EXPECT_EQ(doc["5"][0]["result"], 1);
+  EXPECT_EQ(doc["5"][1]["result"], 0);
+  EXPECT_EQ(doc["1"][0]["result"], -1);
   const std::vector<Judgment> back = from_gpteval3d(doc, "imported", "doc.json");
   ASSERT_EQ(back.size(), 3u);
   EXPECT_EQ(to_gpteval3d(back), doc);  // the file form survives the round trip exactly
@@ -169,6 +171,34 @@ TEST(Judgments, GptEval3dRoundTrip) {
       from_gpteval3d(nlohmann::json::parse(R"({"overall": [{"m1": "a", "m2": "b", "result": 2}]})"), "x", "f.json"),
       std::invalid_argument);
   EXPECT_THROW(from_gpteval3d(nlohmann::json::parse(R"({"beauty": []})"), "x", "f.json"), std::invalid_argument);
+}
+
+TEST(Judgments, GptEval3dKeysInEachOfTheirThreeForms) {
+  // Our id, GPTEval3D's index (its int key after JSON) and its config.json name all read the same.
+  const char* games = R"([{"m1": "a", "m2": "b", "result": -1}, {"m1": "b", "m2": "a", "result": 0}])";
+  std::vector<std::vector<Judgment>> read;
+  for (const std::string key : {"3d-plausibility", "1", "[1] 3D Plausibility"})
+    read.push_back(from_gpteval3d(nlohmann::json{{key, nlohmann::json::parse(games)}}, "x", "f.json"));
+  for (const std::vector<Judgment>& js : read) {
+    ASSERT_EQ(js.size(), 2u);
+    EXPECT_EQ(js[0].criterion, "3d-plausibility");
+    EXPECT_EQ(js[0].winner, "left");
+    EXPECT_EQ(js[1].winner, "tie");
+    EXPECT_EQ(to_gpteval3d(js), to_gpteval3d(read[0]));
+  }
+  // Mixed forms in one file are fine; two keys for one criterion, or a wrong name, are errors.
+  const nlohmann::json mixed = {{"0", nlohmann::json::parse(games)}, {"[5] Overall", nlohmann::json::parse(games)}};
+  EXPECT_EQ(from_gpteval3d(mixed, "x", "f.json").size(), 4u);
+  try {
+    from_gpteval3d(nlohmann::json{{"1", nlohmann::json::array()}, {"3d-plausibility", nlohmann::json::array()}}, "x",
+                   "f.json");
+    FAIL() << "two keys of one criterion were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("name the same criterion"), std::string::npos) << e.what();
+  }
+  for (const std::string bad : {"6", "[1] Overall", "-1", "01"})
+    EXPECT_THROW(from_gpteval3d(nlohmann::json{{bad, nlohmann::json::array()}}, "x", "f.json"), std::invalid_argument)
+        << bad;
 }
 
 TEST(Judgments, LineRoundTripAndRejects) {

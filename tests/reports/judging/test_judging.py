@@ -210,7 +210,21 @@ def main():
         doc = json.load(open(g1))
         check(r.returncode == 0 and len(doc) == CRITERIA and all(set(x) == {"m1", "m2", "result"} and x["result"] in (-1, 0, 1)
                                                               for v in doc.values() for x in v), "export writes GPTEval3D's form")
+        # Read back as GPTEval3D's get_elo_scores reads comparisons.json: by criterion index, the
+        # int key turned string by JSON (utils/t23d_tournament.py).
+        check(sorted(doc) == [str(c) for c in range(CRITERIA)], "export keys the criteria by GPTEval3D's index", str(list(doc)))
+        gpt_read = {cid: doc[cid] if cid in doc else doc[str(cid)] for cid in range(CRITERIA)}
+        check(all(len(gpt_read[c]) == len(doc[str(c)]) for c in range(CRITERIA)), "GPTEval3D's lookup finds every criterion")
+        names = ["[0] Text-Asset Alignment", "[1] 3D Plausibility", "[2] Text-Geometry Alignment", "[3] Texture Details",
+                 "[4] Geometry Details", "[5] Overall"]  # its tournament config.json
+        g_named = os.path.join(tmp, "gpteval3d-named.json")
+        json.dump({names[c]: gpt_read[c] for c in range(CRITERIA)}, open(g_named, "w"))
+        r = run(binary, "elo", "--judgments", g_named, "--bootstrap", "0", "--json", os.path.join(tmp, "named.json"))
+        check(r.returncode == 0, "a file keyed by GPTEval3D's config names is read", r.stderr)
+        named = json.load(open(os.path.join(tmp, "named.json")))
         r = run(binary, "elo", "--judgments", g1, "--bootstrap", "0", "--json", os.path.join(tmp, "g.json"))
+        check(json.load(open(os.path.join(tmp, "g.json")))["criteria"] == named["criteria"],
+              "index keys and config names give the same ratings")
         g = json.load(open(os.path.join(tmp, "g.json")))
         r2 = run(binary, "elo", S, "--judge", "script", "--bootstrap", "0", "--json", os.path.join(tmp, "s.json"))
         s = json.load(open(os.path.join(tmp, "s.json")))
