@@ -43,7 +43,8 @@ struct EloFit {
 
 /// The ratings that maximise the Bradley-Terry likelihood of the win counts A (a draw adds one win
 /// to each side), by Newton's method on the free ratings. Free ratings of a group of methods that
-/// met no fixed one keep GPTEval3D's mean of 1000 (its gradient steps from 1000 keep the mean).
+/// met no fixed one keep a mean of 1000 (GPTEval3D's Adam fit lets its mean drift: its ratings then
+/// differ from these by one constant; with an anchor they are the same, docs/protocol.md §3.6).
 /// When the likelihood has no maximum (a method never won or never lost within its group, so
 /// its rating runs off to infinity), every pair that met gets half a virtual draw and a note says
 /// who; a fit that needs no help is the plain maximum-likelihood one.

@@ -112,7 +112,8 @@ set_tests_properties(store_guard PROPERTIES TIMEOUT 600)
 add_test(NAME slurm_shards COMMAND bash ${T}/harness/run/test_slurm.sh $<TARGET_FILE:atlas-bench> ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(slurm_shards PROPERTIES TIMEOUT 300 LABELS slurm SKIP_RETURN_CODE 77)
 # ingest: threestudio output folders, prompt sets and the seeded draw of the 107 prompts.
-atlas_unit_tests(atlas_ingest_tests atlas_ingest ${T}/harness/ingest/test_ingest.cpp ${T}/harness/ingest/test_prompt_selection.cpp)
+atlas_unit_tests(atlas_ingest_tests atlas_ingest ${T}/harness/ingest/test_ingest.cpp ${T}/harness/ingest/test_prompt_selection.cpp
+                 ${T}/harness/ingest/test_folder_ingest.cpp)
 # cli: exit statuses, record keys, errors naming files, atomic output.
 add_test(NAME cli_evaluate COMMAND ${Python3_EXECUTABLE} ${T}/harness/cli/test_cli.py $<TARGET_FILE:atlas-bench>)
 # Every record of `evaluate` over CGAL's 143 sample meshes against results/schema/record.schema.json:
@@ -151,6 +152,9 @@ add_test(NAME tally_cli COMMAND ${Python3_EXECUTABLE} ${T}/reports/test_tally_cl
 set_tests_properties(tally_cli PROPERTIES TIMEOUT 300)
 # judging: plans, judges (scripted, misbehaving, automatic), judgments, Elo from the command line.
 add_test(NAME judging_cli COMMAND ${Python3_EXECUTABLE} ${T}/reports/judging/test_judging.py $<TARGET_FILE:atlas-bench>)
+# elo against GPTEval3D's Adam fit (a numpy reference of its schedule) on random tournaments.
+add_test(NAME elo_gpteval3d_fit COMMAND ${Python3_EXECUTABLE} ${T}/reports/test_elo_gpteval3d.py $<TARGET_FILE:atlas-bench>)
+set_tests_properties(elo_gpteval3d_fit PROPERTIES TIMEOUT 300)
 set_tests_properties(judging_cli PROPERTIES TIMEOUT 600)
 # The human judges' page (`judge page`) driven in headless Chromium by selenium: buttons, keys,
 # progress across a reload, Export's download, then `judge import` and `elo`. 77 without a browser

@@ -28,9 +28,11 @@ std::function<int()> add_elo_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "elo",
       "Elo ratings per criterion from pairwise judgments, as GPTEval3D fits them: the maximum-likelihood Bradley-Terry "
-      "model P(i beats j) = 1 / (1 + 10^((e_j - e_i)/400)), a tie a win for both, everyone from 1000 (mean 1000 "
-      "without an anchor), by Newton's method; 95 % intervals by bootstrap over prompts. Writes RUN/judging/elo.json "
-      "(the report's Elo column) and prints one table per criterion.");
+      "model P(i beats j) = 1 / (1 + 10^((e_j - e_i)/400)), a tie a win for both, everyone from 1000, by Newton's "
+      "method; 95 % intervals by bootstrap over prompts. With an anchor (GPTEval3D freezes DreamFusion at 1000: "
+      "--anchor given/baseline=1000) the ratings are GPTEval3D's; without one ours keep a mean of 1000 while "
+      "GPTEval3D's Adam fit drifts, so all its ratings differ from ours by one constant (up to 15 Elo in our tests). "
+      "Writes RUN/judging/elo.json (the report's Elo column) and prints one table per criterion.");
   cmd->add_option("run", a->store, "results store with judging/judgments.jsonl (or give --judgments)");
   cmd->add_option(
       "--judgments", a->judgments,

@@ -16,6 +16,7 @@
 #include "engine/io/write_atomic.h"
 #include "engine/mesh/up_axis.h"
 #include "harness/ingest/prompt_slug.h"
+#include "harness/ingest/suite_paths.h"
 #include "harness/ingest/threestudio_trial.h"
 #include "harness/run/suite.h"
 
@@ -32,15 +33,6 @@ std::vector<fs::path> subfolders(const fs::path& dir) {
     if (it->is_directory(ec) && it->path().filename().string().rfind('.', 0) != 0) out.push_back(it->path());
   std::sort(out.begin(), out.end());
   return out;
-}
-
-/// `mesh` relative to `base` (both made canonical first), or its absolute path when that fails.
-std::string path_relative_to(const fs::path& mesh, const fs::path& base) {
-  std::error_code ec;
-  const fs::path target = fs::canonical(mesh, ec);
-  if (ec) return fs::absolute(mesh).generic_string();
-  const fs::path rel = fs::relative(target, fs::weakly_canonical(base, ec), ec);
-  return ec || rel.empty() ? target.generic_string() : rel.generic_string();
 }
 
 /// The experiments' latest trials of one prompt, by label.

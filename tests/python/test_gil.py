@@ -13,7 +13,7 @@ def test_the_main_thread_runs_while_evaluate_works():
 
     def work():
         t0 = time.perf_counter()
-        atlas_bench.evaluate(mesh, metrics=["static", "trd", "perturbation"], trials=40, dso=False, threads=1)
+        atlas_bench.evaluate(mesh, metrics=["static", "trd", "perturbation"], trials=150, dso=False, threads=1)
         done["seconds"] = time.perf_counter() - t0
 
     worker = threading.Thread(target=work)
