@@ -23,7 +23,7 @@ if(ATLAS_SANITIZE AND ATLAS_PLAIN_LAYERS_FROM)
     endif()
   endforeach()
   target_include_directories(atlas-bench PRIVATE ${ATLAS_PLAIN_LAYERS_FROM}/generated)
-  target_link_libraries(atlas-bench PRIVATE ${_plain} atlas_sim atlas_parallel yaml-cpp embree ICU::uc ZLIB::ZLIB
+  target_link_libraries(atlas-bench PRIVATE ${_plain} atlas_sim atlas_parallel yaml-cpp csv embree ICU::uc ZLIB::ZLIB
                                             ${CMAKE_DL_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json)
   foreach(_lib atlas_onnxruntime atlas_mujoco)
     if(TARGET ${_lib})
