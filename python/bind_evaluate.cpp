@@ -1,10 +1,9 @@
 // evaluate and replay: the records of `atlas-bench evaluate` and `atlas-bench replay` for one mesh.
 #include <algorithm>
+#include <nanobind/stl/string.h>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nanobind/stl/string.h>
 
 #include "engine/mesh/load_upright.h"
 #include "harness/run/evaluate_mesh.h"
@@ -41,8 +40,7 @@ EvaluateOptions evaluate_options_of(const Options& o) {
   r.seed = o.get("seed", r.seed);
   r.phi_max = o.get("phi_max", r.phi_max);
   r.success_rule = o.get("success_rule", r.success_rule);
-  const std::vector<std::string> metrics =
-      o.get("metrics", std::vector<std::string>{"static", "trd", "dso"});
+  const std::vector<std::string> metrics = o.get("metrics", std::vector<std::string>{"static", "trd", "dso"});
   for (const std::string& name : metrics)
     if (std::find(std::begin(kMetrics), std::end(kMetrics), name) == std::end(kMetrics))
       throw std::invalid_argument("metrics: unknown metric '" + name + "' (static, trd, perturbation, dso)");

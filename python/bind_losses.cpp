@@ -1,12 +1,11 @@
 // The Atlas3D losses as refine evaluates them (docs/protocol.md §5), each a value and its gradient
 // with respect to every vertex: stand (through the simulation), stable, normal and b_lap.
 #include <cmath>
-#include <stdexcept>
+#include <nanobind/stl/string.h>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nanobind/stl/string.h>
 
 #include "engine/mesh/convention_mass_properties.h"
 #include "engine/mesh/load_upright.h"
@@ -48,7 +47,8 @@ std::optional<MassProperties> held_mass_inertia(const Options& o) {
   const double mass = o.get("held_mass", 0.0);
   if (mass == 0.0) return std::nullopt;
   const std::vector<double> inertia = o.get("held_inertia", std::vector<double>{});
-  if (!(mass > 0) || inertia.size() != 9) throw std::invalid_argument("held_mass_inertia: expected (mass > 0, 3 x 3 inertia)");
+  if (!(mass > 0) || inertia.size() != 9)
+    throw std::invalid_argument("held_mass_inertia: expected (mass > 0, 3 x 3 inertia)");
   MassProperties held;
   held.mass = mass;
   held.inertia = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(inertia.data());
@@ -144,7 +144,8 @@ void bind_losses(nb::module_& m) {
         const Eigen::MatrixX3i T = face_matrix(F, X.rows());
         BLapSettings st;
         const std::string form = o.get("form", std::string("abs_z"));
-        if (form != "abs_z" && form != "norm") throw std::invalid_argument("form '" + form + "': expected abs_z or norm");
+        if (form != "abs_z" && form != "norm")
+          throw std::invalid_argument("form '" + form + "': expected abs_z or norm");
         st.form = form == "norm" ? BLapForm::norm : BLapForm::abs_z;
         st.bottom_fraction = o.get("bottom_fraction", st.bottom_fraction);
         if (!(st.bottom_fraction >= 0 && st.bottom_fraction <= 1))

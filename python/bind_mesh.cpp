@@ -1,8 +1,7 @@
 // place and the mesh check (atlas_bench.load_mesh, atlas_bench.place, atlas_bench.Mesh).
+#include <nanobind/stl/string.h>
 #include <stdexcept>
 #include <string>
-
-#include <nanobind/stl/string.h>
 
 #include "engine/mesh/load_upright.h"
 #include "engine/sim/physics_profile.h"
@@ -35,9 +34,8 @@ void bind_mesh(nb::module_& m) {
       "mesh"_a, "up"_a, "extent"_a, "profile"_a, "frame"_a,
       "The mesh z-up and placed upright, as `atlas-bench place` writes it: a dict of its arrays.");
   m.def(
-      "check_mesh",
-      [](const VertexArray& V, const FaceArray& F) { face_matrix(F, vertex_matrix(V).rows()); },
-      "V"_a, "F"_a, "Raises ValueError unless V is finite and every index of F is a vertex of V.");
+      "check_mesh", [](const VertexArray& V, const FaceArray& F) { face_matrix(F, vertex_matrix(V).rows()); }, "V"_a,
+      "F"_a, "Raises ValueError unless V is finite and every index of F is a vertex of V.");
 }
 
 }  // namespace atlas::python

@@ -1,7 +1,6 @@
 // refine (a mesh through a method, with the command's log) and fidelity (what a change cost the shape).
-#include <string>
-
 #include <nanobind/stl/string.h>
+#include <string>
 
 #include "engine/mesh/load_upright.h"
 #include "harness/run/refine_cost.h"

@@ -1,12 +1,11 @@
 // render: threestudio's test views of a mesh as numpy arrays, the same numbers as the files
 // `atlas-bench render` writes (rgb and normal as their PNGs' colour channels, depth as its EXR).
 #include <algorithm>
-#include <stdexcept>
 #include <cstdint>
+#include <nanobind/stl/string.h>
+#include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nanobind/stl/string.h>
 
 #include "engine/image/quantised.h"
 #include "engine/mesh/load_upright.h"

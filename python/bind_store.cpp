@@ -1,9 +1,8 @@
 // The results store: read back and checked as the reports read it, and `run` into it.
 #include <cstdio>
+#include <nanobind/stl/string.h>
 #include <string>
 #include <vector>
-
-#include <nanobind/stl/string.h>
 
 #include "engine/io/read_json.h"
 #include "harness/run/benchmark_run.h"
@@ -45,8 +44,7 @@ nlohmann::json store_json(const std::string& root) {
   const StoreView view = read_store(root);
   nlohmann::json rows = nlohmann::json::array();
   for (const ReportRow& r : view.rows)
-    rows.push_back(r.record.empty() ? row_record(r)
-                                    : read_json_object(root + "/" + r.record, "item record"));
+    rows.push_back(r.record.empty() ? row_record(r) : read_json_object(root + "/" + r.record, "item record"));
   return {{"run", view.run}, {"elo", view.elo}, {"rows", rows}};
 }
 

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <mutex>
-
 #include <nanobind/nanobind.h>
 
 namespace atlas::python {

@@ -3,9 +3,9 @@
 // writer so that they are the result files' values exactly.
 #pragma once
 
+#include <nanobind/nanobind.h>
 #include <string>
 
-#include <nanobind/nanobind.h>
 #include <nlohmann/json.hpp>
 
 namespace atlas::python {

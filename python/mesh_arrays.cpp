@@ -1,10 +1,9 @@
 #include "python/mesh_arrays.h"
 
 #include <cmath>
+#include <nanobind/stl/string.h>
 #include <stdexcept>
 #include <vector>
-
-#include <nanobind/stl/string.h>
 
 #include "engine/mesh/load_mesh.h"
 
@@ -67,8 +66,8 @@ Eigen::MatrixX3i face_matrix(const FaceArray& F, Eigen::Index vertices) {
     for (int j = 0; j < 3; ++j) {
       const int32_t k = F.data()[i * 3 + j];
       if (k < 0 || k >= vertices)
-        throw std::invalid_argument("F: face " + std::to_string(i) + " refers to vertex " + std::to_string(k) + " but " +
-                                    std::to_string(vertices) + " are defined");
+        throw std::invalid_argument("F: face " + std::to_string(i) + " refers to vertex " + std::to_string(k) +
+                                    " but " + std::to_string(vertices) + " are defined");
       M(i, j) = k;
     }
   return M;
@@ -131,8 +130,8 @@ nb::dict mesh_dict(const Mesh& m) {
   d["UV"] = m.UV.rows() > 0 ? owned_array(row_major(m.UV), {size_t(m.UV.rows()), 2}) : nb::none();
   d["C"] = m.C.rows() > 0 ? owned_array(row_major(m.C), {size_t(m.C.rows()), 3}) : nb::none();
   d["texture"] = m.texture.empty() ? nb::none() : os_str(m.texture);
-  d["centroid_origin"] = owned_array(std::vector<double>{m.centroid_origin.x(), m.centroid_origin.y(),
-                                                         m.centroid_origin.z()}, {3});
+  d["centroid_origin"] =
+      owned_array(std::vector<double>{m.centroid_origin.x(), m.centroid_origin.y(), m.centroid_origin.z()}, {3});
   d["source"] = os_str(m.source);
   return d;
 }

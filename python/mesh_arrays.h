@@ -2,12 +2,12 @@
 // atlas_bench.Mesh's numpy arrays) in, and a mesh as a dict of numpy arrays out.
 #pragma once
 
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
 #include <optional>
 #include <string>
 
 #include <Eigen/Core>
-#include <nanobind/nanobind.h>
-#include <nanobind/ndarray.h>
 
 #include "engine/mesh/mesh.h"
 

@@ -4,10 +4,10 @@
 // be used is a ValueError, a file that cannot be read or written an OSError.
 #include <filesystem>
 #include <ios>
+#include <nanobind/nanobind.h>
 #include <stdexcept>
 #include <string>
 
-#include <nanobind/nanobind.h>
 #include <nlohmann/json.hpp>
 
 #include "engine/io/file_error.h"

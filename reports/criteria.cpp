@@ -14,7 +14,8 @@ const std::vector<Criterion>& gpteval3d_criteria() {
        "Which object could exist as a physical thing, with one coherent body and no floating or duplicated parts?",
        "[1] 3D Plausibility"},
       {"text-geometry-alignment", "text-geometry alignment",
-       "Ignoring colour, which object's shape (the normal maps) matches the prompt better?", "[2] Text-Geometry Alignment"},
+       "Ignoring colour, which object's shape (the normal maps) matches the prompt better?",
+       "[2] Text-Geometry Alignment"},
       {"texture-details", "texture details",
        "Which object has the sharper, richer and more consistent surface colouring?", "[3] Texture Details"},
       {"geometry-details", "geometry details",
@@ -45,9 +46,10 @@ const Criterion& criterion_from_key(const std::string& key) {
   for (size_t i = 0; i < all.size(); ++i)
     if (key == all[i].id || key == std::to_string(i) || key == all[i].gpteval3d_name) return all[i];
   std::string forms;
-  for (size_t i = 0; i < all.size(); ++i) forms += (i ? "; " : "") + all[i].id + ", " + std::to_string(i) + ", " + all[i].gpteval3d_name;
-  throw std::invalid_argument("unknown criterion '" + key + "' (each is keyed by its id, GPTEval3D's index or its name there: " +
-                              forms + ")");
+  for (size_t i = 0; i < all.size(); ++i)
+    forms += (i ? "; " : "") + all[i].id + ", " + std::to_string(i) + ", " + all[i].gpteval3d_name;
+  throw std::invalid_argument("unknown criterion '" + key +
+                              "' (each is keyed by its id, GPTEval3D's index or its name there: " + forms + ")");
 }
 
 std::vector<Criterion> parse_criteria(const std::string& list) {

@@ -132,7 +132,8 @@ std::vector<Judgment> from_gpteval3d(const nlohmann::json& doc, const std::strin
     if (games_of[i] == nullptr) continue;
     const Criterion& c = gpteval3d_criteria()[i];
     const nlohmann::json& games = *games_of[i];
-    if (!games.is_array()) throw std::invalid_argument(source + ": criterion '" + key_of[i] + "' is not a list of games");
+    if (!games.is_array())
+      throw std::invalid_argument(source + ": criterion '" + key_of[i] + "' is not a list of games");
     for (size_t k = 0; k < games.size(); ++k) {
       const nlohmann::json& g = games[k];
       const std::string where = source + ": " + key_of[i] + "[" + std::to_string(k) + "]";

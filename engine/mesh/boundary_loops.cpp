@@ -1,8 +1,8 @@
 #include "engine/mesh/boundary_loops.h"
 
 #include <algorithm>
-#include <vector>
 #include <utility>
+#include <vector>
 
 namespace atlas {
 

@@ -34,10 +34,11 @@ std::function<int()> add_elo_command(CLI::App& app) {
       "GPTEval3D's Adam fit drifts, so all its ratings differ from ours by one constant (up to 15 Elo in our tests). "
       "Writes RUN/judging/elo.json (the report's Elo column) and prints one table per criterion.");
   cmd->add_option("run", a->store, "results store with judging/judgments.jsonl (or give --judgments)");
-  cmd->add_option(
-      "--judgments", a->judgments,
-      "rate this file instead: judgments.jsonl (ours) or .json (GPTEval3D's comparisons, {criterion: [{m1, m2, result}]}, "
-      "each criterion keyed by its index 0-5 as GPTEval3D's code writes it, its config.json name '[5] Overall', or our id)");
+  cmd->add_option("--judgments", a->judgments,
+                  "rate this file instead: judgments.jsonl (ours) or .json (GPTEval3D's comparisons, {criterion: [{m1, "
+                  "m2, result}]}, "
+                  "each criterion keyed by its index 0-5 as GPTEval3D's code writes it, its config.json name '[5] "
+                  "Overall', or our id)");
   cmd->add_option("--criteria", a->criteria, "comma-separated criteria to rate (default: every one judged)");
   cmd->add_option("--anchor", a->anchors, "METHOD=ELO held fixed (repeatable), e.g. --anchor given/baseline=1000");
   cmd->add_option("--frozen", a->frozen, "an earlier board (elo.json): its ratings stay fixed while new methods join");

@@ -88,7 +88,8 @@ void run_ingest_folder(const FolderArgs& a) {
 void add_folder_subcommand(CLI::App* ingest, std::function<int()>* run) {
   auto a = std::make_shared<FolderArgs>();
   std::string generators;
-  for (const GeneratorAxes& g : known_generators()) generators += (generators.empty() ? "" : ", ") + g.name + " " + g.up;
+  for (const GeneratorAxes& g : known_generators())
+    generators += (generators.empty() ? "" : ", ") + g.name + " " + g.up;
   CLI::App* cmd = ingest->add_subcommand(
       "folder",
       "Read folders of mesh files, one file per prompt (any generator's outputs: TRELLIS, Stable Fast 3D, Shap-E, "
@@ -98,17 +99,21 @@ void add_folder_subcommand(CLI::App* ingest, std::function<int()>* run) {
   cmd->add_option("dirs", a->dirs, "folders of meshes (each one source; their files, not subfolders)")->required();
   cmd->add_option("--out", a->out, "suite JSON to write; mesh paths are relative to its folder")->required();
   cmd->add_option("--source", a->sources, "source label of each folder, in order (default: the folder's name)");
-  cmd->add_option("--generator", a->generators, "the generator that made a folder's files, which sets --up: " + generators)
+  cmd->add_option("--generator", a->generators,
+                  "the generator that made a folder's files, which sets --up: " + generators)
       ->check(CLI::IsMember([] {
         std::vector<std::string> names;
         for (const GeneratorAxes& g : known_generators()) names.push_back(g.name);
         return names;
       }()));
-  cmd->add_option("--up", a->ups, "up axis of a folder's files (default: the generator's, else +z)")->check(up_axis_spec());
-  cmd->add_option("--extent", a->extents, "scale a folder's meshes so the largest side is this many metres (0: keep units)")
+  cmd->add_option("--up", a->ups, "up axis of a folder's files (default: the generator's, else +z)")
+      ->check(up_axis_spec());
+  cmd->add_option("--extent", a->extents,
+                  "scale a folder's meshes so the largest side is this many metres (0: keep units)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--pattern", a->pattern, "glob the file names must match, e.g. '*.glb' (default: every mesh format)");
-  cmd->add_option("--prompts", a->prompts, "a .json {name: prompt} or a .csv with columns name,prompt (name: file name or stem)");
+  cmd->add_option("--prompts", a->prompts,
+                  "a .json {name: prompt} or a .csv with columns name,prompt (name: file name or stem)");
   cmd->add_option("--name", a->name, "suite name (default: the suite file's stem)");
   cmd->add_flag("-q,--quiet", a->quiet, "no summary line (warnings are still printed)");
   *run = when_parsed(cmd, "ingest folder", [=] { run_ingest_folder(*a); });
@@ -119,8 +124,9 @@ void add_folder_subcommand(CLI::App* ingest, std::function<int()>* run) {
 std::function<int()> add_ingest_command(CLI::App& app) {
   auto a = std::make_shared<IngestArgs>();
   CLI::App* ingest =
-      app.add_subcommand("ingest", "Turn a text-to-3D generator's outputs into a benchmark suite: threestudio's outputs "
-                                   "folder, or folders of mesh files.");
+      app.add_subcommand("ingest",
+                         "Turn a text-to-3D generator's outputs into a benchmark suite: threestudio's outputs "
+                         "folder, or folders of mesh files.");
   ingest->require_subcommand(1);
   CLI::App* cmd = ingest->add_subcommand(
       "threestudio",

@@ -91,8 +91,9 @@ std::function<int()> add_judge_command(CLI::App& app) {
 
   CLI::App* exp = judge->add_subcommand("export", "Write RUN's judgments as GPTEval3D's judgment file");
   exp->add_option("run", a->store, "results store")->required();
-  exp->add_option("--gpteval3d", a->out,
-                  "output file ({criterion index: [{m1, m2, result}]}, m1 the left object, as GPTEval3D's code reads it)")
+  exp->add_option(
+         "--gpteval3d", a->out,
+         "output file ({criterion index: [{m1, m2, result}]}, m1 the left object, as GPTEval3D's code reads it)")
       ->required();
   exp->add_option("--name", a->name, "only this judge's records (default: all)");
 

@@ -45,7 +45,8 @@ std::string lowercase(std::string s) {
 /// One source's options filled in: its label, and its up axis from the generator when not given.
 FolderSource resolved(FolderSource s) {
   if (s.label.empty()) s.label = fs::path(s.dir).lexically_normal().filename().string();
-  if (s.label.empty() || s.label == "." || s.label == "..") s.label = fs::absolute(s.dir).lexically_normal().filename().string();
+  if (s.label.empty() || s.label == "." || s.label == "..")
+    s.label = fs::absolute(s.dir).lexically_normal().filename().string();
   if (!is_store_name(s.label))
     throw std::invalid_argument("source label '" + s.label + "' (of " + s.dir +
                                 ") must be 1-100 letters, digits, '.', '_' or '-' (give --source)");
@@ -58,7 +59,8 @@ FolderSource resolved(FolderSource s) {
 }
 
 /// The folder's mesh files (by name), hidden ones, sidecars and non-matches left out.
-std::vector<fs::path> mesh_files(const FolderSource& s, const std::string& pattern, std::vector<std::string>& warnings) {
+std::vector<fs::path> mesh_files(const FolderSource& s, const std::string& pattern,
+                                 std::vector<std::string>& warnings) {
   std::error_code ec;
   if (!fs::is_directory(s.dir, ec)) throw std::runtime_error(s.dir + ": not a folder");
   std::vector<fs::path> out;
@@ -152,7 +154,8 @@ FolderSuite ingest_folders(const FolderIngestOptions& options) {
     for (const fs::path& file : mesh_files(s, options.pattern, built.warnings)) {
       const std::string stem = file.stem().string();
       if (!stems.insert(stem).second) {
-        built.warnings.push_back(file.string() + ": another file of " + s.dir + " has the stem '" + stem + "'; skipped");
+        built.warnings.push_back(file.string() + ": another file of " + s.dir + " has the stem '" + stem +
+                                 "'; skipped");
         continue;
       }
       Gathered& g = by_stem[stem];
@@ -171,8 +174,9 @@ FolderSuite ingest_folders(const FolderIngestOptions& options) {
   if (by_stem.empty()) {
     std::string dirs;
     for (const FolderSource& s : sources) dirs += (dirs.empty() ? "" : ", ") + s.dir;
-    throw std::runtime_error(dirs + ": no mesh files found" +
-                             (options.pattern.empty() ? " (.obj .ply .off .stl .glb .gltf)" : " matching '" + options.pattern + "'"));
+    throw std::runtime_error(
+        dirs + ": no mesh files found" +
+        (options.pattern.empty() ? " (.obj .ply .off .stl .glb .gltf)" : " matching '" + options.pattern + "'"));
   }
   const fs::path suite_dir = fs::absolute(options.suite_path).parent_path();
   std::set<std::string> ids;
@@ -180,7 +184,8 @@ FolderSuite ingest_folders(const FolderIngestOptions& options) {
   for (const auto& [stem, g] : by_stem) {
     nlohmann::ordered_json files = nlohmann::ordered_json::object();
     for (const auto& [label, file] : g.files) {
-      const FolderSource& s = *std::find_if(sources.begin(), sources.end(), [&](const FolderSource& x) { return x.label == label; });
+      const FolderSource& s =
+          *std::find_if(sources.begin(), sources.end(), [&](const FolderSource& x) { return x.label == label; });
       files[label] = {{"path", path_relative_to(file, suite_dir)}, {"up", s.up}, {"extent", s.extent}};
     }
     meshes.push_back({{"id", unique_slug(prompt_slug(stem), ids)},

@@ -20,7 +20,8 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text, const st
     std::vector<std::vector<std::string>> rows{{}};
   } out;
   csv_parser parser;
-  if (csv_init(&parser, CSV_STRICT | CSV_STRICT_FINI | CSV_APPEND_NULL) != 0) throw std::runtime_error(path + ": cannot start a CSV parser");
+  if (csv_init(&parser, CSV_STRICT | CSV_STRICT_FINI | CSV_APPEND_NULL) != 0)
+    throw std::runtime_error(path + ": cannot start a CSV parser");
   auto field = [](void* s, size_t n, void* data) {
     static_cast<Rows*>(data)->rows.back().emplace_back(static_cast<const char*>(s), n);
   };

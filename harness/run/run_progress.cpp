@@ -35,14 +35,13 @@ void RunProgress::operator()(const RowEvent& e) {
   if (tty_) {
     std::fprintf(stderr, "\r\033[K[%zu/%zu] %s  cached %zu, failed %zu, ETA %s", e.finished, e.total, current_.c_str(),
                  cached_, failed_, eta.c_str());
-    if (e.kind == RowEvent::Kind::kFailed) std::fprintf(stderr, "\r\033[KFAILED %s: %s\n", row.c_str(), e.error.c_str());
+    if (e.kind == RowEvent::Kind::kFailed)
+      std::fprintf(stderr, "\r\033[KFAILED %s: %s\n", row.c_str(), e.error.c_str());
     if (e.finished == e.total && e.kind != RowEvent::Kind::kStarted) std::fprintf(stderr, "\n");
     return;
   }
   if (e.kind == RowEvent::Kind::kStarted) return;
-  const char* what = e.kind == RowEvent::Kind::kCached   ? "cached"
-                     : e.kind == RowEvent::Kind::kFailed ? "FAILED"
-                                                         : "ok";
+  const char* what = e.kind == RowEvent::Kind::kCached ? "cached" : e.kind == RowEvent::Kind::kFailed ? "FAILED" : "ok";
   std::fprintf(stderr, "[%zu/%zu] %-40s %s", e.finished, e.total, row.c_str(), what);
   if (e.kind != RowEvent::Kind::kCached) std::fprintf(stderr, " (%.1f s, ETA %s)", e.seconds, eta.c_str());
   if (e.kind == RowEvent::Kind::kFailed) std::fprintf(stderr, ": %s", e.error.c_str());

@@ -157,7 +157,8 @@ TEST_F(IngestFolder, BadOptionsAndFilesAreErrorsThatNameThem) {
     load_prompt_map((dir_ / "bad.csv").string());
     FAIL() << "a CSV without a name column was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.csv: the header row has no 'name' column"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.csv: the header row has no 'name' column"), std::string::npos)
+        << e.what();
   }
   write(dir_ / "open.csv", "name,prompt\nchair,\"never closed\n");
   EXPECT_THROW(load_prompt_map((dir_ / "open.csv").string()), std::runtime_error);
