@@ -107,6 +107,7 @@ class GltfCheck {
     check_accessors();
     check_meshes();
     check_images();
+    check_skins();
   }
 
  private:
@@ -366,6 +367,23 @@ class GltfCheck {
 
   // Images are not read for geometry, but a uri that leaves the folder or names a FIFO is refused
   // all the same; a missing texture only renders grey.
+  /// Skins: glTF lets a skin leave out inverseBindMatrices (identity then), but Assimp 5.2's reader
+  /// dereferences the missing accessor and crashes (a fuzz finding, tests/fuzz/findings); such a
+  /// skin is refused, as is one whose matrices are not an accessor.
+  void check_skins() const {
+    const Json& skins = array("skins");
+    for (size_t k = 0; k < skins.size(); ++k) {
+      const std::string what = "skin " + std::to_string(k);
+      if (!skins[k].is_object()) fail(what + " is not an object");
+      const auto it = skins[k].find("inverseBindMatrices");
+      if (it == skins[k].end())
+        fail(what + " has no inverseBindMatrices: valid glTF (identity matrices), but the mesh reader (Assimp 5.2) "
+                    "crashes on it; remove the skin or give its matrices");
+      if (!it->is_number_unsigned() || it->get<uint64_t>() >= accessors_.size())
+        fail(what + ": inverseBindMatrices is not one of the " + std::to_string(accessors_.size()) + " accessors");
+    }
+  }
+
   void check_images() {
     const Json& list = array("images");
     for (size_t i = 0; i < list.size(); ++i) {

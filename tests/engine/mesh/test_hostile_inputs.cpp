@@ -76,6 +76,18 @@ TEST_F(HostileInput, OffCountsBehindCommentsAreChecked) {
              "declares 3 vertices and 1 faces but the file has 2 lines of data");
 }
 
+TEST_F(HostileInput, AGltfSkinWithoutInverseBindMatricesIsRefusedBeforeAssimp) {
+  // Found by the glTF fuzz target: Assimp 5.2 dereferences a skin's missing inverseBindMatrices
+  // (SIGSEGV in evaluate). The same file with the key spelt right loads.
+  const fs::path finding =
+      fs::path(ATLAS_SOURCE_DIR) / "tests/fuzz/findings/gltf-skin-without-inverse-bind-matrices.gltf";
+  EXPECT_HAS(error_of(finding.string()), "skin 0 has no inverseBindMatrices");
+  std::ifstream in(finding, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(text.find("inverseMiBndatrices"), 19, "inverseBindMatrices");
+  EXPECT_NO_THROW(load_mesh(write("spelt.gltf", text)));
+}
+
 TEST_F(HostileInput, PlyListLengthsAreCheckedAgainstTheFile) {
   std::string s =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
