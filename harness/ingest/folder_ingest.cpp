@@ -81,20 +81,6 @@ std::vector<fs::path> mesh_files(const FolderSource& s, const std::string& patte
   return out;
 }
 
-/// `text` with its whitespace runs made single spaces and trimmed.
-std::string one_line(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (std::isspace(static_cast<unsigned char>(c))) {
-      if (!out.empty() && out.back() != ' ') out += ' ';
-    } else {
-      out += c;
-    }
-  }
-  while (!out.empty() && out.back() == ' ') out.pop_back();
-  return out;
-}
-
 /// The prompt of `mesh` and where it came from.
 std::pair<std::string, std::string> prompt_of(const fs::path& mesh, const FolderIngestOptions& o,
                                               std::vector<std::string>& warnings) {
@@ -102,7 +88,8 @@ std::pair<std::string, std::string> prompt_of(const fs::path& mesh, const Folder
   std::error_code ec;
   if (fs::exists(fs::symlink_status(sidecar, ec))) {
     try {
-      const std::string text = valid_utf8(one_line(read_regular_file(sidecar.string(), kMegabyte, "prompt file")));
+      const std::string text =
+          valid_utf8(collapsed_whitespace(read_regular_file(sidecar.string(), kMegabyte, "prompt file")));
       if (!text.empty()) return {text, "sidecar"};
       warnings.push_back(sidecar.string() + ": empty; the prompt is taken from elsewhere");
     } catch (const FileError& e) {
@@ -112,13 +99,14 @@ std::pair<std::string, std::string> prompt_of(const fs::path& mesh, const Folder
   if (o.prompt_map) {
     for (const std::string& key : {mesh.filename().string(), mesh.stem().string()}) {
       const auto it = o.prompt_map->find(key);
-      if (it != o.prompt_map->end() && !one_line(it->second).empty()) return {one_line(it->second), "prompt map"};
+      if (it != o.prompt_map->end() && !collapsed_whitespace(it->second).empty())
+        return {collapsed_whitespace(it->second), "prompt map"};
     }
   }
   std::string words = mesh.stem().string();
   std::replace(words.begin(), words.end(), '_', ' ');
   std::replace(words.begin(), words.end(), '-', ' ');
-  words = one_line(words);
+  words = collapsed_whitespace(words);
   return {words.empty() ? mesh.stem().string() : words, "file name"};
 }
 

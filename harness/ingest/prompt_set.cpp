@@ -16,7 +16,7 @@ bool is_ascii_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == 
 
 }  // namespace
 
-std::string normalized_prompt(const std::string& text) {
+std::string collapsed_whitespace(const std::string& text) {
   std::string out;
   out.reserve(text.size());
   bool pending_space = false;
@@ -27,8 +27,15 @@ std::string normalized_prompt(const std::string& text) {
     }
     if (pending_space) out += ' ';
     pending_space = false;
-    out += (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
+    out += c;
   }
+  return out;
+}
+
+std::string normalized_prompt(const std::string& text) {
+  std::string out = collapsed_whitespace(text);
+  for (char& c : out)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
   return out;
 }
 

@@ -20,6 +20,9 @@ struct PromptSet {
   std::vector<SetPrompt> prompts;  ///< in file order
 };
 
+/// `text` with ASCII whitespace trimmed and each run of it collapsed to one space.
+std::string collapsed_whitespace(const std::string& text);
+
 /// The text prompts are compared by: ASCII whitespace trimmed and each run of it collapsed to one
 /// space, ASCII letters lowercased (other bytes, UTF-8 included, compare as they are).
 std::string normalized_prompt(const std::string& text);
