@@ -19,6 +19,8 @@ find_package(embree 3.13 REQUIRED)
 # include path, which does not exist unless OpenCV's headers are installed.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
+# nanoflann (header-only): the k-d tree of DSO's point-to-point ICP and sample distances.
+pkg_check_modules(nanoflann REQUIRED IMPORTED_TARGET nanoflann>=1.4)
 
 # Unicode (CLIP's text cleaning and pre-tokenisation) and zlib (its gzip-compressed vocabulary).
 find_package(ICU REQUIRED COMPONENTS uc)

@@ -38,6 +38,8 @@ DsoResult dso_protocol(const Mesh& mesh, const PhysicsProfile& profile, const Ds
   r.angle_deg = 2.0 * std::acos(std::clamp(q.w(), -1.0, 1.0)) * 180.0 / M_PI;
   r.tilt_deg = tilt_deg(run.trajectory.states.front().q, q);
   r.unstable = r.angle_deg > settings.threshold_deg;
+  r.dt = run.dt;
+  r.stable_step_fallback = run.stable_step_fallback;
   return r;
 }
 

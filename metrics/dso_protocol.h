@@ -30,11 +30,14 @@ struct DsoResult {
   double angle_deg = 0;   ///< 2 acos(w) of the final quaternion: total rotation, yaw included
   double tilt_deg = 0;    ///< angle the up axis turned: what the protocol means to measure
   bool unstable = false;  ///< angle_deg > threshold, as DSO decides
+  double dt = 0;          ///< the step the run used, s
+  bool stable_step_fallback = false;  ///< the settings' step was flagged integration_unstable; `dt` is the stable one
 };
 
 /// Normalises a copy of `mesh` (z up) as DSO does (centred on the vertex mean, scaled so the
 /// largest absolute coordinate is 0.5, lowest vertex at z = 0), collides it through its convex
-/// hull on the ground plane and reports the final rotation (our simulator: the native engine).
+/// hull on the ground plane and reports the final rotation (our simulator: the native engine),
+/// falling back to the stable step as PlacedBody::record does under `profile`.
 DsoResult dso_protocol(const Mesh& mesh, const PhysicsProfile& profile, const DsoSettings& settings);
 
 }  // namespace atlas

@@ -28,6 +28,11 @@ struct MetricInput {
   std::string prompt;        ///< the text prompt the mesh stands for (clip); empty: none
 };
 
+/// The key of a simulated metric's part that says its run fell back to the body's stable step
+/// (PhysicsProfile::stable_step_fallback): true when the asked-for step was flagged
+/// integration_unstable. The record keeps one such key, true when any metric's was.
+inline constexpr char kAuthorsDtUnstable[] = "authors_dt_unstable";
+
 /// One metric of the benchmark (static, trd, dso, perturbation, ...).
 class Metric {
  public:

@@ -117,6 +117,7 @@ DsoResult dso_protocol_mujoco(const Mesh& mesh, const DsoSettings& settings) {
   const double up_z = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
   r.tilt_deg = std::acos(std::clamp(up_z, -1.0, 1.0)) * 180.0 / M_PI;
   r.unstable = r.angle_deg > settings.threshold_deg;
+  r.dt = settings.dt;  // MuJoCo steps the protocol at its own step
   return r;
 #else
   (void)settings;

@@ -165,10 +165,19 @@ PerturbationResult perturbation_sweep(const PlacedBody& body, const std::string&
     guarded[i] = tilt_guarded[tilt_of[i]];
     unstable[i] = tilt_unstable[tilt_of[i]];
   }
+  const bool no_verdict = std::find(tilt_unstable.begin(), tilt_unstable.end(), 1) != tilt_unstable.end();
+  if (no_verdict && body.fallback_dt(st.sim) > 0) {
+    PerturbationSettings stable = st;
+    stable.sim.dt = body.fallback_dt(st.sim);
+    PerturbationResult again = perturbation_sweep(body, mesh_id, stable);
+    again.stable_step_fallback = true;
+    return again;
+  }
   PerturbationResult out;
   out.phi_max = st.phi_max;
   out.trials = st.trials;
   out.seed = st.seed;
+  out.dt = st.sim.dt;
   for (size_t p = 0; p < n_phi; ++p) {
     int ok = 0, fell = 0, no_verdict = 0;
     for (int t = 0; t < st.trials; ++t) {

@@ -84,6 +84,8 @@ struct PerturbationResult {
   std::vector<int> unstable_trials;     ///< per phi_max: trials without a verdict, left out of the rate (NaN if all)
   int trials = 0;
   uint64_t seed = 0;
+  double dt = 0;                      ///< the step the trials ran at, s
+  bool stable_step_fallback = false;  ///< trials had no verdict at the asked-for step: all ran at the stable one
 };
 
 /// One trial: the body started at body.start(phi_x, phi_y), released at rest and simulated; heights
@@ -91,7 +93,10 @@ struct PerturbationResult {
 TrialResult run_trial(const PlacedBody& body, double phi_x, double phi_y, const PerturbationSettings& settings);
 
 /// Runs the whole sweep over `settings.phi_max` x `settings.trials` on the process's task pool;
-/// identical for any thread count.
+/// identical for any thread count. When a trial has no verdict at settings.sim.dt (flagged
+/// integration_unstable before any fall) and body.fallback_dt gives a step, the whole sweep runs
+/// again at that step, so one sweep has one step (a trial the guard stopped after its fall has
+/// its verdict, and does not by itself call for the fallback).
 PerturbationResult perturbation_sweep(const PlacedBody& body, const std::string& mesh_id,
                                       const PerturbationSettings& settings);
 

@@ -72,7 +72,8 @@ nlohmann::json TrdMetric::evaluate(const MetricInput& in) const {
                       {"final_up", vec_json(tr.states.back().q * Eigen::Vector3d::UnitZ())},
                       {"final_tilt_deg", tilt_deg(tr.states.front().q, tr.states.back().q)},
                       {"final_com", vec_json(tr.states.back().x_com)},
-                      {"dt", sim.dt},
+                      {"dt", run.dt},
+                      {kAuthorsDtUnstable, run.stable_step_fallback},
                       {"settled_sink", body.settled_sink()},
                       {"settled_contacts", body.settled_contacts()},
                       {"contacts_note", nullptr},
@@ -109,8 +110,8 @@ nlohmann::json DsoMetric::parameters() const {
 }
 
 std::vector<std::string> DsoMetric::keys() const {
-  return {"dso_engine",           "dso_error",           "dso_angle_deg",    "dso_tilt_deg",     "dso_unstable",
-          "dso_native_angle_deg", "dso_native_unstable", "dso_native_error", "dso_engines_agree"};
+  return {"dso_engine",           "dso_error",           "dso_angle_deg",    "dso_tilt_deg",  "dso_unstable",
+          "dso_native_angle_deg", "dso_native_unstable", "dso_native_error", "dso_native_dt", "dso_engines_agree"};
 }
 
 nlohmann::json DsoMetric::evaluate(const MetricInput& in) const {
@@ -125,12 +126,15 @@ nlohmann::json DsoMetric::evaluate(const MetricInput& in) const {
                       {"dso_native_angle_deg", nullptr},
                       {"dso_native_unstable", nullptr},
                       {"dso_native_error", nullptr},
+                      {"dso_native_dt", nullptr},
                       {"dso_engines_agree", nullptr}};
   std::optional<DsoResult> native;
   try {
     native = dso_protocol(in.upright, in.profile, settings_);
     r["dso_native_angle_deg"] = native->angle_deg;
     r["dso_native_unstable"] = native->unstable;
+    r["dso_native_dt"] = native->dt;
+    r[kAuthorsDtUnstable] = native->stable_step_fallback;
   } catch (const std::runtime_error& e) {
     r["dso_native_error"] = std::string("native DSO protocol run: ") + e.what();
   }
@@ -178,9 +182,11 @@ nlohmann::json PerturbationMetric::evaluate(const MetricInput& in) const {
             {"trials", pr.trials},
             {"seed", pr.seed},
             {"success_rule", success_rule_name(st.rule)},
-            {"dt", st.sim.dt},
+            {"dt", pr.dt},
+            {kAuthorsDtUnstable, pr.stable_step_fallback},
             {"fell_then_unstable", pr.fell_then_unstable},
-            {"unstable_trials", pr.unstable_trials}}}};
+            {"unstable_trials", pr.unstable_trials}}},
+          {kAuthorsDtUnstable, pr.stable_step_fallback}};
 }
 
 }  // namespace atlas

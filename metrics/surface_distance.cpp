@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <stdexcept>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "engine/mesh/surface_samples.h"
 #include "engine/query/embree_scene.h"
 
 namespace atlas {
@@ -27,47 +27,20 @@ Eigen::MatrixX3i triangles(const Mesh& m) {
   return t;
 }
 
-/// Where a random sample lies: a row of the triangle list and barycentric (u, v) on it.
-struct SamplePlace {
-  Eigen::Index triangle;
-  double u, v;
-};
-
 /// The vertices of m, then `n` area-weighted uniform points on its triangles `tris`, and where each
 /// of those points lies.
 struct SurfaceSamples {
   std::vector<Eigen::Vector3d> points;
-  std::vector<SamplePlace> places;
+  std::vector<SurfacePlace> places;
 };
-
-/// The point at (u, v) on triangle row `f` of `tris` over the vertices V.
-Eigen::Vector3d point_at(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& tris, const SamplePlace& s) {
-  const Eigen::Vector3d a = V.row(tris(s.triangle, 0)), b = V.row(tris(s.triangle, 1)), c = V.row(tris(s.triangle, 2));
-  return a + s.u * (b - a) + s.v * (c - a);
-}
 
 SurfaceSamples samples(const Mesh& m, const Eigen::MatrixX3i& tris, int n, std::uint64_t seed) {
   SurfaceSamples out;
   out.points.reserve(m.V.rows() + n);
   out.places.reserve(n);
   for (Eigen::Index i = 0; i < m.V.rows(); ++i) out.points.push_back(m.V.row(i).transpose());
-  std::vector<double> cumulative(tris.rows());
-  double total = 0;
-  for (Eigen::Index f = 0; f < tris.rows(); ++f) {
-    const Eigen::Vector3d a = m.V.row(tris(f, 0)), b = m.V.row(tris(f, 1)), c = m.V.row(tris(f, 2));
-    cumulative[f] = total += 0.5 * (b - a).cross(c - a).norm();
-  }
-  std::mt19937_64 rng(seed);
-  auto uniform = [&] { return double(rng() >> 11) * 0x1.0p-53; };  // own mapping: same on every platform
-  for (int k = 0; k < n; ++k) {
-    const double pick = uniform() * total;
-    const size_t f = std::min(size_t(std::lower_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin()),
-                              size_t(tris.rows()) - 1);
-    double u = uniform(), v = uniform();
-    if (u + v > 1) u = 1 - u, v = 1 - v;
-    out.places.push_back({Eigen::Index(f), u, v});
-    out.points.push_back(point_at(m.V, tris, out.places.back()));
-  }
+  out.places = area_weighted_places(m.V, tris, n, seed);
+  for (const SurfacePlace& s : out.places) out.points.push_back(point_at(m.V, tris, s));
   return out;
 }
 

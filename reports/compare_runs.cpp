@@ -15,7 +15,7 @@ namespace {
 
 struct Aggregate {
   size_t rows = 0, failed = 0;
-  std::optional<double> trd, standing, success;
+  std::optional<double> trd, standing, success, dso_angle, dso_unstable;
 };
 
 std::optional<double> mean(const std::vector<double>& v) {
@@ -31,7 +31,7 @@ std::map<std::string, Aggregate> aggregates(const StoreView& view) {
   std::map<std::string, Aggregate> out;
   for (const auto& [label, rows] : groups) {
     Aggregate a;
-    std::vector<double> trd, standing, success;
+    std::vector<double> trd, standing, success, dso_angle, dso_unstable;
     for (const ReportRow* r : rows) {
       ++a.rows;
       if (!r->error.empty()) {
@@ -41,7 +41,11 @@ std::map<std::string, Aggregate> aggregates(const StoreView& view) {
       if (r->trd) trd.push_back(*r->trd);
       if (const auto s = stands(*r)) standing.push_back(*s ? 1 : 0);
       if (const auto s = success_at(*r, 0.02)) success.push_back(*s);
+      if (r->dso_angle_deg) dso_angle.push_back(*r->dso_angle_deg);
+      if (r->dso_unstable) dso_unstable.push_back(*r->dso_unstable ? 1 : 0);
     }
+    a.dso_angle = mean(dso_angle);
+    a.dso_unstable = mean(dso_unstable);
     a.trd = mean(trd);
     a.standing = mean(standing);
     a.success = mean(success);
@@ -64,17 +68,20 @@ Gate load_gate(const std::string& path) {
   Gate g;
   const std::map<std::string, double*> numbers = {{"mean_trd_increase", &g.mean_trd_increase},
                                                   {"standing_share_decrease", &g.standing_share_decrease},
-                                                  {"success_decrease", &g.success_decrease}};
+                                                  {"success_decrease", &g.success_decrease},
+                                                  {"dso_mean_angle_increase", &g.dso_mean_angle_increase},
+                                                  {"dso_unstable_share_increase", &g.dso_unstable_share_increase}};
   for (const auto& [key, value] : doc.items()) {
     if (key == "description" || key.rfind("_", 0) == 0) continue;  // documentation fields
     if (numbers.count(key)) {
       if (!value.is_number() || value.get<double>() < 0)
         throw std::invalid_argument(path + ": " + key + " must be a non-negative number");
       *numbers.at(key) = value.get<double>();
-    } else if (key == "verdict_flips" || key == "new_failures") {
+    } else if (key == "verdict_flips" || key == "new_failures" || key == "new_fallbacks") {
       if (!value.is_number_integer() || value.get<int>() < 0)
         throw std::invalid_argument(path + ": " + key + " must be a non-negative whole number");
-      (key == "verdict_flips" ? g.verdict_flips : g.new_failures) = value.get<int>();
+      (key == "verdict_flips" ? g.verdict_flips : key == "new_failures" ? g.new_failures : g.new_fallbacks) =
+          value.get<int>();
     } else {
       throw std::invalid_argument(path + ": unknown key '" + key + "'");
     }
@@ -113,14 +120,15 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
 
   const std::map<std::string, Aggregate> A = aggregates(base), B = aggregates(fresh);
   std::string t =
-      "| source/method | rows | failed | mean TRD | delta | share standing | delta | success at 0.02 | delta |\n"
-      "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+      "| source/method | rows | failed | mean TRD | delta | share standing | delta | success at 0.02 | delta | "
+      "DSO mean angle | delta | DSO share unstable | delta |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& [label, b] : B) {
     const auto it = A.find(label);
     if (it == A.end()) {
       t += "| " + label + " | " + std::to_string(b.rows) + " | " + std::to_string(b.failed) + " | " +
            fixed_text(b.trd, 4) + " | new | " + fixed_text(b.standing, 3) + " | new | " + fixed_text(b.success, 3) +
-           " | new |\n";
+           " | new | " + fixed_text(b.dso_angle, 2) + " | new | " + fixed_text(b.dso_unstable, 3) + " | new |\n";
       continue;
     }
     const Aggregate& a = it->second;
@@ -128,7 +136,10 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
          std::to_string(a.failed) + " -> " + std::to_string(b.failed) + " | " + fixed_text(a.trd, 4) + " -> " +
          fixed_text(b.trd, 4) + " | " + delta(a.trd, b.trd, 4) + " | " + fixed_text(a.standing, 3) + " -> " +
          fixed_text(b.standing, 3) + " | " + delta(a.standing, b.standing, 3) + " | " + fixed_text(a.success, 3) +
-         " -> " + fixed_text(b.success, 3) + " | " + delta(a.success, b.success, 3) + " |\n";
+         " -> " + fixed_text(b.success, 3) + " | " + delta(a.success, b.success, 3) + " | " +
+         fixed_text(a.dso_angle, 2) + " -> " + fixed_text(b.dso_angle, 2) + " | " + delta(a.dso_angle, b.dso_angle, 2) +
+         " | " + fixed_text(a.dso_unstable, 3) + " -> " + fixed_text(b.dso_unstable, 3) + " | " +
+         delta(a.dso_unstable, b.dso_unstable, 3) + " |\n";
     char why[256];
     if (a.trd && b.trd && *b.trd - *a.trd > gate.mean_trd_increase) {
       std::snprintf(why, sizeof why, "%s: mean TRD rose by %.4f (gate %.4f)", label.c_str(), *b.trd - *a.trd,
@@ -145,6 +156,16 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
                     *a.success - *b.success, gate.success_decrease);
       c.regressions.push_back(why);
     }
+    if (a.dso_angle && b.dso_angle && *b.dso_angle - *a.dso_angle > gate.dso_mean_angle_increase + 1e-12) {
+      std::snprintf(why, sizeof why, "%s: the DSO protocol's mean angle rose by %.2f deg (gate %.2f)", label.c_str(),
+                    *b.dso_angle - *a.dso_angle, gate.dso_mean_angle_increase);
+      c.regressions.push_back(why);
+    }
+    if (a.dso_unstable && b.dso_unstable && *b.dso_unstable - *a.dso_unstable > gate.dso_unstable_share_increase + 1e-12) {
+      std::snprintf(why, sizeof why, "%s: the DSO protocol's share unstable rose by %.3f (gate %.3f)", label.c_str(),
+                    *b.dso_unstable - *a.dso_unstable, gate.dso_unstable_share_increase);
+      c.regressions.push_back(why);
+    }
   }
   for (const auto& [label, a] : A)
     if (!B.count(label)) c.regressions.push_back(label + ": present in the base run, missing from the new one");
@@ -152,11 +173,16 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
 
   std::map<std::string, const ReportRow*> old_rows;
   for (const ReportRow& r : base.rows) old_rows[row_label(r) + "/" + r.id] = &r;
-  int new_failures = 0;
+  int new_failures = 0, new_fallbacks = 0;
   for (const ReportRow& r : fresh.rows) {
     const auto it = old_rows.find(row_label(r) + "/" + r.id);
     if (it == old_rows.end()) continue;
     const ReportRow& o = *it->second;
+    if (r.authors_dt_unstable.value_or(false) && !o.authors_dt_unstable.value_or(false)) {
+      ++new_fallbacks;
+      c.flips.push_back({row_label(r), r.id,
+                         "newly needs the stable-step fallback: the authors' step was flagged integration_unstable"});
+    }
     if (!r.error.empty() && o.error.empty()) {
       ++new_failures;
       c.flips.push_back({row_label(r), r.id, "evaluated -> failed: " + r.error});
@@ -170,10 +196,13 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
       c.flips.push_back({row_label(r), r.id,
                          "success at 0.02 >= 0.95 -> below (" + fixed_text(so, 2) + " -> " + fixed_text(sn, 2) + ")"});
   }
-  const int flips = static_cast<int>(c.flips.size()) - new_failures;
+  const int flips = static_cast<int>(c.flips.size()) - new_failures - new_fallbacks;
   if (flips > gate.verdict_flips)
     c.regressions.push_back(std::to_string(flips) + " verdicts flipped for the worse (gate " +
                             std::to_string(gate.verdict_flips) + ")");
+  if (new_fallbacks > gate.new_fallbacks)
+    c.regressions.push_back(std::to_string(new_fallbacks) + " rows newly needed the stable-step fallback (gate " +
+                            std::to_string(gate.new_fallbacks) + ")");
   if (new_failures > gate.new_failures)
     c.regressions.push_back(std::to_string(new_failures) + " rows newly failed (gate " +
                             std::to_string(gate.new_failures) + ")");

@@ -16,6 +16,9 @@ struct Gate {
   double success_decrease = 0.05;        ///< mean success at phi_max = 0.02 may fall by at most this
   int verdict_flips = 0;                 ///< rows that went stands -> falls or success >= 0.95 -> below
   int new_failures = 0;                  ///< rows that failed in the new run and not in the base
+  double dso_mean_angle_increase = 2.0;   ///< the DSO protocol's mean angle may rise by at most this, degrees
+  double dso_unstable_share_increase = 0;  ///< its share unstable may rise by at most this
+  int new_fallbacks = 0;  ///< rows that newly needed the stable-step fallback (docs/protocol.md §2.9)
 };
 
 /// Reads a gate file; every key optional, unknown keys are errors naming the file.

@@ -11,6 +11,8 @@ the legend):
                    with a shaded 95 % interval where ci_low/ci_high are given (Atlas3D Fig. 9 / Tab. 2)
   fig_trd_scatter  TRD before (x) vs after (y) refinement, one marker per refined method, y = x dashed
   fig_trd_hist     histogram of TRD per method label, 20 shared bins over [0, 2]
+  fig_dso_threshold  share of rows DSO's protocol calls unstable (rotation above the threshold) vs
+                   the threshold, 1-90 degrees, one line per method label; DSO's 20 degrees dotted
 
 Input (every list may be empty; its figure is then skipped and a line says so):
 
@@ -19,7 +21,9 @@ Input (every list may be empty; its figure is then skipped and a line says so):
     "success_curves": [{"label": str, "phi_max": [num], "success_rate": [num],
                         "ci_low": [num] (optional), "ci_high": [num] (optional), "n": int (optional)}],
     "trd_pairs":      [{"label": str, "before": [num], "after": [num], "ids": [str] (optional)}],
-    "trd_values":     [{"label": str, "trd": [num]}]
+    "trd_values":     [{"label": str, "trd": [num]}],
+    "dso":            {"threshold_deg": num, "groups": [{"label": str, "threshold_deg": [num],
+                       "share_above": [num]}]}                                        (optional)
   }
 
 Arrays that run in parallel (phi_max / success_rate / ci_low / ci_high, before / after / ids) must
@@ -42,7 +46,7 @@ import math
 import os
 import sys
 
-FIGURES = ("fig_success", "fig_trd_scatter", "fig_trd_hist")
+FIGURES = ("fig_success", "fig_trd_scatter", "fig_trd_hist", "fig_dso_threshold")
 FORMATS = ("svg", "pdf")
 SYSTEM_PYTHON = "/usr/bin/python3"
 REEXEC_GUARD = "ATLAS_BENCH_FIGURES_REEXEC"
@@ -115,7 +119,9 @@ def _entries(summary, key):
 
 
 def parse_summary(summary):
-    """Checks the summary and returns (curves, pairs, values) with nulls dropped, as plain lists."""
+    """Checks the summary and returns (curves, pairs, values) with nulls dropped, as plain lists.
+
+    The optional "dso" part is read by parse_dso."""
     if not isinstance(summary, dict):
         raise InputError(f"top level: expected an object, got {type(summary).__name__}")
     if "run" in summary and not isinstance(summary["run"], dict):
@@ -162,6 +168,28 @@ def parse_summary(summary):
         trd = [x for x in _numbers(e, "trd", where) if x is not None]
         values.append({"label": label, "trd": trd})
     return curves, pairs, values
+
+
+def parse_dso(summary):
+    """The DSO curves of a checked summary: (threshold, [{"label", "line"}]); ([], 20) without them."""
+    dso = summary.get("dso")
+    if dso is None:
+        return 20.0, []
+    if not isinstance(dso, dict):
+        raise InputError("field \"dso\": expected an object")
+    threshold = dso.get("threshold_deg", 20.0)
+    if not _is_number(threshold):
+        raise InputError(f"dso.threshold_deg: expected a number, got {json.dumps(threshold)}")
+    groups = []
+    for i, e in enumerate(_entries(dso, "groups")):
+        where = f"dso.groups[{i}]"
+        label = _label(e, where)
+        ts = _numbers(e, "threshold_deg", where)
+        share = _numbers(e, "share_above", where)
+        _same_length(where, "threshold_deg", ts, [("share_above", share)])
+        groups.append({"label": label, "line": sorted((t, s) for t, s in zip(ts, share)
+                                                      if t is not None and s is not None)})
+    return float(threshold), groups
 
 
 def load_summary(path):
@@ -324,6 +352,23 @@ def draw_trd_hist(plt, values):
     return fig
 
 
+def draw_dso_threshold(plt, dso):
+    threshold, groups = dso
+    groups = [g for g in groups if g["line"]]
+    fig, ax, wide = _new_figure(plt, len(groups) + 1)
+    for i, g in enumerate(groups):
+        color, _, ls = _style(i)
+        ax.plot([t for t, _ in g["line"]], [100 * s for _, s in g["line"]], color=color, linestyle=ls,
+                label=g["label"])
+    ax.axvline(threshold, color="#555555", linestyle=":", linewidth=0.8, label=f"DSO's {threshold:g}°")
+    ax.set_xlim(0.0, 90.0)
+    ax.set_ylim(0.0, 102.0)
+    ax.set_xlabel("threshold on the rotation at equilibrium (degrees)")
+    ax.set_ylabel("unstable (% of rows)")
+    _legend(ax, wide)
+    return fig
+
+
 def _save(fig, out_dir, name):
     written = []
     for fmt in FORMATS:
@@ -361,6 +406,8 @@ def main(argv):
     summary_path, out_dir = argv[1], argv[2]
     try:
         curves, pairs, values = load_summary(summary_path)
+        with open(summary_path, encoding="utf-8") as f:
+            dso = parse_dso(json.load(f))
     except InputError as err:
         print(f"figures.py: {summary_path}: {err}", file=sys.stderr)
         return 2
@@ -375,6 +422,10 @@ def main(argv):
         ("fig_trd_scatter", draw_trd_scatter, pairs, "trd_pairs", lambda p: p["points"]),
         ("fig_trd_hist", draw_trd_hist, values, "trd_values", lambda v: v["trd"]),
     ]
+    # The DSO figure's series is its one (threshold, groups) pair; it has data when any group has a line.
+    dso_series = [{"label": "dso", "threshold": dso[0], "groups": dso[1]}]
+    plans.append(("fig_dso_threshold", lambda p, s: draw_dso_threshold(p, (s[0]["threshold"], s[0]["groups"])),
+                  dso_series, "dso", lambda d: any(g["line"] for g in d["groups"])))
     # matplotlib is imported (which may re-run this script under another interpreter) only when
     # there is something to draw, and before anything is printed or removed.
     plt = None

@@ -16,6 +16,10 @@ std::vector<double> values(const std::vector<const ReportRow*>& rows, Get get) {
   return out;
 }
 
+std::optional<double> dso_unstable_value(const ReportRow& r) {
+  return r.dso_unstable ? std::optional<double>(*r.dso_unstable ? 1.0 : 0.0) : std::nullopt;
+}
+
 std::optional<double> standing_value(const ReportRow& r) {
   const std::optional<bool> s = stands(r);
   return s ? std::optional<double>(*s ? 1.0 : 0.0) : std::nullopt;
@@ -52,6 +56,11 @@ int method_rank(const nlohmann::json& run, const std::string& method) {
 ReportData report_data(StoreView store, const BootstrapSettings& boot, const std::string& elo_criterion) {
   ReportData d;
   d.bootstrap = boot;
+  const nlohmann::json dso = store.run.contains("metric_parameters") && store.run["metric_parameters"].is_object()
+                                 ? store.run["metric_parameters"].value("dso", nlohmann::json())
+                                 : nlohmann::json();
+  if (dso.is_object() && dso.contains("threshold_deg") && dso["threshold_deg"].is_number())
+    d.dso_threshold_deg = dso["threshold_deg"].get<double>();
   if (store.elo.is_object() && store.elo.contains("criteria") && !store.elo["criteria"].empty()) {
     const nlohmann::json& criteria = store.elo["criteria"];
     if (!elo_criterion.empty() && !criteria.contains(elo_criterion))
@@ -105,6 +114,10 @@ ReportData report_data(StoreView store, const BootstrapSettings& boot, const std
         bootstrap_mean(values(ok, [](const ReportRow& r) { return r.hausdorff_pct; }), g.label + "/hausdorff", boot);
     g.volume_change_pct =
         bootstrap_mean(values(ok, [](const ReportRow& r) { return r.volume_change_pct; }), g.label + "/volume", boot);
+    g.fscore_dso = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.fscore_dso; }), g.label + "/fscore_dso",
+                                  boot);
+    g.chamfer_dso = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.chamfer_dso; }),
+                                   g.label + "/chamfer_dso", boot);
     std::vector<const ReportRow*> changed;
     for (const ReportRow* r : ok)
       if (row_changed(*r)) changed.push_back(r);
@@ -115,6 +128,12 @@ ReportData report_data(StoreView store, const BootstrapSettings& boot, const std
         bootstrap_mean(values(ok, [](const ReportRow& r) { return r.iterations; }), g.label + "/iterations", boot);
     g.seconds =
         bootstrap_mean(values(ok, [](const ReportRow& r) { return r.refine_seconds; }), g.label + "/seconds", boot);
+    const auto angle_of = [](const ReportRow& r) { return r.dso_angle_deg; };
+    g.dso_angle = bootstrap_mean(values(ok, angle_of), g.label + "/dso_angle", boot);
+    g.dso_unstable = bootstrap_mean(values(ok, dso_unstable_value), g.label + "/dso_unstable", boot);
+    g.dso_angles = values(ok, angle_of);
+    for (const ReportRow* r : all)
+      if (r->authors_dt_unstable.value_or(false)) g.stable_step_ids.push_back(r->id);
     d.groups.push_back(std::move(g));
   }
   // Paired differences: each non-baseline method against the baseline of its source.
@@ -142,6 +161,8 @@ ReportData report_data(StoreView store, const BootstrapSettings& boot, const std
     c.trd = paired([](const ReportRow& r) { return r.trd; }, "trd");
     c.standing = paired(standing_value, "standing");
     c.success = paired([&](const ReportRow& r) { return success_at(r, d.phi_table1); }, "success");
+    c.dso_angle = paired([](const ReportRow& r) { return r.dso_angle_deg; }, "dso_angle");
+    c.dso_unstable = paired(dso_unstable_value, "dso_unstable");
     d.comparisons.push_back(std::move(c));
   }
   if (!store.tally_csv.empty()) d.trials = tally_trials(parse_trials(store.tally_csv, store.tally_path));

@@ -24,10 +24,17 @@ struct GroupSummary {
   std::vector<Estimate> success_curve;  ///< per phi_max
   // Refinement cost (refined rows only): means.
   std::optional<Estimate> chamfer_pct, hausdorff_pct, volume_change_pct, iterations, seconds;
+  std::optional<Estimate> fscore_dso, chamfer_dso;  ///< DSO's geometry measures (metrics/dso_geometry)
   /// Rows with a Hausdorff distance to their input (the method changed the mesh; a row returned
   /// as is has 0), and the mean Chamfer over those rows only.
   size_t changed = 0;
   std::optional<Estimate> chamfer_changed_pct;
+  /// The DSO protocol (docs/protocol.md §3.4): mean rotation angle at equilibrium, degrees, and
+  /// the share of rows above the threshold (dso_unstable), over rows with an angle.
+  std::optional<Estimate> dso_angle, dso_unstable;
+  std::vector<double> dso_angles;  ///< each row's angle, for the share-unstable curve
+  /// Rows whose simulated runs needed the stable-step fallback (docs/protocol.md §2.9), by id.
+  std::vector<std::string> stable_step_ids;
 };
 
 /// A refined group against the baseline of its source, over the prompts both evaluated.
@@ -35,6 +42,7 @@ struct BaselineDifference {
   std::string label, baseline;
   size_t pairs = 0;
   std::optional<Estimate> trd, standing, success;  ///< mean of (refined - baseline)
+  std::optional<Estimate> dso_angle, dso_unstable;  ///< the DSO protocol's, likewise
 };
 
 /// Everything the report writes.
@@ -42,6 +50,7 @@ struct ReportData {
   StoreView store;
   BootstrapSettings bootstrap;
   double phi_table1 = 0.02;  ///< Table 1's success column
+  double dso_threshold_deg = 20;  ///< the DSO protocol's unstable threshold (run.json's dso parameters)
   std::vector<GroupSummary> groups;
   std::vector<BaselineDifference> comparisons;
   std::string elo_criterion;         ///< the Elo column's criterion (empty: the store has no Elo board)

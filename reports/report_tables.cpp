@@ -143,6 +143,60 @@ ReportTable refinement_targets(const ReportData& d) {
 
 }  // namespace
 
+// The share of `angles` above each threshold 1, 2, ..., 90 degrees (the DSO curve).
+std::vector<double> share_above(const std::vector<double>& angles) {
+  std::vector<double> out;
+  for (int t = 1; t <= 90; ++t) {
+    size_t above = 0;
+    for (double a : angles) above += a > t ? 1 : 0;
+    out.push_back(angles.empty() ? 0.0 : double(above) / double(angles.size()));
+  }
+  return out;
+}
+
+// The footnote on rows that needed the stable-step fallback, or "" when none did.
+std::string stable_step_note(const ReportData& d) {
+  std::string ids;
+  size_t n = 0;
+  for (const GroupSummary& g : d.groups)
+    for (const std::string& id : g.stable_step_ids) {
+      ids += (n++ ? ", " : "") + g.label + "/" + id;
+    }
+  if (n == 0) return "";
+  return " \u2020 " + std::to_string(n) + (n == 1 ? " row" : " rows") + " (" + ids +
+         ") ran at the body's stable step: the authors' 1 ms step was flagged integration_unstable for it, and "
+         "their run of such a body has no verdict to reproduce (docs/protocol.md \u00a72.9).";
+}
+
+// The DSO protocol's table (DSO, evaluation/evaluate_stability.py): mean angle and share unstable.
+ReportTable dso_table(const ReportData& d) {
+  char threshold[32];
+  std::snprintf(threshold, sizeof threshold, "%g", d.dso_threshold_deg);
+  ReportTable t{"DSO protocol: rotation at equilibrium after 10 s (95 % bootstrap intervals over prompts)",
+                {"source/method", "rows with an angle", "mean angle (deg)",
+                 std::string("% unstable (angle > ") + threshold + " deg)", "delta mean angle", "delta % unstable"},
+                {},
+                "DSO's two numbers: the mean of 2 acos(w) of the final orientation (yaw included) and the share "
+                "above the threshold, as in DSO's evaluate_stability.py; the deltas are paired over prompts against "
+                "the baseline of the same source (* marks an interval that excludes 0). The figure "
+                "fig_dso_threshold shows the share unstable for every threshold from 1 to 90 degrees.",
+                {}};
+  auto percent = [](std::optional<Estimate> e) {
+    if (e) e = Estimate{100 * e->mean, 100 * e->low, 100 * e->high, e->n};
+    return e;
+  };
+  for (const GroupSummary& g : d.groups) {
+    if (!g.dso_angle) continue;
+    const BaselineDifference* c = nullptr;
+    for (const BaselineDifference& x : d.comparisons)
+      if (x.label == g.label) c = &x;
+    t.rows.push_back({g.label, std::to_string(g.dso_angle->n), with_ci(g.dso_angle, 1),
+                      with_ci(percent(g.dso_unstable), 1), c != nullptr ? marked(c->dso_angle, 1) : "-",
+                      c != nullptr ? marked(percent(c->dso_unstable), 1) : "-"});
+  }
+  return t;
+}
+
 std::vector<ReportTable> report_tables(const ReportData& d) {
   using Table = ReportTable;
   std::vector<Table> out;
@@ -175,7 +229,9 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
     for (const char* h : {"Chamfer % of diagonal", "Hausdorff % of diagonal", "volume change %"})
       t1.header.push_back(h);
   for (const GroupSummary& g : d.groups) {
-    std::vector<std::string> row = {g.label,           std::to_string(g.rows), std::to_string(g.failed),
+    const std::string rows = std::to_string(g.rows) + (g.stable_step_ids.empty() ? "" : " (" +
+                             std::to_string(g.stable_step_ids.size()) + "\u2020)");
+    std::vector<std::string> row = {g.label,           rows, std::to_string(g.failed),
                                     with_ci(g.trd, 3), with_ci(g.standing, 2), with_ci(g.success, 2)};
     if (clip) row.push_back(with_ci(g.clip, 3));
     if (elo) row.push_back(with_ci(g.elo, 1));
@@ -188,6 +244,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
   }
   if (refined)
     t1.note += " Fidelity: means over each refinement's rows, against its input (the baseline changes nothing).";
+  t1.note += stable_step_note(d);
   out.push_back(t1);
   if (!d.comparisons.empty()) {
     Table tc{"Differences against the baseline (paired over prompts; * marks an interval that excludes 0)",
@@ -218,21 +275,26 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
   }
   Table cost{"Refinement cost (means over refined rows)",
              {"source/method", "Chamfer % of diagonal", "Hausdorff % of diagonal", "volume change %", "iterations",
-              "seconds", "changed rows", "Chamfer % over changed rows"},
+              "seconds", "changed rows", "Chamfer % over changed rows", "F-score (DSO)", "Chamfer (DSO)"},
              {},
              "'changed rows': rows whose mesh differs from the input (a row returned as is counts 0 in the means "
-             "to the left); the last column is the mean over those rows only.",
+             "to the left); that column's neighbour is the mean over those rows only. F-score and Chamfer (DSO): "
+             "DSO's evaluate_geometry.py measures of the refined mesh against its input, each scaled to a unit "
+             "bounding box, 10,000 samples a side, point-to-point ICP, F-score at tau = 0.05 (higher is better), "
+             "Chamfer the mean of the two mean nearest-sample distances.",
              {}};
   for (const GroupSummary& g : d.groups) {
     if (!g.chamfer_pct) continue;
     cost.rows.push_back({g.label, with_ci(g.chamfer_pct, 2), with_ci(g.hausdorff_pct, 2),
                          mean_only(g.volume_change_pct, 2), mean_only(g.iterations, 0), mean_only(g.seconds, 1),
                          std::to_string(g.changed) + " of " + std::to_string(g.rows - g.failed),
-                         with_ci(g.chamfer_changed_pct, 2)});
+                         with_ci(g.chamfer_changed_pct, 2), with_ci(g.fscore_dso, 3), with_ci(g.chamfer_dso, 4)});
   }
   if (!cost.rows.empty()) out.push_back(cost);
   const Table targets = refinement_targets(d);
   if (!targets.rows.empty()) out.push_back(targets);
+  const Table dso = dso_table(d);
+  if (!dso.rows.empty()) out.push_back(dso);
   // Per prompt: the baseline against each refined method of the same source.
   std::map<std::string, std::map<std::string, const ReportRow*>> by_prompt;  // "source/id" -> method -> row
   std::vector<std::string> refined_methods;
@@ -254,8 +316,12 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
   }
   if (refined_methods.empty()) per.header.push_back("TRD");
   if (refined_methods.empty() && any_clip(d)) per.header.push_back("CLIP");
+  bool any_fallback = false;
   for (const auto& [key, methods] : by_prompt) {
-    std::vector<std::string> row = {key};
+    bool fell_back = false;
+    for (const auto& [m, r] : methods) fell_back = fell_back || r->authors_dt_unstable.value_or(false);
+    any_fallback = any_fallback || fell_back;
+    std::vector<std::string> row = {fell_back ? key + " \u2020" : key};
     const ReportRow* base = methods.count("baseline") ? methods.at("baseline") : nullptr;
     per.links.push_back(base != nullptr ? base->record : methods.begin()->second->record);
     row.push_back(methods.begin()->second->prompt);
@@ -279,6 +345,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
     }
     per.rows.push_back(row);
   }
+  if (any_fallback) per.note = stable_step_note(d).substr(1);
   out.push_back(per);
   if (d.trials) {  // the paper's appendix tallies, when the suite named a CSV of real-world trials
     const TallyTable t = tally_table(*d.trials);
@@ -362,6 +429,12 @@ std::string tables_csv(const ReportData& d) {
     put("cost", g.label, "", "changed_rows",
         Estimate{double(g.changed), double(g.changed), double(g.changed), g.rows - g.failed});
     put("cost", g.label, "", "chamfer_changed_pct", g.chamfer_changed_pct);
+    put("cost", g.label, "", "fscore_dso", g.fscore_dso);
+    put("cost", g.label, "", "chamfer_dso", g.chamfer_dso);
+    put("dso", g.label, "", "mean_angle_deg", g.dso_angle);
+    put("dso", g.label, "", "share_unstable", g.dso_unstable);
+    const double k = double(g.stable_step_ids.size());
+    put("table1", g.label, "", "stable_step_rows", Estimate{k, k, k, g.rows});
   }
   for (const TargetCount& c : refinement_target_counts(d)) {
     auto count = [](int n) { return std::optional<Estimate>(Estimate{double(n), double(n), double(n), 1}); };
@@ -374,6 +447,8 @@ std::string tables_csv(const ReportData& d) {
     put("difference", c.label + " - " + c.baseline, "", "delta_mean_trd", c.trd);
     put("difference", c.label + " - " + c.baseline, "", "delta_share_standing", c.standing);
     put("difference", c.label + " - " + c.baseline, "", "delta_success_0.02", c.success);
+    put("difference", c.label + " - " + c.baseline, "", "delta_dso_mean_angle_deg", c.dso_angle);
+    put("difference", c.label + " - " + c.baseline, "", "delta_dso_share_unstable", c.dso_unstable);
   }
   for (const ReportRow& r : d.store.rows) {
     auto one = [](const std::optional<double>& v) {
@@ -401,6 +476,7 @@ std::string tables_csv(const ReportData& d) {
 
 nlohmann::json figure_summary(const ReportData& d) {
   nlohmann::json curves = nlohmann::json::array(), pairs = nlohmann::json::array(), trds = nlohmann::json::array();
+  nlohmann::json dso = nlohmann::json::array();
   for (const GroupSummary& g : d.groups) {
     if (!g.phi_max.empty() && g.success_curve.size() == g.phi_max.size()) {
       nlohmann::json c = {{"label", g.label}, {"phi_max", g.phi_max}, {"n", g.success ? g.success->n : 0}};
@@ -415,6 +491,19 @@ nlohmann::json figure_summary(const ReportData& d) {
     for (const ReportRow& r : d.store.rows)
       if (row_label(r) == g.label && r.error.empty() && r.trd) values.push_back(*r.trd);
     trds.push_back({{"label", g.label}, {"trd", values}});
+    if (!g.dso_angles.empty()) {
+      auto est = [](const std::optional<Estimate>& e) {
+        return e ? nlohmann::json{{"mean", e->mean}, {"ci_low", e->low}, {"ci_high", e->high}, {"n", e->n}}
+                 : nlohmann::json(nullptr);
+      };
+      nlohmann::json thresholds = nlohmann::json::array();
+      for (int t = 1; t <= 90; ++t) thresholds.push_back(t);
+      dso.push_back({{"label", g.label},
+                     {"mean_angle_deg", est(g.dso_angle)},
+                     {"share_unstable", est(g.dso_unstable)},
+                     {"threshold_deg", thresholds},
+                     {"share_above", share_above(g.dso_angles)}});
+    }
   }
   for (const BaselineDifference& c : d.comparisons) {
     std::map<std::string, double> base;
@@ -439,7 +528,8 @@ nlohmann::json figure_summary(const ReportData& d) {
             {"version", run.value("version", std::string())}}},
           {"success_curves", curves},
           {"trd_pairs", pairs},
-          {"trd_values", trds}};
+          {"trd_values", trds},
+          {"dso", {{"threshold_deg", d.dso_threshold_deg}, {"groups", dso}}}};
 }
 
 }  // namespace atlas

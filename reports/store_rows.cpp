@@ -26,6 +26,12 @@ std::string text(const nlohmann::json& j, const char* key) {
   return it != j.end() && it->is_string() ? it->get<std::string>() : "";
 }
 
+std::optional<bool> flag(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_boolean()) return std::nullopt;
+  return it->get<bool>();
+}
+
 ReportRow row_of(const nlohmann::json& j) {
   ReportRow r;
   r.id = text(j, "id");
@@ -45,6 +51,8 @@ ReportRow row_of(const nlohmann::json& j) {
     }
   }
   r.dso_angle_deg = number(j, "dso_angle_deg");
+  r.dso_unstable = flag(j, "dso_unstable");
+  r.authors_dt_unstable = flag(j, "authors_dt_unstable");
   r.clip = number(j, "clip_score");
   r.clip_status = text(j, "clip_status");
   if (j.contains("refine_cost") && j["refine_cost"].is_object()) {
@@ -53,6 +61,8 @@ ReportRow row_of(const nlohmann::json& j) {
     if (auto v = number(c, "chamfer_fraction_of_diagonal")) r.chamfer_pct = 100 * *v;
     if (auto v = number(c, "hausdorff_fraction_of_diagonal")) r.hausdorff_pct = 100 * *v;
     r.volume_change_pct = number(c, "volume_change_percent");
+    r.fscore_dso = number(c, "fscore_dso");
+    r.chamfer_dso = number(c, "chamfer_dso");
   }
   if (j.contains("render_sheets") && j["render_sheets"].is_object())
     for (const auto& [pass, file] : j["render_sheets"].items())
@@ -80,6 +90,8 @@ nlohmann::json row_record(const ReportRow& r) {
                       {"dso_angle_deg", opt(r.dso_angle_deg)}};
   j["error"] = r.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.error);
   j["standable_static"] = r.standable_static ? nlohmann::json(*r.standable_static) : nlohmann::json(nullptr);
+  j["dso_unstable"] = r.dso_unstable ? nlohmann::json(*r.dso_unstable) : nlohmann::json(nullptr);
+  j["authors_dt_unstable"] = r.authors_dt_unstable ? nlohmann::json(*r.authors_dt_unstable) : nlohmann::json(nullptr);
   if (!r.phi_max.empty()) j["perturbation"] = {{"phi_max", r.phi_max}, {"success_rate", r.success_rate}};
   if (r.clip) j["clip_score"] = *r.clip;
   if (r.refined)
@@ -87,7 +99,9 @@ nlohmann::json row_record(const ReportRow& r) {
                          r.chamfer_pct ? nlohmann::json(*r.chamfer_pct / 100) : nlohmann::json(nullptr)},
                         {"hausdorff_fraction_of_diagonal",
                          r.hausdorff_pct ? nlohmann::json(*r.hausdorff_pct / 100) : nlohmann::json(nullptr)},
-                        {"volume_change_percent", opt(r.volume_change_pct)}};
+                        {"volume_change_percent", opt(r.volume_change_pct)},
+                        {"fscore_dso", opt(r.fscore_dso)},
+                        {"chamfer_dso", opt(r.chamfer_dso)}};
   if (!r.render_sheets.empty()) j["render_sheets"] = r.render_sheets;
   if (!r.render_fall.empty()) j["render_fall"] = r.render_fall;
   if (!r.render_dir.empty()) j["render_dir"] = r.render_dir;

@@ -20,10 +20,13 @@ struct ReportRow {
   std::optional<double> margin_rad;
   std::vector<double> phi_max, success_rate;  ///< empty without the perturbation metric
   std::optional<double> dso_angle_deg;
+  std::optional<bool> dso_unstable;         ///< the DSO protocol's verdict: angle above its threshold
+  std::optional<bool> authors_dt_unstable;  ///< a simulated run needed the stable-step fallback
   std::optional<double> clip;  ///< when the clip metric ran
   std::string clip_status;     ///< clip metric: scored, not configured, not built, no prompt
   bool refined = false;        ///< a method other than the baseline ran
   std::optional<double> chamfer_pct, hausdorff_pct, volume_change_pct, iterations, refine_seconds;
+  std::optional<double> fscore_dso, chamfer_dso;  ///< DSO's geometry measures against the input
   std::string stop_reason;
   std::string record;                                ///< path of the record, relative to the store
   std::map<std::string, std::string> render_sheets;  ///< render metric: pass -> contact sheet, relative to the store

@@ -46,7 +46,7 @@ ReportFiles write_report(const std::string& store_dir, const ReportSettings& s) 
     const int status = std::system(cmd.c_str());
     if (status != 0)
       out.figures_error = "the figures command failed (" + cmd + ", status " + std::to_string(status) + ")";
-    for (const char* f : {"fig_success", "fig_trd_scatter", "fig_trd_hist"}) {
+    for (const char* f : {"fig_success", "fig_trd_scatter", "fig_trd_hist", "fig_dso_threshold"}) {
       if (!fs::exists(fs::path(out.out_dir) / (std::string(f) + ".svg"))) continue;
       figures.push_back(std::string(f) + ".svg");
       out.files.push_back(std::string(f) + ".svg");

@@ -14,7 +14,7 @@ packages=(
   clang libclang-rt-14-dev
   slurm-wlm munge python3-matplotlib chromium chromium-driver
   libcgal-demo assimp-testmodels
-  python3 python3-venv strace ccache libcsv-dev
+  python3 python3-venv strace ccache libcsv-dev libnanoflann-dev
 )
 missing=()
 for p in "${packages[@]}"; do

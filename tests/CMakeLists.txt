@@ -139,6 +139,7 @@ set_tests_properties(cli_evaluate record_schema hostile_files durable_writes run
 # Real-world tallies, the refinement-cost table, the Bradley-Terry fit (the paper's 7 : 5 pair, known
 # ratings, frozen boards), judgment records, GPTEval3D's file and atomic appends.
 atlas_unit_tests(atlas_reports_tests atlas_reports ${T}/reports/test_tally.cpp ${T}/reports/test_report_cost.cpp
+                 ${T}/reports/test_dso_table.cpp
                  ${T}/reports/test_elo.cpp ${T}/reports/test_append_lines.cpp)
 # matplotlib figures (valid, labelled, reproducible), the browser check itself, and `report` +
 # `compare` end to end (tables, figures, the page rendered in headless Chromium, the gate).
@@ -181,6 +182,14 @@ add_test(NAME mujoco_dso_parity
                  --atlas-bench $<TARGET_FILE:atlas-bench> --corpus ${PROJECT_SOURCE_DIR}/prompts/figurines.json
                  --report ${PROJECT_BINARY_DIR}/mujoco_dso_parity.md)
 set_tests_properties(mujoco_dso_parity PROPERTIES TIMEOUT 300 LABELS reference SKIP_RETURN_CODE 77)
+# DSO's geometry measure (fscore_dso, chamfer_dso through `atlas-bench fidelity`) against a reference
+# written from DSO's evaluate_geometry.py with trimesh and scipy, on 10 corpus meshes and changed copies:
+# F-score within 0.01 and Chamfer within 2 % of the reference's mean over five sampling seeds.
+add_test(NAME dso_geometry_parity
+         COMMAND bash ${T}/reference/run_reference.sh test_dso_geometry_parity.py
+                 --atlas-bench $<TARGET_FILE:atlas-bench> --corpus ${PROJECT_SOURCE_DIR}/prompts/figurines.json
+                 --report ${PROJECT_BINARY_DIR}/dso_geometry_parity.md)
+set_tests_properties(dso_geometry_parity PROPERTIES TIMEOUT 300 LABELS reference SKIP_RETURN_CODE 77)
 
 # ---- docs (tests/docs/)
 # The command reference's synopses (docs/commands.md) against every command's --help: no option it names is missing, none it has is left out.

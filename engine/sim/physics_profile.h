@@ -26,6 +26,10 @@ struct PhysicsProfile {
   double angular_damping = 0.05;  ///< 1/s, applied after the rotation update
   double density = 1000;          ///< kg/m^3
   double gravity = 9.81;          ///< m/s^2, along -z
+  /// The stable-step fallback (docs/protocol.md §2.9): a run at a fixed step that is flagged
+  /// integration_unstable runs again at the body's stable step (PlacedBody::stable_dt), and says
+  /// so. false: the run stays flagged, without a verdict (the authors' run as it was).
+  bool stable_step_fallback = true;
 };
 
 /// The profile called `name`: "atlas3d", "atlas3d-paper-params" or "exact".

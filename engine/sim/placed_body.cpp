@@ -22,7 +22,7 @@ double default_hull_band(const Mesh& mesh) {
 
 PlacedBody::PlacedBody(const Mesh& upright, const MassProperties& mp, const PhysicsProfile& profile,
                        const Platform& platform, ContactSet contacts)
-    : platform_(platform) {
+    : platform_(platform), stable_step_fallback_(profile.stable_step_fallback) {
   use_hull_ = contacts == ContactSet::kHull || (contacts == ContactSet::kAuto && platform.hull_contacts_suffice());
   band_ = default_hull_band(upright);
   if (use_hull_) hull_ = build_sim_model(upright, mp, profile, platform, ContactSet::kHull, band_);
@@ -122,11 +122,25 @@ SimSettings PlacedBody::resolved(SimSettings settings) const {
   return settings;
 }
 
+double PlacedBody::fallback_dt(const SimSettings& settings) const {
+  if (!stable_step_fallback_ || settings.dt <= 0) return 0;
+  const double dt = stable_dt(settings.sample_dt, settings.dt);
+  return dt < settings.dt && dt >= kSmallestFallbackStep ? dt : 0;
+}
+
 BodyRun PlacedBody::record(double phi_x, double phi_y, const SimSettings& settings) const {
   const SimState<double> s0 = start(phi_x, phi_y);
   TrajectoryRecorder recorder(s0, settings);
   BodyRun out;
+  out.dt = settings.dt;
   const LoopEnd end = run(s0, settings, recorder, &out.hull_fallback);
+  if (end.unstable && fallback_dt(settings) > 0) {
+    SimSettings stable = settings;
+    stable.dt = fallback_dt(settings);
+    out = record(phi_x, phi_y, stable);  // stable by the bound: it has no fallback of its own
+    out.stable_step_fallback = true;
+    return out;
+  }
   if (end.unstable)
     throw IntegrationUnstable(integration_unstable_message(all_.mass, all_.height, settings.dt, end,
                                                            stable_dt(settings.sample_dt, settings.sample_dt)));

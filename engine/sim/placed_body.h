@@ -24,7 +24,13 @@ struct BodyRun {
   SimModel<double> model;
   Trajectory trajectory;
   bool hull_fallback = false;  ///< the hull set was abandoned because the body sank deeper than its band
+  double dt = 0;               ///< the step the run used, s
+  bool stable_step_fallback = false;  ///< the asked-for step was flagged integration_unstable; `dt` is the stable one
 };
+
+/// The smallest stable step the fallback takes, s: a body that needs a shorter one (about 100
+/// times the authors' 1 ms run's steps) is left flagged; scaling it (--extent 1) is the remedy.
+constexpr double kSmallestFallbackStep = 1e-5;
 
 /// The default hull band for a mesh: 1 % of its bounding-box diagonal.
 double default_hull_band(const Mesh& mesh);
@@ -64,6 +70,12 @@ class PlacedBody {
   /// `settings` with a dt of 0 ("auto") replaced by stable_dt(settings.sample_dt, 1e-3).
   SimSettings resolved(SimSettings settings) const;
 
+  /// The step the stable-step fallback runs again at after a run at settings.dt was flagged
+  /// integration_unstable: stable_dt(settings.sample_dt, settings.dt), or 0 when there is none
+  /// (the profile has the fallback off, the step is already stable by the bound, or the stable
+  /// step is below kSmallestFallbackStep).
+  double fallback_dt(const SimSettings& settings) const;
+
   /// Steps s0 with the observer on the first model; falls back to every vertex as
   /// step_loop_with_fallback does (*fell_back says whether it did).
   template <class Observer>
@@ -72,7 +84,9 @@ class PlacedBody {
         first(), [this]() -> const SimModel<double>& { return all_; }, band_, s0, settings, obs, fell_back);
   }
 
-  /// The whole trajectory from start(phi_x, phi_y). Throws std::runtime_error if it diverges.
+  /// The whole trajectory from start(phi_x, phi_y). A run flagged integration_unstable runs again
+  /// at fallback_dt(settings) when there is one (BodyRun::stable_step_fallback); otherwise throws
+  /// IntegrationUnstable. Throws std::runtime_error if it diverges.
   BodyRun record(double phi_x, double phi_y, const SimSettings& settings) const;
 
   /// The model runs start on ("hull" or "all" in its `contacts`).
@@ -82,6 +96,7 @@ class PlacedBody {
 
  private:
   Platform platform_;
+  bool stable_step_fallback_ = true;  // the profile's
   bool use_hull_ = true;
   double band_ = 0;
   SimModel<double> hull_;        // candidates near the hull (the plane's shortcut); empty when unused

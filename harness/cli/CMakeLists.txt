@@ -1,5 +1,5 @@
 # The command line: each command parses its options, calls one library function and prints.
-add_executable(atlas-bench main.cpp argument_checks.cpp evaluate_command.cpp place_command.cpp replay_command.cpp
+add_executable(atlas-bench main.cpp argument_checks.cpp evaluate_command.cpp place_command.cpp fidelity_command.cpp replay_command.cpp
                refine_command.cpp run_command.cpp ingest_command.cpp prompts_command.cpp report_command.cpp
                compare_command.cpp tally_command.cpp render_command.cpp clip_command.cpp judge_command.cpp elo_command.cpp)
 target_include_directories(atlas-bench PRIVATE ${PROJECT_SOURCE_DIR})

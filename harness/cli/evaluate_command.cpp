@@ -24,6 +24,7 @@ struct EvaluateArgs {
   std::string json, manifest, corpus_dir;
   double extent = 0;
   bool no_dso = false;
+  bool no_dt_fallback = false;
   std::vector<std::string> metrics;
   int jobs = 0;
   bool quiet = false;
@@ -45,6 +46,7 @@ int run_evaluate(EvaluateArgs a) {
   int status = 0;
   const int bad = exit_status_of("evaluate", [&] {
     a.request.dso = !a.no_dso;
+    a.request.dt_fallback = !a.no_dt_fallback;
     a.request.perturbation = !a.metrics.empty();  // --metrics takes perturbation only
     const EvaluateOptions o = evaluate_options(a.request);
     const std::vector<MeshItem> items = items_of(a);
@@ -102,8 +104,11 @@ std::function<int()> add_evaluate_command(CLI::App& app) {
       ->check(platform_spec());
   cmd->add_option("--dt", args->request.dt,
                   "integration step of TRD and perturbation runs, s, or auto: the largest step stable for each body's "
-                  "mass and contacts (default: auto for profile exact, the authors' 0.001 for atlas3d)")
+                  "mass and contacts (default: auto for profile exact, the authors' 0.001 for atlas3d; a run "
+                  "flagged integration_unstable at a fixed step runs again at the stable one, see --no-dt-fallback)")
       ->check(step_spec());
+  cmd->add_flag("--no-dt-fallback", args->no_dt_fallback,
+                  "the stable-step fallback off: a run flagged integration_unstable at a fixed step (the authors' 1 ms) stays flagged, without a verdict, instead of running again at the body's stable step (docs/protocol.md §2.9)");
   cmd->add_option("--T", args->request.T, "simulated time for TRD, s")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

@@ -11,6 +11,7 @@
 #include "harness/cli/evaluate_command.h"
 #include "harness/cli/ingest_command.h"
 #include "harness/cli/judge_command.h"
+#include "harness/cli/fidelity_command.h"
 #include "harness/cli/place_command.h"
 #include "harness/cli/prompts_command.h"
 #include "harness/cli/refine_command.h"
@@ -33,7 +34,8 @@ int main(int argc, char** argv) {
       atlas::add_refine_command(app),        atlas::add_run_command(app),    atlas::add_ingest_command(app),
       atlas::add_prompts_command(app),       atlas::add_report_command(app), atlas::add_compare_command(app),
       atlas::add_tally_command(app),         atlas::add_render_command(app), atlas::add_clip_score_command(app),
-      atlas::add_clip_tokenize_command(app), atlas::add_judge_command(app),  atlas::add_elo_command(app)};
+      atlas::add_clip_tokenize_command(app), atlas::add_judge_command(app),  atlas::add_elo_command(app),
+      atlas::add_fidelity_command(app)};
   atlas::require_finite_floats(app);
   try {
     app.parse(argc, argv);

@@ -73,6 +73,13 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("--contacts", a->request.contacts, "contact candidates: auto, all or hull")
       ->capture_default_str()
       ->check(contact_set_name());
+  cmd->add_option("--dt", a->request.dt,
+                  "integration step of the trd and perturbation metrics, s, or auto (the body's stable step); sets "
+                  "trd.dt and perturbation.dt over the suite's parameters (default: auto for profile exact, the "
+                  "authors' 0.001 otherwise)")
+      ->check(step_spec());
+  cmd->add_flag("--no-dt-fallback", a->request.no_dt_fallback,
+                "the stable-step fallback off: a run flagged integration_unstable at a fixed step (the authors' 1 ms) stays flagged, without a verdict, instead of running again at the body's stable step (docs/protocol.md §2.9); for the metrics and every method that simulates (atlas3d's L_stand and check, cut-plane)");
   cmd->add_option("--corpus-dir", a->corpus_dir, "where a suite's corpus paths resolve (default: the setup cache)");
   cmd->add_option("--shard", a->request.shard, "take rows k-1, k-1+n, ... of the run (K/N, 1 <= K <= N)")
       ->capture_default_str();

@@ -215,7 +215,10 @@ nlohmann::json compute_row(const BenchmarkRow& row, const std::string& key, cons
                        {"iterations", log.iterations.size()},
                        {"attempts", log.attempts.size()},
                        {"returned_attempt", log.returned_attempt},
-                       {"seconds", log.seconds}};
+                       {"seconds", log.seconds},
+                       {"dt", log.changes.contains("stable_step_fallback") ? log.changes["stable_step_fallback"]["dt"]
+                                                                          : nlohmann::json(nullptr)},
+                       {kAuthorsDtUnstable, log.changes.contains("stable_step_fallback")}};
         t = Clock::now();
         r["refine_cost"] = refine_cost(input, refined, o.physics.profile);
         stages["refine_cost"] = since(t);
@@ -225,6 +228,9 @@ nlohmann::json compute_row(const BenchmarkRow& row, const std::string& key, cons
         placed = std::move(refined);
       }
       shared.fill(row.entry->id, placed, o.physics, plan.metrics, r, &stages, store.root(), row.entry->prompt);
+      // The row needed the stable-step fallback when its refinement's L_stand did, too.
+      if (r["refine"].is_object() && r["refine"][kAuthorsDtUnstable].get<bool>() && r[kAuthorsDtUnstable].is_boolean())
+        r[kAuthorsDtUnstable] = true;
     } catch (const std::exception& e) {
       std::string message = e.what();
       if (message.find(path) == std::string::npos) message = path + ": " + message;

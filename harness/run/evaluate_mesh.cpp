@@ -121,6 +121,7 @@ EvaluateOptions evaluate_options(const EvaluateRequest& r) {
   if (o.contacts == ContactSet::kHull && !o.platform.hull_contacts_suffice())
     throw std::invalid_argument("--contacts hull is not exact on " + r.platform +
                                 " (concave parts of a body can touch a sphere); use auto or all");
+  o.profile.stable_step_fallback = r.dt_fallback;
   if (r.density > 0) o.profile.density = r.density;
   if (r.ke >= 0) o.profile.material.ke = r.ke;
   if (r.kd >= 0) o.profile.material.kd = r.kd;

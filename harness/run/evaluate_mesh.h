@@ -60,6 +60,7 @@ struct EvaluateRequest {
   std::string platform = "plane";
   std::string dt;      ///< seconds, "auto", or "" for the profile's (exact: auto, else the authors' 1 ms)
   double T = 2.0;      ///< s
+  bool dt_fallback = true;  ///< PhysicsProfile::stable_step_fallback
   double density = 0;  ///< kg/m^3; 0: the profile's
   double ke = -1, kd = -1, kf = -1, mu = -1;  ///< the contact law's; negative: the profile's
   double support_tolerance = 0.005;           ///< fraction of the height

@@ -31,7 +31,8 @@ std::string platform_placement(const Platform& p) {
 }  // namespace
 
 void null_record_keys(const MetricList& metrics, nlohmann::json& record) {
-  for (const char* key : {"mass", "volume", "mass_volume", "com", "inertia", "capped_loops", "validation"})
+  for (const char* key :
+       {"mass", "volume", "mass_volume", "com", "inertia", "capped_loops", "validation", kAuthorsDtUnstable})
     record[key] = nullptr;
   for (const auto& m : metrics)
     for (const std::string& key : m->keys()) record[key] = nullptr;
@@ -49,10 +50,18 @@ void fill_record(const std::string& id, const Mesh& upright, const Physics& phys
   record["inertia"] = mat_json(mp.inertia);
   record["capped_loops"] = mp.capped_loops;
   const MetricInput in{id, upright, mp, physics.profile, physics.platform, physics.contacts, files_root, prompt};
+  record[kAuthorsDtUnstable] = false;
   for (const auto& m : metrics) {
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      record.update(m->evaluate(in));
+      nlohmann::json part = m->evaluate(in);
+      // One record key for every metric's fallback: true when any simulated run needed it.
+      const auto fell_back = part.find(kAuthorsDtUnstable);
+      if (fell_back != part.end()) {
+        if (fell_back->is_boolean() && fell_back->get<bool>()) record[kAuthorsDtUnstable] = true;
+        part.erase(fell_back);
+      }
+      record.update(part);
     } catch (const IntegrationUnstable& e) {
       // No verdict from this metric; the others still report (the DSO protocol runs its own frame).
       for (const std::string& key : m->keys()) record[key] = nullptr;
@@ -86,6 +95,7 @@ nlohmann::json to_json(const Physics& physics) {
             {"mu", p.material.mu},
             {"thickness", p.thickness}}},
           {"angular_damping", p.angular_damping},
+          {"stable_step_fallback", p.stable_step_fallback},
           {"contacts", contact_set_name(physics.contacts)},
           {"platform", physics.platform.name},
           {"platform_placement", platform_placement(physics.platform)}};

@@ -5,6 +5,7 @@
 #include "engine/mesh/convention_mass_properties.h"
 #include "engine/mesh/place_upright.h"
 #include "engine/sim/placed_body.h"
+#include "metrics/dso_geometry.h"
 #include "metrics/static_stability.h"
 #include "metrics/surface_distance.h"
 #include "metrics/trd.h"
@@ -36,7 +37,21 @@ nlohmann::json stand_summary(Mesh m, const PhysicsProfile& profile) {
 nlohmann::json refine_cost(const Mesh& input, const Mesh& refined, const PhysicsProfile& profile) {
   const SurfaceDistance d = surface_distance(input, refined);
   const double v0 = upright_volume(input, profile), v1 = upright_volume(refined, profile);
+  const DsoGeometrySettings gs;
+  const DsoGeometry g = dso_geometry(refined, input, gs);
   return {{"chamfer", d.chamfer},
+          {"fscore_dso", g.fscore},
+          {"chamfer_dso", g.chamfer},
+          {"dso_geometry",
+           {{"precision", g.precision},
+            {"recall", g.recall},
+            {"icp_iterations", g.icp_iterations},
+            {"samples", gs.samples},
+            {"tau", gs.tau},
+            {"icp_threshold", gs.icp_threshold},
+            {"icp_iterations_at_most", gs.icp_iterations},
+            {"seed", gs.seed},
+            {"frame", "each mesh's bounding box centred, largest side 1 (DSO's evaluate_geometry.py)"}}},
           {"hausdorff", d.hausdorff},
           {"diagonal", d.diagonal},
           {"chamfer_fraction_of_diagonal", d.chamfer / d.diagonal},

@@ -16,7 +16,9 @@ nlohmann::json stand_summary(Mesh m, const PhysicsProfile& profile);
 
 /// The refinement's cost: symmetric Chamfer and Hausdorff distances between the surfaces (also as
 /// fractions of the input's bounding-box diagonal), the volume change in percent of the input's
-/// (both put upright under `profile` first), and whether vertex order, faces and UVs were kept.
+/// (both put upright under `profile` first), whether vertex order, faces and UVs were kept, and
+/// DSO's F-score and Chamfer of the refined mesh against the input (metrics/dso_geometry:
+/// fscore_dso, chamfer_dso, and dso_geometry with its parts and constants).
 nlohmann::json refine_cost(const Mesh& input, const Mesh& refined, const PhysicsProfile& profile);
 
 }  // namespace atlas

@@ -80,6 +80,14 @@ RunOptions run_options(const RunRequest& a, const Suite& suite) {
     o.metric_params["clip"][key] = *file;
     o.params_source += std::string(" with clip.") + key + " from the command line";
   }
+  if (!a.dt.empty()) {
+    o.params_source += " with --dt " + a.dt;
+    for (const char* metric : {"trd", "perturbation"}) {
+      if (!o.metric_params.contains(metric) || !o.metric_params[metric].is_object())
+        o.metric_params[metric] = nlohmann::json::object();
+      o.metric_params[metric]["dt"] = a.dt == "auto" ? nlohmann::json("auto") : nlohmann::json(std::stod(a.dt));
+    }
+  }
   for (const std::string& c : a.configs) {
     const size_t eq = c.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == c.size())
@@ -87,6 +95,14 @@ RunOptions run_options(const RunRequest& a, const Suite& suite) {
     o.configs[c.substr(0, eq)] = load_method_config(c.substr(eq + 1));
   }
   o.physics.profile = named("--profile", [&] { return physics_profile(a.profile); });
+  if (a.no_dt_fallback) {
+    // Off for the metrics (the profile) and for every method that simulates (its dt_fallback key).
+    o.physics.profile.stable_step_fallback = false;
+    for (const std::string& m : o.methods) {
+      MethodConfig& config = o.configs[m];
+      if (make_method(m)->resolved_config(config).contains("dt_fallback")) config.values["dt_fallback"] = false;
+    }
+  }
   o.physics.platform = named("--platform", [&] { return parse_platform(a.platform); });
   o.physics.contacts = named("--contacts", [&] { return parse_contact_set(a.contacts); });
   if (o.physics.contacts == ContactSet::kHull && !o.physics.platform.hull_contacts_suffice())

@@ -17,6 +17,8 @@ struct RunRequest {
   std::string dso_engine, success_rule;
   std::string clip_model, clip_image_model, clip_text_model;
   std::string profile = "atlas3d", platform = "plane", contacts = "auto", shard = "1/1";
+  std::string dt;                ///< seconds or "auto": the trd and perturbation metrics' step; empty: theirs
+  bool no_dt_fallback = false;   ///< PhysicsProfile::stable_step_fallback off, and every method's dt_fallback
   bool force = false;
   bool any_profile = false;  ///< let a method be judged under another profile than its own
 };

@@ -119,6 +119,7 @@ Atlas3dLoop::Atlas3dLoop(const Mesh& upright, const RefineConfig& config, Guidan
   adjacency_ = timed(times_, "setup", [&] { return face_adjacency(cur_.F); });
   stand_.dt = c_.dt;
   stand_.profile = physics_profile(c_.profile);
+  stand_.profile.stable_step_fallback = c_.dt_fallback;
 }
 
 LossValue Atlas3dLoop::stand_of(const Eigen::MatrixX3d& X, double T) {

@@ -2,11 +2,14 @@
 
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <stdexcept>
 #include <tuple>
 
 #include "engine/mesh/mass_properties.h"
+#include "engine/mesh/place_upright.h"
 #include "engine/mesh/subdivide_midpoint.h"
+#include "engine/sim/placed_body.h"
 #include "engine/sim/step_loop.h"
 #include "methods/atlas3d/pull_back.h"
 #include "methods/atlas3d/refine_atlas3d.h"
@@ -52,6 +55,20 @@ StandCheck check_blend(const Mesh& upright, const Mesh& b, const PhysicsProfile&
   return out;
 }
 
+/// L_stand's step after a run at c.dt was flagged integration_unstable: the stable step of `input`
+/// placed upright (PlacedBody::fallback_dt, whole in the 0.02 s samples and so in every T), or 0.
+double stand_fallback_dt(const Mesh& input, const PhysicsProfile& profile, const RefineConfig& c) {
+  Mesh m = input;
+  place_upright(m, mass_properties(m, profile.mass, profile.density).com);
+  SimSettings at;
+  at.dt = c.dt;
+  try {
+    return PlacedBody(m, mass_properties(m, profile.mass, profile.density), profile, ground_plane()).fallback_dt(at);
+  } catch (const std::runtime_error&) {  // no mass, or off the constants' scale: no step helps
+    return 0;
+  }
+}
+
 }  // namespace
 
 nlohmann::json Atlas3dMethod::resolved_config(const MethodConfig& config) const {
@@ -62,7 +79,11 @@ Mesh Atlas3dMethod::refine_impl(const Mesh& upright, const MethodConfig& config,
   const auto start = std::chrono::steady_clock::now();  // attempts' iterations carry times since here
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const RefineConfig base = refine_config_from_json(config.values, config.source);
-  const PhysicsProfile profile = physics_profile(base.profile);
+  PhysicsProfile profile = physics_profile(base.profile);
+  profile.stable_step_fallback = base.dt_fallback;
+  // L_stand's step: the config's, until an attempt's L_stand is flagged integration_unstable at it.
+  double stand_dt = base.dt;
+  std::exception_ptr last_failure;  // the last attempt that could not be stepped, thrown when none ran
   // A coarse input is refined as it came and then, when no attempt passes, as its midpoint
   // subdivision: the same surface with room to move locally.
   const int levels = base.subdivide_below > 0 ? subdivision_levels_for(upright, base.subdivide_below) : 0;
@@ -88,7 +109,8 @@ Mesh Atlas3dMethod::refine_impl(const Mesh& upright, const MethodConfig& config,
                std::to_string(base.subdivide_below) +
                "); a result from there has more vertices and other faces: the input's vertices keep their "
                "indices, new ones are appended, UVs and colours interpolated"}};
-    const RefineConfig c = k == 0 ? base : restart_config(base, static_cast<size_t>(k - 1), config.source);
+    RefineConfig c = k == 0 ? base : restart_config(base, static_cast<size_t>(k - 1), config.source);
+    if (c.dt == base.dt) c.dt = stand_dt;
     const double offset = elapsed();
     RefineLog attempt;
     if (log.on_iteration)
@@ -102,9 +124,22 @@ Mesh Atlas3dMethod::refine_impl(const Mesh& upright, const MethodConfig& config,
     try {
       out = refine_atlas3d(input, c, *guidance_, &attempt);
     } catch (const IntegrationUnstable& e) {
+      const double stable = stand_dt == base.dt && base.dt_fallback ? stand_fallback_dt(input, profile, c) : 0;
+      if (stable > 0) {
+        // The stable-step fallback: this attempt, and every later one, at the input's stable step.
+        for (const auto& [stage, t] : attempt.timings) log.timings[stage] += t;
+        log.changes["stable_step_fallback"] = {{"authors_dt", base.dt},
+                                               {"dt", stable},
+                                               {"attempt", a},
+                                               {"reason", e.what()}};
+        stand_dt = stable;
+        --a;
+        continue;
+      }
       // An iterate the simulation cannot step (often many flat contacts on a light body): the
       // attempt fails with that reason and the next one runs; with none left, the row's error.
       if (a == total - 1 && !have_best) throw;
+      last_failure = std::current_exception();
       for (const auto& [stage, t] : attempt.timings) log.timings[stage] += t;
       log.attempts.push_back({{"attempt", a},
                               {"input", on_subdivision ? "subdivided" : "as given"},
@@ -179,6 +214,7 @@ Mesh Atlas3dMethod::refine_impl(const Mesh& upright, const MethodConfig& config,
     }
     if (check.passed) break;
   }
+  if (!have_best) std::rethrow_exception(last_failure);  // every attempt failed to step (the loop broke early)
   if (log.changes.contains("subdivided"))
     log.changes["subdivided"]["returned"] =
         best_subdivided ? "the subdivision's result" : "a result on the input as given";

@@ -22,6 +22,7 @@ void refine_fields(Fields& f, RefineConfig& c) {
   f.integer("iterations", c.iterations, 0, 1000000);
   f.integer("chamfer_pairs_every", c.chamfer_pairs_every, 1, 1000000);
   f.integer("subdivide_below", c.subdivide_below, 0, 100000000);
+  f.boolean("dt_fallback", c.dt_fallback);
   f.object("weights", [&](auto& r) {
     r.number("normal", c.weights.normal, 0, kBig);
     r.number("stand", c.weights.stand, 0, kBig);

@@ -72,6 +72,10 @@ struct RefineConfig {
   double stand_backtrack = 0;
   double stand_backtrack_lr = 0.5;
   double dt = 1e-3;  ///< s
+  /// The stable-step fallback (docs/protocol.md §2.9): an attempt whose L_stand is flagged
+  /// integration_unstable at dt runs again at the input's stable step, and so does every later
+  /// attempt; the check's runs fall back as PlacedBody::record does. false: such an attempt fails.
+  bool dt_fallback = true;
   std::string profile = "atlas3d";
   // Stop rule, checked on L_stand iterations.
   double stop_stand_below = 1e-4;  ///< stop when L_stand at T_max is below this and L_stable is 0 ...

@@ -43,6 +43,7 @@ namespace {
 template <class Fields>
 void cut_plane_fields(Fields& f, CutPlaneConfig& c) {
   f.text("profile", c.profile);
+  f.boolean("dt_fallback", c.dt_fallback);
   f.number("max_height_fraction", c.max_height_fraction, 1e-6, 0.5);
   f.integer("steps", c.steps, 1, 10000);
   f.number("trd_below", c.trd_below, 0, 2);
@@ -71,7 +72,8 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
   const auto start = std::chrono::steady_clock::now();  // each cut's record carries its time
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const CutPlaneConfig c = cut_plane_config(config);
-  const PhysicsProfile profile = physics_profile(c.profile);
+  PhysicsProfile profile = physics_profile(c.profile);
+  profile.stable_step_fallback = c.dt_fallback;
   const double zmin = upright.V.col(2).minCoeff(), height = upright.V.col(2).maxCoeff() - zmin;
   auto finish = [&](const std::string& why) { L.stop_reason = why; };
   const Candidate as_given = measure_cut(upright, profile, c);

@@ -9,6 +9,7 @@ namespace atlas {
 /// What the cut-plane search tries.
 struct CutPlaneConfig {
   std::string profile = "atlas3d";    ///< physics the result must stand under
+  bool dt_fallback = true;  ///< its TRD runs take the stable-step fallback (PhysicsProfile::stable_step_fallback)
   double max_height_fraction = 0.10;  ///< cut heights h in (0, this x height]
   int steps = 20;                     ///< ... tried at h_k = k / steps x that, k = 1..steps, smallest first
   double trd_below = 0.02;            ///< the result stands: TRD over 2 s below this ...

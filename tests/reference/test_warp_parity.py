@@ -423,7 +423,8 @@ def run_ours(binary, case, work, timeout, place_args=(), evaluate_args=(), tilts
     else:
         case["placed"] = placed
         mesh, mesh_args = placed, ["--up=+z"]
-    err = run([binary, "evaluate", mesh, "--profile", "atlas3d", "--json", ours_json] + mesh_args
+    # The authors' step as Warp runs it: no stable-step fallback (a body Warp diverges on stays flagged).
+    err = run([binary, "evaluate", mesh, "--profile", "atlas3d", "--no-dt-fallback", "--json", ours_json] + mesh_args
               + list(evaluate_args), timeout)
     # Exit 1 is "evaluated, and the record says what failed" (e.g. integration_unstable): read it.
     if err and not (err.startswith("exit 1") and os.path.exists(ours_json)):

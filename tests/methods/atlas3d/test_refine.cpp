@@ -99,7 +99,7 @@ TEST(RefineConfig, DefaultsAreDocumented) {
   // laplacian and chamfer, eps_relative, lr_fraction, reuse_gradient, backtracking, the budget, the
   // check and the restart are ours (the origin of each is in those tables).
   const nlohmann::json documented = nlohmann::json::parse(R"({
-    "iterations": 1000, "chamfer_pairs_every": 10, "subdivide_below": 300,
+    "iterations": 1000, "chamfer_pairs_every": 10, "subdivide_below": 300, "dt_fallback": true,
     "weights": {"stand": 1e5, "stable": 1e5, "normal": 2e3, "b_lap": 2e6, "laplacian": 2e5, "chamfer": 6e5, "guidance": 1, "margin": 0},
     "margin": {"target_rad": 0.1, "band": 0.005, "move_corners": true},
     "adam": {"beta1": 0.9, "beta2": 0.99, "eps": 1e-15, "lr_fraction": 1e-3, "eps_relative": 5e-3, "lr_decay": 1, "smoothing": 0},
@@ -301,6 +301,26 @@ TEST(Atlas3d, AStandingBoxIsReturnedUnchanged) {
   EXPECT_NE(log.stop_reason.find("already stands"), std::string::npos) << log.stop_reason;
   EXPECT_EQ(log.config["weights"]["stable"], 1e5);
   EXPECT_EQ(log.attempts.size(), 1u);  // no restart for what already stands
+}
+
+TEST(Atlas3d, AnL_standTheAuthorsStepCannotRunFallsBackToTheStableStep) {
+  // A standing 0.1 m cube (1 kg) is integration_unstable at 1 ms: L_stand's first run (the
+  // already-stands test) fails there, runs again at the cube's stable step, and the cube is
+  // returned as it is; the log keeps both steps. Without the fallback the refinement fails.
+  const Mesh m = test::box(0.1, 0.1, 0.1, Eigen::Vector3d(0, 0, 0.05), 2);
+  RefineLog log;
+  const Mesh out = Atlas3dMethod().refine(m, MethodConfig{}, &log);
+  EXPECT_EQ(out.V, m.V);
+  EXPECT_NE(log.stop_reason.find("already stands"), std::string::npos) << log.stop_reason;
+  ASSERT_TRUE(log.changes.contains("stable_step_fallback")) << log.changes.dump();
+  const nlohmann::json& fb = log.changes["stable_step_fallback"];
+  EXPECT_EQ(fb["authors_dt"].get<double>(), 1e-3);
+  EXPECT_LT(fb["dt"].get<double>(), 1e-3);
+  EXPECT_NEAR(std::fmod(0.1 / fb["dt"].get<double>() + 1e-9, 1.0), 0.0, 1e-6);  // whole in every T
+  EXPECT_NE(fb["reason"].get<std::string>().find("integration_unstable"), std::string::npos);
+  EXPECT_EQ(log.attempts.size(), 1u);
+  RefineLog off;
+  EXPECT_THROW(Atlas3dMethod().refine(m, MethodConfig{{{"dt_fallback", false}}, "test"}, &off), IntegrationUnstable);
 }
 
 TEST(Atlas3d, TwoRunsGiveBitwiseTheSameMesh) {
