@@ -278,7 +278,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
               "seconds", "changed rows", "Chamfer % over changed rows", "F-score (DSO)", "Chamfer (DSO)"},
              {},
              "'changed rows': rows whose mesh differs from the input (a row returned as is counts 0 in the means "
-             "to the left); that column's neighbour is the mean over those rows only. F-score and Chamfer (DSO): "
+             "to the left); 'Chamfer % over changed rows' is the mean over those rows only. F-score and Chamfer (DSO): "
              "DSO's evaluate_geometry.py measures of the refined mesh against its input, each scaled to a unit "
              "bounding box, 10,000 samples a side, point-to-point ICP, F-score at tau = 0.05 (higher is better), "
              "Chamfer the mean of the two mean nearest-sample distances.",
