@@ -36,7 +36,9 @@ nlohmann::json elo_board(const std::vector<Judgment>& js, const BoardSettings& s
         {"judge", s.judge.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.judge)},
         {"bootstrap", {{"resamples", s.resamples}, {"seed", s.seed}, {"level", 0.95}, {"over", "prompts"}}},
         {"model", "Bradley-Terry, P(i beats j) = 1 / (1 + 10^((e_j - e_i) / 400)), a draw a win for both, start 1000"},
-        {"fit", "maximum likelihood by Newton's method"}}},
+        {"fit", "maximum likelihood by Newton's method"},
+        {"gauge", s.gpteval3d_gauge ? "gpteval3d: free groups where GPTEval3D's Adam fit leaves their mean"
+                                    : "mean: free groups keep a mean of 1000"}}},
       {"criteria", nlohmann::json::object()}};
   for (const std::string& id : ids) {
     const Criterion& c = criterion(id);
@@ -51,6 +53,7 @@ nlohmann::json elo_board(const std::vector<Judgment>& js, const BoardSettings& s
     es.resamples = s.resamples;
     es.seed = s.seed;
     es.key = "elo/" + id;
+    es.gpteval3d_gauge = s.gpteval3d_gauge;
     const EloFit fit = fit_elo(games, es);
     std::set<std::string> judges;
     for (const Judgment& j : js)

@@ -21,6 +21,7 @@ struct BoardSettings {
   nlohmann::json frozen;                  ///< an earlier board whose ratings stay fixed (null: none)
   int resamples = 1000;
   uint64_t seed = 0;
+  bool gpteval3d_gauge = false;  ///< EloSettings::gpteval3d_gauge
 };
 
 /// The games of one criterion: a left win is 1 for the left method (a draw 0.5), keyed by prompt.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <set>
 #include <tuple>
@@ -209,6 +210,34 @@ PointFit point_fit(const WinMatrix& w, const std::map<std::string, double>& fixe
   return out;
 }
 
+// GPTEval3D's compute_glide_elo on the win counts A (utils/glide_elo.py): Adam on the loss
+// sum A(i, j) log(1 + 10^((e_j - e_i) / 400)) from 1000, the fixed ratings' gradient zeroed.
+Eigen::VectorXd glide_elo(const Eigen::MatrixXd& A, const std::vector<bool>& fixed, const Eigen::VectorXd& start) {
+  const Eigen::Index n = A.rows();
+  Eigen::VectorXd e = start, m = Eigen::VectorXd::Zero(n), v = Eigen::VectorXd::Zero(n);
+  const double b1 = 0.9, b2 = 0.999, eps = 1e-8, lr = 0.1;
+  double b1t = 1, b2t = 1;
+  for (int t = 1; t <= 10000; ++t) {
+    Eigen::VectorXd grad = Eigen::VectorXd::Zero(n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (i == j || A(i, j) <= 0) continue;
+        const double w = A(i, j) * kScale / (1.0 + std::exp(-kScale * (e(j) - e(i))));
+        grad(j) += w;
+        grad(i) -= w;
+      }
+    b1t *= b1;
+    b2t *= b2;
+    for (Eigen::Index q = 0; q < n; ++q) {
+      const double g = fixed[size_t(q)] ? 0.0 : grad(q);
+      m(q) = b1 * m(q) + (1 - b1) * g;
+      v(q) = b2 * v(q) + (1 - b2) * g * g;
+      e(q) -= lr * (m(q) / (1 - b1t)) / (std::sqrt(v(q) / (1 - b2t)) + eps);
+    }
+  }
+  return e;
+}
+
 }  // namespace
 
 EloFit fit_elo(const std::vector<Game>& games, const EloSettings& s) {
@@ -221,6 +250,33 @@ EloFit fit_elo(const std::vector<Game>& games, const EloSettings& s) {
     EloRating& r = out.ratings[w.names[i]];
     r.elo = r.low = r.high = p.elo(Eigen::Index(i));
     r.fixed = s.fixed.count(w.names[i]) > 0;
+  }
+  // GPTEval3D's gauge: each group without a fixed rating moved to where its Adam fit leaves it.
+  std::map<std::string, double> shift;
+  if (s.gpteval3d_gauge) {
+    std::vector<bool> fixed(w.names.size());
+    Eigen::VectorXd start = Eigen::VectorXd::Constant(Eigen::Index(w.names.size()), 1000);
+    for (size_t i = 0; i < w.names.size(); ++i)
+      if (const auto it = s.fixed.find(w.names[i]); it != s.fixed.end()) fixed[i] = true, start(Eigen::Index(i)) = it->second;
+    const Eigen::VectorXd adam = glide_elo(w.A, fixed, start);
+    for (const std::vector<Eigen::Index>& members : groups(w.A)) {
+      bool anchored = false;
+      double offset = 0;
+      for (Eigen::Index i : members) {
+        anchored = anchored || fixed[size_t(i)];
+        offset += (adam(i) - p.elo(i)) / double(members.size());
+      }
+      if (anchored || members.size() < 2) continue;
+      for (Eigen::Index i : members) shift[w.names[size_t(i)]] = offset;
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "gauge gpteval3d: %zu free ratings moved by %+.3f Elo, to the mean GPTEval3D's Adam fit leaves "
+                    "them at",
+                    members.size(), offset);
+      out.notes.push_back(text);
+    }
+    for (auto& [name, r] : out.ratings)
+      if (shift.count(name)) r.elo = r.low = r.high = r.elo + shift[name];
   }
   for (const Game& g : games) {
     out.ratings[g.a].games += 1;
@@ -250,8 +306,10 @@ EloFit fit_elo(const std::vector<Game>& games, const EloSettings& s) {
         samples[wb.names[i]].push_back(pb.elo(Eigen::Index(i)));
   }
   for (auto& [name, r] : out.ratings)
-    if (const auto it = samples.find(name); it != samples.end() && !it->second.empty())
+    if (const auto it = samples.find(name); it != samples.end() && !it->second.empty()) {
       std::tie(r.low, r.high) = percentile_interval(it->second, s.level);
+      if (shift.count(name)) r.low += shift[name], r.high += shift[name];
+    }
   if (helped > 0)
     out.notes.push_back(std::to_string(helped) + " of " + std::to_string(s.resamples) +
                         " bootstrap resamples were regularised the same way");

@@ -23,6 +23,11 @@ struct EloSettings {
   double level = 0.95;
   uint64_t seed = 0;
   std::string key;  ///< names the bootstrap's draws (e.g. the criterion)
+  /// Where the free ratings of a group that met no fixed one sit: false, a mean of 1000; true,
+  /// where GPTEval3D's own fit leaves them (its Adam schedule run on the win counts: every rating
+  /// from 1000, lr 0.1, betas 0.9 and 0.999, eps 1e-8, 10,000 full-batch steps; the group and its
+  /// interval moved by one constant). Anchored groups are the same either way.
+  bool gpteval3d_gauge = false;
 };
 
 /// One method's rating.

@@ -26,6 +26,7 @@ std::string evaluate_table(const nlohmann::json& doc) {
   std::snprintf(line, sizeof line, "%-22s %8s %10s %6s %10s %8s %9s %9s %8s\n", "mesh", "verts", "mass_kg", "stands",
                 "margin_deg", "trd", "tilt_deg", "dso_deg", "dso");
   out += line;
+  size_t fell_back = 0;
   for (const auto& r : doc.at("meshes")) {
     const std::string id = r.value("id", std::string("?"));
     if (!r["error"].is_null()) {
@@ -41,13 +42,23 @@ std::string evaluate_table(const nlohmann::json& doc) {
     const std::string dso = r.contains("dso_error") && !r["dso_error"].is_null() ? "diverged"
                             : r["dso_unstable"].is_boolean() ? (r["dso_unstable"].get<bool>() ? "unstable" : "stable")
                                                              : "-";
+    // A record whose runs needed the stable-step fallback is marked at its TRD (docs/protocol.md §2.9).
+    const bool stable_step = r.contains("authors_dt_unstable") && r["authors_dt_unstable"].is_boolean() &&
+                             r["authors_dt_unstable"].get<bool>();
+    fell_back += stable_step ? 1 : 0;
+    const std::string trd = num(r["trd"], "%.4f") + (stable_step ? "*" : "");
     std::snprintf(line, sizeof line, "%-22s %8s %10s %6s %10s %8s %9s %9s %8s\n", id.substr(0, 22).c_str(),
                   verts.c_str(), num(r["mass"], "%.4g").c_str(),
                   r["standable_static"].is_boolean() ? (r["standable_static"].get<bool>() ? "yes" : "no") : "-",
-                  num(margin_deg, "%.2f").c_str(), num(r["trd"], "%.4f").c_str(),
+                  num(margin_deg, "%.2f").c_str(), trd.c_str(),
                   num(r["final_tilt_deg"], "%.2f").c_str(), num(r["dso_angle_deg"], "%.2f").c_str(), dso.c_str());
     out += line;
   }
+  if (fell_back > 0)
+    out += "* " + std::to_string(fell_back) +
+           (fell_back == 1 ? " mesh" : " meshes") +
+           " ran at the body's stable step: the fixed step was flagged integration_unstable (record: dt, "
+           "authors_dt_unstable; --no-dt-fallback keeps the flag)\n";
   return out;
 }
 

@@ -157,6 +157,9 @@ add_test(NAME judging_cli COMMAND ${Python3_EXECUTABLE} ${T}/reports/judging/tes
 add_test(NAME elo_gpteval3d_fit COMMAND ${Python3_EXECUTABLE} ${T}/reports/test_elo_gpteval3d.py $<TARGET_FILE:atlas-bench>)
 set_tests_properties(elo_gpteval3d_fit PROPERTIES TIMEOUT 300)
 set_tests_properties(judging_cli PROPERTIES TIMEOUT 600)
+# `judge export-tournament`: GPTEval3D's tournament layout, read the way its T23DMethod reads a method folder.
+add_test(NAME export_tournament COMMAND ${Python3_EXECUTABLE} ${T}/reports/judging/test_export_tournament.py $<TARGET_FILE:atlas-bench>)
+set_tests_properties(export_tournament PROPERTIES TIMEOUT 600)
 # The human judges' page (`judge page`) driven in headless Chromium by selenium: buttons, keys,
 # progress across a reload, Export's download, then `judge import` and `elo`. 77 without a browser
 # (a failure under CI=true).

@@ -1,5 +1,6 @@
 #include "engine/render/orbit_cameras.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -40,9 +41,10 @@ std::vector<Camera> orbit_cameras(const OrbitRig& rig, const Eigen::Vector3d& ce
   if (rig.views < 1) throw std::invalid_argument("cameras: at least one view");
   std::vector<Camera> out;
   out.reserve(size_t(rig.views));
+  const int parts = rig.endpoint ? std::max(rig.views - 1, 1) : rig.views;
   for (int k = 0; k < rig.views; ++k)
     out.push_back(
-        orbit_camera(360.0 * k / rig.views, rig.elevation_deg, rig.distance, rig.fovy_deg, centre, width, height));
+        orbit_camera(360.0 * k / parts, rig.elevation_deg, rig.distance, rig.fovy_deg, centre, width, height));
   return out;
 }
 

@@ -16,6 +16,10 @@ struct OrbitRig {
   double elevation_deg = 15;  ///< above the horizontal plane through the centre
   double distance = 2.0;      ///< from the centre, metres
   double fovy_deg = 70;       ///< vertical field of view
+  /// true: azimuths 0, 360/(views - 1), ..., 360 degrees, the last view the first one again: the
+  /// spacing of threestudio's test split (`torch.linspace(0, 360, n_test_views)`), which GPTEval3D's
+  /// renders follow. false: 0, 360/views, ..., its validation split's.
+  bool endpoint = false;
 };
 
 /// One pinhole camera of W by H pixels.
@@ -47,7 +51,7 @@ struct Camera {
 Camera orbit_camera(double azimuth_deg, double elevation_deg, double distance, double fovy_deg,
                     const Eigen::Vector3d& centre, int width, int height);
 
-/// The rig's views around `centre`, in azimuth order.
+/// The rig's views around `centre`, in azimuth order (OrbitRig::endpoint: which spacing).
 std::vector<Camera> orbit_cameras(const OrbitRig& rig, const Eigen::Vector3d& centre, int width, int height);
 
 /// cameras.json's content: per view its azimuth, elevation, c2w (4 by 4, row-major) and

@@ -23,6 +23,7 @@ std::function<int()> add_elo_command(CLI::App& app) {
     std::vector<std::string> anchors;
     int resamples = 1000;
     uint64_t seed = 0;
+    std::string gauge = "mean";
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -31,7 +32,8 @@ std::function<int()> add_elo_command(CLI::App& app) {
       "model P(i beats j) = 1 / (1 + 10^((e_j - e_i)/400)), a tie a win for both, everyone from 1000, by Newton's "
       "method; 95 % intervals by bootstrap over prompts. With an anchor (GPTEval3D freezes DreamFusion at 1000: "
       "--anchor given/baseline=1000) the ratings are GPTEval3D's; without one ours keep a mean of 1000 while "
-      "GPTEval3D's Adam fit drifts, so all its ratings differ from ours by one constant (up to 15 Elo in our tests). "
+      "GPTEval3D's Adam fit drifts, so all its ratings differ from ours by one constant (up to 15 Elo in our tests; "
+      "--gauge gpteval3d gives its numbers). "
       "Writes RUN/judging/elo.json (the report's Elo column) and prints one table per criterion.");
   cmd->add_option("run", a->store, "results store with judging/judgments.jsonl (or give --judgments)");
   cmd->add_option("--judgments", a->judgments,
@@ -48,6 +50,11 @@ std::function<int()> add_elo_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));
   cmd->add_option("--seed", a->seed, "bootstrap seed")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--gauge", a->gauge,
+                  "where ratings with no anchor sit: mean (a mean of 1000) or gpteval3d (where GPTEval3D's own Adam "
+                  "fit, lr 0.1 for 10,000 steps from 1000, leaves them: its numbers, drift included)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"mean", "gpteval3d"}));
   cmd->add_option("--json", a->json,
                   "also write the board here: {\"criteria\": {C: {\"ratings\": {M: {\"elo\", \"ci\", \"games\"}}}}}");
   return when_parsed(cmd, "elo", [=] {
@@ -116,6 +123,7 @@ std::function<int()> add_elo_command(CLI::App& app) {
     }
     s.resamples = a->resamples;
     s.seed = a->seed;
+    s.gpteval3d_gauge = a->gauge == "gpteval3d";
     nlohmann::json board = elo_board(js, s);
     board["provenance"] = provenance("elo");
     board["judgments"] = a->judgments.empty() ? "judging/judgments.jsonl" : a->judgments;

@@ -7,6 +7,7 @@
 #include "engine/parallel/task_pool.h"
 #include "harness/cli/exit_status.h"
 #include "harness/run/provenance.h"
+#include "harness/run/tournament_export.h"
 #include "reports/judging/judge_page.h"
 #include "reports/judging/judge_plan.h"
 #include "reports/judging/judge_run.h"
@@ -25,6 +26,8 @@ std::function<int()> add_judge_command(CLI::App& app) {
     uint64_t seed = 0;
     double timeout = 600;
     int jobs = 0;
+    bool quiet = false;
+    TournamentSettings tournament;
   };
   auto a = std::make_shared<Args>();
   CLI::App* judge = app.add_subcommand(
@@ -97,6 +100,28 @@ std::function<int()> add_judge_command(CLI::App& app) {
       ->required();
   exp->add_option("--name", a->name, "only this judge's records (default: all)");
 
+  CLI::App* tour = judge->add_subcommand(
+      "export-tournament",
+      "Write RUN's rows as a GPTEval3D tournament folder (its assets/data_format.md): config.json, prompts.json and "
+      "methods/<source>-<method>/<prompt index>/0/rgb_<i>.png and normal_<i>.png, rendered from threestudio's "
+      "test cameras (120 views at 512 x 512, azimuths linspace(0, 360, 120)), for GPTEval3D's gpt_eval_alpha.py");
+  tour->add_option("run", a->store, "results store of `atlas-bench run`")->required();
+  tour->add_option("--out", a->out, "tournament folder to write (must not exist, or be empty)")->required();
+  tour->add_option("--views", a->tournament.views, "views per object (GPTEval3D: 120)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600));
+  tour->add_option("--size", a->tournament.size, "image side in pixels (GPTEval3D: 512)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8192));
+  tour->add_option("--distance", a->tournament.distance,
+                   "camera distance from the bounding-box centre, metres (Atlas3D's configs: 2.0; threestudio's default "
+                   "1.5)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  tour->add_option("--spp", a->tournament.spp, "samples per pixel")->capture_default_str()->check(CLI::Range(1, 256));
+  tour->add_option("-j,--jobs", a->jobs, "threads (default: all cores)")->check(CLI::Range(0, 4096));
+  tour->add_flag("-q,--quiet", a->quiet, "no progress lines");
+
   return [=]() -> int {
     if (!judge->parsed()) return -1;
     if (plan->parsed())
@@ -148,6 +173,17 @@ std::function<int()> add_judge_command(CLI::App& app) {
           for (const std::string& why : rejected) std::fprintf(stderr, "judge import: %s\n", why.c_str());
           throw;
         }
+      });
+    if (tour->parsed())
+      return exit_status_of("judge export-tournament", [&] {
+        set_worker_threads(a->jobs);
+        const TournamentExport r = export_tournament(
+            a->store, a->out, a->tournament, [&](size_t done, size_t total, const std::string& row) {
+              if (!a->quiet) std::fprintf(stderr, "[%zu/%zu] %s\n", done, total, row.c_str());
+            });
+        for (const std::string& why : r.skipped) std::fprintf(stderr, "judge export-tournament: skipped %s\n", why.c_str());
+        std::printf("judge export-tournament: %zu methods, %zu prompts, %zu objects of %d views to %s\n",
+                    r.methods.size(), r.prompts, r.objects, a->tournament.views, a->out.c_str());
       });
     return exit_status_of("judge export", [&] {
       const size_t n = export_gpteval3d(a->store, a->out, a->name);

@@ -2,7 +2,8 @@
 random tournaments of 2 to 6 methods with 15 % draws, written as GPTEval3D's comparisons.json:
 with one method frozen at 1000 (as GPTEval3D freezes DreamFusion) the ratings agree to 1e-4 Elo;
 without an anchor they differ by one constant per tournament (Adam's per-coordinate steps let
-GPTEval3D's mean drift from 1000, ours stays there), which the test measures and prints.
+GPTEval3D's mean drift from 1000, ours stays there), which the test measures and prints; with
+`--gauge gpteval3d` the free ratings are GPTEval3D's to 1e-4 Elo.
 
 Usage: test_elo_gpteval3d.py ATLAS_BENCH"""
 import json
@@ -34,7 +35,7 @@ def tournament(rng, n):
     return methods, games
 
 
-def ours(binary, tmp, games, anchor=None):
+def ours(binary, tmp, games, anchor=None, gauge=None):
     path = os.path.join(tmp, "comparisons.json")
     with open(path, "w") as f:  # GPTEval3D's file: criterion 5 (overall), keyed as its code keys it
         json.dump({"5": [{"m1": a, "m2": b, "result": r} for a, b, r in games]}, f)
@@ -42,6 +43,8 @@ def ours(binary, tmp, games, anchor=None):
     cmd = [binary, "elo", "--judgments", path, "--bootstrap", "0", "--json", out]
     if anchor:
         cmd += ["--anchor", f"{anchor}=1000"]
+    if gauge:
+        cmd += ["--gauge", gauge]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     ratings = json.load(open(out))["criteria"]["overall"]["ratings"]
@@ -68,6 +71,12 @@ def main():
                   f"GPTEval3D's mean {mean_ref:.3f}, ours {statistics.mean(free.values()):.3f})")
             if not worst < 1e-4:
                 print(f"FAIL tournament {t}: anchored ratings differ by {worst} Elo")
+                failures += 1
+            gauged = ours(binary, tmp, games, gauge="gpteval3d")
+            worst_gauged = max(abs(gauged[m] - ref_free[m]) for m in methods)
+            print(f"tournament {t}: --gauge gpteval3d, worst difference from GPTEval3D's free ratings {worst_gauged:.2e} Elo")
+            if not worst_gauged < 1e-4:
+                print(f"FAIL tournament {t}: --gauge gpteval3d differs from GPTEval3D's free fit by {worst_gauged} Elo")
                 failures += 1
             if not spread < 1e-3:
                 print(f"FAIL tournament {t}: the free ratings differ by more than one constant (spread {spread})")
