@@ -186,7 +186,8 @@ add_test(NAME mujoco_dso_parity
                  --report ${PROJECT_BINARY_DIR}/mujoco_dso_parity.md)
 set_tests_properties(mujoco_dso_parity PROPERTIES TIMEOUT 300 LABELS reference SKIP_RETURN_CODE 77)
 # DSO's geometry measure (fscore_dso, chamfer_dso through `atlas-bench fidelity`) against a reference
-# written from DSO's evaluate_geometry.py with trimesh and scipy, on 10 corpus meshes and changed copies:
+# written from DSO's evaluate_geometry.py with trimesh and scipy, on 10 corpus meshes against changed
+# copies and against their cut-plane refinements where it cuts:
 # F-score within 0.01 and Chamfer within 2 % of the reference's mean over five sampling seeds.
 add_test(NAME dso_geometry_parity
          COMMAND bash ${T}/reference/run_reference.sh test_dso_geometry_parity.py

@@ -2,8 +2,9 @@
 with DSO's geometry measure written from its published function (dso_geometry_reference.py:
 trimesh's sampling, scipy's cKDTree, open3d's point-to-point ICP in numpy).
 
-Pairs: the first corpus meshes of the suite, each placed upright, against a copy changed the way a
-refinement changes a mesh, by a different amount each: the bottom flattened, the body bent sideways
+Pairs: the first corpus meshes of the suite, each placed upright, against its cut-plane refinement
+where that method changes it (a real refinement of the registry: a horizontal cut of the bottom),
+and against a copy changed the way a refinement changes a mesh, by a different amount each: the bottom flattened, the body bent sideways
 by 1-6.4 % of its height, and turned 2-4 degrees and moved 1 % (so that ICP has work). The two sides
 draw their samples differently (our Mersenne Twister, numpy's generator), so the reference is the
 mean over five sampling seeds, and the report shows how far its own seeds spread: F-score's shares
@@ -68,6 +69,23 @@ def changed(vertices, k):
     return v @ rot.T + 0.01 * h * np.array([1.0, 0.5, 0.0])
 
 
+def compare(binary, reference, generated, label):
+    """(table row, within tolerance) of `atlas-bench fidelity reference generated` against the reference."""
+    ours = json.loads(subprocess.run([binary, "fidelity", reference, generated], check=True,
+                                     capture_output=True, text=True).stdout)
+    refs = [dso_geometry(generated, reference, seed) for seed in SEEDS]
+    f_ref = float(np.mean([r[0] for r in refs]))
+    c_ref = float(np.mean([r[1] for r in refs]))
+    f_spread = max(r[0] for r in refs) - min(r[0] for r in refs)
+    c_spread = (max(r[1] for r in refs) - min(r[1] for r in refs)) / c_ref
+    df = abs(ours["fscore_dso"] - f_ref)
+    dc = abs(ours["chamfer_dso"] - c_ref) / c_ref
+    ok = df <= F_TOLERANCE and dc <= CHAMFER_TOLERANCE
+    return (f"| {label} | {ours['fscore_dso']:.4f} | {f_ref:.4f} | {df:.4f} | {f_spread:.4f} | "
+            f"{ours['chamfer_dso']:.5f} | {c_ref:.5f} | {100 * dc:.2f} | {100 * c_spread:.2f} | "
+            f"{'ok' if ok else 'FAIL'} |"), ok
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--atlas-bench", required=True)
@@ -96,22 +114,19 @@ def main(argv=None):
             v, faces = read_obj(placed)
             after = os.path.join(work, f"{e['id']}.changed.obj")
             write_obj(after, changed(v, k), faces)
-            ours = json.loads(subprocess.run([args.atlas_bench, "fidelity", placed, after], check=True,
-                                             capture_output=True, text=True).stdout)
-            refs = [dso_geometry(after, placed, seed) for seed in SEEDS]
-            f_ref = float(np.mean([r[0] for r in refs]))
-            c_ref = float(np.mean([r[1] for r in refs]))
-            f_spread = max(r[0] for r in refs) - min(r[0] for r in refs)
-            c_spread = (max(r[1] for r in refs) - min(r[1] for r in refs)) / c_ref
-            df = abs(ours["fscore_dso"] - f_ref)
-            dc = abs(ours["chamfer_dso"] - c_ref) / c_ref
-            ok = df <= F_TOLERANCE and dc <= CHAMFER_TOLERANCE
-            if not ok:
-                failed.append(e["id"])
-            rows.append(f"| {e['id']} | {ours['fscore_dso']:.4f} | {f_ref:.4f} | {df:.4f} | {f_spread:.4f} | "
-                        f"{ours['chamfer_dso']:.5f} | {c_ref:.5f} | {100 * dc:.2f} | {100 * c_spread:.2f} | "
-                        f"{'ok' if ok else 'FAIL'} |")
-            print(rows[-1], flush=True)
+            pairs = [(e["id"] + " changed", after)]
+            cut = os.path.join(work, f"{e['id']}.cut-plane.obj")
+            subprocess.run([args.atlas_bench, "refine", placed, "--method", "cut-plane", "--out", cut, "-q"],
+                           check=True, capture_output=True)
+            with open(os.path.join(work, f"{e['id']}.cut-plane.log.json"), encoding="utf-8") as fh:
+                if "not cut" not in json.load(fh)["stop_reason"]:
+                    pairs.append((e["id"] + " cut-plane", cut))
+            for label, mesh in pairs:
+                row, ok = compare(args.atlas_bench, placed, mesh, label)
+                rows.append(row)
+                if not ok:
+                    failed.append(label)
+                print(row, flush=True)
     table = ("| pair | F ours | F reference (5 seeds) | abs diff | reference seed spread | Chamfer ours | "
              "Chamfer reference | rel diff % | reference seed spread % | |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n"
              + "\n".join(rows) + "\n")
