@@ -28,6 +28,7 @@ EvaluateOptions evaluate_options_of(const Options& o) {
   r.contacts = o.get("contacts", r.contacts);
   r.platform = o.get("platform", r.platform);
   r.dt = o.get("dt", r.dt);
+  r.dt_fallback = o.get("dt_fallback", r.dt_fallback);
   r.T = o.get("T", r.T);
   r.density = o.get("density", r.density);
   r.ke = o.get("ke", r.ke);

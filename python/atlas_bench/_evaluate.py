@@ -12,7 +12,7 @@ METRICS = ("static", "trd", "perturbation", "dso")
 
 
 def _evaluate_options(profile, metrics, dso, up, extent, id, prompt, contacts, platform, dt, T, density, ke, kd,
-                      kf, mu, support_tol, dso_engine, trials, seed, phi_max, success_rule) -> str:
+                      kf, mu, support_tol, dso_engine, trials, seed, phi_max, success_rule, dt_fallback=True) -> str:
     """The keyword arguments checked as `evaluate`'s options are, as the extension's JSON."""
     if metrics is None:
         metrics = ["static", "trd"] + (["dso"] if dso else [])
@@ -37,7 +37,14 @@ def _evaluate_options(profile, metrics, dso, up, extent, id, prompt, contacts, p
         trials=number("trials", trials, minimum=1, maximum=100000000, integer=True),
         seed=number("seed", seed, minimum=0, integer=True),
         phi_max=None if phi_max is None else [number("phi_max", p, minimum=0) for p in phi_max],
-        success_rule=success_rule)
+        success_rule=success_rule, dt_fallback=_flag("dt_fallback", dt_fallback))
+
+
+def _flag(name, value):
+    """`value` checked as a bool option."""
+    if not isinstance(value, bool):
+        raise ValueError(f"{name}: expected True or False, got {value!r}")
+    return value
 
 
 def evaluate(mesh: MeshLike, profile: str = "atlas3d", metrics: Optional[Sequence[str]] = None, *, dso: bool = True,
@@ -47,7 +54,7 @@ def evaluate(mesh: MeshLike, profile: str = "atlas3d", metrics: Optional[Sequenc
              kf: Optional[float] = None, mu: Optional[float] = None, support_tol: float = 0.005,
              dso_engine: str = "mujoco", trials: int = 100, seed: int = 0,
              phi_max: Optional[Sequence[float]] = None, success_rule: str = "upright-end",
-             threads: Optional[int] = None) -> dict:
+             dt_fallback: bool = True, threads: Optional[int] = None) -> dict:
     """The record `atlas-bench evaluate --json` writes for one mesh: the same keys, the same values.
 
     mesh: a Mesh (placed again, as the command places a file) or the path of a mesh file.
@@ -59,6 +66,9 @@ def evaluate(mesh: MeshLike, profile: str = "atlas3d", metrics: Optional[Sequenc
     contacts: "auto", "all" or "hull". platform: "plane", "incline:DEG" or "sphere:RADIUS".
     dt: integration step in seconds, "auto" (each body's stable step), or None (the profile's:
         auto for exact, else the authors' 0.001). T: simulated time for TRD, seconds.
+    dt_fallback: a run flagged integration_unstable at a fixed step runs again at the body's stable
+        step, and the record says so (dt, authors_dt_unstable); False keeps the flag without a
+        verdict, as --no-dt-fallback (docs/protocol.md §2.9).
     density (kg/m^3), ke (N/m), kd (N s/m), kf (N s/m), mu: the profile's unless given.
     support_tol: the support polygon's band, a fraction of the mesh height.
     dso_engine: "mujoco" (DSO's protocol in MuJoCo itself) or "native".
@@ -72,7 +82,7 @@ def evaluate(mesh: MeshLike, profile: str = "atlas3d", metrics: Optional[Sequenc
     arg = mesh_argument(mesh)
     options = _evaluate_options(profile, metrics, dso, up, extent, default_id(arg) if id is None else str(id), prompt,
                                 contacts, platform, dt, T, density, ke, kd, kf, mu, support_tol, dso_engine, trials,
-                                seed, phi_max, success_rule)
+                                seed, phi_max, success_rule, dt_fallback)
     return json.loads(_core.evaluate(arg, options, threads_of(threads)))
 
 
@@ -81,7 +91,8 @@ def evaluation_parameters(profile: str = "atlas3d", metrics: Optional[Sequence[s
     same options as evaluate() takes (no mesh needed): profile constants, dt, T, the rules."""
     defaults = dict(dso=True, up="+z", extent=None, id="mesh", prompt=None, contacts="auto", platform="plane",
                     dt=None, T=2.0, density=None, ke=None, kd=None, kf=None, mu=None, support_tol=0.005,
-                    dso_engine="mujoco", trials=100, seed=0, phi_max=None, success_rule="upright-end")
+                    dso_engine="mujoco", trials=100, seed=0, phi_max=None, success_rule="upright-end",
+                    dt_fallback=True)
     unknown = set(options) - set(defaults)
     if unknown:
         raise TypeError(f"unexpected options: {', '.join(sorted(unknown))}")

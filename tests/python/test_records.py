@@ -109,3 +109,30 @@ def test_sweep_and_replay_match_the_record():
     assert f"final tilt {tilted['final_tilt_deg']:.4f} deg" in printed
     assert f"worst judged deviation {100 * tilted['worst_deviation']:.4f} %" in printed
     json.dumps({k: v for k, v in replay.items() if not isinstance(v, np.ndarray)})
+
+
+def small_cube(side):
+    """A closed cube of `side` metres, lowest face on z = 0, as 12 counter-clockwise triangles."""
+    V = np.array([[x, y, z] for z in (0, side) for y in (0, side) for x in (0, side)], dtype=float)
+    F = np.array([[0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4], [2, 6, 3], [3, 6, 7],
+                  [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5]], dtype=np.int32)
+    return atlas_bench.Mesh(V, F, source="cube")
+
+
+def test_the_stable_step_fallback_is_the_commands(tmp_path):
+    """A 0.1 m cube (1 kg) is integration_unstable at 1 ms: by default it runs at its stable step and
+    says so, as the command does; dt_fallback=False keeps the flag, as --no-dt-fallback."""
+    cube = small_cube(0.1)
+    path = tmp_path / "cube.obj"
+    path.write_text("".join(f"v {x!r} {y!r} {z!r}\n" for x, y, z in cube.V.tolist())
+                    + "".join(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in cube.F.tolist()))
+    fell_back = atlas_bench.evaluate(path, dso=False)
+    assert fell_back["authors_dt_unstable"] is True and fell_back["error"] is None
+    assert fell_back["dt"] < 1e-3 and fell_back["trd"] < 1e-3
+    cli_record = cli_records(tmp_path, path, "--no-dso")["meshes"][0]
+    assert {k: v for k, v in fell_back.items() if k != "mesh"} == {k: v for k, v in cli_record.items() if k != "mesh"}
+    flagged = atlas_bench.evaluate(path, dso=False, dt_fallback=False)
+    assert flagged["error_kind"] == "integration_unstable" and flagged["trd"] is None
+    assert flagged["authors_dt_unstable"] is False
+    with pytest.raises(ValueError, match="dt_fallback"):
+        atlas_bench.evaluate(path, dso=False, dt_fallback="no")
