@@ -61,6 +61,9 @@ ReportData report_data(StoreView store, const BootstrapSettings& boot, const std
                                  : nlohmann::json();
   if (dso.is_object() && dso.contains("threshold_deg") && dso["threshold_deg"].is_number())
     d.dso_threshold_deg = dso["threshold_deg"].get<double>();
+  if (store.run.contains("standing") && store.run["standing"].is_object() &&
+      store.run["standing"].contains("trd_below") && store.run["standing"]["trd_below"].is_number())
+    d.standing_trd = store.run["standing"]["trd_below"].get<double>();
   if (store.elo.is_object() && store.elo.contains("criteria") && !store.elo["criteria"].empty()) {
     const nlohmann::json& criteria = store.elo["criteria"];
     if (!elo_criterion.empty() && !criteria.contains(elo_criterion))
@@ -118,6 +121,13 @@ ReportData report_data(StoreView store, const BootstrapSettings& boot, const std
                                   boot);
     g.chamfer_dso = bootstrap_mean(values(ok, [](const ReportRow& r) { return r.chamfer_dso; }),
                                    g.label + "/chamfer_dso", boot);
+    std::vector<double> volumes = values(ok, [](const ReportRow& r) { return r.volume_change_pct; });
+    if (!volumes.empty()) {
+      std::sort(volumes.begin(), volumes.end());
+      const size_t k = volumes.size() / 2;
+      g.volume_change_median = volumes.size() % 2 ? volumes[k] : 0.5 * (volumes[k - 1] + volumes[k]);
+    }
+    for (const ReportRow* r : ok) g.volume_against_box += r->volume_against_box ? 1 : 0;
     std::vector<const ReportRow*> changed;
     for (const ReportRow* r : ok)
       if (row_changed(*r)) changed.push_back(r);

@@ -25,6 +25,8 @@ struct GroupSummary {
   // Refinement cost (refined rows only): means.
   std::optional<Estimate> chamfer_pct, hausdorff_pct, volume_change_pct, iterations, seconds;
   std::optional<Estimate> fscore_dso, chamfer_dso;  ///< DSO's geometry measures (metrics/dso_geometry)
+  std::optional<double> volume_change_median;  ///< the median beside the mean: a few thin shapes dominate the mean
+  size_t volume_against_box = 0;               ///< rows whose volume change is of their bounding box's volume
   /// Rows with a Hausdorff distance to their input (the method changed the mesh; a row returned
   /// as is has 0), and the mean Chamfer over those rows only.
   size_t changed = 0;
@@ -51,6 +53,11 @@ struct ReportData {
   BootstrapSettings bootstrap;
   double phi_table1 = 0.02;  ///< Table 1's success column
   double dso_threshold_deg = 20;  ///< the DSO protocol's unstable threshold (run.json's dso parameters)
+  /// The run's definition of standing as placed (run.json's "standing", from engine/sim/standing.h;
+  /// 0.02 for a store written before it was recorded): statically standable and TRD below this.
+  double standing_trd = 0.02;
+  /// Whether a row with `trd` and `standable_static` stands as placed, by the run's definition.
+  bool stands_as_placed(double trd, bool standable_static) const { return standable_static && trd < standing_trd; }
   std::vector<GroupSummary> groups;
   std::vector<BaselineDifference> comparisons;
   std::string elo_criterion;         ///< the Elo column's criterion (empty: the store has no Elo board)

@@ -72,6 +72,7 @@ std::string success_rule_text(const ReportData& d) {
 struct TargetCount {
   std::string label;
   int fallers = 0, all = 0, trd_ok = 0, success_ok = 0, chamfer_ok = 0;
+  int unchanged = 0;  ///< fallers the method returned as they came
   std::string missed;  ///< the prompts that miss a target
 };
 
@@ -93,15 +94,16 @@ std::vector<TargetCount> refinement_target_counts(const ReportData& d) {
       if (!kind.empty() && (kind_of.count(r.id) == 0 || kind_of.at(r.id) != kind)) continue;
       const auto b = baseline.find(r.source + "/" + r.id);
       if (b == baseline.end() || !b->second->trd) continue;
-      if (!(*b->second->trd >= 0.02 || !b->second->standable_static.value_or(true))) continue;
+      if (d.stands_as_placed(*b->second->trd, b->second->standable_static.value_or(true))) continue;
       ++t.fallers;
       const std::optional<double> success = success_at(r, d.phi_table1);
-      const bool a = r.error.empty() && r.trd && *r.trd < 0.02;
+      const bool a = r.error.empty() && r.trd && *r.trd < d.standing_trd;
       const bool s = r.error.empty() && success && *success >= 0.95;
       const bool c = r.error.empty() && r.chamfer_pct && *r.chamfer_pct <= 1.0;
       t.trd_ok += a;
       t.success_ok += s;
       t.chamfer_ok += c;
+      t.unchanged += r.error.empty() && r.refined && !(r.hausdorff_pct && *r.hausdorff_pct > 1e-7);
       if (a && s && c)
         ++t.all;
       else
@@ -128,16 +130,17 @@ ReportTable refinement_targets(const ReportData& d) {
       "Refinement targets: fallers meeting TRD < 0.02, success >= 0.95 at phi_max = 0.02 and Chamfer <= 1 % of the "
       "diagonal",
       {"source/method", "fallers", "meet all three", "share", "TRD < 0.02", "success >= 0.95", "Chamfer <= 1 %",
-       "not met"},
+       "returned unchanged", "not met"},
       {},
-      "A faller: its baseline row has TRD >= 0.02 or is not standable as placed. 'not met' lists the prompts that miss "
-      "a target. "
+      "A faller: its baseline row does not stand as placed, i.e. has TRD >= 0.02 or is not statically standable "
+      "(docs/protocol.md \u00a73.8, the definition the methods' early exits use). 'returned unchanged': fallers the "
+      "method gave back as they came. 'not met' lists the prompts that miss a target. "
       "'(kind K)': the prompts the suite marks with that kind.",
       {}};
   for (const TargetCount& c : refinement_target_counts(d))
     t.rows.push_back({c.label, std::to_string(c.fallers), std::to_string(c.all),
                       fixed_text(double(c.all) / c.fallers, 2), std::to_string(c.trd_ok), std::to_string(c.success_ok),
-                      std::to_string(c.chamfer_ok), c.missed.empty() ? "-" : c.missed});
+                      std::to_string(c.chamfer_ok), std::to_string(c.unchanged), c.missed.empty() ? "-" : c.missed});
   return t;
 }
 
@@ -152,6 +155,22 @@ std::vector<double> share_above(const std::vector<double>& angles) {
     out.push_back(angles.empty() ? 0.0 : double(above) / double(angles.size()));
   }
   return out;
+}
+
+// The volume change of a group: mean and median, "-" without refined rows.
+std::string volume_cell(const GroupSummary& g) {
+  if (!g.volume_change_pct) return "-";
+  return fixed_text(g.volume_change_pct->mean, 2) + "; " + fixed_text(g.volume_change_median, 2);
+}
+
+// The note on how the volume change is read, naming how many rows were read against their box.
+std::string volume_note(const ReportData& d) {
+  size_t box = 0;
+  for (const GroupSummary& g : d.groups) box += g.volume_against_box;
+  std::string note =
+      " Volume change: of the input's own volume, or of its bounding box's for a shape whose own volume is under "
+      "1 % of the box's (thin or open shapes, where a small change is thousands of percent of its own)";
+  return note + (box > 0 ? ": " + std::to_string(box) + (box == 1 ? " row." : " rows.") : "; no row here.");
 }
 
 // The footnote on rows that needed the stable-step fallback, or "" when none did.
@@ -226,7 +245,7 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
   bool refined = false;
   for (const GroupSummary& g : d.groups) refined = refined || g.chamfer_pct.has_value();
   if (refined)
-    for (const char* h : {"Chamfer % of diagonal", "Hausdorff % of diagonal", "volume change %"})
+    for (const char* h : {"Chamfer % of diagonal", "Hausdorff % of diagonal", "volume change % (mean; median)"})
       t1.header.push_back(h);
   for (const GroupSummary& g : d.groups) {
     const std::string rows = std::to_string(g.rows) + (g.stable_step_ids.empty() ? "" : " (" +
@@ -238,12 +257,13 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
     if (refined) {
       row.push_back(with_ci(g.chamfer_pct, 2));
       row.push_back(with_ci(g.hausdorff_pct, 2));
-      row.push_back(mean_only(g.volume_change_pct, 2));
+      row.push_back(volume_cell(g));
     }
     t1.rows.push_back(row);
   }
   if (refined)
-    t1.note += " Fidelity: means over each refinement's rows, against its input (the baseline changes nothing).";
+    t1.note += " Fidelity: means over each refinement's rows, against its input (the baseline changes nothing)." +
+               volume_note(d);
   t1.note += stable_step_note(d);
   out.push_back(t1);
   if (!d.comparisons.empty()) {
@@ -274,19 +294,21 @@ std::vector<ReportTable> report_tables(const ReportData& d) {
     out.push_back(t2);
   }
   Table cost{"Refinement cost (means over refined rows)",
-             {"source/method", "Chamfer % of diagonal", "Hausdorff % of diagonal", "volume change %", "iterations",
+             {"source/method", "Chamfer % of diagonal", "Hausdorff % of diagonal", "volume change % (mean; median)",
+              "iterations",
               "seconds", "changed rows", "Chamfer % over changed rows", "F-score (DSO)", "Chamfer (DSO)"},
              {},
              "'changed rows': rows whose mesh differs from the input (a row returned as is counts 0 in the means "
              "to the left); 'Chamfer % over changed rows' is the mean over those rows only. F-score and Chamfer (DSO): "
              "DSO's evaluate_geometry.py measures of the refined mesh against its input, each scaled to a unit "
              "bounding box, 10,000 samples a side, point-to-point ICP, F-score at tau = 0.05 (higher is better), "
-             "Chamfer the mean of the two mean nearest-sample distances.",
+             "Chamfer the mean of the two mean nearest-sample distances." +
+                 volume_note(d),
              {}};
   for (const GroupSummary& g : d.groups) {
     if (!g.chamfer_pct) continue;
     cost.rows.push_back({g.label, with_ci(g.chamfer_pct, 2), with_ci(g.hausdorff_pct, 2),
-                         mean_only(g.volume_change_pct, 2), mean_only(g.iterations, 0), mean_only(g.seconds, 1),
+                         volume_cell(g), mean_only(g.iterations, 0), mean_only(g.seconds, 1),
                          std::to_string(g.changed) + " of " + std::to_string(g.rows - g.failed),
                          with_ci(g.chamfer_changed_pct, 2), with_ci(g.fscore_dso, 3), with_ci(g.chamfer_dso, 4)});
   }
@@ -424,6 +446,11 @@ std::string tables_csv(const ReportData& d) {
     put("cost", g.label, "", "chamfer_pct", g.chamfer_pct);
     put("cost", g.label, "", "hausdorff_pct", g.hausdorff_pct);
     put("cost", g.label, "", "volume_change_pct", g.volume_change_pct);
+    if (g.volume_change_median)
+      put("cost", g.label, "", "volume_change_pct_median",
+          Estimate{*g.volume_change_median, *g.volume_change_median, *g.volume_change_median, g.rows - g.failed});
+    const double box = double(g.volume_against_box);
+    put("cost", g.label, "", "volume_against_box_rows", Estimate{box, box, box, g.rows - g.failed});
     put("cost", g.label, "", "iterations", g.iterations);
     put("cost", g.label, "", "seconds", g.seconds);
     put("cost", g.label, "", "changed_rows",
@@ -440,6 +467,7 @@ std::string tables_csv(const ReportData& d) {
     auto count = [](int n) { return std::optional<Estimate>(Estimate{double(n), double(n), double(n), 1}); };
     put("targets", c.label, "", "fallers", count(c.fallers));
     put("targets", c.label, "", "meet_all", count(c.all));
+    put("targets", c.label, "", "returned_unchanged", count(c.unchanged));
     const double share = double(c.all) / c.fallers;
     put("targets", c.label, "", "share", Estimate{share, share, share, size_t(c.fallers)});
   }

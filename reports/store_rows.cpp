@@ -60,7 +60,10 @@ ReportRow row_of(const nlohmann::json& j) {
     r.refined = true;
     if (auto v = number(c, "chamfer_fraction_of_diagonal")) r.chamfer_pct = 100 * *v;
     if (auto v = number(c, "hausdorff_fraction_of_diagonal")) r.hausdorff_pct = 100 * *v;
-    r.volume_change_pct = number(c, "volume_change_percent");
+    // The reported change (of the bounding box's volume for a thin shape), else the older key.
+    r.volume_change_pct = number(c, "volume_change_reported_percent");
+    if (!r.volume_change_pct) r.volume_change_pct = number(c, "volume_change_percent");
+    r.volume_against_box = text(c, "volume_change_basis") == "bounding box";
     r.fscore_dso = number(c, "fscore_dso");
     r.chamfer_dso = number(c, "chamfer_dso");
   }
@@ -99,7 +102,8 @@ nlohmann::json row_record(const ReportRow& r) {
                          r.chamfer_pct ? nlohmann::json(*r.chamfer_pct / 100) : nlohmann::json(nullptr)},
                         {"hausdorff_fraction_of_diagonal",
                          r.hausdorff_pct ? nlohmann::json(*r.hausdorff_pct / 100) : nlohmann::json(nullptr)},
-                        {"volume_change_percent", opt(r.volume_change_pct)},
+                        {"volume_change_reported_percent", opt(r.volume_change_pct)},
+                        {"volume_change_basis", r.volume_against_box ? "bounding box" : "volume"},
                         {"fscore_dso", opt(r.fscore_dso)},
                         {"chamfer_dso", opt(r.chamfer_dso)}};
   if (!r.render_sheets.empty()) j["render_sheets"] = r.render_sheets;

@@ -27,6 +27,7 @@ struct ReportRow {
   bool refined = false;        ///< a method other than the baseline ran
   std::optional<double> chamfer_pct, hausdorff_pct, volume_change_pct, iterations, refine_seconds;
   std::optional<double> fscore_dso, chamfer_dso;  ///< DSO's geometry measures against the input
+  bool volume_against_box = false;  ///< volume_change_pct is of the bounding box's volume (a thin shape)
   std::string stop_reason;
   std::string record;                                ///< path of the record, relative to the store
   std::map<std::string, std::string> render_sheets;  ///< render metric: pass -> contact sheet, relative to the store

@@ -18,6 +18,7 @@
 #include "engine/mesh/place_upright.h"
 #include "engine/mesh/save_mesh.h"
 #include "engine/parallel/task_pool.h"
+#include "engine/sim/standing.h"
 #include "engine/sim/step_loop.h"
 #include "harness/run/method_registry.h"
 #include "harness/run/metric_registry.h"
@@ -101,6 +102,11 @@ nlohmann::json run_document(const Suite& suite, size_t rows, const RunOptions& o
        {"metrics", metric_names_used},
        {"metric_parameters", plan.metric_parameters},
        {"physics", to_json(o.physics)},
+       {"standing",
+        {{"trd_below", kStandingTrd},
+         {"static", "standable in the 0.5 % support band"},
+         {"rule", "a mesh stands as placed when it is statically standable and its TRD is below trd_below "
+                  "(docs/protocol.md 3.8): the methods' early exits and the report's fallers"}}},
        {"reference_engines",
         {{"warp",
           {{"version", "1.0.2"},

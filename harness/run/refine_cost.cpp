@@ -20,6 +20,12 @@ double upright_volume(Mesh m, const PhysicsProfile& profile) {
   return enclosed_volume(m);
 }
 
+// The volume of the axis-aligned bounding box of `m`.
+double box_volume(const Mesh& m) {
+  if (m.V.rows() == 0) return 0;
+  return (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).prod();
+}
+
 }  // namespace
 
 nlohmann::json stand_summary(Mesh m, const PhysicsProfile& profile) {
@@ -37,6 +43,11 @@ nlohmann::json stand_summary(Mesh m, const PhysicsProfile& profile) {
 nlohmann::json refine_cost(const Mesh& input, const Mesh& refined, const PhysicsProfile& profile) {
   const SurfaceDistance d = surface_distance(input, refined);
   const double v0 = upright_volume(input, profile), v1 = upright_volume(refined, profile);
+  // A shape whose own volume is under 1 % of its bounding box's (thin, or open) has its volume
+  // change read against the box: against its own volume a small change is thousands of percent.
+  const double box = box_volume(input);
+  const bool against_box = std::abs(v0) < kThinVolumeFraction * box;
+  const double basis = against_box ? box : std::abs(v0);
   const DsoGeometrySettings gs;
   const DsoGeometry g = dso_geometry(refined, input, gs);
   return {{"chamfer", d.chamfer},
@@ -57,6 +68,9 @@ nlohmann::json refine_cost(const Mesh& input, const Mesh& refined, const Physics
           {"chamfer_fraction_of_diagonal", d.chamfer / d.diagonal},
           {"hausdorff_fraction_of_diagonal", d.hausdorff / d.diagonal},
           {"volume_change_percent", v0 != 0 ? 100 * (v1 - v0) / std::abs(v0) : 0.0},
+          {"bounding_box_volume", box},
+          {"volume_change_basis", against_box ? "bounding box" : "volume"},
+          {"volume_change_reported_percent", basis > 0 ? 100 * (v1 - v0) / basis : 0.0},
           {"vertex_order_kept", refined.V.rows() == input.V.rows() && refined.F == input.F &&
                                     refined.UV.rows() == input.UV.rows() && refined.UV == input.UV}};
 }

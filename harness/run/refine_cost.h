@@ -14,9 +14,15 @@ namespace atlas {
 /// stability_margin_rad, volume.
 nlohmann::json stand_summary(Mesh m, const PhysicsProfile& profile);
 
+/// Below this fraction of its bounding box's volume a shape's own volume is too small to read a
+/// volume change against: the report reads it against the box (docs/commands.md: the report).
+constexpr double kThinVolumeFraction = 0.01;
+
 /// The refinement's cost: symmetric Chamfer and Hausdorff distances between the surfaces (also as
 /// fractions of the input's bounding-box diagonal), the volume change in percent of the input's
-/// (both put upright under `profile` first), whether vertex order, faces and UVs were kept, and
+/// (both put upright under `profile` first; volume_change_reported_percent: of the bounding box's
+/// volume instead when the input's is under kThinVolumeFraction of it, volume_change_basis says
+/// which), whether vertex order, faces and UVs were kept, and
 /// DSO's F-score and Chamfer of the refined mesh against the input (metrics/dso_geometry:
 /// fscore_dso, chamfer_dso, and dso_geometry with its parts and constants).
 nlohmann::json refine_cost(const Mesh& input, const Mesh& refined, const PhysicsProfile& profile);

@@ -10,13 +10,17 @@
 
 #include "engine/mesh/edge_graph.h"
 #include "engine/mesh/mass_properties.h"
+#include "engine/mesh/place_upright.h"
 #include "engine/parallel/task_pool.h"
 #include "engine/sim/build_sim_model.h"
+#include "engine/sim/placed_body.h"
+#include "engine/sim/standing.h"
 #include "methods/atlas3d/l_b_lap.h"
 #include "methods/atlas3d/l_margin.h"
 #include "methods/atlas3d/l_stable.h"
 #include "methods/atlas3d/refine_atlas3d.h"
 #include "metrics/static_stability.h"
+#include "metrics/trd.h"
 
 namespace atlas {
 namespace {
@@ -73,9 +77,9 @@ std::string describe(const StopReason& why, const RefineConfig& c) {
   switch (why.kind) {
     case StopReason::Kind::kAlreadyStands:
       return formatted(
-          "already stands: L_stand(T_max = %g s) = %.3g < %g, statically standable (L_stable = %.3g); "
-          "returned unchanged",
-          c.T_max, why.stand, c.skip_stand_below, why.stable);
+          "already stands: TRD %.4f < %g over 2 s and statically standable (docs/protocol.md §3.8; L_stand(T_max "
+          "= %g s) = %.3g, L_stable = %.3g); returned unchanged",
+          why.trd, kStandingTrd, c.T_max, why.stand, why.stable);
     case StopReason::Kind::kStands:
       text =
           formatted("stands: L_stand(T_max) < %g and L_stable = 0%s on %d check(s), iteration %d", c.stop_stand_below,
@@ -150,16 +154,25 @@ bool Atlas3dLoop::already_stands() {
   const Eigen::MatrixX3d& V = cur_.V;
   const LossValue s = timed(times_, "stand", [&] { return stand_of(V, c_.T_max); });
   stand_input_ = s.value;
+  // The one definition of standing (engine/sim/standing.h): the report counts a faller the same way.
   // A mesh that settles onto another foot barely turns but is not standable as placed (cow): it is
   // refined, not skipped. The support band is evaluate's, 0.5 % of the height.
   const bool standable =
       static_stability_in_band(V, mass_properties(upright_, stand_.profile.mass, stand_.profile.density).com, 0.005)
           .standable;
-  if (!(s.value < c_.skip_stand_below && standable)) return false;
+  if (!standable) return false;
+  Mesh placed = upright_;
+  place_upright(placed, mass_properties(placed, stand_.profile.mass, stand_.profile.density).com);
+  const MassProperties mp = mass_properties(placed, stand_.profile.mass, stand_.profile.density);
+  const double trd_input = timed(times_, "stand", [&] {
+    return trd(PlacedBody(placed, mp, stand_.profile, ground_plane()).record(0, 0, SimSettings{}).trajectory);
+  });
+  if (!stands_as_placed(trd_input, standable)) return false;
   const LossValue st =
       timed(times_, "stable", [&] { return L_stable(V, cur_.F, c_.stable, upright_.centroid_origin); });
   StopReason why;
   why.kind = StopReason::Kind::kAlreadyStands;
+  why.trd = trd_input;
   why.stand = s.value;
   why.stable = st.value;
   finish(why);

@@ -28,11 +28,12 @@ namespace atlas {
 /// Why the loop ended, with the values its one formatter (describe) writes into the log.
 struct StopReason {
   enum class Kind {
-    kAlreadyStands,    ///< the input passed the skip test: returned unchanged
+    kAlreadyStands,    ///< the input stands as placed (stands_as_placed): returned unchanged
     kStands,           ///< the stop rule held on stop_checks L_stand iterations
     kBudgetExhausted,  ///< the fidelity budget was exceeded with no backoff left
     kIterationLimit,   ///< `iterations` steps taken
   } kind = Kind::kIterationLimit;
+  double trd = 0;      ///< kAlreadyStands: the input's TRD over 2 s
   double stand = 0;    ///< kAlreadyStands: L_stand(T_max) of the input
   double stable = 0;   ///< kAlreadyStands: its L_stable
   double chamfer = 0;  ///< kBudgetExhausted: the measure that exceeded the budget

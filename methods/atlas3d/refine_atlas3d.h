@@ -24,8 +24,8 @@ namespace atlas {
 /// or when the surface Chamfer distance to the input (measured every chamfer_budget_every
 /// iterations) exceeds chamfer_budget x diagonal (then the last measured iterate within it is
 /// returned); a loop that ends without standing returns the input if the result's L_stand(T_max)
-/// is above the input's. With skip_if_standing an input with L_stand(T_max) < skip_stand_below is
-/// returned unchanged.
+/// is above the input's. With skip_if_standing an input that stands as placed (stands_as_placed:
+/// statically standable, TRD below 0.02) is returned unchanged.
 /// L_chamfer's nearest-vertex pairs are searched every chamfer_pairs_every iterations and held
 /// fixed in between. The result keeps upright's vertex order, faces, UVs and source. `log` may be null.
 Mesh refine_atlas3d(const Mesh& upright, const RefineConfig& config, Guidance& guidance, RefineLog* log);

@@ -67,7 +67,6 @@ void refine_fields(Fields& f, RefineConfig& c) {
     r.number("stand_below", c.stop_stand_below, 0, kBig);
     r.integer("checks", c.stop_checks, 1, 1000000);
     r.boolean("skip_if_standing", c.skip_if_standing);
-    r.number("skip_stand_below", c.skip_stand_below, 0, kBig);
     r.number("chamfer_budget", c.chamfer_budget, 0, kBig);
     r.integer("chamfer_budget_every", c.chamfer_budget_every, 1, 1000000);
     r.integer("chamfer_budget_samples", c.chamfer_budget_samples, 0, 100000000);

@@ -80,8 +80,9 @@ struct RefineConfig {
   // Stop rule, checked on L_stand iterations.
   double stop_stand_below = 1e-4;  ///< stop when L_stand at T_max is below this and L_stable is 0 ...
   int stop_checks = 1;             ///< ... on this many consecutive L_stand iterations
-  bool skip_if_standing = true;    ///< before iteration 0, simulate T_max: an input with L_stand below
-  double skip_stand_below = 1e-3;  ///< this (about 0.02 rad turned after T_max) is returned as is
+  /// Before iteration 0: an input that stands as placed (engine/sim/standing.h: statically
+  /// standable and TRD below 0.02, the report's definition) is returned as is.
+  bool skip_if_standing = true;
   /// Fidelity budget: every chamfer_budget_every iterations the symmetric surface Chamfer distance
   /// to the input (metrics/surface_distance, chamfer_budget_samples samples a side) is measured; when
   /// it exceeds this fraction of the diagonal the loop stops and returns the last measured iterate

@@ -9,6 +9,7 @@
 #include "engine/mesh/plane_cut.h"
 #include "engine/sim/physics_profile.h"
 #include "engine/sim/placed_body.h"
+#include "engine/sim/standing.h"
 #include "methods/config_reader.h"
 #include "methods/config_writer.h"
 #include "metrics/static_stability.h"
@@ -77,7 +78,7 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
   const double zmin = upright.V.col(2).minCoeff(), height = upright.V.col(2).maxCoeff() - zmin;
   auto finish = [&](const std::string& why) { L.stop_reason = why; };
   const Candidate as_given = measure_cut(upright, profile, c);
-  if (as_given.trd >= 0 && as_given.trd < c.trd_below) {
+  if (stands_as_placed(as_given.trd, as_given.trd >= 0)) {  // simulated only when statically standable
     L.changes = {{"cut", false}};
     finish("already stands (TRD " + fixed_text(as_given.trd, 4) + "): not cut");
     return upright;

@@ -68,5 +68,30 @@ TEST(RefinementCost, NoChangedRowLeavesTheColumnEmpty) {
   EXPECT_FALSE(d.groups[0].chamfer_changed_pct);
 }
 
+TEST(RefinementCost, TheVolumeChangeHasItsMedianAndSaysWhichRowsAreReadAgainstTheirBox) {
+  StoreView store;
+  store.root = "store";
+  store.rows = {refined_row("a", 0.3, 1.0), refined_row("b", 0.3, 1.0), refined_row("c", 0.3, 1.0)};
+  store.rows[0].volume_change_pct = 1;
+  store.rows[1].volume_change_pct = 2;
+  store.rows[2].volume_change_pct = 60;  // a thin shape, read against its box
+  store.rows[2].volume_against_box = true;
+  const ReportData d = report_data(store, BootstrapSettings{});
+  ASSERT_TRUE(d.groups[0].volume_change_median);
+  EXPECT_DOUBLE_EQ(*d.groups[0].volume_change_median, 2);
+  EXPECT_NEAR(d.groups[0].volume_change_pct->mean, 21, 1e-12);
+  EXPECT_EQ(d.groups[0].volume_against_box, 1u);
+  bool found = false;
+  for (const ReportTable& t : report_tables(d)) {
+    if (t.title.rfind("Refinement cost", 0) != 0) continue;
+    found = true;
+    EXPECT_EQ(t.header[3], "volume change % (mean; median)");
+    EXPECT_EQ(t.rows[0][3], "21.00; 2.00");
+    EXPECT_NE(t.note.find("bounding box's for a shape whose own volume is under 1 %"), std::string::npos);
+    EXPECT_NE(t.note.find(": 1 row."), std::string::npos) << t.note;
+  }
+  EXPECT_TRUE(found);
+}
+
 }  // namespace
 }  // namespace atlas

@@ -41,3 +41,38 @@ TEST(RecordVolume, IsTheEnclosedVolumeInEveryPath) {
 
 }  // namespace
 }  // namespace atlas
+
+namespace atlas {
+namespace {
+
+TEST(RecordVolume, AThinShapesChangeIsReadAgainstItsBoundingBox) {
+  // A 1 x 1 x 0.005 m plate (0.5 % of its 1 x 1 x 0.5 m box, with a 0.5 m post) thickened to
+  // 0.01 m: +100 % of its own volume, about +1 % of the box's; a 1 m cube grown 1 % along x: +1 % of
+  // its own volume, and read against it.
+  auto plate_with_post = [](double thickness) {
+    Mesh plate = test::box(1, 1, thickness, Eigen::Vector3d(0, 0, thickness / 2));
+    const Mesh post = test::box(0.001, 0.001, 0.5, Eigen::Vector3d(0, 0, thickness + 0.25));
+    Mesh m;
+    m.V.resize(plate.V.rows() + post.V.rows(), 3);
+    m.V << plate.V, post.V;
+    m.F.resize(plate.F.rows() + post.F.rows(), 3);
+    m.F << plate.F, (post.F.array() + int(plate.V.rows())).matrix();
+    return m;
+  };
+  const PhysicsProfile p = physics_profile("exact");
+  const nlohmann::json thin = refine_cost(plate_with_post(0.005), plate_with_post(0.01), p);
+  EXPECT_EQ(thin["volume_change_basis"], "bounding box");
+  EXPECT_NEAR(thin["volume_change_percent"].get<double>(), 100, 0.1);
+  const double box = thin["bounding_box_volume"].get<double>();
+  EXPECT_NEAR(box, 1 * 1 * 0.505, 1e-12);
+  EXPECT_NEAR(thin["volume_change_reported_percent"].get<double>(), 100 * 0.005 / box, 1e-3);
+  Mesh cube = test::box(1, 1, 1, Eigen::Vector3d(0, 0, 0.5)), wider = cube;
+  wider.V.col(0) *= 1.01;
+  const nlohmann::json solid = refine_cost(cube, wider, p);
+  EXPECT_EQ(solid["volume_change_basis"], "volume");
+  EXPECT_NEAR(solid["volume_change_reported_percent"].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(solid["volume_change_reported_percent"], solid["volume_change_percent"]);
+}
+
+}  // namespace
+}  // namespace atlas

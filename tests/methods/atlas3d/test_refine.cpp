@@ -18,6 +18,7 @@
 #include "engine/mesh/place_upright.h"
 #include "engine/mesh/subdivide_midpoint.h"
 #include "engine/parallel/task_pool.h"
+#include "engine/sim/standing.h"
 #include "methods/atlas3d/adam.h"
 #include "methods/atlas3d/atlas3d_method.h"
 #include "methods/atlas3d/l_stable.h"
@@ -25,6 +26,7 @@
 #include "methods/atlas3d/pull_back.h"
 #include "methods/atlas3d/refine_atlas3d.h"
 #include "methods/atlas3d/refine_config.h"
+#include "methods/atlas3d/stand_check.h"
 #include "metrics/perturbation_success.h"
 #include "metrics/static_stability.h"
 #include "metrics/surface_distance.h"
@@ -107,7 +109,7 @@ TEST(RefineConfig, DefaultsAreDocumented) {
               "backtrack": 0, "backtrack_lr": 0.5, "dt": 1e-3, "profile": "atlas3d"},
     "stable": {"azimuths": 20, "tilts": 10, "max_tilt": 0.1},
     "b_lap": {"form": "abs_z", "bottom_fraction": 0.02},
-    "stop": {"skip_if_standing": true, "skip_stand_below": 1e-3, "stand_below": 1e-4, "checks": 1,
+    "stop": {"skip_if_standing": true, "stand_below": 1e-4, "checks": 1,
              "chamfer_budget_every": 20, "chamfer_budget_samples": 4000, "chamfer_budget": 0.009,
              "budget_backoffs": 0, "budget_backoff_lr": 0.5, "budget_backoff_fidelity": 4},
     "check": {"trd_below": 0.02, "phi_max": 0.02, "trials": 20, "success_at_least": 0.95, "chamfer_at_most": 0.01},
@@ -165,7 +167,7 @@ TEST(RefineConfig, OverridesFromAFileAndRoundTrips) {
       load_method_config(write_temp("atlas_refine_override.json",
                                     R"({"iterations": 42, "weights": {"b_lap": 1e6}, "adam": {"lr_fraction": 1e-3},
           "stand": {"T_max": 1.5, "profile": "exact"}, "b_lap": {"form": "norm"},
-          "stop": {"skip_stand_below": 1e-4, "chamfer_budget": 0.005}})"));
+          "stop": {"skip_if_standing": false, "chamfer_budget": 0.005}})"));
   const RefineConfig c = refine_config_from_json(m.values, m.source);
   EXPECT_EQ(c.iterations, 42);
   EXPECT_EQ(c.weights.b_lap, 1e6);
@@ -174,7 +176,7 @@ TEST(RefineConfig, OverridesFromAFileAndRoundTrips) {
   EXPECT_EQ(c.T_max, 1.5);
   EXPECT_EQ(c.profile, "exact");
   EXPECT_TRUE(c.b_lap.form == BLapForm::norm);
-  EXPECT_EQ(c.skip_stand_below, 1e-4);
+  EXPECT_FALSE(c.skip_if_standing);
   EXPECT_EQ(c.chamfer_budget, 0.005);
   EXPECT_EQ(c.smoothing, 0);
   EXPECT_EQ(c.lr_decay, 1);
@@ -321,6 +323,35 @@ TEST(Atlas3d, AnL_standTheAuthorsStepCannotRunFallsBackToTheStableStep) {
   EXPECT_EQ(log.attempts.size(), 1u);
   RefineLog off;
   EXPECT_THROW(Atlas3dMethod().refine(m, MethodConfig{{{"dt_fallback", false}}, "test"}, &off), IntegrationUnstable);
+}
+
+TEST(Atlas3d, TheEarlyExitIsTheReportsDefinitionOfStanding) {
+  // Skipped exactly when the mesh stands as placed (engine/sim/standing.h), the test the report
+  // counts fallers with: a standing box, one leaning past its edge, a thin slab leaning a little.
+  const PhysicsProfile p = physics_profile("atlas3d");
+  auto leaning = [](Mesh m, double deg) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    m.V = (m.V * R.transpose()).eval();
+    m.V.col(2).array() -= m.V.col(2).minCoeff();
+    return m;
+  };
+  const std::vector<std::pair<const char*, Mesh>> shapes = {
+      {"box", test::box(0.3, 0.3, 0.3, Eigen::Vector3d(0, 0, 0.15), 2)},
+      {"falling", leaning(test::box(0.2, 0.2, 0.8, Eigen::Vector3d(0, 0, 0.4), 2), 20)},
+      {"slab", leaning(test::box(0.6, 0.1, 0.6, Eigen::Vector3d(0, 0, 0.3), 2), 4)}};
+  const MethodConfig none{nlohmann::json{{"iterations", 0}, {"restarts", nlohmann::json::array()}}, "test"};
+  for (const auto& [name, m] : shapes) {
+    Mesh placed = m;
+    place_upright(placed, mass_properties(placed, p.mass, p.density).com);
+    const MassProperties mp = mass_properties(placed, p.mass, p.density);
+    const bool standable = static_stability_in_band(placed.V, mp.com, 0.005).standable;
+    const double trd_value = check_standing(placed, p, StandCheckSettings{}).trd;
+    RefineLog log;
+    Atlas3dMethod().refine(m, none, &log);
+    const bool skipped = log.stop_reason.find("already stands") != std::string::npos;
+    EXPECT_EQ(skipped, stands_as_placed(trd_value, standable))
+        << name << ": TRD " << trd_value << ", standable " << standable << ": " << log.stop_reason;
+  }
 }
 
 TEST(Atlas3d, TwoRunsGiveBitwiseTheSameMesh) {
