@@ -28,9 +28,11 @@ struct BodyRun {
   bool stable_step_fallback = false;  ///< the asked-for step was flagged integration_unstable; `dt` is the stable one
 };
 
-/// The smallest stable step the fallback takes, s: a body that needs a shorter one (about 100
-/// times the authors' 1 ms run's steps) is left flagged; scaling it (--extent 1) is the remedy.
-constexpr double kSmallestFallbackStep = 1e-5;
+/// The smallest stable step the fallback takes, s: a body that needs a shorter one (more than 20
+/// times the authors' 1 ms run's steps; a perturbation sweep of 1300 trials would take minutes) is
+/// left flagged; scaling it (--extent 1) is the remedy. The embedded suite's shortest is 5.4e-5 s
+/// (the man's native DSO run); a cut-plane cap of many coplanar vertices needed 1.9e-5 s.
+constexpr double kSmallestFallbackStep = 5e-5;
 
 /// The default hull band for a mesh: 1 % of its bounding-box diagonal.
 double default_hull_band(const Mesh& mesh);

@@ -10,8 +10,13 @@ namespace atlas {
 struct CutPlaneConfig {
   std::string profile = "atlas3d";    ///< physics the result must stand under
   bool dt_fallback = true;  ///< its TRD runs take the stable-step fallback (PhysicsProfile::stable_step_fallback)
-  double max_height_fraction = 0.10;  ///< cut heights h in (0, this x height]
-  int steps = 20;                     ///< ... tried at h_k = k / steps x that, k = 1..steps, smallest first
+  /// Cut heights h in (0, this x height]. A cap whose static margin is positive can still tip under
+  /// the authors' penalty contact: the springs first press evenly, so the load sits at the cap's
+  /// centroid, not under the centre of mass, until the body has turned; a 0.2 x 0.2 x 0.8 m box
+  /// leaning 16 degrees needs about a 2-degree margin, a cut at 17-18.5 % of its height (Warp 1.0.2
+  /// agrees: TRD 0.557 at 15 %, 0.014 at 17 %). 0.2 leaves room for that; docs/methods.md.
+  double max_height_fraction = 0.20;
+  int steps = 40;  ///< ... tried at h_k = k / steps x that, k = 1..steps, smallest first (0.5 % apart)
   double trd_below = 0.02;            ///< the result stands: TRD over 2 s below this ...
   double support_tolerance =
       0.005;  ///< ... and the COM inside the support polygon (vertices within this x height of the lowest)

@@ -306,10 +306,10 @@ TEST(Atlas3d, AStandingBoxIsReturnedUnchanged) {
 }
 
 TEST(Atlas3d, AnL_standTheAuthorsStepCannotRunFallsBackToTheStableStep) {
-  // A standing 0.1 m cube (1 kg) is integration_unstable at 1 ms: L_stand's first run (the
+  // A standing 0.14 m cube (2.7 kg) is integration_unstable at 1 ms: L_stand's first run (the
   // already-stands test) fails there, runs again at the cube's stable step, and the cube is
   // returned as it is; the log keeps both steps. Without the fallback the refinement fails.
-  const Mesh m = test::box(0.1, 0.1, 0.1, Eigen::Vector3d(0, 0, 0.05), 2);
+  const Mesh m = test::box(0.14, 0.14, 0.14, Eigen::Vector3d(0, 0, 0.07), 2);
   RefineLog log;
   const Mesh out = Atlas3dMethod().refine(m, MethodConfig{}, &log);
   EXPECT_EQ(out.V, m.V);

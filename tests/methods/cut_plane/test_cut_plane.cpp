@@ -66,7 +66,7 @@ TEST(CutPlane, TiltedCylinderStandsOnTheEllipse) {
 
 TEST(CutPlane, LeaningPastEveryFootprintIsNotFixable) {
   // The top moved 0.6 x height: the centre of mass projects 0.3 m from the base centre, and every
-  // section up to 10 % of the height is a 0.1 m disc at most 0.06 m from it.
+  // section up to 20 % of the height is a 0.1 m disc at most 0.12 m from it.
   const Mesh leaning = test::cylinder(0.1, 1.0, 48, 0.6, 10);
   RefineLog log;
   const Mesh out = CutPlaneMethod().refine(leaning, MethodConfig{}, &log);
@@ -75,7 +75,35 @@ TEST(CutPlane, LeaningPastEveryFootprintIsNotFixable) {
       << log.stop_reason;
   EXPECT_EQ(out.V, leaning.V);
   EXPECT_EQ(out.F, leaning.F);
-  EXPECT_EQ(log.iterations.size(), 20u);
+  EXPECT_EQ(log.iterations.size(), 40u);
+}
+
+TEST(CutPlane, ABoxLeaning16DegreesNeedsTheMarginThePenaltyContactHolds) {
+  // 0.2 x 0.2 x 0.8 m leaning 16 degrees (static margin -2 degrees): a cut at 8 % of the height
+  // already puts the centre of mass over the cap, but under the springs the box still tips until
+  // the margin is about 2 degrees (17-18.5 % of the height, with the triangulation's centre of mass
+  // under profile atlas3d); the default search reaches it and stops there.
+  const Mesh box = test::on_ground(test::rotated(test::box(0.2, 0.2, 0.8, Eigen::Vector3d(0, 0, 0.4)),
+                                                  test::about_x(16 * M_PI / 180)));
+  ASSERT_LT(trd_and_margin(box).second, 0);
+  RefineLog log;
+  const Mesh out = CutPlaneMethod().refine(box, MethodConfig{}, &log);
+  ASSERT_TRUE(log.changes["cut"].get<bool>()) << log.stop_reason;
+  const double height = box.V.col(2).maxCoeff() - box.V.col(2).minCoeff();
+  const double fraction = log.changes["h"].get<double>() / height;
+  EXPECT_GE(fraction, 0.165) << log.stop_reason;
+  EXPECT_LE(fraction, 0.19) << log.stop_reason;
+  const auto [t, margin] = trd_and_margin(out);
+  EXPECT_LT(t, 0.02);
+  EXPECT_GT(margin * 180 / M_PI, 1.9);
+  // Every smaller cut with a positive margin (from 8 %) still fell.
+  int positive_but_fell = 0;
+  for (const IterationRecord& it : log.iterations)
+    if (it.terms[0].raw < log.changes["h"].get<double>() - 1e-12 && it.terms[1].raw > 0) {
+      EXPECT_GE(it.terms[3].raw, 0.02);
+      ++positive_but_fell;
+    }
+  EXPECT_GE(positive_but_fell, 15);
 }
 
 TEST(CutPlane, StandingInputIsNotCut) {
