@@ -10,9 +10,10 @@ draw their samples differently (our Mersenne Twister, numpy's generator), so the
 mean over five sampling seeds, and the report shows how far its own seeds spread: F-score's shares
 are binomial over 10,000 samples (sd at most 0.005, far less near 1) and each mean distance varies by
 about 1 % between seeds, so the tolerances (F-score within 0.01, Chamfer within 2 %) are about two
-such spreads. Larger changes (bends of 3-12 %) make the ICP's end depend on the samples: there the
-reference's own seeds differ by up to 0.04 in F-score and 6 % in Chamfer, and no tolerance this
-tight could hold.
+such spreads. Larger changes (bends of 3-12 %, cuts of 12 % and more) make the ICP's end depend on
+the samples: there the reference's own seeds differ by up to 0.04 in F-score and 10 % in Chamfer,
+and no tolerance this tight could hold, so a pair whose reference seeds spread more than 0.02 in F
+or 5 % in Chamfer is shown but not judged; at least 10 pairs must be judged.
 Exit 77 (skipped) without the corpus, unless CI=true.
 
 Usage: test_dso_geometry_parity.py --atlas-bench BIN --corpus prompts/figurines.json [--pairs 10] [--report F]
@@ -31,6 +32,10 @@ from dso_geometry_reference import dso_geometry  # noqa: E402
 
 F_TOLERANCE = 0.01
 CHAMFER_TOLERANCE = 0.02  # relative
+# A pair whose reference seeds spread more than this (in F, or relatively in Chamfer) is one where
+# the ICP's end depends on the samples: reported, not judged (a big cut, a strong bend).
+F_SPREAD_JUDGED = 0.02
+CHAMFER_SPREAD_JUDGED = 0.05
 SEEDS = (11, 23, 37, 41, 53)
 
 
@@ -80,10 +85,12 @@ def compare(binary, reference, generated, label):
     c_spread = (max(r[1] for r in refs) - min(r[1] for r in refs)) / c_ref
     df = abs(ours["fscore_dso"] - f_ref)
     dc = abs(ours["chamfer_dso"] - c_ref) / c_ref
+    judged = f_spread <= F_SPREAD_JUDGED and c_spread <= CHAMFER_SPREAD_JUDGED
     ok = df <= F_TOLERANCE and dc <= CHAMFER_TOLERANCE
+    verdict = ("ok" if ok else "FAIL") if judged else "not judged: the ICP's end depends on the samples"
     return (f"| {label} | {ours['fscore_dso']:.4f} | {f_ref:.4f} | {df:.4f} | {f_spread:.4f} | "
             f"{ours['chamfer_dso']:.5f} | {c_ref:.5f} | {100 * dc:.2f} | {100 * c_spread:.2f} | "
-            f"{'ok' if ok else 'FAIL'} |"), ok
+            f"{verdict} |"), (ok if judged else None)
 
 
 def main(argv=None):
@@ -104,7 +111,7 @@ def main(argv=None):
             return 1
         print(f"test_dso_geometry_parity: skipped: {why}")
         return 77
-    rows, failed = [], []
+    rows, failed, unjudged = [], [], []
     with tempfile.TemporaryDirectory(prefix="dso-geometry-") as work:
         for k, e in enumerate(entries[: args.pairs]):
             placed = os.path.join(work, f"{e['id']}.obj")
@@ -124,19 +131,23 @@ def main(argv=None):
             for label, mesh in pairs:
                 row, ok = compare(args.atlas_bench, placed, mesh, label)
                 rows.append(row)
-                if not ok:
+                if ok is None:
+                    unjudged.append(label)
+                elif not ok:
                     failed.append(label)
                 print(row, flush=True)
     table = ("| pair | F ours | F reference (5 seeds) | abs diff | reference seed spread | Chamfer ours | "
              "Chamfer reference | rel diff % | reference seed spread % | |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n"
              + "\n".join(rows) + "\n")
-    summary = (f"\n{len(rows) - len(failed)} of {len(rows)} pairs within F {F_TOLERANCE} and Chamfer "
-               f"{100 * CHAMFER_TOLERANCE:g} %\n")
+    judged = len(rows) - len(unjudged)
+    summary = (f"\n{judged - len(failed)} of {judged} judged pairs within F {F_TOLERANCE} and Chamfer "
+               f"{100 * CHAMFER_TOLERANCE:g} %; {len(unjudged)} not judged (the reference's own seeds spread more "
+               f"than {F_SPREAD_JUDGED} in F or {100 * CHAMFER_SPREAD_JUDGED:g} % in Chamfer)\n")
     if args.report:
         with open(args.report, "w", encoding="utf-8") as f:
             f.write("# DSO geometry parity\n\n" + table + summary)
     print(summary.strip())
-    return 1 if failed or len(rows) < 10 else 0
+    return 1 if failed or judged < 10 else 0
 
 
 if __name__ == "__main__":
