@@ -19,14 +19,7 @@ using PointTree = nanoflann::KDTreeEigenMatrixAdaptor<Points, 3>;
 /// `samples` area-weighted points on `m`, in the frame where its bounding box is centred at the
 /// origin and its largest side is 1.
 Points normalised_samples(const Mesh& m, int samples, std::uint64_t seed) {
-  Eigen::MatrixX3i tris(m.F.rows(), 3);
-  Eigen::Index n = 0;
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
-    if ((b - a).cross(c - a).squaredNorm() > 0) tris.row(n++) = m.F.row(f);
-  }
-  if (n == 0) throw std::invalid_argument(m.source + ": no triangle of positive area to sample (DSO geometry)");
-  tris.conservativeResize(n, 3);
+  const Eigen::MatrixX3i tris = positive_area_triangles(m, "to sample (DSO geometry)");
   const Eigen::RowVector3d lo = m.V.colwise().minCoeff(), hi = m.V.colwise().maxCoeff();
   const Eigen::RowVector3d centre = 0.5 * (lo + hi);
   const double scale = 1.0 / (hi - lo).maxCoeff();

@@ -14,18 +14,8 @@
 namespace atlas {
 namespace {
 
-/// The triangles of m with positive area, as rows of indices (zero-area ones are no targets).
-Eigen::MatrixX3i triangles(const Mesh& m) {
-  Eigen::MatrixX3i t(m.F.rows(), 3);
-  Eigen::Index n = 0;
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
-    if ((b - a).cross(c - a).squaredNorm() > 0) t.row(n++) = m.F.row(f);
-  }
-  if (n == 0) throw std::invalid_argument(m.source + ": no triangle of positive area to measure distances to");
-  t.conservativeResize(n, 3);
-  return t;
-}
+/// The triangles of m with positive area (zero-area ones are no targets).
+Eigen::MatrixX3i triangles(const Mesh& m) { return positive_area_triangles(m, "to measure distances to"); }
 
 /// The vertices of m, then `n` area-weighted uniform points on its triangles `tris`, and where each
 /// of those points lies.

@@ -140,32 +140,24 @@ RunComparison compare_runs(const StoreView& base, const StoreView& fresh, const 
          fixed_text(a.dso_angle, 2) + " -> " + fixed_text(b.dso_angle, 2) + " | " + delta(a.dso_angle, b.dso_angle, 2) +
          " | " + fixed_text(a.dso_unstable, 3) + " -> " + fixed_text(b.dso_unstable, 3) + " | " +
          delta(a.dso_unstable, b.dso_unstable, 3) + " |\n";
-    char why[256];
-    if (a.trd && b.trd && *b.trd - *a.trd > gate.mean_trd_increase) {
-      std::snprintf(why, sizeof why, "%s: mean TRD rose by %.4f (gate %.4f)", label.c_str(), *b.trd - *a.trd,
-                    gate.mean_trd_increase);
+    // A rule of the gate is broken when the group got worse by more than its limit.
+    auto rule = [&](const std::optional<double>& worse, double limit, const char* what, int digits,
+                    const char* unit) {
+      if (!worse || *worse <= limit + 1e-12) return;
+      char why[256];
+      std::snprintf(why, sizeof why, "%s: %s by %.*f%s (gate %.*f)", label.c_str(), what, digits, *worse, unit,
+                    digits, limit);
       c.regressions.push_back(why);
-    }
-    if (a.standing && b.standing && *a.standing - *b.standing > gate.standing_share_decrease + 1e-12) {
-      std::snprintf(why, sizeof why, "%s: share standing fell by %.3f (gate %.3f)", label.c_str(),
-                    *a.standing - *b.standing, gate.standing_share_decrease);
-      c.regressions.push_back(why);
-    }
-    if (a.success && b.success && *a.success - *b.success > gate.success_decrease + 1e-12) {
-      std::snprintf(why, sizeof why, "%s: mean success at 0.02 fell by %.3f (gate %.3f)", label.c_str(),
-                    *a.success - *b.success, gate.success_decrease);
-      c.regressions.push_back(why);
-    }
-    if (a.dso_angle && b.dso_angle && *b.dso_angle - *a.dso_angle > gate.dso_mean_angle_increase + 1e-12) {
-      std::snprintf(why, sizeof why, "%s: the DSO protocol's mean angle rose by %.2f deg (gate %.2f)", label.c_str(),
-                    *b.dso_angle - *a.dso_angle, gate.dso_mean_angle_increase);
-      c.regressions.push_back(why);
-    }
-    if (a.dso_unstable && b.dso_unstable && *b.dso_unstable - *a.dso_unstable > gate.dso_unstable_share_increase + 1e-12) {
-      std::snprintf(why, sizeof why, "%s: the DSO protocol's share unstable rose by %.3f (gate %.3f)", label.c_str(),
-                    *b.dso_unstable - *a.dso_unstable, gate.dso_unstable_share_increase);
-      c.regressions.push_back(why);
-    }
+    };
+    auto rise = [](const std::optional<double>& from, const std::optional<double>& to) {
+      return from && to ? std::optional<double>(*to - *from) : std::nullopt;
+    };
+    rule(rise(a.trd, b.trd), gate.mean_trd_increase, "mean TRD rose", 4, "");
+    rule(rise(b.standing, a.standing), gate.standing_share_decrease, "share standing fell", 3, "");
+    rule(rise(b.success, a.success), gate.success_decrease, "mean success at 0.02 fell", 3, "");
+    rule(rise(a.dso_angle, b.dso_angle), gate.dso_mean_angle_increase, "the DSO protocol's mean angle rose", 2, " deg");
+    rule(rise(a.dso_unstable, b.dso_unstable), gate.dso_unstable_share_increase,
+         "the DSO protocol's share unstable rose", 3, "");
   }
   for (const auto& [label, a] : A)
     if (!B.count(label)) c.regressions.push_back(label + ": present in the base run, missing from the new one");

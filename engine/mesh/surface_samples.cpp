@@ -2,10 +2,23 @@
 
 #include <algorithm>
 #include <random>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 
 namespace atlas {
+
+Eigen::MatrixX3i positive_area_triangles(const Mesh& m, const std::string& purpose) {
+  Eigen::MatrixX3i t(m.F.rows(), 3);
+  Eigen::Index n = 0;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    if ((b - a).cross(c - a).squaredNorm() > 0) t.row(n++) = m.F.row(f);
+  }
+  if (n == 0) throw std::invalid_argument(m.source + ": no triangle of positive area " + purpose);
+  t.conservativeResize(n, 3);
+  return t;
+}
 
 std::vector<SurfacePlace> area_weighted_places(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& tris, int n,
                                                std::uint64_t seed) {

@@ -3,9 +3,12 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "engine/mesh/mesh.h"
 
 namespace atlas {
 
@@ -14,6 +17,10 @@ struct SurfacePlace {
   Eigen::Index triangle;
   double u, v;
 };
+
+/// The triangles of `m` with positive area, as rows of vertex indices (zero-area ones are neither
+/// sampled nor measured to). Throws std::invalid_argument naming m.source and `purpose` when none has.
+Eigen::MatrixX3i positive_area_triangles(const Mesh& m, const std::string& purpose);
 
 /// `n` places on the triangles `tris` (rows of vertex indices into V), each triangle drawn with
 /// probability proportional to its area and (u, v) uniform on it, from a 64-bit Mersenne Twister

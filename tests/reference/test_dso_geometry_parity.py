@@ -29,6 +29,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from dso_geometry_reference import dso_geometry  # noqa: E402
+from mujoco_dso import read_obj  # noqa: E402
 
 F_TOLERANCE = 0.01
 CHAMFER_TOLERANCE = 0.02  # relative
@@ -37,20 +38,6 @@ CHAMFER_TOLERANCE = 0.02  # relative
 F_SPREAD_JUDGED = 0.02
 CHAMFER_SPREAD_JUDGED = 0.05
 SEEDS = (11, 23, 37, 41, 53)
-
-
-def read_obj(path):
-    vertices, faces = [], []
-    with open(path, encoding="utf-8") as f:
-        for line in f:
-            parts = line.split()
-            if not parts:
-                continue
-            if parts[0] == "v":
-                vertices.append([float(x) for x in parts[1:4]])
-            elif parts[0] == "f":
-                faces.append([int(p.split("/")[0]) - 1 for p in parts[1:4]])
-    return np.array(vertices), np.array(faces, dtype=int)
 
 
 def write_obj(path, vertices, faces):
