@@ -37,7 +37,14 @@ std::unique_ptr<Metric> make_metric(const std::string& name, const nlohmann::jso
     s.dt = p.step("dt", s.dt);
     s.T = p.number("T", s.T);
     s.sample_dt = p.number("trd_sample_dt", s.sample_dt);
-    if (s.dt > 0) loop_shape(s);  // dt, sample step and T must fit together ("auto" always does)
+    // dt, sample step and T must fit together ("auto" always does); the message names where they came from.
+    if (s.dt > 0) {
+      try {
+        loop_shape(s);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(source + ": trd.dt / trd.T: " + e.what());
+      }
+    }
     metric = std::make_unique<TrdMetric>(s);
   } else if (name == "dso") {
     DsoSettings s;

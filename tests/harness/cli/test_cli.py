@@ -108,6 +108,9 @@ def main():
             r = run(binary, "run", suite, "--out", os.path.join(tmp, "store"), "-q", *args)
             check(r.returncode == 2 and not os.path.exists(os.path.join(tmp, "store", "items")),
                   f"run {' '.join(args)}: exit 2 before any row")
+        r = run(binary, "run", suite, "--out", os.path.join(tmp, "store"), "-q", "--dt", "0.0015")
+        check(r.returncode == 2 and "--dt 0.0015" in r.stderr and "trd.dt" in r.stderr,
+              f"run --dt 0.0015 (no whole number of steps per sample): exit 2 naming --dt ({r.stderr.strip()[-120:]})")
         r = run(binary, "clip-score", "--prompt", "x", "--clip-model", "/no/such/model.onnx", missing)
         check(r.returncode == 2 and "--clip-model" in r.stderr or "no ONNX Runtime" in r.stderr,
               "clip-score refuses a missing --clip-model with exit 2")
