@@ -193,6 +193,7 @@ def parse_dso(summary):
 
 
 def load_summary(path):
+    """The checked summary at `path`: (curves, pairs, values, dso), as parse_summary and parse_dso give them."""
     try:
         with open(path, encoding="utf-8") as f:
             summary = json.load(f)
@@ -200,7 +201,7 @@ def load_summary(path):
         raise InputError(f"cannot read: {err.strerror}")
     except (ValueError, UnicodeDecodeError) as err:
         raise InputError(f"not valid JSON: {err}")
-    return parse_summary(summary)
+    return (*parse_summary(summary), parse_dso(summary))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -405,9 +406,7 @@ def main(argv):
         return 2
     summary_path, out_dir = argv[1], argv[2]
     try:
-        curves, pairs, values = load_summary(summary_path)
-        with open(summary_path, encoding="utf-8") as f:
-            dso = parse_dso(json.load(f))
+        curves, pairs, values, dso = load_summary(summary_path)
     except InputError as err:
         print(f"figures.py: {summary_path}: {err}", file=sys.stderr)
         return 2
