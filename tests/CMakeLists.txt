@@ -194,6 +194,13 @@ add_test(NAME dso_geometry_parity
                  --atlas-bench $<TARGET_FILE:atlas-bench> --corpus ${PROJECT_SOURCE_DIR}/prompts/figurines.json
                  --report ${PROJECT_BINARY_DIR}/dso_geometry_parity.md)
 set_tests_properties(dso_geometry_parity PROPERTIES TIMEOUT 300 LABELS reference SKIP_RETURN_CODE 77)
+# A positive static margin under the penalty contact (issue 35 §1): a foot-column-arm body 6 mm inside
+# its foot; our mass properties are trimesh's, Warp 1.0.2 with the same mass properties and step tips it as
+# ours does (TRD within 0.02), MuJoCo keeps it standing; make-it-stand's carving of the longer arm stands in both.
+add_test(NAME margin_under_contact
+         COMMAND bash ${T}/reference/run_reference.sh test_margin_under_contact.py
+                 --atlas-bench $<TARGET_FILE:atlas-bench> --report ${PROJECT_BINARY_DIR}/margin_under_contact.md)
+set_tests_properties(margin_under_contact PROPERTIES TIMEOUT 400 LABELS reference)
 
 # ---- docs (tests/docs/)
 # The command reference's synopses (docs/commands.md) against every command's --help: no option it names is missing, none it has is left out.

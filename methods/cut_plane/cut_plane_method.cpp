@@ -4,40 +4,13 @@
 #include <cstdio>
 
 #include "engine/io/number_text.h"
-#include "engine/mesh/mass_properties.h"
-#include "engine/mesh/place_upright.h"
 #include "engine/mesh/plane_cut.h"
 #include "engine/sim/physics_profile.h"
-#include "engine/sim/placed_body.h"
-#include "engine/sim/standing.h"
 #include "methods/config_reader.h"
 #include "methods/config_writer.h"
-#include "metrics/static_stability.h"
-#include "metrics/trd.h"
+#include "metrics/standing_check.h"
 
 namespace atlas {
-namespace {
-
-// How one cut height did.
-struct Candidate {
-  double margin_rad = 0;
-  double trd = -1;  ///< -1: not simulated (the COM was outside)
-  std::string error;
-};
-
-// Static margin and, when positive, TRD of `m` placed upright under `profile`.
-Candidate measure_cut(Mesh m, const PhysicsProfile& profile, const CutPlaneConfig& c) {
-  Candidate out;
-  place_upright(m, mass_properties(m, profile.mass, profile.density).com);
-  const MassProperties mp = mass_properties(m, profile.mass, profile.density);
-  out.margin_rad = static_stability_in_band(m.V, mp.com, c.support_tolerance).margin_rad;
-  if (out.margin_rad <= 0) return out;
-  out.trd = trd(PlacedBody(m, mp, profile, ground_plane()).record(0, 0, SimSettings{}).trajectory);
-  return out;
-}
-
-}  // namespace
-
 namespace {
 
 /// Every key of the config, once (ConfigReader reads them, ConfigWriter writes them back).
@@ -77,8 +50,8 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
   profile.stable_step_fallback = c.dt_fallback;
   const double zmin = upright.V.col(2).minCoeff(), height = upright.V.col(2).maxCoeff() - zmin;
   auto finish = [&](const std::string& why) { L.stop_reason = why; };
-  const Candidate as_given = measure_cut(upright, profile, c);
-  if (stands_as_placed(as_given.trd, as_given.trd >= 0)) {  // simulated only when statically standable
+  const StandingCheck as_given = check_standing(upright, profile, c.support_tolerance);
+  if (as_given.stands) {
     L.changes = {{"cut", false}};
     finish("already stands (TRD " + fixed_text(as_given.trd, 4) + "): not cut");
     return upright;
@@ -88,11 +61,11 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
     const double h = double(k) / c.steps * c.max_height_fraction * height;
     IterationRecord it;
     it.iteration = k;
-    Candidate cand;
+    StandingCheck cand;
     PlaneCut cut;
     try {
       cut = cut_below_plane(upright, zmin + h);
-      cand = measure_cut(cut.mesh, profile, c);
+      cand = check_standing(cut.mesh, profile, c.support_tolerance);
     } catch (const std::exception& e) {
       cand.error = e.what();
       cand.margin_rad = -1e9;
@@ -107,7 +80,7 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
     L.iterations.push_back(it);
     if (L.on_iteration) L.on_iteration(it);
     if (cand.margin_rad > best_margin) best_margin = cand.margin_rad, best_h = h;
-    if (cand.trd >= 0 && cand.trd < c.trd_below) {
+    if (cand.stands && cand.trd < c.trd_below) {
       L.changes = {{"cut", true},
                    {"h", h},
                    {"h_fraction_of_height", h / height},

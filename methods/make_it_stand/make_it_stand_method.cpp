@@ -13,6 +13,7 @@
 #include "engine/sim/physics_profile.h"
 #include "methods/config_reader.h"
 #include "methods/config_writer.h"
+#include "metrics/standing_check.h"
 #include "metrics/static_stability.h"
 
 namespace atlas {
@@ -59,6 +60,8 @@ void make_it_stand_fields(Fields& f, MakeItStandConfig& c) {
   f.integer("resolution", c.resolution, 4, 512);
   f.number("shell_fraction", c.shell_fraction, 0, 0.5);
   f.number("theta", c.theta, 0, 1.5);
+  f.number("theta_step", c.theta_step, 1e-4, 1.5);
+  f.number("theta_max", c.theta_max, 0, 1.5);
   f.number("support_tolerance", c.support_tolerance, 0, 0.5);
 }
 
@@ -250,8 +253,11 @@ Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& con
   L.changes = {{"carved", false},
                {"judge_under", "exact"},
                {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
-  if (margin_of(mp.com) >= c.theta) {
-    L.stop_reason = "already stands: toppling angle " + fixed_text(margin_of(mp.com), 3) + " rad >= theta: not carved";
+  // The benchmark's definition of standing (engine/sim/standing.h), the simulated run included.
+  const StandingCheck as_given = check_standing(upright, profile, c.support_tolerance);
+  if (as_given.stands) {
+    L.stop_reason = "already stands (toppling angle " + fixed_text(as_given.margin_rad, 3) + " rad, TRD " +
+                    fixed_text(as_given.trd, 4) + "): not carved";
     return upright;
   }
   const SolidVoxels g = solid_voxels(upright, c.resolution);
@@ -263,37 +269,82 @@ Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& con
   if (away.norm() == 0) away = Eigen::Vector2d::UnitX();
   away.normalize();
   const std::vector<size_t> order = carving_order(g, depth_in_voxels(g), shell, target, away);
-  const Carving cv = carve(g, order, mp, profile.density * g.size * g.size * g.size, c.theta, margin_of);
-  IterationRecord it;
-  it.iteration = 1;
-  it.terms = {{"voxels_carved", double(cv.count), double(cv.count)}, {"margin_rad", cv.margin, cv.margin}};
-  L.iterations.push_back(it);
-  if (cv.margin < c.theta) {
-    L.stop_reason = "not fixable by carving: with every voxel beyond the " + std::to_string(shell) +
-                    "-voxel shell on the heavy side emptied (" + std::to_string(cv.count) +
-                    "), the toppling angle reaches " + fixed_text(cv.margin, 3) + " rad < theta " +
-                    fixed_text(c.theta, 3);
-    return upright;
+  const double voxel_mass = profile.density * g.size * g.size * g.size;
+  // Carve to theta; while the simulator still tips the carved body (a positive static margin is
+  // not enough under the penalty contact: docs/methods.md), raise the target by theta_step.
+  // The last body the simulator tipped, for the log.
+  std::string tipped = as_given.trd >= 0 ? "as given: TRD " + fixed_text(as_given.trd, 4) : "";
+  size_t simulated_count = 0;
+  for (int round = 0;; ++round) {
+    const double theta = c.theta + round * c.theta_step;
+    if (theta > c.theta_max + 1e-12) {
+      L.stop_reason = "not fixable: carved to a toppling angle of " + fixed_text(c.theta_max, 3) +
+                      " rad (theta_max), the simulator still tips it (" + tipped + ")";
+      return upright;
+    }
+    const Carving cv = carve(g, order, mp, voxel_mass, theta, margin_of);
+    if (cv.margin < theta) {
+      L.stop_reason = "not fixable by carving: with every voxel beyond the " + std::to_string(shell) +
+                      "-voxel shell on the heavy side emptied (" + std::to_string(cv.count) +
+                      "), the toppling angle reaches " + fixed_text(cv.margin, 3) + " rad < theta " +
+                      fixed_text(theta, 3) + (tipped.empty() ? "" : "; at a smaller target the simulator tips it (" + tipped + ")");
+      if (L.iterations.empty()) {
+        IterationRecord it;
+        it.iteration = 1;
+        it.terms = {{"theta", theta, theta}, {"voxels_carved", double(cv.count), double(cv.count)},
+                    {"margin_rad", cv.margin, cv.margin}};
+        L.iterations.push_back(it);
+      }
+      return upright;
+    }
+    if (cv.count == simulated_count) continue;  // the same body as the last check (0 voxels: as given)
+    simulated_count = cv.count;
+    const Cavity cavity = cavity_surface(g, cv.carved, upright.V.rows());
+    Mesh carved = with_cavity(upright, cavity);
+    const StandingCheck check = check_standing(carved, profile, c.support_tolerance);
+    IterationRecord it;
+    it.iteration = int(L.iterations.size()) + 1;
+    it.terms = {{"theta", theta, theta},
+                {"voxels_carved", double(cv.count), double(cv.count)},
+                {"margin_rad", cv.margin, cv.margin},
+                {"trd", check.trd, check.trd}};
+    it.total = check.trd;
+    it.stand_evaluated = check.trd >= 0;
+    L.iterations.push_back(it);
+    if (L.on_iteration) L.on_iteration(it);
+    if (!check.error.empty()) {
+      L.stop_reason = "no verdict: the body carved to a toppling angle of " + fixed_text(cv.margin, 3) +
+                      " rad could not be simulated (" + check.error + ")";
+      return upright;
+    }
+    if (!check.stands) {
+      tipped = "at theta " + fixed_text(theta, 3) + " rad: TRD " + fixed_text(check.trd, 4);
+      continue;
+    }
+    L.changes = {{"carved", true},
+                 {"voxels_carved", cv.count},
+                 {"voxel_size", g.size},
+                 {"shell_voxels", shell},
+                 {"carved_volume", double(cv.count) * g.size * g.size * g.size},
+                 {"mass_before", mp.mass},
+                 {"mass_after", cv.mass},
+                 {"toppling_angle_before", margin_of(mp.com)},
+                 {"toppling_angle_after", cv.margin},
+                 {"theta_used", theta},
+                 {"trd_after", check.trd},
+                 {"dt", check.dt},
+                 {"cavity_vertices", cavity.V.size()},
+                 {"cavity_triangles", cavity.F.size()},
+                 {"vertex_order", "the outer surface as given (vertices, faces, UVs), then the cavity's shell"},
+                 {"judge_under", "exact"},
+                 {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
+    if (!tipped.empty()) L.changes["target_raised"] = "the simulator tipped the body carved to a smaller target (" + tipped + ")";
+    L.stop_reason = "stands: " + std::to_string(cv.count) + " voxels of " + fixed_text(g.size * 100, 2) + " cm carved (" +
+                    fixed_text(100 * (1 - cv.mass / mp.mass), 1) + " % of the mass), toppling angle " +
+                    fixed_text(margin_of(mp.com), 3) + " -> " + fixed_text(cv.margin, 3) + " rad, TRD " +
+                    fixed_text(check.trd, 4) + (tipped.empty() ? "" : " (target raised to " + fixed_text(theta, 3) + " rad: " + tipped + ")");
+    return carved;
   }
-  const Cavity cavity = cavity_surface(g, cv.carved, upright.V.rows());
-  L.changes = {{"carved", true},
-               {"voxels_carved", cv.count},
-               {"voxel_size", g.size},
-               {"shell_voxels", shell},
-               {"carved_volume", double(cv.count) * g.size * g.size * g.size},
-               {"mass_before", mp.mass},
-               {"mass_after", cv.mass},
-               {"toppling_angle_before", margin_of(mp.com)},
-               {"toppling_angle_after", cv.margin},
-               {"cavity_vertices", cavity.V.size()},
-               {"cavity_triangles", cavity.F.size()},
-               {"vertex_order", "the outer surface as given (vertices, faces, UVs), then the cavity's shell"},
-               {"judge_under", "exact"},
-               {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
-  L.stop_reason = "stands: " + std::to_string(cv.count) + " voxels of " + fixed_text(g.size * 100, 2) + " cm carved (" +
-                  fixed_text(100 * (1 - cv.mass / mp.mass), 1) + " % of the mass), toppling angle " +
-                  fixed_text(margin_of(mp.com), 3) + " -> " + fixed_text(cv.margin, 3) + " rad";
-  return with_cavity(upright, cavity);
 }
 
 }  // namespace atlas

@@ -1,6 +1,7 @@
 // The paper's second post-processing baseline: Make-It-Stand's inner carving (Prevost et al.
 // 2013) without its deformation step. The interior is voxelised, a shell kept, and the voxels
-// farthest on the centre of mass's side emptied until it projects inside the support polygon.
+// farthest on the centre of mass's side emptied until it projects inside the support polygon by
+// a toppling angle theta, raised until the carved body stands in simulation too.
 #pragma once
 
 #include "methods/method.h"
@@ -12,8 +13,11 @@ struct MakeItStandConfig {
   std::string profile = "exact";     ///< the physics the carved body is weighed under (a cavity needs exact)
   int resolution = 64;               ///< voxels along the longest side
   double shell_fraction = 0.02;      ///< the shell kept, as a fraction of the bounding-box diagonal
-  double theta = 0.02;               ///< stop when the toppling angle reaches this, rad: the COM inside the
-                                     ///< support polygon shrunk by (COM height) tan(theta)
+  double theta = 0.02;               ///< carve until the toppling angle reaches this, rad: the COM inside the
+                                     ///< support polygon shrunk by (COM height) tan(theta) ...
+  double theta_step = 0.01;          ///< ... then simulate; while the carved body still tips (TRD run,
+                                     ///< engine/sim/standing.h), carve on to theta + k theta_step ...
+  double theta_max = 0.2;            ///< ... up to this, rad; past it the shape is not fixable
   double support_tolerance = 0.005;  ///< support polygon: vertices within this x height of the lowest
 };
 

@@ -1,6 +1,7 @@
 // Make-It-Stand's carving: a box with an off-centre heavy part stands after carving, the mass it
 // loses is the emptied voxels' volume times the density, the outer surface is written to the OBJ
-// byte for byte as given, and the run refuses to judge it under atlas3d.
+// byte for byte as given, the run refuses to judge it under atlas3d, and it says "stands" only
+// when the simulated run agrees (issue 35 §1's arm: carved to 0.02 rad it still tips).
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include "engine/sim/physics_profile.h"
 #include "engine/sim/placed_body.h"
 #include "methods/make_it_stand/make_it_stand_method.h"
+#include "metrics/standing_check.h"
 #include "metrics/static_stability.h"
 #include "metrics/trd.h"
 #include "tests/support/shapes.h"
@@ -25,6 +27,23 @@ Mesh overhang() {
   const Mesh foot = test::box(0.3, 0.3, 0.1, Eigen::Vector3d(0, 0, 0.05));
   const Mesh block = test::box(0.7, 0.3, 0.4, Eigen::Vector3d(0.2, 0, 0.3));
   return test::merge(foot, block, false);
+}
+
+// Issue 35 §1's shape: a 0.3 x 0.3 x 0.1 m foot, a 0.1 x 0.1 m column to 0.6 m, and a 0.2 x 0.2 m
+// arm at its top reaching `arm` m beyond the column along +x (0.5: the COM 2.6 cm outside the foot).
+Mesh foot_column_arm(double arm) {
+  const Mesh foot = test::box(0.3, 0.3, 0.1, Eigen::Vector3d(0, 0, 0.05), 4);
+  const Mesh column = test::box(0.1, 0.1, 0.5, Eigen::Vector3d(0, 0, 0.35), 2);
+  const Mesh bar = test::box(arm, 0.2, 0.2, Eigen::Vector3d(0.05 + arm / 2, 0, 0.5), 2);
+  return test::merge(test::merge(foot, column, false), bar, false);
+}
+
+// The raw value of the term `name` of a log's iteration.
+double term(const IterationRecord& it, const std::string& name) {
+  for (const TermValue& t : it.terms)
+    if (t.name == name) return t.raw;
+  ADD_FAILURE() << "no term " << name;
+  return 0;
 }
 
 double toppling_angle(const Mesh& m, const PhysicsProfile& p) {
@@ -61,14 +80,49 @@ TEST(MakeItStand, OverhangStandsAfterCarving) {
   const double expected = exact.density * log.changes["carved_volume"].get<double>();
   EXPECT_NEAR(lost / expected, 1.0, 0.02);
   EXPECT_GT(log.changes["voxels_carved"].get<int>(), 0);
-  // With a wider toppling angle it stands in simulation too, under exact (0.02 rad alone leaves the
-  // soft contacts room to tip it).
+  EXPECT_TRUE(check_standing(out, exact, 0.005).stands);
+  // With a wider toppling angle it stands in simulation too.
   MethodConfig wide;
   wide.values = {{"theta", 0.15}};
   Mesh placed = MakeItStandMethod().refine(in, wide, nullptr);
   place_upright(placed, mass_properties(placed, exact.mass, exact.density).com);
   const MassProperties mp = mass_properties(placed, exact.mass, exact.density);
   EXPECT_LT(trd(PlacedBody(placed, mp, exact, ground_plane()).record(0, 0, SimSettings{}).trajectory), 0.02);
+}
+
+TEST(MakeItStand, ArmStandsOnlyWhenTheSimulatorAgrees) {
+  const PhysicsProfile exact = physics_profile("exact");
+  const Mesh in = foot_column_arm(0.5);
+  ASSERT_NEAR(toppling_angle(in, exact), -std::atan2(0.0265, 0.359), 2e-3);  // 2.6 cm outside, COM 0.36 m up
+  RefineLog log;
+  const Mesh out = MakeItStandMethod().refine(in, MethodConfig{}, &log);
+  ASSERT_TRUE(log.changes["carved"].get<bool>()) << log.stop_reason;
+  // Carved to the default 0.02 rad, the body is statically standable and the simulator tips it
+  // (the penalty contact: tests/reference/test_margin_under_contact.py); the target was raised.
+  ASSERT_GE(log.iterations.size(), 2u) << log.stop_reason;
+  EXPECT_NEAR(term(log.iterations[0], "margin_rad"), 0.02, 1e-3);
+  EXPECT_GT(term(log.iterations[0], "trd"), 0.1);
+  EXPECT_GT(log.changes["theta_used"].get<double>(), 0.02);
+  EXPECT_EQ(log.stop_reason.rfind("stands", 0), 0u) << log.stop_reason;
+  const StandingCheck check = check_standing(out, exact, 0.005);
+  EXPECT_TRUE(check.stands) << "TRD " << check.trd << ", margin " << check.margin_rad;
+  EXPECT_NEAR(check.trd, log.changes["trd_after"].get<double>(), 1e-12);
+  // A solid twin with the COM 6 mm inside the foot (arm 0.425 m), no cavity, tips the same way:
+  // it is the contact, not the carved body's model.
+  const StandingCheck twin = check_standing(foot_column_arm(0.425), exact, 0.005);
+  EXPECT_GT(twin.margin_rad, 0.015);
+  EXPECT_GT(twin.trd, 0.1);
+  EXPECT_FALSE(twin.stands);
+}
+
+TEST(MakeItStand, AtThetaMaxItIsNotFixable) {
+  MethodConfig capped;
+  capped.values = {{"theta_max", 0.02}};
+  RefineLog log;
+  const Mesh in = foot_column_arm(0.5);
+  EXPECT_EQ(MakeItStandMethod().refine(in, capped, &log).V, in.V);
+  EXPECT_NE(log.stop_reason.find("theta_max"), std::string::npos) << log.stop_reason;
+  EXPECT_NE(log.stop_reason.find("TRD"), std::string::npos) << log.stop_reason;
 }
 
 TEST(MakeItStand, OuterSurfaceIsByteIdenticalInTheObj) {
