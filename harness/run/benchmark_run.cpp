@@ -27,6 +27,7 @@
 #include "harness/run/results_store.h"
 #include "harness/run/shared_records.h"
 #include "harness/run/store_claim.h"
+#include "metrics/standing_check.h"
 
 namespace atlas {
 namespace {
@@ -73,7 +74,7 @@ RunPlan plan_of(const RunOptions& o) {
     nlohmann::json params = o.metric_params.contains(name) ? o.metric_params[name] : nlohmann::json::object();
     // Profile exact takes each body's stable step unless told otherwise; atlas3d keeps the
     // authors' 1 ms, which is what reproduces their run.
-    if (o.physics.profile.mass == MassConvention::kExact && (name == "trd" || name == "perturbation") &&
+    if (default_step(o.physics.profile) == 0 && (name == "trd" || name == "perturbation") &&
         params.is_object() && !params.contains("dt"))
       params["dt"] = "auto";
     plan.metrics.push_back(make_metric(name, params, o.params_source));

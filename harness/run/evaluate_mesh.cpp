@@ -12,6 +12,7 @@
 #include "harness/run/provenance.h"
 #include "metrics/mujoco_dso.h"
 #include "metrics/standard_metrics.h"
+#include "metrics/standing_check.h"
 
 namespace atlas {
 namespace {
@@ -128,7 +129,7 @@ EvaluateOptions evaluate_options(const EvaluateRequest& r) {
   if (r.kf >= 0) o.profile.material.kf = r.kf;
   if (r.mu >= 0) o.profile.material.mu = r.mu;
   // --dt: the profile's when not given (exact: each body's stable step, else the authors' 1 ms).
-  if (r.dt == "auto" || (r.dt.empty() && o.profile.mass == MassConvention::kExact))
+  if (r.dt == "auto" || (r.dt.empty() && default_step(o.profile) == 0))
     o.sim.dt = 0;
   else if (!r.dt.empty())
     o.sim.dt = std::stod(r.dt);  // the option's validator read it already
