@@ -25,4 +25,6 @@ PhysicsProfile physics_profile(const std::string& name) {
 
 std::vector<std::string> physics_profile_names() { return {"atlas3d", "atlas3d-paper-params", "exact"}; }
 
+double default_step(const PhysicsProfile& profile) { return profile.mass == MassConvention::kExact ? 0.0 : 1e-3; }
+
 }  // namespace atlas

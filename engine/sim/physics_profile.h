@@ -36,6 +36,11 @@ struct PhysicsProfile {
 /// Throws std::invalid_argument naming the known profiles for any other name.
 PhysicsProfile physics_profile(const std::string& name);
 
+/// The step a profile's runs take unless told otherwise, s: 0 ("each body's stable step") for
+/// the exact mass convention, the authors' 1e-3 otherwise. evaluate, run and the methods' checks
+/// take it from here.
+double default_step(const PhysicsProfile& profile);
+
 /// The names physics_profile accepts.
 std::vector<std::string> physics_profile_names();
 

@@ -18,6 +18,7 @@
 #include "engine/mesh/place_upright.h"
 #include "engine/mesh/save_mesh.h"
 #include "engine/parallel/task_pool.h"
+#include "engine/sim/physics_profile.h"
 #include "engine/sim/standing.h"
 #include "engine/sim/step_loop.h"
 #include "harness/run/method_registry.h"
@@ -27,7 +28,6 @@
 #include "harness/run/results_store.h"
 #include "harness/run/shared_records.h"
 #include "harness/run/store_claim.h"
-#include "metrics/standing_check.h"
 
 namespace atlas {
 namespace {

@@ -8,11 +8,11 @@
 #include "engine/mesh/load_upright.h"
 #include "engine/parallel/task_pool.h"
 #include "engine/sim/no_verdict.h"
+#include "engine/sim/physics_profile.h"
 #include "engine/sim/step_loop.h"
 #include "harness/run/provenance.h"
 #include "metrics/mujoco_dso.h"
 #include "metrics/standard_metrics.h"
-#include "metrics/standing_check.h"
 
 namespace atlas {
 namespace {

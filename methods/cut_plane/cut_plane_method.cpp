@@ -8,7 +8,7 @@
 #include "engine/sim/physics_profile.h"
 #include "methods/config_reader.h"
 #include "methods/config_writer.h"
-#include "metrics/standing_check.h"
+#include "metrics/placed_verdict.h"
 
 namespace atlas {
 namespace {
@@ -50,7 +50,7 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
   profile.stable_step_fallback = c.dt_fallback;
   const double zmin = upright.V.col(2).minCoeff(), height = upright.V.col(2).maxCoeff() - zmin;
   auto finish = [&](const std::string& why) { L.stop_reason = why; };
-  const StandingCheck as_given = check_standing(upright, profile, c.support_tolerance);
+  const PlacedVerdict as_given = placed_verdict(upright, profile, c.support_tolerance);
   if (as_given.stands) {
     L.changes = {{"cut", false}};
     finish("already stands (TRD " + fixed_text(as_given.trd, 4) + "): not cut");
@@ -61,11 +61,11 @@ Mesh CutPlaneMethod::refine_impl(const Mesh& upright, const MethodConfig& config
     const double h = double(k) / c.steps * c.max_height_fraction * height;
     IterationRecord it;
     it.iteration = k;
-    StandingCheck cand;
+    PlacedVerdict cand;
     PlaneCut cut;
     try {
       cut = cut_below_plane(upright, zmin + h);
-      cand = check_standing(cut.mesh, profile, c.support_tolerance);
+      cand = placed_verdict(cut.mesh, profile, c.support_tolerance);
     } catch (const std::exception& e) {
       cand.error = e.what();
       cand.margin_rad = -1e9;

@@ -13,7 +13,7 @@
 #include "engine/sim/physics_profile.h"
 #include "methods/config_reader.h"
 #include "methods/config_writer.h"
-#include "metrics/standing_check.h"
+#include "metrics/placed_verdict.h"
 #include "metrics/static_stability.h"
 
 namespace atlas {
@@ -254,7 +254,7 @@ Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& con
                {"judge_under", "exact"},
                {"why_exact", "under atlas3d, Warp's unsigned tetrahedra count a cavity as extra volume"}};
   // The benchmark's definition of standing (engine/sim/standing.h), the simulated run included.
-  const StandingCheck as_given = check_standing(upright, profile, c.support_tolerance);
+  const PlacedVerdict as_given = placed_verdict(upright, profile, c.support_tolerance);
   if (as_given.stands) {
     L.stop_reason = "already stands (toppling angle " + fixed_text(as_given.margin_rad, 3) + " rad, TRD " +
                     fixed_text(as_given.trd, 4) + "): not carved";
@@ -301,7 +301,7 @@ Mesh MakeItStandMethod::refine_impl(const Mesh& upright, const MethodConfig& con
     simulated_count = cv.count;
     const Cavity cavity = cavity_surface(g, cv.carved, upright.V.rows());
     Mesh carved = with_cavity(upright, cavity);
-    const StandingCheck check = check_standing(carved, profile, c.support_tolerance);
+    const PlacedVerdict check = placed_verdict(carved, profile, c.support_tolerance);
     IterationRecord it;
     it.iteration = int(L.iterations.size()) + 1;
     it.terms = {{"theta", theta, theta},

@@ -13,7 +13,7 @@
 #include "engine/sim/physics_profile.h"
 #include "engine/sim/placed_body.h"
 #include "methods/make_it_stand/make_it_stand_method.h"
-#include "metrics/standing_check.h"
+#include "metrics/placed_verdict.h"
 #include "metrics/static_stability.h"
 #include "metrics/trd.h"
 #include "tests/support/shapes.h"
@@ -80,7 +80,7 @@ TEST(MakeItStand, OverhangStandsAfterCarving) {
   const double expected = exact.density * log.changes["carved_volume"].get<double>();
   EXPECT_NEAR(lost / expected, 1.0, 0.02);
   EXPECT_GT(log.changes["voxels_carved"].get<int>(), 0);
-  EXPECT_TRUE(check_standing(out, exact, 0.005).stands);
+  EXPECT_TRUE(placed_verdict(out, exact, 0.005).stands);
   // With a wider toppling angle it stands in simulation too.
   MethodConfig wide;
   wide.values = {{"theta", 0.15}};
@@ -104,12 +104,12 @@ TEST(MakeItStand, ArmStandsOnlyWhenTheSimulatorAgrees) {
   EXPECT_GT(term(log.iterations[0], "trd"), 0.1);
   EXPECT_GT(log.changes["theta_used"].get<double>(), 0.02);
   EXPECT_EQ(log.stop_reason.rfind("stands", 0), 0u) << log.stop_reason;
-  const StandingCheck check = check_standing(out, exact, 0.005);
+  const PlacedVerdict check = placed_verdict(out, exact, 0.005);
   EXPECT_TRUE(check.stands) << "TRD " << check.trd << ", margin " << check.margin_rad;
   EXPECT_NEAR(check.trd, log.changes["trd_after"].get<double>(), 1e-12);
   // A solid twin with the COM 6 mm inside the foot (arm 0.425 m), no cavity, tips the same way:
   // it is the contact, not the carved body's model.
-  const StandingCheck twin = check_standing(foot_column_arm(0.425), exact, 0.005);
+  const PlacedVerdict twin = placed_verdict(foot_column_arm(0.425), exact, 0.005);
   EXPECT_GT(twin.margin_rad, 0.015);
   EXPECT_GT(twin.trd, 0.1);
   EXPECT_FALSE(twin.stands);

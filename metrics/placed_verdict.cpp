@@ -1,4 +1,4 @@
-#include "metrics/standing_check.h"
+#include "metrics/placed_verdict.h"
 
 #include <exception>
 
@@ -12,10 +12,8 @@
 
 namespace atlas {
 
-double default_step(const PhysicsProfile& profile) { return profile.mass == MassConvention::kExact ? 0.0 : 1e-3; }
-
-StandingCheck check_standing(Mesh mesh, const PhysicsProfile& profile, double support_fraction) {
-  StandingCheck out;
+PlacedVerdict placed_verdict(Mesh mesh, const PhysicsProfile& profile, double support_fraction) {
+  PlacedVerdict out;
   place_upright(mesh, mass_properties(mesh, profile.mass, profile.density).com);
   const MassProperties mp = mass_properties(mesh, profile.mass, profile.density);
   out.margin_rad = static_stability_in_band(mesh.V, mp.com, support_fraction).margin_rad;
