@@ -29,7 +29,7 @@ atlas_unit_tests(atlas_parallel_tests atlas_parallel ${T}/engine/parallel/test_t
 # mesh: readers (and hostile files), validation, mass properties, cuts, subdivision, clusters, writers.
 atlas_unit_tests(atlas_mesh_tests atlas_mesh ${T}/engine/mesh/test_mass_properties.cpp ${T}/engine/mesh/test_load_mesh.cpp
                  ${T}/engine/mesh/test_validate_mesh.cpp ${T}/engine/mesh/test_hostile_inputs.cpp
-                 ${T}/engine/mesh/test_plane_cut.cpp ${T}/engine/mesh/test_subdivide.cpp
+                 ${T}/engine/mesh/test_plane_cut.cpp ${T}/engine/mesh/test_flatten_below.cpp ${T}/engine/mesh/test_subdivide.cpp
                  ${T}/engine/mesh/test_point_clusters.cpp ${T}/engine/mesh/test_mesh_export.cpp)
 # sim: free fall and rotation in closed form, contact forces, platforms.
 atlas_unit_tests(atlas_sim_tests atlas_sim ${T}/engine/sim/test_free_fall.cpp ${T}/engine/sim/test_rigid_rotation.cpp

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "engine/io/number_text.h"
+#include "engine/mesh/flatten_below.h"
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/place_upright.h"
 #include "engine/mesh/subdivide_midpoint.h"
@@ -15,6 +17,7 @@
 #include "methods/atlas3d/refine_atlas3d.h"
 #include "methods/atlas3d/refine_config.h"
 #include "methods/atlas3d/stand_check.h"
+#include "metrics/placed_verdict.h"
 #include "metrics/static_stability.h"
 #include "metrics/surface_distance.h"
 
@@ -67,6 +70,39 @@ double stand_fallback_dt(const Mesh& input, const PhysicsProfile& profile, const
   } catch (const std::runtime_error&) {  // no mass, or off the constants' scale: no step helps
     return 0;
   }
+}
+
+/// A flattened base that passes: the mesh, the plane's height above the lowest vertex, how many
+/// vertices it raised, and the check.
+struct FlatBase {
+  Mesh mesh;
+  double h = 0;
+  int raised = 0;
+  StandCheck check;
+  int tried = 0;  ///< heights tried
+};
+
+/// The flattened base (FlattenSettings): the smallest h of the search whose flattening of
+/// `upright` stands as placed (metrics/placed_verdict) and passes check_blend with the pull-back's
+/// room (check.passed false when none does). A flattening over the
+/// Chamfer bound ends the search (a higher plane only moves more).
+FlatBase flatten_base(const Mesh& upright, const PhysicsProfile& profile, const RefineConfig& c) {
+  FlatBase out;
+  const double zmin = upright.V.col(2).minCoeff(), height = upright.V.col(2).maxCoeff() - zmin;
+  for (int k = 1; k <= c.flatten.steps; ++k) {
+    const double h = double(k) / c.flatten.steps * c.flatten.max_height_fraction * height;
+    int raised = 0;
+    Mesh flat = flatten_below(upright, zmin + h, &raised);
+    ++out.tried;
+    if (!placed_verdict(flat, profile, c.margin.band).stands) continue;
+    const StandCheck check = check_blend(upright, flat, profile, c.check, c.pull_back);
+    if (check.passed) {
+      out = {std::move(flat), h, raised, check, out.tried};
+      return out;
+    }
+    if (c.check.chamfer_at_most > 0 && check.chamfer > c.check.chamfer_at_most) break;
+  }
+  return out;
 }
 
 }  // namespace
@@ -213,6 +249,43 @@ Mesh Atlas3dMethod::refine_impl(const Mesh& upright, const MethodConfig& config,
       }
     }
     if (check.passed) break;
+  }
+  // No attempt passed: the flattened base, the last resort (a result that passed is never replaced).
+  if ((!have_best || !best_check.passed) && base.flatten.steps > 0) {
+    const double offset = elapsed();
+    const FlatBase flat = flatten_base(upright, profile, base);
+    const int a = static_cast<int>(log.attempts.size());
+    nlohmann::json entry = {{"attempt", a},
+                            {"input", "flattened base"},
+                            {"iterations", 0},
+                            {"heights_tried", flat.tried},
+                            {"seconds", elapsed() - offset}};
+    if (flat.check.passed) {
+      const double zmin = upright.V.col(2).minCoeff(), height = upright.V.col(2).maxCoeff() - zmin;
+      const std::string what = "the base flattened at h = " + fixed_text(flat.h, 4) + " m (" +
+                               fixed_text(100 * flat.h / height, 2) + " % of the height; " +
+                               std::to_string(flat.raised) + " vertices raised onto the plane)";
+      entry["stop_reason"] = "stands: " + what;
+      entry["check"] = {{"trd", flat.check.trd},
+                        {"success", flat.check.success},
+                        {"chamfer", flat.check.chamfer},
+                        {"passed", true}};
+      log.changes["flattened_base"] = {{"h", flat.h},
+                                       {"h_fraction_of_height", flat.h / height},
+                                       {"vertices_raised", flat.raised},
+                                       {"note", "no attempt passed the check, so the vertices below z_min + h were "
+                                                "raised onto that plane (the smallest h of the search that passes)"}};
+      best = flat.mesh;
+      best_check = flat.check;
+      have_best = true;
+      best_subdivided = false;
+      log.returned_attempt = a;
+      log.stop_reason = "stands: " + what;
+    } else {
+      entry["stop_reason"] = "no flattening up to " + fixed_text(100 * base.flatten.max_height_fraction, 1) +
+                             " % of the height passes the check";
+    }
+    log.attempts.push_back(entry);
   }
   if (!have_best) std::rethrow_exception(last_failure);  // every attempt failed to step (the loop broke early)
   if (log.changes.contains("subdivided"))

@@ -96,8 +96,14 @@ void refine_fields(Fields& f, RefineConfig& c) {
   });
   f.json_list(
       "restarts", c.restarts,
-      [](const nlohmann::json& r) { return r.is_object() && !r.contains("restarts") && !r.contains("check"); },
-      "must be an array of partial configs", "must be a partial config without \"restarts\" or \"check\"");
+      [](const nlohmann::json& r) {
+        return r.is_object() && !r.contains("restarts") && !r.contains("check") && !r.contains("flatten");
+      },
+      "must be an array of partial configs", "must be a partial config without \"restarts\", \"check\" or \"flatten\"");
+  f.object("flatten", [&](auto& r) {
+    r.integer("steps", c.flatten.steps, 0, 10000);
+    r.number("max_height_fraction", c.flatten.max_height_fraction, 1e-6, 0.5);
+  });
   f.object("check", [&](auto& r) {
     r.number("trd_below", c.check.trd_below, 0, kBig);
     r.number("phi_max", c.check.phi_max, 0, 1.5);

@@ -32,6 +32,17 @@ struct RefineWeights {
   double margin = 0;
 };
 
+/// The flattened base (ours, issue 35 §3), tried when no attempt passes the check: the input's
+/// vertices below z_min + h are raised onto that plane (flatten_below), for h = k / steps x
+/// max_height_fraction x its height, k = 1..steps, smallest first, and the first flattening that
+/// stands as placed and passes the check with the pull-back's room (its success and margin) is
+/// returned. A smooth body balanced on a point (an egg on its tip) stands on the disc this makes,
+/// where the loop's own moves grow a thin prop or fail. 0 steps: off.
+struct FlattenSettings {
+  int steps = 25;
+  double max_height_fraction = 0.05;
+};
+
 /// Everything the loop uses; every field has a default, and to_json writes all of them.
 struct RefineConfig {
   RefineWeights weights;
@@ -119,6 +130,7 @@ struct RefineConfig {
                      {"weights", {{"stable", 5e5}, {"margin", 1e5}}},
                      {"pull_back", {{"steps", 4}}}}};
   StandCheckSettings check;
+  FlattenSettings flatten;
   /// Pull-back (ours): an attempt whose result passes `check` is moved back toward its input,
   /// input + alpha (result - input), to the smallest alpha found by `pull_back.steps` bisection
   /// halvings whose blend still passes the check, with a perturbation success of at least

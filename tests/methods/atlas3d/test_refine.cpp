@@ -28,6 +28,7 @@
 #include "methods/atlas3d/refine_config.h"
 #include "methods/atlas3d/stand_check.h"
 #include "metrics/perturbation_success.h"
+#include "metrics/placed_verdict.h"
 #include "metrics/static_stability.h"
 #include "metrics/surface_distance.h"
 #include "tests/support/scratch_dir.h"
@@ -114,6 +115,7 @@ TEST(RefineConfig, DefaultsAreDocumented) {
              "budget_backoffs": 0, "budget_backoff_lr": 0.5, "budget_backoff_fidelity": 4},
     "check": {"trd_below": 0.02, "phi_max": 0.02, "trials": 20, "success_at_least": 0.95, "chamfer_at_most": 0.01},
     "pull_back": {"steps": 0, "margin_at_least": 0.05, "success_at_least": 1},
+    "flatten": {"steps": 25, "max_height_fraction": 0.05},
     "restarts": [{"iterations": 2000, "stand": {"backtrack": 10}, "weights": {"stable": 5e5, "margin": 1e5}, "pull_back": {"steps": 4}},
                  {"iterations": 4000, "stop": {"budget_backoffs": 8, "budget_backoff_lr": 0.7, "budget_backoff_fidelity": 2}, "weights": {"stable": 5e5, "margin": 1e5},
                   "pull_back": {"steps": 4}}]})");
@@ -834,7 +836,7 @@ TEST(Atlas3d, CoarseInputsAreRefinedAgainAsTheirSubdivision) {
   const Mesh m = overhanging_box();
   ASSERT_LT(m.V.rows(), 300);
   MethodConfig mc;
-  mc.values = nlohmann::json::parse(R"({"iterations": 60, "restarts": [], "check": {"trials": 4}})");
+  mc.values = nlohmann::json::parse(R"({"iterations": 60, "restarts": [], "check": {"trials": 4}, "flatten": {"steps": 0}})");
   RefineLog log;
   const Mesh out = Atlas3dMethod().refine(m, mc, &log);
   ASSERT_EQ(log.attempts.size(), 2u) << log.attempts.dump();
@@ -875,7 +877,8 @@ TEST(Atlas3d, TheCheckMeasuresFidelityAsTheReportDoes) {
   const Mesh m = overhanging_box();
   MethodConfig mc;
   mc.values = nlohmann::json::parse(R"({"subdivide_below": 0, "iterations": 1000, "stop": {"chamfer_budget": 0},
-                                        "restarts": [], "check": {"trials": 10, "trd_below": 0.1, "chamfer_at_most": 1e-7}})");
+                                        "restarts": [], "check": {"trials": 10, "trd_below": 0.1, "chamfer_at_most": 1e-7},
+                                        "flatten": {"steps": 0}})");
   RefineLog log;
   const Mesh out = Atlas3dMethod().refine(m, mc, &log);
   ASSERT_EQ(log.attempts.size(), 1u);
@@ -884,6 +887,60 @@ TEST(Atlas3d, TheCheckMeasuresFidelityAsTheReportDoes) {
   EXPECT_NEAR(check["chamfer"].get<double>(), d.chamfer / d.diagonal, 1e-12);
   EXPECT_GT(check["chamfer"].get<double>(), 1e-7);
   EXPECT_FALSE(check["passed"].get<bool>());
+}
+
+TEST(Atlas3d, AnEggOnItsTipStandsOnAFlattenedBase) {
+  // Issue 35 §3's egg: semi-axes 0.25, 0.25, 0.5 m on its tip, turned 5 degrees about x about the
+  // tip. Twenty iterations of the loop cannot right it, so the last resort raises the vertices
+  // below a plane a few centimetres up onto it: the egg stands on the disc, with every vertex, face
+  // and UV where it was except the bottom cap's, at a Chamfer distance far inside the check's 1 %.
+  Mesh egg = test::sphere(1.0, 4);
+  egg.V.col(0) *= 0.25;
+  egg.V.col(1) *= 0.25;
+  egg.V.col(2) *= 0.5;
+  egg.V.col(2).array() += 0.5;  // the tip on the origin
+  egg = test::rotated(egg, Eigen::AngleAxisd(5.0 * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix());
+  const PhysicsProfile profile = physics_profile("atlas3d");
+  ASSERT_FALSE(placed_verdict(egg, profile, 0.005).stands);
+  MethodConfig mc;
+  mc.values = nlohmann::json::parse(R"({"iterations": 20, "restarts": [], "subdivide_below": 0})");
+  RefineLog log;
+  const Mesh out = Atlas3dMethod().refine(egg, mc, &log);
+  ASSERT_TRUE(log.changes.contains("flattened_base")) << log.stop_reason << "\n" << log.attempts.dump();
+  const double h = log.changes["flattened_base"]["h_fraction_of_height"].get<double>();
+  EXPECT_GT(h, 0);
+  EXPECT_LE(h, 0.05);
+  EXPECT_EQ(log.attempts.back()["input"], "flattened base");
+  EXPECT_EQ(log.stop_reason.rfind("stands: the base flattened", 0), 0u) << log.stop_reason;
+  EXPECT_EQ(out.V.rows(), egg.V.rows());
+  EXPECT_EQ(out.F, egg.F);
+  // It stands as the benchmark judges it, on 100 trials of its own, at a small Chamfer distance.
+  const PlacedVerdict v = placed_verdict(out, profile, 0.005);
+  EXPECT_TRUE(v.stands) << "TRD " << v.trd << ", margin " << v.margin_rad;
+  StandCheckSettings hundred;
+  hundred.trials = 100;
+  hundred.tilt_key = "egg";
+  EXPECT_GE(check_standing(out, profile, hundred).success, 0.95);
+  const SurfaceDistance d = surface_distance(egg, out);
+  EXPECT_LT(d.chamfer / d.diagonal, 0.002);
+  // Apart from the placement's translation (that of the top vertex), only the vertices below the
+  // plane moved, and only upwards.
+  Eigen::Index top = 0;
+  egg.V.col(2).maxCoeff(&top);
+  const Eigen::RowVector3d shift = out.V.row(top) - egg.V.row(top);
+  int moved = 0;
+  for (Eigen::Index i = 0; i < out.V.rows(); ++i) {
+    const Eigen::RowVector3d d = out.V.row(i) - egg.V.row(i) - shift;
+    if (d.norm() < 1e-9) continue;
+    ++moved;
+    EXPECT_LT(std::abs(d.x()) + std::abs(d.y()), 1e-9) << i;
+    EXPECT_GT(d.z(), 0) << i;
+  }
+  EXPECT_EQ(moved, log.changes["flattened_base"]["vertices_raised"].get<int>());
+  // Without the last resort the same config leaves it falling.
+  mc.values["flatten"] = {{"steps", 0}};
+  RefineLog without;
+  EXPECT_FALSE(placed_verdict(Atlas3dMethod().refine(egg, mc, &without), profile, 0.005).stands);
 }
 
 }  // namespace
