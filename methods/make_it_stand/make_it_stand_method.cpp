@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <deque>
 #include <map>
+#include <stdexcept>
 #include <tuple>
 
 #include "engine/io/number_text.h"
@@ -73,6 +74,9 @@ MakeItStandConfig make_it_stand_config(const MethodConfig& config) {
   make_it_stand_fields(r, c);
   r.finish();
   physics_profile(c.profile);
+  if (c.theta_max < c.theta)
+    throw std::invalid_argument(config.source + ": 'theta_max' (" + fixed_text(c.theta_max, 3) +
+                                ") must be at least 'theta' (" + fixed_text(c.theta, 3) + ")");
   return c;
 }
 

@@ -123,6 +123,10 @@ TEST(MakeItStand, AtThetaMaxItIsNotFixable) {
   EXPECT_EQ(MakeItStandMethod().refine(in, capped, &log).V, in.V);
   EXPECT_NE(log.stop_reason.find("theta_max"), std::string::npos) << log.stop_reason;
   EXPECT_NE(log.stop_reason.find("TRD"), std::string::npos) << log.stop_reason;
+  MethodConfig below;
+  below.values = {{"theta", 0.05}, {"theta_max", 0.02}};
+  below.source = "mis.json";
+  EXPECT_THROW(MakeItStandMethod().refine(in, below, nullptr), std::invalid_argument);
 }
 
 TEST(MakeItStand, OuterSurfaceIsByteIdenticalInTheObj) {
