@@ -84,8 +84,8 @@ struct FlatBase {
 
 /// The flattened base (FlattenSettings): the smallest h of the search whose flattening of
 /// `upright` stands as placed (metrics/placed_verdict) and passes check_blend with the pull-back's
-/// room (check.passed false when none does). A flattening over the
-/// Chamfer bound ends the search (a higher plane only moves more).
+/// room; check.passed is false when none does. A flattening over the Chamfer bound ends the
+/// search (a higher plane only moves more).
 FlatBase flatten_base(const Mesh& upright, const PhysicsProfile& profile, const RefineConfig& c) {
   FlatBase out;
   const double zmin = upright.V.col(2).minCoeff(), height = upright.V.col(2).maxCoeff() - zmin;
