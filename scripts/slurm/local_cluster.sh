@@ -293,15 +293,25 @@ say "starting slurmd (port $slurmd_port)"
 setsid slurmd -D -f "$conf" </dev/null >>"$slurm_dir/slurmd.stderr" 2>&1 &
 echo $! >"$pid_dir/slurmd.pid"
 
+# launched NAME: the process started for NAME is still alive. Until the background shell has
+# exec'd setsid and setsid has exec'd the daemon, its name is still bash or setsid, so pid_of's
+# name check would call a daemon that is starting "exited"; the name is checked once it is up.
+launched() {
+  local pid
+  pid=$(tr -cd '0-9' <"$pid_dir/$1.pid" 2>/dev/null) && [[ -n $pid ]] && alive "$pid"
+}
+
 state=
 for ((i = 0; i < START_TIMEOUT * 4; i++)); do
-  pid_of slurmctld >/dev/null || fail_start "slurmctld exited"
-  pid_of slurmd >/dev/null || fail_start "slurmd exited"
+  launched slurmctld || fail_start "slurmctld exited"
+  launched slurmd || fail_start "slurmd exited"
   state=$(timeout 5 sinfo -h -o %t 2>/dev/null | head -n 1) || true
   [[ $state == idle ]] && break
   sleep 0.25
 done
 [[ $state == idle ]] || fail_start "node $node not idle after ${START_TIMEOUT} s (sinfo state: '${state:-none}')"
+pid_of slurmctld >/dev/null || fail_start "the process started as slurmctld is not slurmctld"
+pid_of slurmd >/dev/null || fail_start "the process started as slurmd is not slurmd"
 
 say "up: node $node idle, SLURM_CONF=$conf"
 print_exports
