@@ -85,7 +85,7 @@ atlas_unit_tests(atlas_baseline_tests atlas_method_baseline ${T}/methods/baselin
 atlas_unit_tests(atlas_atlas3d_tests atlas_method_atlas3d ${T}/methods/atlas3d/test_losses.cpp
                  ${T}/methods/atlas3d/test_l_margin.cpp ${T}/methods/atlas3d/test_l_stand.cpp
                  ${T}/methods/atlas3d/test_fidelity.cpp ${T}/methods/atlas3d/test_refine.cpp
-                 ${T}/methods/atlas3d/test_pull_back.cpp)
+                 ${T}/methods/atlas3d/test_pull_back.cpp ${T}/methods/atlas3d/test_step_vjp.cpp)
 atlas_unit_tests(atlas_cut_plane_tests atlas_method_cut_plane ${T}/methods/cut_plane/test_cut_plane.cpp)
 atlas_unit_tests(atlas_make_it_stand_tests atlas_method_make_it_stand ${T}/methods/make_it_stand/test_make_it_stand.cpp)
 # The parametric shapes of the tuning and validation suites against their known answers.

@@ -32,7 +32,7 @@ ContactSet parse_contact_set(const std::string& text) {
 
 SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
                                  const Platform& platform, ContactSet contacts, double hull_band,
-                                 ClusterHierarchy* hull_layout) {
+                                 ClusterHierarchy* layout) {
   const double side = mesh.V.rows() > 0 ? (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).maxCoeff() : 0;
   if (side > 0 && side < kSmallestSide) {
     char text[320];
@@ -91,7 +91,7 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
   m.contacts = "all";
   if (use_hull) {
     try {
-      ids = points_near_hull(mesh.V, convex_hull(mesh.V), hull_band, hull_layout);
+      ids = points_near_hull(mesh.V, convex_hull(mesh.V), hull_band);
       m.contacts = "hull";
     } catch (const std::runtime_error&) {
       ids.clear();  // no 3-D hull (flat point set): fall back to every vertex
@@ -102,7 +102,16 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
     std::iota(ids.begin(), ids.end(), 0);
   }
   const Eigen::MatrixX3d rel = mesh.V.rowwise() - mp.com.transpose();
-  const ClusterHierarchy h = cluster_hierarchy(rel, std::move(ids), kBlockSize, kContactClusterSize);
+  // Every vertex is a candidate: a kept clustering of as many points is refit (its balls hold the
+  // points again; only the culling's tightness depends on it).
+  ClusterHierarchy own;
+  const bool reuse = layout != nullptr && m.contacts == "all";
+  ClusterHierarchy& h = reuse ? *layout : own;
+  if (reuse && h.order.size() == ids.size() && !h.coarse.empty()) {
+    refit_clusters(rel, h);
+  } else {
+    h = cluster_hierarchy(rel, std::move(ids), kBlockSize, kContactClusterSize);
+  }
   for (const PointCluster& c : h.fine) m.clusters.push_back(ContactCluster{c.center, c.radius, 0.0, c.begin, c.end});
   for (size_t b = 0; b < h.coarse.size(); ++b)
     m.blocks.push_back(

@@ -25,10 +25,12 @@ ContactSet parse_contact_set(const std::string& text);
 /// The model of `mesh` (in its placed pose: the body frame is the mesh frame) on `platform`.
 /// `hull_band` is how far inside the hull surface a vertex may lie and still be a candidate (m);
 /// SimModel::contacts records the set actually used. Throws MeshError for a body with no mass.
-/// `hull_layout` is handed to points_near_hull (a clustering of the vertices it may reuse from an
-/// earlier call on the same vertices); the model does not depend on it.
+/// `layout`, when every vertex is a candidate, is the candidates' clustering kept from an earlier
+/// call on the same vertices (moved, as a refinement moves them): it is refit around this call's
+/// positions instead of cut anew, and left holding this call's clustering (an empty one is filled).
+/// The forces, and so every trajectory, do not depend on it; a hull-band model ignores it.
 SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
                                  const Platform& platform, ContactSet contacts, double hull_band,
-                                 ClusterHierarchy* hull_layout = nullptr);
+                                 ClusterHierarchy* layout = nullptr);
 
 }  // namespace atlas

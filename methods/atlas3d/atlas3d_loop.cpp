@@ -133,7 +133,7 @@ LossValue Atlas3dLoop::stand_of(const Eigen::MatrixX3d& X, double T) {
   placed.V.col(2).array() -= lowest;
   placed.centroid_origin.z() -= lowest;
   stand_.T = std::max(1.0, std::round(T / c_.dt)) * c_.dt;
-  return L_stand(placed, stand_, &hull_layout_);
+  return L_stand(placed, stand_, &stand_layout_);
 }
 
 void Atlas3dLoop::finish(const StopReason& why) {

@@ -101,7 +101,7 @@ class Atlas3dLoop {
   FidelityReference ref_;
   FaceAdjacency adjacency_;
   StandSettings stand_;
-  ClusterHierarchy hull_layout_;  ///< the hull-band test's clustering, refit from one L_stand to the next
+  ClusterHierarchy stand_layout_;  ///< L_stand's candidate clustering, refit from one call to the next
   AdamSettings adam_settings_;
   std::unique_ptr<Adam> adam_;
   bool smooth_ = false;

@@ -15,6 +15,7 @@
 #include "engine/sim/simulate.h"
 #include "engine/sim/step_loop.h"
 #include "methods/atlas3d/mass_properties_vjp.h"
+#include "methods/atlas3d/step_vjp.h"
 
 namespace atlas {
 namespace {
@@ -38,12 +39,6 @@ struct Recorder : StepObserver {
   Recording* rec;
   long steps;
   Recorder(Recording* r, long n) : rec(r), steps(n) {}
-  void restart() {
-    rec->states.resize(1);
-    rec->wrenches.clear();
-    rec->offsets.assign(1, 0);
-    rec->touched.clear();
-  }
   void on_step(long k, const ContactWrench<double>& c, const SimState<double>& after, const ContactScratch& scratch) {
     rec->wrenches.push_back(c);
     rec->states.push_back(after);
@@ -52,12 +47,60 @@ struct Recorder : StepObserver {
   }
 };
 
-// The recorded run of `placed` from rest for `steps` steps, on the hull-band candidates where the
-// platform allows it, falling back to every vertex (the one stepping loop's rule).
-Recording forward(const Mesh& placed, const MassProperties& mp, const StandSettings& st, double band, long steps,
-                  ClusterHierarchy* hull_layout) {
-  Recording r{
-      build_sim_model(placed, mp, st.profile, st.platform, ContactSet::kAuto, band, hull_layout), {}, {}, {0}, {}, 0.0};
+/// The whole number of dt steps in T; throws std::invalid_argument when T is not one.
+long stand_steps(const StandSettings& st) {
+  const long steps = std::lround(st.T / st.dt);
+  if (!(st.dt > 0) || steps < 1 || std::abs(steps * st.dt - st.T) > 1e-9 * st.T)
+    throw std::invalid_argument("L_stand: T = " + std::to_string(st.T) +
+                                " s is not a positive whole number of dt = " + std::to_string(st.dt) + " s");
+  return steps;
+}
+
+/// The body L_stand simulates. With mass and inertia held in profile atlas3d only the centre of
+/// mass is the iterate's (one pass over the faces); otherwise the profile's mass properties.
+MassProperties stand_mass_properties(const Mesh& placed, const StandSettings& st) {
+  if (st.held_mass_inertia && st.profile.mass == MassConvention::kAtlas3d) {
+    MassProperties mp = *st.held_mass_inertia;
+    mp.com = signed_volume_centroid(placed.V, placed.F, placed.centroid_origin);
+    return mp;
+  }
+  MassProperties mp = mass_properties(placed, st.profile.mass, st.profile.density);
+  if (st.held_mass_inertia) {
+    mp.mass = st.held_mass_inertia->mass;
+    mp.inertia = st.held_mass_inertia->inertia;
+  }
+  return mp;
+}
+
+/// Runs `model` of `placed` from rest for `steps` steps of st.dt, telling `observer` every step;
+/// throws for a run that diverged or was flagged integration_unstable.
+template <class Observer>
+LoopEnd stand_run(const Mesh& placed, const SimModel<double>& model, const StandSettings& st, long steps,
+                  const SimState<double>& start, Observer& observer) {
+  SimSettings sim;
+  sim.dt = st.dt;
+  sim.sample_dt = st.dt;
+  sim.T = static_cast<double>(steps) * st.dt;
+  const LoopEnd end = step_loop(model, start, sim, observer);
+  if (end.diverged)
+    throw std::runtime_error(placed.source + ": L_stand simulation diverged at t = " + std::to_string(end.t) + " s");
+  if (end.unstable)
+    throw IntegrationUnstable(placed.source +
+                              ": L_stand: " + integration_unstable_message(model.mass, model.height, st.dt, end));
+  return end;
+}
+
+/// The model L_stand simulates: every vertex a contact candidate (the touching set, and so the run,
+/// is the hull-band set's), the clustering refit from `layout` when one is kept.
+SimModel<double> stand_model(const Mesh& placed, const MassProperties& mp, const StandSettings& st,
+                             ClusterHierarchy* layout) {
+  return build_sim_model(placed, mp, st.profile, st.platform, ContactSet::kAll, default_hull_band(placed), layout);
+}
+
+// The recorded run of `placed` from rest for `steps` steps.
+Recording forward(const Mesh& placed, const MassProperties& mp, const StandSettings& st, long steps,
+                  ClusterHierarchy* layout) {
+  Recording r{stand_model(placed, mp, st, layout), {}, {}, {0}, {}, 0.0};
   r.wrenches.reserve(static_cast<size_t>(steps));
   r.states.reserve(static_cast<size_t>(steps) + 1);
   r.offsets.reserve(static_cast<size_t>(steps) + 1);
@@ -65,68 +108,9 @@ Recording forward(const Mesh& placed, const MassProperties& mp, const StandSetti
   // of PlacedBody::start would put that vertex on the contact law's kink (d = 0), where L_stand
   // has no derivative. The two starts differ by 1e-5 m.
   r.states.push_back(rest_state(r.model));
-  SimSettings sim;
-  sim.dt = st.dt;
-  sim.sample_dt = st.dt;
-  sim.T = static_cast<double>(steps) * st.dt;
   Recorder recorder(&r, steps);
-  std::optional<SimModel<double>> all;
-  bool fell_back = false;
-  const LoopEnd end = step_loop_with_fallback(
-      r.model,
-      [&]() -> const SimModel<double>& {
-        all = build_sim_model(placed, mp, st.profile, st.platform, ContactSet::kAll, band);
-        return *all;
-      },
-      band, r.states.front(), sim, recorder, &fell_back);
-  if (end.diverged)
-    throw std::runtime_error(placed.source + ": L_stand simulation diverged at t = " + std::to_string(end.t) + " s");
-  if (end.unstable)
-    throw IntegrationUnstable(placed.source +
-                              ": L_stand: " + integration_unstable_message(mp.mass, r.model.height, st.dt, end));
-  if (fell_back) r.model = std::move(*all);
-  r.max_depth = end.max_depth;
+  r.max_depth = stand_run(placed, r.model, st, steps, r.states.front(), recorder).max_depth;
   return r;
-}
-
-// The contact law's value f(vel, n, d) and its 3 x 7 Jacobian over (vel, n, d), from Jets. On a
-// plane the normal is the same everywhere, so only (vel, d) are seeded and the n columns are zero.
-struct LawJacobian {
-  Eigen::Vector3d f;
-  Eigen::Matrix<double, 3, 7> J;
-};
-
-LawJacobian law_jacobian(const ContactMaterial& mat, const Eigen::Vector3d& vel, const Eigen::Vector3d& n, double d,
-                         bool normal_varies) {
-  LawJacobian out;
-  out.J.setZero();
-  if (normal_varies) {
-    using J7 = ceres::Jet<double, 7>;
-    Eigen::Matrix<J7, 3, 1> velj, nj;
-    for (int i = 0; i < 3; ++i) {
-      velj[i] = J7(vel[i], i);
-      nj[i] = J7(n[i], 3 + i);
-    }
-    const Eigen::Matrix<J7, 3, 1> fj = contact_force<J7>(mat, velj, nj, J7(d, 6));
-    for (int i = 0; i < 3; ++i) {
-      out.f[i] = fj[i].a;
-      out.J.row(i) = fj[i].v.transpose();
-    }
-  } else {
-    using J4 = ceres::Jet<double, 4>;
-    Eigen::Matrix<J4, 3, 1> velj, nj;
-    for (int i = 0; i < 3; ++i) {
-      velj[i] = J4(vel[i], i);
-      nj[i] = J4(n[i]);
-    }
-    const Eigen::Matrix<J4, 3, 1> fj = contact_force<J4>(mat, velj, nj, J4(d, 3));
-    for (int i = 0; i < 3; ++i) {
-      out.f[i] = fj[i].a;
-      out.J.block<1, 3>(i, 0) = fj[i].v.head<3>().transpose();
-      out.J(i, 6) = fj[i].v[3];
-    }
-  }
-  return out;
 }
 
 /// What the reverse pass carries from step to step: the state's adjoint, and dL/d of the
@@ -140,8 +124,6 @@ struct Adjoints {
 
 using J3 = ceres::Jet<double, 3>;
 using J4 = ceres::Jet<double, 4>;
-using J10 = ceres::Jet<double, 10>;
-using J19 = ceres::Jet<double, 19>;
 
 /// L = ||R(q_N) - I||_F^2 of the last state, and its adjoint on q_N (the rest of the state's is 0).
 StateVec terminal_adjoint(const Eigen::Quaterniond& q_end, double* value) {
@@ -166,60 +148,17 @@ void pull_back_linear_half(const SimModel<double>& m, const ContactWrench<double
   g_mass -= dt / (m.mass * m.mass) * wrench.force.dot(g_v1);
 }
 
-/// The angular half of step k, pulled back through Jets over (q 4, w 3, torque 3) and, with
-/// `through_inertia`, the inertia (9): into the step's state adjoint, the torque's (g_wrench.tail)
-/// and the inertia's.
-void pull_back_angular_half(const SimModel<double>& m, const SimState<double>& s, const ContactWrench<double>& wrench,
-                            double dt, bool through_inertia, const StateVec& adjoint, StateVec& g_state,
-                            Eigen::Matrix<double, 6, 1>& g_wrench, Eigen::Matrix3d& g_inertia) {
-  auto angular = [&](auto seed_inertia) {
-    using J = std::conditional_t<decltype(seed_inertia)::value, J19, J10>;
-    Eigen::Quaternion<J> q;
-    Eigen::Matrix<J, 3, 1> w, tau;
-    for (int i = 0; i < 4; ++i) q.coeffs()[i] = J(s.q.coeffs()[i], i);
-    for (int i = 0; i < 3; ++i) {
-      w[i] = J(s.w[i], 4 + i);
-      tau[i] = J(wrench.torque[i], 7 + i);
-    }
-    if constexpr (decltype(seed_inertia)::value) {
-      Eigen::Matrix<J, 3, 3> I;
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) I(r, c) = J(m.inertia_body(r, c), 10 + 3 * r + c);
-      const Eigen::Matrix<J, 3, 3> I_inv = I.inverse();
-      integrate_angular(I, I_inv, m.angular_damping, tau, dt, q, w);
-    } else {
-      integrate_angular(m.inertia_body, m.inv_inertia_body, m.angular_damping, tau, dt, q, w);
-    }
-    decltype(q.coeffs()[0].v) g = decltype(q.coeffs()[0].v)::Zero();
-    for (int i = 0; i < 4; ++i) g += adjoint[3 + i] * q.coeffs()[i].v;
-    for (int i = 0; i < 3; ++i) g += adjoint[10 + i] * w[i].v;
-    g_state.segment<4>(3) = g.template head<4>();
-    g_state.segment<3>(10) = g.template segment<3>(4);
-    g_wrench.tail<3>() = g.template segment<3>(7);
-    if constexpr (decltype(seed_inertia)::value)
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) g_inertia(r, c) += g[10 + 3 * r + c];
-  };
-  if (through_inertia) {
-    angular(std::true_type{});
-  } else {
-    angular(std::false_type{});
-  }
-}
-
-/// Step k's contacts, pulled back from the wrench's adjoint into the state's and the candidates'.
-/// The nonlinear pieces get their Jacobians from Jets: the geometry at the world point p = x + R c
-/// (3 variables: contact point, normal, depth) and the law f(vel, n, d) (7, or 4 on a plane); the
-/// kinematics between them (r = point - x, vel = v + w x r, torque r x f) are linear or bilinear
-/// and pulled back by hand. R(q)'s adjoint goes to q through a 4-variable Jet once per step.
+/// Step k's contacts, pulled back from the wrench's adjoint into the state's and the candidates',
+/// and into `g_R`, the adjoint of the step's rotation R(q). The geometry at the world point
+/// p = x + R c (contact point, normal, depth) gets its Jacobian from a 3-variable Jet (on a plane
+/// it is constant); the law and the kinematics around it (r = point - x, vel = v + w x r,
+/// torque r x f) are pulled back by hand.
 void pull_back_contacts(const Recording& rec, size_t k, const Eigen::Matrix<double, 6, 1>& g_wrench, StateVec& g_state,
-                        Eigen::MatrixX3d& g_points) {
+                        Eigen::MatrixX3d& g_points, Eigen::Matrix3d& g_R) {
   const SimModel<double>& m = rec.model;
   const SimState<double>& s = rec.states[k];
   const Eigen::Matrix3d R = s.q.toRotationMatrix();
   const size_t begin = rec.offsets[k], end = rec.offsets[k + 1];
-  const bool normal_varies = m.platform.kind != Platform::Kind::kPlane;
-  Eigen::Matrix3d g_R = Eigen::Matrix3d::Zero();
   const Eigen::Vector3d g_force = g_wrench.head<3>(), g_torque = g_wrench.tail<3>();
   for (size_t t = begin; t < end; ++t) {
     const int col = rec.touched[t];
@@ -232,49 +171,46 @@ void pull_back_contacts(const Recording& rec, size_t k, const Eigen::Matrix<doub
     const Eigen::Vector3d n(geo.n[0].a, geo.n[1].a, geo.n[2].a);
     const Eigen::Vector3d r = pc - s.x_com;
     const Eigen::Vector3d vel = s.v + s.w.cross(r);
-    const LawJacobian law = law_jacobian(m.material, vel, n, geo.d.a, normal_varies);
-    const Eigen::Vector3d& f = law.f;
-    // torque = r x f
+    // torque = r x f, so f's adjoint is the force's plus the torque's share
+    const Eigen::Vector3d f = contact_force(m.material, vel, n, geo.d.a);
     const Eigen::Vector3d g_f = g_force + g_torque.cross(r);
+    const ContactLawVjp law = contact_law_vjp(m.material, vel, n, geo.d.a, g_f);
     Eigen::Vector3d g_r = f.cross(g_torque);
-    // f = law(vel, n, d)
-    const Eigen::Matrix<double, 7, 1> g_law = law.J.transpose() * g_f;
-    const Eigen::Vector3d g_vel = g_law.head<3>();
     // vel = v + w x r
-    g_state.segment<3>(7) += g_vel;
-    g_state.segment<3>(10) += r.cross(g_vel);
-    g_r += g_vel.cross(s.w);
+    g_state.segment<3>(7) += law.g_vel;
+    g_state.segment<3>(10) += r.cross(law.g_vel);
+    g_r += law.g_vel.cross(s.w);
     // r = point - x
     g_state.head<3>() -= g_r;
     // (point, n, d) = geometry(p)
-    Eigen::Vector3d g_p = g_law[6] * geo.d.v;
-    for (int i = 0; i < 3; ++i) g_p += g_r[i] * geo.point[i].v + g_law[3 + i] * geo.n[i].v;
+    Eigen::Vector3d g_p = law.g_d * geo.d.v;
+    for (int i = 0; i < 3; ++i) g_p += g_r[i] * geo.point[i].v + law.g_n[i] * geo.n[i].v;
     // p = x + R c
     g_state.head<3>() += g_p;
     g_R += g_p * c.transpose();
     g_points.row(col) += (R.transpose() * g_p).transpose();
   }
-  if (end > begin) {  // R(q)'s adjoint onto q
-    Eigen::Quaternion<J4> qj;
-    for (int i = 0; i < 4; ++i) qj.coeffs()[i] = J4(s.q.coeffs()[i], i);
-    const Eigen::Matrix<J4, 3, 3> Rj = qj.toRotationMatrix();
-    Eigen::Matrix<double, 4, 1> gq = Eigen::Matrix<double, 4, 1>::Zero();
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) gq += g_R(a, b) * Rj(a, b).v;
-    g_state.segment<4>(3) += gq;
-  }
 }
 
 /// Step k of the reverse pass: the adjoint of s_{k+1} becomes that of s_k, and the parameters'
-/// adjoints grow by the step's share (the integrator's halves, then every contact of the step).
+/// adjoints grow by the step's share (the integrator's halves, then every contact of the step;
+/// R(q)'s adjoint from both is pulled onto q once).
 void reverse_step(const Recording& rec, size_t k, double dt, bool through_inertia, Adjoints& a) {
+  const SimModel<double>& m = rec.model;
   const SimState<double>& s = rec.states[k];
   const ContactWrench<double>& wrench = rec.wrenches[k];
   StateVec g_state = StateVec::Zero();
   Eigen::Matrix<double, 6, 1> g_wrench;
-  pull_back_linear_half(rec.model, wrench, dt, a.state, g_state, g_wrench, a.mass);
-  pull_back_angular_half(rec.model, s, wrench, dt, through_inertia, a.state, g_state, g_wrench, a.inertia);
-  pull_back_contacts(rec, k, g_wrench, g_state, a.points);
+  pull_back_linear_half(m, wrench, dt, a.state, g_state, g_wrench, a.mass);
+  const AngularVjp ang = angular_step_vjp(m.inertia_body, m.inv_inertia_body, m.angular_damping, wrench.torque, dt,
+                                          s.q, s.w, a.state.segment<4>(3), a.state.segment<3>(10), through_inertia);
+  g_state.segment<4>(3) = ang.g_q;
+  g_state.segment<3>(10) = ang.g_w;
+  g_wrench.tail<3>() = ang.g_torque;
+  if (through_inertia) a.inertia += ang.g_inertia;
+  Eigen::Matrix3d g_R = ang.g_R;
+  pull_back_contacts(rec, k, g_wrench, g_state, a.points, g_R);
+  g_state.segment<4>(3) += rotation_vjp(s.q, g_R);
   a.state = g_state;
 }
 
@@ -284,11 +220,12 @@ void reverse_step(const Recording& rec, size_t k, double dt, bool through_inerti
 /// properties.
 void vertex_gradient(const Mesh& placed, const SimModel<double>& m, const StandSettings& st, bool through_inertia,
                      const Adjoints& a, Eigen::MatrixX3d& gradient) {
-  Eigen::Vector3d g_com = a.state.head<3>();
-  for (Eigen::Index col = 0; col < m.contact_points.cols(); ++col) {
+  // Column by column into the vertices, then onto the centre of mass in vertex order, so that the
+  // sum does not depend on how the candidates were clustered.
+  for (Eigen::Index col = 0; col < m.contact_points.cols(); ++col)
     gradient.row(m.contact_vertex[static_cast<size_t>(col)]) += a.points.row(col);
-    g_com -= a.points.row(col).transpose();
-  }
+  Eigen::Vector3d g_com = a.state.head<3>();
+  for (Eigen::Index v = 0; v < gradient.rows(); ++v) g_com -= gradient.row(v).transpose();
   if (st.profile.mass != MassConvention::kExact) {
     signed_volume_centroid_vjp(placed.V, placed.F, g_com, gradient, placed.centroid_origin);
     return;
@@ -311,19 +248,11 @@ void vertex_gradient(const Mesh& placed, const SimModel<double>& m, const StandS
 
 }  // namespace
 
-LossValue L_stand(const Mesh& placed, const StandSettings& st, ClusterHierarchy* hull_layout) {
-  const long steps = std::lround(st.T / st.dt);
-  if (!(st.dt > 0) || steps < 1 || std::abs(steps * st.dt - st.T) > 1e-9 * st.T)
-    throw std::invalid_argument("L_stand: T = " + std::to_string(st.T) +
-                                " s is not a positive whole number of dt = " + std::to_string(st.dt) + " s");
+LossValue L_stand(const Mesh& placed, const StandSettings& st, ClusterHierarchy* layout) {
+  const long steps = stand_steps(st);
   // Mass and inertia are differentiated only in the exact profile, and only when not held.
   const bool through_inertia = st.profile.mass == MassConvention::kExact && !st.held_mass_inertia;
-  MassProperties mp = mass_properties(placed, st.profile.mass, st.profile.density);
-  if (st.held_mass_inertia) {
-    mp.mass = st.held_mass_inertia->mass;
-    mp.inertia = st.held_mass_inertia->inertia;
-  }
-  const Recording rec = forward(placed, mp, st, default_hull_band(placed), steps, hull_layout);
+  const Recording rec = forward(placed, stand_mass_properties(placed, st), st, steps, layout);
   LossValue out;
   Adjoints a;
   a.state = terminal_adjoint(rec.states.back().q, &out.value);
@@ -332,6 +261,16 @@ LossValue L_stand(const Mesh& placed, const StandSettings& st, ClusterHierarchy*
   out.gradient = Eigen::MatrixX3d::Zero(placed.V.rows(), 3);
   vertex_gradient(placed, rec.model, st, through_inertia, a, out.gradient);
   return out;
+}
+
+double L_stand_value(const Mesh& placed, const StandSettings& st, ClusterHierarchy* layout) {
+  const long steps = stand_steps(st);
+  const SimModel<double> model = stand_model(placed, stand_mass_properties(placed, st), st, layout);
+  StepObserver nothing_kept;
+  const LoopEnd end = stand_run(placed, model, st, steps, rest_state(model), nothing_kept);
+  double value = 0;
+  terminal_adjoint(end.state.q, &value);
+  return value;
 }
 
 }  // namespace atlas

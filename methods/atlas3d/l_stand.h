@@ -33,9 +33,15 @@ struct StandSettings {
 /// "exact" also through mass and inertia (in "atlas3d" they are constants, as in the authors' run).
 /// The contact set of each step is the one the forward run found (switching is not differentiated).
 /// The mesh is not re-placed inside: moving the lowest vertex moves where the body starts.
-/// `hull_layout` (optional) is a clustering of the vertices the contact set's hull-band test keeps
-/// from call to call on iterates of one mesh (build_sim_model); the value and gradient do not
-/// depend on it.
-LossValue L_stand(const Mesh& placed, const StandSettings& settings = {}, ClusterHierarchy* hull_layout = nullptr);
+/// Every vertex is a contact candidate (the touching set is the hull-band set's, so the run is
+/// the evaluation's). `layout` (optional) is the candidates' clustering a training loop keeps from
+/// call to call on its iterates of one mesh: it is refit, not rebuilt (build_sim_model), which
+/// leaves only the mass properties and the runs themselves to pay per call. The value and gradient
+/// do not depend on it.
+LossValue L_stand(const Mesh& placed, const StandSettings& settings = {}, ClusterHierarchy* layout = nullptr);
+
+/// L_stand's value alone, from the same run unrecorded: what a forward evaluation of the loss
+/// costs (the value equals L_stand(...).value).
+double L_stand_value(const Mesh& placed, const StandSettings& settings = {}, ClusterHierarchy* layout = nullptr);
 
 }  // namespace atlas

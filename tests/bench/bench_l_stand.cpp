@@ -1,7 +1,15 @@
-// Google Benchmark: one L_stand gradient (forward run recorded, reverse pass, COM chain) against
-// one forward evaluation of the same loss (model built from the mesh, 2 s simulated, value only),
-// and against the bare 2 s simulation of an already built model. Registered for every placed OBJ
-// in $ATLAS_BENCH_MESHES as BM_Stand{Value,Gradient,Simulate}/<file stem>.
+// Google Benchmark: L_stand as a training loop pays for it, against the bare 2 s simulation of an
+// already built model of the same mesh (BM_StandSimulate, the anchor: hull-band candidates).
+//   BM_StandValue     one forward evaluation of the loss on an iterate (L_stand_value): mass
+//                     properties, the model (every vertex a candidate, the clustering kept from the
+//                     last call and refit), 2 s simulated, value only
+//   BM_StandGradient  one L_stand with its gradient on an iterate (forward run recorded, reverse
+//                     pass, centre-of-mass chain), the clustering kept from the last call
+//   BM_Stand{Value,Gradient}Cold  the same for a single call with nothing kept (new clustering)
+// The iterates alternate between the mesh and a copy moved by 0.1 %, as a refinement's iterates
+// move, so every call weighs and refits moved vertices. Registered for every placed OBJ in
+// $ATLAS_BENCH_MESHES as BM_Stand<name>/<file stem>.
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -18,16 +26,25 @@
 namespace atlas {
 namespace {
 
-void BM_StandValue(benchmark::State& state, const Mesh* mesh) {
+/// The mesh and a copy moved by 0.1 %: the iterates a benchmark alternates between.
+std::array<Mesh, 2> iterates(const Mesh& mesh) {
+  Mesh moved = mesh;
+  moved.V *= 1.001;
+  return {mesh, moved};
+}
+
+void BM_StandValue(benchmark::State& state, const Mesh* mesh, bool keep_layout) {
   const StandSettings st;
+  const std::array<Mesh, 2> it = iterates(*mesh);
+  ClusterHierarchy layout;
+  double value = 0;
+  size_t k = 0;
   for (auto _ : state) {
-    const SimModel<double> m = build_sim_model(*mesh, mass_properties(*mesh, st.profile.mass, st.profile.density),
-                                               st.profile, st.platform, ContactSet::kAuto, default_hull_band(*mesh));
-    SimSettings sim;
-    sim.T = st.T;
-    const Trajectory t = simulate(m, rest_state(m), sim);
-    benchmark::DoNotOptimize((t.states.back().q.toRotationMatrix() - Eigen::Matrix3d::Identity()).squaredNorm());
+    if (!keep_layout) layout = ClusterHierarchy{};
+    value = L_stand_value(it[k++ % 2], st, &layout);
+    benchmark::DoNotOptimize(value);
   }
+  state.counters["L_stand"] = value;
 }
 
 void BM_StandSimulate(benchmark::State& state, const Mesh* mesh) {
@@ -37,11 +54,15 @@ void BM_StandSimulate(benchmark::State& state, const Mesh* mesh) {
   for (auto _ : state) benchmark::DoNotOptimize(simulate(m, rest_state(m), SimSettings{}).states.back().q.w());
 }
 
-void BM_StandGradient(benchmark::State& state, const Mesh* mesh) {
+void BM_StandGradient(benchmark::State& state, const Mesh* mesh, bool keep_layout) {
   const StandSettings st;
+  const std::array<Mesh, 2> it = iterates(*mesh);
+  ClusterHierarchy layout;
   double value = 0;
+  size_t k = 0;
   for (auto _ : state) {
-    const LossValue lv = L_stand(*mesh, st);
+    if (!keep_layout) layout = ClusterHierarchy{};
+    const LossValue lv = L_stand(it[k++ % 2], st, &layout);
     value = lv.value;
     benchmark::DoNotOptimize(lv.gradient.data());
   }
@@ -51,17 +72,20 @@ void BM_StandGradient(benchmark::State& state, const Mesh* mesh) {
 
 }  // namespace
 
-/// Registers the three L_stand benchmarks for `mesh` (kept alive by the caller).
+/// Registers the L_stand benchmarks for `mesh` (kept alive by the caller).
 void register_stand_benchmarks(const std::string& id, const Mesh* mesh) {
   benchmark::RegisterBenchmark(("BM_StandSimulate/" + id).c_str(), BM_StandSimulate, mesh)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
-  benchmark::RegisterBenchmark(("BM_StandValue/" + id).c_str(), BM_StandValue, mesh)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
-  benchmark::RegisterBenchmark(("BM_StandGradient/" + id).c_str(), BM_StandGradient, mesh)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
+  for (const bool keep : {true, false}) {
+    const std::string cold = keep ? "" : "Cold";
+    benchmark::RegisterBenchmark(("BM_StandValue" + cold + "/" + id).c_str(), BM_StandValue, mesh, keep)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("BM_StandGradient" + cold + "/" + id).c_str(), BM_StandGradient, mesh, keep)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
 }
 
 }  // namespace atlas

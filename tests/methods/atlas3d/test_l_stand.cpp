@@ -91,10 +91,11 @@ TEST(StandGradient, ZeroForABoxThatStands) {
   EXPECT_LT(lv.gradient.cwiseAbs().maxCoeff(), 1e-8);
 }
 
-TEST(StandGradient, AReusedHullLayoutChangesNoBit) {
-  // The refinement keeps the hull-band test's clustering from one iterate to the next: the value
-  // and gradient on a moved iterate are the same, bit for bit, as with a clustering built anew.
-  // A tipping cylinder of 2 x 64 wall vertices and a cap fan: hull contacts on the ground.
+TEST(StandGradient, AReusedLayoutChangesNoBit) {
+  // The refinement keeps the candidates' clustering from one iterate to the next: the value and
+  // gradient on a moved iterate are the same, bit for bit, as with a clustering built anew, and
+  // the value alone (L_stand_value) is the same as the value with the gradient.
+  // A tipping cylinder of 2 x 64 wall vertices and a cap fan.
   Mesh m = test::cylinder(0.1, 1.0, 64, 0.21, 12);
   place_upright(m, exact_mass_properties(m.V, m.F, 1000).com);
   StandSettings st;
@@ -111,6 +112,8 @@ TEST(StandGradient, AReusedHullLayoutChangesNoBit) {
   const LossValue reused = L_stand(moved, st, &layout), fresh = L_stand(moved, st);
   EXPECT_EQ(reused.value, fresh.value);
   EXPECT_EQ(reused.gradient, fresh.gradient);
+  EXPECT_EQ(L_stand_value(moved, st, &layout), fresh.value);
+  EXPECT_EQ(L_stand_value(moved, st), fresh.value);
   EXPECT_NE(reused.value, first.value);
 }
 
