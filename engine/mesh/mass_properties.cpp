@@ -4,6 +4,8 @@
 
 #include <Eigen/Dense>
 
+#include "engine/mesh/face_sums.h"
+
 namespace atlas {
 
 MassProperties exact_mass_properties(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double density) {
@@ -38,59 +40,52 @@ MassProperties exact_mass_properties(const Eigen::MatrixX3d& V, const Eigen::Mat
   return mp;
 }
 
+namespace {
+
+typedef double Lanes2 __attribute__((vector_size(16)));
+
+/// The face sums of (V, F): four faces at a time where the CPU has AVX2, else two.
+FaceSums face_sums(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double density, const Eigen::Vector3d& about,
+                   bool inertia) {
+  FaceSumInput in;
+  for (int k = 0; k < 3; ++k) {
+    in.xyz[k] = V.col(k).data();
+    in.corner[k] = F.col(k).data();
+    in.about[k] = about[k];
+  }
+  in.faces = static_cast<long>(F.rows());
+  const Eigen::Vector3d mean = V.colwise().mean().transpose();
+  for (int k = 0; k < 3; ++k) in.mean[k] = mean[k];
+  in.density = density;
+  in.inertia = inertia;
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx2")) return face_sums_avx2(in);
+#endif
+  return face_sums_lanes<Lanes2, 2>(in);
+}
+
+/// about + first / vol, or the vertex mean of V when the signed volume is zero.
+Eigen::Vector3d centroid_of(const FaceSums& sums, const Eigen::MatrixX3d& V, const Eigen::Vector3d& about) {
+  if (sums.signed_volume == 0) return V.colwise().mean().transpose();
+  return about + Eigen::Vector3d(sums.first[0], sums.first[1], sums.first[2]) / sums.signed_volume;
+}
+
+}  // namespace
+
 Eigen::Vector3d signed_volume_centroid(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                                        const Eigen::Vector3d& about) {
-  double vol = 0;
-  Eigen::Vector3d first = Eigen::Vector3d::Zero();
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = V.row(F(f, 0)).transpose() - about;
-    const Eigen::Vector3d b = V.row(F(f, 1)).transpose() - about;
-    const Eigen::Vector3d c = V.row(F(f, 2)).transpose() - about;
-    const double s = a.cross(b).dot(c) / 6.0;
-    vol += s;
-    first += s * (a + b + c) / 4.0;
-  }
-  if (vol == 0) return V.colwise().mean().transpose();
-  return about + first / vol;
+  return centroid_of(face_sums(V, F, 0.0, about, false), V, about);
 }
 
 MassProperties atlas3d_mass_properties(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double density,
                                        const Eigen::Vector3d& about) {
-  const Eigen::Vector3d mean = V.colwise().mean().transpose();
-  const double alpha = std::sqrt(5.0) / 5.0;  // quadrature points at m_T + (v_k - m_T)/sqrt(5)
-  double vol = 0;
-  // Each quadrature point adds w (|d|^2 I - d d^T). The tensor is symmetric, so only its upper
-  // triangle is summed (entry by entry the same operations in the same order as the full tensor).
-  double i00 = 0, i01 = 0, i02 = 0, i11 = 0, i12 = 0, i22 = 0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d p = V.row(F(f, 0)).transpose();
-    const Eigen::Vector3d q = V.row(F(f, 1)).transpose();
-    const Eigen::Vector3d r = V.row(F(f, 2)).transpose();
-    // det [a b c], term by term as Eigen's 3 x 3 determinant takes it (the same value, bit for bit)
-    const Eigen::Vector3d a = p - mean, b = q - mean, c = r - mean;
-    const double det = a[0] * (b[1] * c[2] - c[1] * b[2]) - b[0] * (a[1] * c[2] - c[1] * a[2]) +
-                       c[0] * (a[1] * b[2] - b[1] * a[2]);
-    const double v = std::abs(det) / 6.0;  // unsigned, as Warp takes it
-    vol += v;
-    const Eigen::Vector3d mid = (mean + p + q + r) / 4.0;
-    const Eigen::Vector3d off = mid - mean;
-    const double w = density * v / 4.0;
-    for (const Eigen::Vector3d* corner : {&p, &q, &r, &mean}) {
-      const Eigen::Vector3d d = alpha * (*corner - mid) + off;
-      const double s = d.squaredNorm();
-      i00 += w * (s * 1.0 - d[0] * d[0]);
-      i01 += w * (s * 0.0 - d[0] * d[1]);
-      i02 += w * (s * 0.0 - d[0] * d[2]);
-      i11 += w * (s * 1.0 - d[1] * d[1]);
-      i12 += w * (s * 0.0 - d[1] * d[2]);
-      i22 += w * (s * 1.0 - d[2] * d[2]);
-    }
-  }
+  const FaceSums sums = face_sums(V, F, density, about, true);
   MassProperties mp;
-  mp.volume = vol;
-  mp.mass = density * vol;
-  mp.com = signed_volume_centroid(V, F, about);
-  mp.inertia << i00, i01, i02, i01, i11, i12, i02, i12, i22;
+  mp.volume = sums.volume;
+  mp.mass = density * sums.volume;
+  mp.com = centroid_of(sums, V, about);
+  const double* I = sums.inertia;
+  mp.inertia << I[0], I[1], I[2], I[1], I[3], I[4], I[2], I[4], I[5];
   return mp;
 }
 

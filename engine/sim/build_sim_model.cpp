@@ -20,6 +20,29 @@ namespace {
 
 constexpr int kBlockSize = 64;
 constexpr int kBlocksPerGroup = 8;
+constexpr int kGroupsPerRegion = 8;
+
+/// Balls over runs of `per` consecutive balls of `parts` (which the median cuts laid out side by
+/// side): each centred on the middle of its parts' bounding box and holding every part's ball.
+std::vector<ContactCluster> balls_over_runs(const std::vector<ContactCluster>& parts, int per) {
+  std::vector<ContactCluster> out;
+  for (int first = 0; first < static_cast<int>(parts.size()); first += per) {
+    const int last = std::min(first + per, static_cast<int>(parts.size()));
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (int b = first; b < last; ++b) {
+      const ContactCluster& k = parts[static_cast<size_t>(b)];
+      lo = lo.cwiseMin(k.center - Eigen::Vector3d::Constant(k.radius));
+      hi = hi.cwiseMax(k.center + Eigen::Vector3d::Constant(k.radius));
+    }
+    ContactCluster g{0.5 * (lo + hi), 0.0, 0.0, first, last};
+    for (int b = first; b < last; ++b) {
+      const ContactCluster& k = parts[static_cast<size_t>(b)];
+      g.radius = std::max(g.radius, ((k.center - g.center).norm() + k.radius) * (1.0 + 1e-12));
+    }
+    out.push_back(g);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -33,7 +56,10 @@ ContactSet parse_contact_set(const std::string& text) {
 SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
                                  const Platform& platform, ContactSet contacts, double hull_band,
                                  ClusterHierarchy* layout) {
-  const double side = mesh.V.rows() > 0 ? (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).maxCoeff() : 0;
+  const Eigen::Vector3d box = mesh.V.rows() > 0
+                                  ? Eigen::Vector3d(mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff())
+                                  : Eigen::Vector3d::Zero();
+  const double side = box.maxCoeff();
   if (side > 0 && side < kSmallestSide) {
     char text[320];
     std::snprintf(text, sizeof text,
@@ -46,7 +72,6 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
     throw MeshError(mesh.source, no_volume_reason(mesh) + "; the body has no mass");
   // A solid that fills almost none of its box (a triangle soup capped face by face in profile exact)
   // has a stable step too short to simulate: refuse it rather than step it for hours.
-  const Eigen::Vector3d box = mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff();
   if (mp.volume < kSmallestVolumeFraction * box.prod()) {
     char text[200];
     std::snprintf(text, sizeof text, "encloses %.3g m^3, %.2g of its bounding box: that is no solid to simulate",
@@ -101,60 +126,54 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
     ids.resize(static_cast<size_t>(mesh.V.rows()));
     std::iota(ids.begin(), ids.end(), 0);
   }
-  const Eigen::MatrixX3d rel = mesh.V.rowwise() - mp.com.transpose();
   // Every vertex is a candidate: a kept clustering of as many points is refit (its balls hold the
   // points again; only the culling's tightness depends on it).
   ClusterHierarchy own;
   const bool reuse = layout != nullptr && m.contacts == "all";
   ClusterHierarchy& h = reuse ? *layout : own;
-  if (reuse && h.order.size() == ids.size() && !h.coarse.empty()) {
-    refit_clusters(rel, h);
-  } else {
+  const bool refit = reuse && h.order.size() == ids.size() && !h.coarse.empty();
+  if (!refit) {
+    const Eigen::MatrixX3d rel = mesh.V.rowwise() - mp.com.transpose();
     h = cluster_hierarchy(rel, std::move(ids), kBlockSize, kContactClusterSize);
   }
+  // The candidates about the centre of mass, in the clustering's order (cluster by cluster).
+  const Eigen::Index n = static_cast<Eigen::Index>(h.order.size());
+  m.contact_xyz.resize(n, 3);
+  for (int k = 0; k < 3; ++k) {
+    const double* from = mesh.V.col(k).data();
+    double* to = m.contact_xyz.col(k).data();
+    for (Eigen::Index i = 0; i < n; ++i) to[i] = from[h.order[static_cast<size_t>(i)]] - mp.com[k];
+  }
+  if (refit) refit_clusters_in_order(m.contact_xyz, h);
   for (const PointCluster& c : h.fine) m.clusters.push_back(ContactCluster{c.center, c.radius, 0.0, c.begin, c.end});
   for (size_t b = 0; b < h.coarse.size(); ++b)
     m.blocks.push_back(
         ContactCluster{h.coarse[b].center, h.coarse[b].radius, 0.0, h.fine_range[b].first, h.fine_range[b].second});
-  // Groups are runs of blocks, which the median cuts laid out side by side; the group's ball is
-  // centred on the middle of its blocks' bounding box and holds every block ball.
-  for (int first = 0; first < static_cast<int>(m.blocks.size()); first += kBlocksPerGroup) {
-    const int last = std::min(first + kBlocksPerGroup, static_cast<int>(m.blocks.size()));
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (int b = first; b < last; ++b) {
-      const ContactCluster& k = m.blocks[static_cast<size_t>(b)];
-      lo = lo.cwiseMin(k.center - Eigen::Vector3d::Constant(k.radius));
-      hi = hi.cwiseMax(k.center + Eigen::Vector3d::Constant(k.radius));
-    }
-    ContactCluster g{0.5 * (lo + hi), 0.0, 0.0, first, last};
-    for (int b = first; b < last; ++b) {
-      const ContactCluster& k = m.blocks[static_cast<size_t>(b)];
-      g.radius = std::max(g.radius, ((k.center - g.center).norm() + k.radius) * (1.0 + 1e-12));
-    }
-    m.groups.push_back(g);
-  }
-  ids = h.order;
-  m.contact_points.resize(3, static_cast<Eigen::Index>(ids.size()));
-  m.contact_vertex = ids;
-  for (size_t i = 0; i < ids.size(); ++i)
-    m.contact_points.col(static_cast<Eigen::Index>(i)) = rel.row(ids[i]).transpose();
-  m.contact_xyz = m.contact_points.transpose();
+  // Groups are runs of blocks, regions runs of groups.
+  m.groups = balls_over_runs(m.blocks, kBlocksPerGroup);
+  m.regions = balls_over_runs(m.groups, kGroupsPerRegion);
+  m.contact_vertex = h.order;
+  m.contact_points = m.contact_xyz.transpose();
   m.reach = m.contact_points.colwise().norm().maxCoeff();
-  m.height = mesh.V.col(2).maxCoeff() - mesh.V.col(2).minCoeff();
+  m.height = box.z();
   // Gravity is along -z at rest, so the body rocks about the bottom point below its centre of mass.
-  m.pivot = Eigen::Vector3d(0, 0, m.contact_points.row(2).minCoeff());
-  m.pivot_reach.resize(ids.size());
-  for (size_t i = 0; i < ids.size(); ++i)
-    m.pivot_reach[i] = (m.contact_points.col(static_cast<Eigen::Index>(i)) - m.pivot).norm();
+  m.pivot = Eigen::Vector3d(0, 0, m.contact_xyz.col(2).minCoeff());
+  m.pivot_reach.resize(static_cast<size_t>(n));
   for (ContactCluster& c : m.clusters)
-    for (int i = c.begin; i < c.end; ++i)
-      c.pivot_reach = std::max(c.pivot_reach, m.pivot_reach[static_cast<size_t>(i)]);
+    for (int i = c.begin; i < c.end; ++i) {
+      const double reach = (m.contact_points.col(i) - m.pivot).norm();
+      m.pivot_reach[static_cast<size_t>(i)] = reach;
+      c.pivot_reach = std::max(c.pivot_reach, reach);
+    }
   for (ContactCluster& b : m.blocks)
     for (int k = b.begin; k < b.end; ++k)
       b.pivot_reach = std::max(b.pivot_reach, m.clusters[static_cast<size_t>(k)].pivot_reach);
   for (ContactCluster& g : m.groups)
     for (int b = g.begin; b < g.end; ++b)
       g.pivot_reach = std::max(g.pivot_reach, m.blocks[static_cast<size_t>(b)].pivot_reach);
+  for (ContactCluster& r : m.regions)
+    for (int g = r.begin; g < r.end; ++g)
+      r.pivot_reach = std::max(r.pivot_reach, m.groups[static_cast<size_t>(g)].pivot_reach);
   return m;
 }
 

@@ -28,11 +28,12 @@ namespace atlas {
 /// with a touching candidate are kept on a list and measured every step instead.
 /// Any sequence of states may be passed; one scratch per trajectory and thread.
 struct ContactScratch {
-  std::vector<double> group_until, block_until, cluster_until;
+  std::vector<double> region_until, group_until, block_until, cluster_until;
   std::vector<int> touching;      ///< clusters with a candidate touching at the last step
   std::vector<char> is_touching;  ///< membership of `touching`, per cluster
   std::vector<int> block_of;      ///< the block of each cluster
   std::vector<int> group_of;      ///< the group of each block
+  std::vector<int> region_of;     ///< the region of each group
   double lift = 0, turn = 0;
   bool started = false;
   Eigen::Vector3d last_pivot = Eigen::Vector3d::Zero();   ///< world pivot, or (height, 0, 0) on a plane
@@ -53,6 +54,7 @@ struct ContactScratch {
     const Eigen::Vector3d pivot = plane ? Eigen::Vector3d((p - m.platform.point).dot(m.platform.normal), 0, 0) : p;
     if (!started) {
       started = true;
+      region_until.assign(m.regions.size(), 0.0);
       group_until.assign(m.groups.size(), 0.0);
       block_until.assign(m.blocks.size(), 0.0);
       cluster_until.assign(m.clusters.size(), 0.0);
@@ -60,12 +62,16 @@ struct ContactScratch {
       is_touching.assign(m.clusters.size(), 0);
       block_of.assign(m.clusters.size(), 0);
       group_of.assign(m.blocks.size(), 0);
+      region_of.assign(m.groups.size(), 0);
       for (size_t b = 0; b < m.blocks.size(); ++b)
         for (int k = m.blocks[b].begin; k < m.blocks[b].end; ++k)
           block_of[static_cast<size_t>(k)] = static_cast<int>(b);
       for (size_t g = 0; g < m.groups.size(); ++g)
         for (int b = m.groups[g].begin; b < m.groups[g].end; ++b)
           group_of[static_cast<size_t>(b)] = static_cast<int>(g);
+      for (size_t r = 0; r < m.regions.size(); ++r)
+        for (int g = m.regions[r].begin; g < m.regions[r].end; ++g)
+          region_of[static_cast<size_t>(g)] = static_cast<int>(r);
     } else {
       double rotation;
       if (plane) {
@@ -216,14 +222,18 @@ ContactWrench<T> contact_forces(const SimModel<T>& m, const SimState<T>& s, Cont
     return least;
   };
   if (!scratch) {
-    for (const ContactCluster& group : m.groups) {
-      if (measured_clearance(group) > 0) continue;
-      for (int b = group.begin; b < group.end; ++b) {
-        const ContactCluster& block = m.blocks[static_cast<size_t>(b)];
-        if (measured_clearance(block) > 0) continue;
-        for (int k = block.begin; k < block.end; ++k) {
-          const ContactCluster& cl = m.clusters[static_cast<size_t>(k)];
-          if (measured_clearance(cl) <= 0) measure_cluster(cl);
+    for (const ContactCluster& region : m.regions) {
+      if (measured_clearance(region) > 0) continue;
+      for (int g = region.begin; g < region.end; ++g) {
+        const ContactCluster& group = m.groups[static_cast<size_t>(g)];
+        if (measured_clearance(group) > 0) continue;
+        for (int b = group.begin; b < group.end; ++b) {
+          const ContactCluster& block = m.blocks[static_cast<size_t>(b)];
+          if (measured_clearance(block) > 0) continue;
+          for (int k = block.begin; k < block.end; ++k) {
+            const ContactCluster& cl = m.clusters[static_cast<size_t>(k)];
+            if (measured_clearance(cl) <= 0) measure_cluster(cl);
+          }
         }
       }
     }
@@ -231,7 +241,7 @@ ContactWrench<T> contact_forces(const SimModel<T>& m, const SimState<T>& s, Cont
     // With a scratch, the clusters that touched at the last step are measured first. One whose
     // candidates all stand clear now leaves the list, and its clearance joins its block's and
     // group's memory (valid: their points lie no nearer the pivot, so their travel grows at least
-    // as fast). A block's or group's memory covers only its other clusters, so a group with a
+    // as fast). A block's, group's or region's memory covers only its other clusters, so a group with a
     // foot on the ground is not searched again until one of those could arrive.
     ContactScratch& sc = *scratch;
     const double lift = sc.lift, turn = sc.turn;
@@ -249,8 +259,10 @@ ContactWrench<T> contact_forces(const SimModel<T>& m, const SimState<T>& s, Cont
       sc.cluster_until[static_cast<size_t>(k)] = moved(cl) + least;
       const size_t b = static_cast<size_t>(sc.block_of[static_cast<size_t>(k)]);
       const size_t g = static_cast<size_t>(sc.group_of[b]);
+      const size_t r = static_cast<size_t>(sc.region_of[g]);
       sc.block_until[b] = std::min(sc.block_until[b], moved(m.blocks[b]) + least);
       sc.group_until[g] = std::min(sc.group_until[g], moved(m.groups[g]) + least);
+      sc.region_until[r] = std::min(sc.region_until[r], moved(m.regions[r]) + least);
     }
     sc.touching.resize(kept);
     // Searches ball `ball` with memory `until` (its travel `now`); `inside` searches its children
@@ -263,37 +275,45 @@ ContactWrench<T> contact_forces(const SimModel<T>& m, const SimState<T>& s, Cont
       until = now + least;
       return least;
     };
-    for (size_t g = 0; g < m.groups.size(); ++g) {
-      search(m.groups[g], sc.group_until[g], [&](const ContactCluster& group) {
-        double group_least = kNever;
-        for (int b = group.begin; b < group.end; ++b) {
-          const size_t bu = static_cast<size_t>(b);
-          const double left = search(m.blocks[bu], sc.block_until[bu], [&](const ContactCluster& block) {
-            double block_least = kNever;  // least clearance left among the block's clusters not touching
-            for (int k = block.begin; k < block.end; ++k) {
-              const size_t ku = static_cast<size_t>(k);
-              if (sc.is_touching[ku]) continue;  // measured above
-              const ContactCluster& cl = m.clusters[ku];
-              const double now = moved(cl);
-              if (now < sc.cluster_until[ku]) {
-                block_least = std::min(block_least, sc.cluster_until[ku] - now);
-                continue;
-              }
-              double least = measured_clearance(cl);
-              if (least <= 0) least = measure_cluster(cl);
-              if (least <= 0) {
-                sc.is_touching[ku] = 1;
-                sc.touching.push_back(k);
-              } else {
-                sc.cluster_until[ku] = now + least;
-                block_least = std::min(block_least, least);
-              }
+    for (size_t r = 0; r < m.regions.size(); ++r) {
+      search(m.regions[r], sc.region_until[r], [&](const ContactCluster& region) {
+        double region_least = kNever;
+        for (int gi = region.begin; gi < region.end; ++gi) {
+          const size_t g = static_cast<size_t>(gi);
+          const double left_group = search(m.groups[g], sc.group_until[g], [&](const ContactCluster& group) {
+            double group_least = kNever;
+            for (int b = group.begin; b < group.end; ++b) {
+              const size_t bu = static_cast<size_t>(b);
+              const double left = search(m.blocks[bu], sc.block_until[bu], [&](const ContactCluster& block) {
+                double block_least = kNever;  // least clearance left among the block's clusters not touching
+                for (int k = block.begin; k < block.end; ++k) {
+                  const size_t ku = static_cast<size_t>(k);
+                  if (sc.is_touching[ku]) continue;  // measured above
+                  const ContactCluster& cl = m.clusters[ku];
+                  const double now = moved(cl);
+                  if (now < sc.cluster_until[ku]) {
+                    block_least = std::min(block_least, sc.cluster_until[ku] - now);
+                    continue;
+                  }
+                  double least = measured_clearance(cl);
+                  if (least <= 0) least = measure_cluster(cl);
+                  if (least <= 0) {
+                    sc.is_touching[ku] = 1;
+                    sc.touching.push_back(k);
+                  } else {
+                    sc.cluster_until[ku] = now + least;
+                    block_least = std::min(block_least, least);
+                  }
+                }
+                return block_least;
+              });
+              group_least = std::min(group_least, left);
             }
-            return block_least;
+            return group_least;
           });
-          group_least = std::min(group_least, left);
+          region_least = std::min(region_least, left_group);
         }
-        return group_least;
+        return region_least;
       });
     }
   }

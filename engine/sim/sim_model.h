@@ -55,6 +55,7 @@ struct SimModel {
   std::vector<ContactCluster> clusters;             ///< leaves of at most kContactClusterSize candidates
   std::vector<ContactCluster> blocks;               ///< balls of about 64 candidates over ranges of `clusters`
   std::vector<ContactCluster> groups;               ///< balls of about 512 candidates over ranges of `blocks`
+  std::vector<ContactCluster> regions;              ///< balls of about 4096 candidates over ranges of `groups`
   ContactMaterial material;                         ///< the contact law's constants (their units on ContactMaterial)
   double thickness = 1e-5;        ///< contact shell: a point touches within this height of the platform, m
   double angular_damping = 0.05;  ///< fraction of the angular velocity lost per second, 1/s (Warp's)

@@ -202,8 +202,8 @@ void reverse_step(const Recording& rec, size_t k, double dt, bool through_inerti
   StateVec g_state = StateVec::Zero();
   Eigen::Matrix<double, 6, 1> g_wrench;
   pull_back_linear_half(m, wrench, dt, a.state, g_state, g_wrench, a.mass);
-  const AngularVjp ang = angular_step_vjp(m.inertia_body, m.inv_inertia_body, m.angular_damping, wrench.torque, dt,
-                                          s.q, s.w, a.state.segment<4>(3), a.state.segment<3>(10), through_inertia);
+  const AngularVjp ang = angular_step_vjp(m.inertia_body, m.inv_inertia_body, m.angular_damping, wrench.torque, dt, s.q,
+                                          s.w, a.state.segment<4>(3), a.state.segment<3>(10), through_inertia);
   g_state.segment<4>(3) = ang.g_q;
   g_state.segment<3>(10) = ang.g_w;
   g_wrench.tail<3>() = ang.g_torque;

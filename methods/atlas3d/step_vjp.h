@@ -41,9 +41,9 @@ struct AngularVjp {
 /// The pullback of integrate_angular(I, I_inv, damping, torque, dt, q, w) from the adjoints of the
 /// q and w it leaves (`g_q1`, `g_w1`). With `through_inertia`, I_inv is taken as inverse(I) and
 /// the inertia's adjoint is filled.
-AngularVjp angular_step_vjp(const Eigen::Matrix3d& inertia, const Eigen::Matrix3d& inv_inertia,
-                            double angular_damping, const Eigen::Vector3d& torque, double dt,
-                            const Eigen::Quaterniond& q, const Eigen::Vector3d& w, const Eigen::Vector4d& g_q1,
-                            const Eigen::Vector3d& g_w1, bool through_inertia);
+AngularVjp angular_step_vjp(const Eigen::Matrix3d& inertia, const Eigen::Matrix3d& inv_inertia, double angular_damping,
+                            const Eigen::Vector3d& torque, double dt, const Eigen::Quaterniond& q,
+                            const Eigen::Vector3d& w, const Eigen::Vector4d& g_q1, const Eigen::Vector3d& g_w1,
+                            bool through_inertia);
 
 }  // namespace atlas

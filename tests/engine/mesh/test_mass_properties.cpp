@@ -1,7 +1,10 @@
-// Mass properties against closed forms: box, fine sphere, box with a box cavity, torus; and the
-// Atlas3D convention's documented quirks.
+// Mass properties against closed forms: box, fine sphere, box with a box cavity, torus; the
+// Atlas3D convention's documented quirks; and its two-faces-at-a-time loops against a plain
+// face-by-face evaluation of the same formulas, bit for bit.
 #include <cmath>
+#include <random>
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "engine/mesh/mass_properties.h"
@@ -111,6 +114,62 @@ TEST(Atlas3dMassProperties, InertiaIsAboutVertexMeanNotShifted) {
   EXPECT_NEAR((a.inertia - about_mean).norm(), 0, 1e-9 * e.mass);
   EXPECT_GT((a.inertia - e.inertia).norm(), 1e-3 * e.mass);
   EXPECT_NEAR((a.com - e.com).norm(), 0, 1e-12);
+}
+
+// The Atlas3D convention face by face, written the plain way (Eigen expressions, one face at a
+// time): what the paired loops must reproduce exactly.
+MassProperties atlas3d_face_by_face(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double density,
+                                    const Eigen::Vector3d& about) {
+  const Eigen::Vector3d mean = V.colwise().mean().transpose();
+  const double alpha = std::sqrt(5.0) / 5.0;
+  MassProperties mp;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d p = V.row(F(f, 0)).transpose(), q = V.row(F(f, 1)).transpose(),
+                          r = V.row(F(f, 2)).transpose();
+    Eigen::Matrix3d Dm;
+    Dm << p - mean, q - mean, r - mean;
+    const double v = std::abs(Dm.determinant()) / 6.0;
+    mp.volume += v;
+    const Eigen::Vector3d mid = (mean + p + q + r) / 4.0;
+    const Eigen::Vector3d off = mid - mean;
+    const double w = density * v / 4.0;
+    for (const Eigen::Vector3d& corner : {p, q, r, mean}) {
+      const Eigen::Vector3d d = alpha * (corner - mid) + off;
+      mp.inertia += w * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+    }
+  }
+  double vol = 0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)).transpose() - about, b = V.row(F(f, 1)).transpose() - about,
+                          c = V.row(F(f, 2)).transpose() - about;
+    const double s = a.cross(b).dot(c) / 6.0;
+    vol += s;
+    first += s * (a + b + c) / 4.0;
+  }
+  mp.com = vol == 0 ? Eigen::Vector3d(V.colwise().mean().transpose()) : Eigen::Vector3d(about + first / vol);
+  mp.mass = density * mp.volume;
+  return mp;
+}
+
+TEST(Atlas3dMassProperties, PairedLoopsAreTheFaceByFaceSumsBitForBit) {
+  // Odd and even face counts, jittered vertices, an origin off the mesh.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+  for (Mesh m : {test::sphere(0.5, 3), test::cone(0.3, 0.8, 63), test::box(0.2, 0.3, 0.9)}) {
+    for (Eigen::Index i = 0; i < m.V.size(); ++i) m.V.data()[i] += jitter(rng);
+    for (const Eigen::Index faces : {m.F.rows(), m.F.rows() - 1}) {
+      const Eigen::MatrixX3i F = m.F.topRows(faces);
+      const Eigen::Vector3d about(0.01, -0.02, 0.3);
+      const MassProperties got = atlas3d_mass_properties(m.V, F, kRho, about);
+      const MassProperties want = atlas3d_face_by_face(m.V, F, kRho, about);
+      EXPECT_EQ(got.volume, want.volume) << faces << " faces";
+      EXPECT_EQ(got.mass, want.mass);
+      EXPECT_TRUE((got.inertia.array() == want.inertia.array()).all()) << got.inertia << "\n" << want.inertia;
+      EXPECT_TRUE((got.com.array() == want.com.array()).all()) << got.com.transpose() << " vs " << want.com.transpose();
+      EXPECT_TRUE((signed_volume_centroid(m.V, F, about).array() == want.com.array()).all());
+    }
+  }
 }
 
 }  // namespace

@@ -19,7 +19,9 @@ double uniform(double lo, double hi) { return std::uniform_real_distribution<dou
 Eigen::Vector3d random_vector(double scale) {
   return Eigen::Vector3d(uniform(-scale, scale), uniform(-scale, scale), uniform(-scale, scale));
 }
-Eigen::Vector4d random_vector4() { return Eigen::Vector4d(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)); }
+Eigen::Vector4d random_vector4() {
+  return Eigen::Vector4d(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+}
 
 // Both sides' relative agreement: |a - b| <= tol (1 + |b|) entry by entry.
 void expect_close(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double tol, const char* what) {
@@ -103,8 +105,8 @@ TEST(StepVjp, AngularHalfMatchesJetsWithAndWithoutTheInertia) {
     Eigen::Matrix<J, 3, 3> Ij;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) Ij(r, c) = through_inertia ? J(I(r, c), 10 + 3 * r + c) : J(I(r, c));
-    const Eigen::Matrix<J, 3, 3> Ij_inv = through_inertia ? Eigen::Matrix<J, 3, 3>(Ij.inverse())
-                                                          : Eigen::Matrix<J, 3, 3>(I_inv.cast<J>());
+    const Eigen::Matrix<J, 3, 3> Ij_inv =
+        through_inertia ? Eigen::Matrix<J, 3, 3>(Ij.inverse()) : Eigen::Matrix<J, 3, 3>(I_inv.cast<J>());
     integrate_angular<J, J>(Ij, Ij_inv, damping, tj, dt, qj, wj);
     Eigen::Matrix<double, 19, 1> expected = Eigen::Matrix<double, 19, 1>::Zero();
     for (int i = 0; i < 4; ++i) expected += g_q1[i] * qj.coeffs()[i].v;
