@@ -57,13 +57,31 @@ std::optional<MassProperties> held_mass_inertia(const Options& o) {
 
 nb::tuple value_and_gradient(const LossValue& lv) { return nb::make_tuple(lv.value, numpy_matrix(lv.gradient)); }
 
+/// What a training loop keeps between L_stand calls on its iterates of one mesh: the contact
+/// candidates' clustering, refit from call to call instead of cut anew (l_stand.h).
+struct StandLayout {
+  ClusterHierarchy clusters;
+};
+
 }  // namespace
 
 void bind_losses(nb::module_& m) {
+  nb::class_<StandLayout>(m, "StandLayout",
+                          "The contact candidates' clustering L_stand keeps from call to call on the iterates of one "
+                          "mesh (one per training loop; not to be shared between threads). The loss does not depend "
+                          "on it, only its cost: a call with it refits the clustering instead of building it.")
+      .def(nb::init<>())
+      .def_prop_ro(
+          "points", [](const StandLayout& l) { return l.clusters.order.size(); },
+          "how many vertices the kept clustering holds (0 before the first call)");
   m.def(
       "stand",
-      [](const VertexArray& V, const FaceArray& F, nb::handle origin, const std::string& options, int threads) {
+      [](const VertexArray& V, const FaceArray& F, nb::handle origin, const std::string& options, int threads,
+         nb::handle layout) {
         const Options o(options);
+        StandLayout* kept = nullptr;
+        if (!layout.is_none() && !nb::try_cast(layout, kept))
+          throw std::invalid_argument("layout must be an atlas_bench.losses.StandLayout or None");
         Mesh mesh = loss_mesh(V, F, origin);
         LossValue lv;
         {
@@ -80,14 +98,14 @@ void bind_losses(nb::module_& m) {
           const double z = mesh.V.col(2).minCoeff(&lowest);
           mesh.V.col(2).array() -= z;
           mesh.centroid_origin.z() -= z;
-          lv = L_stand(mesh, st);
+          lv = L_stand(mesh, st, kept != nullptr ? &kept->clusters : nullptr);
           // The drop moves every vertex with the lowest one: the value's derivative there also
           // carries minus the whole z gradient (refine applies L_stand's gradient without it).
           lv.gradient(lowest, 2) -= lv.gradient.col(2).sum();
         }
         return value_and_gradient(lv);
       },
-      "V"_a, "F"_a, "centroid_origin"_a.none(), "options"_a, "threads"_a,
+      "V"_a, "F"_a, "centroid_origin"_a.none(), "options"_a, "threads"_a, "layout"_a.none(),
       "L_stand after T seconds of the simulation, the mesh dropped onto its platform, and dL/dV.");
   m.def(
       "mass_properties",

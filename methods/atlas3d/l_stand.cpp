@@ -60,7 +60,10 @@ long stand_steps(const StandSettings& st) {
 /// mass is the iterate's (one pass over the faces); otherwise the profile's mass properties.
 MassProperties stand_mass_properties(const Mesh& placed, const StandSettings& st) {
   if (st.held_mass_inertia && st.profile.mass == MassConvention::kAtlas3d) {
-    MassProperties mp = *st.held_mass_inertia;
+    MassProperties mp;
+    mp.mass = st.held_mass_inertia->mass;
+    mp.volume = mp.mass / st.profile.density;  // the held body's, for the model's solidity check
+    mp.inertia = st.held_mass_inertia->inertia;
     mp.com = signed_volume_centroid(placed.V, placed.F, placed.centroid_origin);
     return mp;
   }

@@ -53,8 +53,12 @@ def _held(held_mass_inertia) -> dict:
             "held_inertia": inertia.reshape(9).tolist()}
 
 
+StandLayout = _core.StandLayout
+
+
 def stand(V, F, *, T: float = 2.0, dt: float = 1e-3, profile: str = "atlas3d", platform: str = "plane",
-          centroid_origin=None, held_mass_inertia=None, threads: Optional[int] = None) -> Loss:
+          centroid_origin=None, held_mass_inertia=None, threads: Optional[int] = None,
+          layout: Optional[StandLayout] = None) -> Loss:
     """L_stand = ||R(T) - R(0)||_F^2 (§5.2): how far the body turns in T seconds of the simulation
     after release at rest, the mesh first dropped so its lowest vertex is on the platform, as
     refine drops each iterate. T is rounded to a whole number of dt (s).
@@ -70,11 +74,17 @@ def stand(V, F, *, T: float = 2.0, dt: float = 1e-3, profile: str = "atlas3d", p
     held_mass_inertia: (mass kg, (3, 3) inertia kg m^2) or a mass_properties dict; the body's mass
     and inertia are then these instead of V's, so that the value is a function whose gradient is
     exactly dV in profile "atlas3d" too (as torch.autograd.gradcheck needs; refine does not hold them).
+    layout: a StandLayout kept by a training loop and passed on every call for its iterates of one
+    mesh: the contact candidates' clustering is then refit from the last call instead of built anew,
+    which is most of a call's cost outside the simulation (refine keeps one the same way). The value
+    and gradient do not depend on it. One per loop; not to be shared between threads.
     """
     V, F = _arrays(V, F)
     options = json.dumps({"T": number("T", T, positive=True), "dt": number("dt", dt, positive=True),
                           "profile": profile, "platform": platform, **_held(held_mass_inertia)})
-    return _core.stand(V, F, _origin(centroid_origin), options, threads_of(threads))
+    if layout is not None and not isinstance(layout, StandLayout):
+        raise TypeError(f"layout must be an atlas_bench.losses.StandLayout or None, got {type(layout).__name__}")
+    return _core.stand(V, F, _origin(centroid_origin), options, threads_of(threads), layout)
 
 
 def stable(V, F, *, azimuths: int = 20, tilts: int = 10, max_tilt: float = 0.1, centroid_origin=None) -> Loss:

@@ -41,7 +41,8 @@ def _check(V, F):
 
 def StandLoss(V: torch.Tensor, F: torch.Tensor, **options) -> torch.Tensor:  # noqa: N802 (a loss, named as one)
     """L_stand (atlas_bench.losses.stand: T, dt, profile, platform, centroid_origin, held_mass_inertia,
-    threads)."""
+    threads, layout). A training loop passes the same atlas_bench.losses.StandLayout() as layout on
+    every step, so that each call refits the contact candidates' clustering instead of building it."""
     _check(V, F)
     return _AtlasLoss.apply(V, F, _losses.stand, options)
 

@@ -1,6 +1,7 @@
 """The Python package's overhead, as ratios against the C++ calls it makes, in the same run:
 atlas_bench.evaluate (static and TRD, no DSO) against BM_EvaluateRecord, and StandLoss forward +
-backward (torch tensors in, the gradient out) against BM_StandGradient, on one placed mesh.
+backward (torch tensors in, the gradient out, a StandLayout kept as a training loop keeps it)
+against BM_StandGradient, on one placed mesh.
 The C++ anchors and the Python calls alternate `--rounds` times; each reports its median time.
 
 Usage: python_overhead.py --benchmark-binary build/tests/atlas_benchmarks --mesh PLACED.obj
@@ -48,12 +49,18 @@ def timed(call, repeats):
 
 def python_medians(mesh_path, repeats):
     raw = atlas_bench.load_mesh(mesh_path)
-    V = torch.tensor(raw.V, requires_grad=True)
+    # As BM_StandGradient calls it: iterates alternating between the mesh and a copy moved by
+    # 0.1 %, with the layout a training loop keeps from step to step.
+    iterates = [torch.tensor(raw.V, requires_grad=True), torch.tensor(raw.V * 1.001, requires_grad=True)]
     F = torch.tensor(raw.F.astype(np.int64))
+    layout = atlas_bench.losses.StandLayout()
+    calls = [0]
 
     def stand():
+        V = iterates[calls[0] % 2]
+        calls[0] += 1
         V.grad = None
-        StandLoss(V, F).backward()
+        StandLoss(V, F, layout=layout).backward()
 
     return {"BM_EvaluateRecord": timed(lambda: atlas_bench.evaluate(raw, metrics=["static", "trd"]), repeats),
             "BM_StandGradient": timed(stand, repeats)}

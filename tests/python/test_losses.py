@@ -62,6 +62,26 @@ def test_stand_does_not_depend_on_where_the_mesh_floats():
     assert abs(a[1][:, 2].sum()) < 1e-9 * np.abs(a[1]).sum()  # no push up or down as a whole
 
 
+def test_a_kept_layout_changes_no_bit_of_stand():
+    """A training loop's StandLayout, passed on every call for moved iterates of one mesh, gives
+    the value and gradient of a call without it, bit for bit; a wrong object is refused."""
+    layout = atlas_bench.losses.StandLayout()
+    assert layout.points == 0
+    rng = np.random.default_rng(4)
+    for step in range(3):
+        V = V0 + 1e-3 * step * rng.standard_normal(V0.shape)
+        kept = atlas_bench.losses.stand(V, F0, T=0.3, layout=layout)
+        fresh = atlas_bench.losses.stand(V, F0, T=0.3)
+        assert kept[0] == fresh[0]
+        assert np.array_equal(kept[1], fresh[1])
+        assert layout.points == len(V0)
+    V = torch.tensor(V0, dtype=torch.float64, requires_grad=True)
+    StandLoss(V, torch.tensor(F0), T=0.3, layout=layout).backward()
+    assert torch.equal(V.grad, torch.from_numpy(atlas_bench.losses.stand(V0, F0, T=0.3)[1]))
+    with pytest.raises(TypeError, match="StandLayout"):
+        atlas_bench.losses.stand(V0, F0, layout={})
+
+
 def test_a_flat_bottomed_box_stands_still():
     """A box resting on its face does not turn: L_stand is zero to rounding, as is L_stable."""
     V = np.array([[x, y, z] for x in (-0.2, 0.2) for y in (-0.1, 0.1) for z in (0, 0.3)])
