@@ -60,7 +60,7 @@ nb::tuple value_and_gradient(const LossValue& lv) { return nb::make_tuple(lv.val
 /// What a training loop keeps between L_stand calls on its iterates of one mesh: the contact
 /// candidates' clustering, refit from call to call instead of cut anew (l_stand.h).
 struct StandLayout {
-  ClusterHierarchy clusters;
+  CandidateLayout layout;
 };
 
 }  // namespace
@@ -72,7 +72,7 @@ void bind_losses(nb::module_& m) {
                           "on it, only its cost: a call with it refits the clustering instead of building it.")
       .def(nb::init<>())
       .def_prop_ro(
-          "points", [](const StandLayout& l) { return l.clusters.order.size(); },
+          "points", [](const StandLayout& l) { return l.layout.clusters.order.size(); },
           "how many vertices the kept clustering holds (0 before the first call)");
   m.def(
       "stand",
@@ -98,7 +98,7 @@ void bind_losses(nb::module_& m) {
           const double z = mesh.V.col(2).minCoeff(&lowest);
           mesh.V.col(2).array() -= z;
           mesh.centroid_origin.z() -= z;
-          lv = L_stand(mesh, st, kept != nullptr ? &kept->clusters : nullptr);
+          lv = L_stand(mesh, st, kept != nullptr ? &kept->layout : nullptr);
           // The drop moves every vertex with the lowest one: the value's derivative there also
           // carries minus the whole z gradient (refine applies L_stand's gradient without it).
           lv.gradient(lowest, 2) -= lv.gradient.col(2).sum();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -53,9 +54,25 @@ ContactSet parse_contact_set(const std::string& text) {
   throw std::invalid_argument("contact set '" + text + "' is not one of all, hull, auto");
 }
 
+void fit_candidate_layout(const Mesh& mesh, CandidateLayout& layout) {
+  const Eigen::MatrixX3d& V = mesh.V;
+  if (layout.fit_to.rows() == V.rows() && V.size() > 0 &&
+      std::memcmp(layout.fit_to.data(), V.data(), sizeof(double) * static_cast<size_t>(V.size())) == 0)
+    return;
+  ClusterHierarchy& h = layout.clusters;
+  if (h.order.size() == static_cast<size_t>(V.rows()) && !h.coarse.empty()) {
+    refit_clusters(V, h);
+  } else {
+    std::vector<int> ids(static_cast<size_t>(V.rows()));
+    std::iota(ids.begin(), ids.end(), 0);
+    h = cluster_hierarchy(V, std::move(ids), kBlockSize, kContactClusterSize);
+  }
+  layout.fit_to = V;
+}
+
 SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, const PhysicsProfile& profile,
                                  const Platform& platform, ContactSet contacts, double hull_band,
-                                 ClusterHierarchy* layout) {
+                                 CandidateLayout* layout) {
   const Eigen::Vector3d box = mesh.V.rows() > 0
                                   ? Eigen::Vector3d(mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff())
                                   : Eigen::Vector3d::Zero();
@@ -126,16 +143,20 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
     ids.resize(static_cast<size_t>(mesh.V.rows()));
     std::iota(ids.begin(), ids.end(), 0);
   }
-  // Every vertex is a candidate: a kept clustering of as many points is refit (its balls hold the
-  // points again; only the culling's tightness depends on it).
+  // Every vertex is a candidate: a kept clustering is fit around these positions in the mesh's
+  // frame (its balls hold the points; only the culling's tightness depends on it) and moved to the
+  // centre of mass's; otherwise the candidates are clustered about the centre of mass.
   ClusterHierarchy own;
-  const bool reuse = layout != nullptr && m.contacts == "all";
-  ClusterHierarchy& h = reuse ? *layout : own;
-  const bool refit = reuse && h.order.size() == ids.size() && !h.coarse.empty();
-  if (!refit) {
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();  // from the clustering's frame to the body frame
+  const bool kept = layout != nullptr && m.contacts == "all";
+  if (kept) {
+    fit_candidate_layout(mesh, *layout);
+    shift = -mp.com;
+  } else {
     const Eigen::MatrixX3d rel = mesh.V.rowwise() - mp.com.transpose();
-    h = cluster_hierarchy(rel, std::move(ids), kBlockSize, kContactClusterSize);
+    own = cluster_hierarchy(rel, std::move(ids), kBlockSize, kContactClusterSize);
   }
+  const ClusterHierarchy& h = kept ? layout->clusters : own;
   // The candidates about the centre of mass, in the clustering's order (cluster by cluster).
   const Eigen::Index n = static_cast<Eigen::Index>(h.order.size());
   m.contact_xyz.resize(n, 3);
@@ -144,11 +165,14 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
     double* to = m.contact_xyz.col(k).data();
     for (Eigen::Index i = 0; i < n; ++i) to[i] = from[h.order[static_cast<size_t>(i)]] - mp.com[k];
   }
-  if (refit) refit_clusters_in_order(m.contact_xyz, h);
-  for (const PointCluster& c : h.fine) m.clusters.push_back(ContactCluster{c.center, c.radius, 0.0, c.begin, c.end});
+  // A ball fit in the mesh's frame and moved holds its moved points up to the rounding of the
+  // subtractions (about 1e-16 m), far inside the slack the culling allows (1e-12 m and more).
+  m.clusters.reserve(h.fine.size());
+  for (const PointCluster& c : h.fine)
+    m.clusters.push_back(ContactCluster{c.center + shift, c.radius, 0.0, c.begin, c.end});
   for (size_t b = 0; b < h.coarse.size(); ++b)
-    m.blocks.push_back(
-        ContactCluster{h.coarse[b].center, h.coarse[b].radius, 0.0, h.fine_range[b].first, h.fine_range[b].second});
+    m.blocks.push_back(ContactCluster{h.coarse[b].center + shift, h.coarse[b].radius, 0.0, h.fine_range[b].first,
+                                      h.fine_range[b].second});
   // Groups are runs of blocks, regions runs of groups.
   m.groups = balls_over_runs(m.blocks, kBlocksPerGroup);
   m.regions = balls_over_runs(m.groups, kGroupsPerRegion);

@@ -12,7 +12,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "engine/mesh/mesh.h"
-#include "engine/mesh/point_clusters.h"
+#include "engine/sim/build_sim_model.h"
 #include "methods/atlas3d/adam.h"
 #include "methods/atlas3d/guidance.h"
 #include "methods/atlas3d/l_fidelity.h"
@@ -101,7 +101,7 @@ class Atlas3dLoop {
   FidelityReference ref_;
   FaceAdjacency adjacency_;
   StandSettings stand_;
-  ClusterHierarchy stand_layout_;  ///< L_stand's candidate clustering, refit from one call to the next
+  CandidateLayout stand_layout_;  ///< L_stand's candidate clustering, refit from one call to the next
   AdamSettings adam_settings_;
   std::unique_ptr<Adam> adam_;
   bool smooth_ = false;

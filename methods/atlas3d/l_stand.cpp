@@ -10,6 +10,7 @@
 #include <ceres/jet.h>
 
 #include "engine/mesh/boundary_loops.h"
+#include "engine/parallel/task_pool.h"
 #include "engine/sim/build_sim_model.h"
 #include "engine/sim/placed_body.h"
 #include "engine/sim/simulate.h"
@@ -96,13 +97,26 @@ LoopEnd stand_run(const Mesh& placed, const SimModel<double>& model, const Stand
 /// The model L_stand simulates: every vertex a contact candidate (the touching set, and so the run,
 /// is the hull-band set's), the clustering refit from `layout` when one is kept.
 SimModel<double> stand_model(const Mesh& placed, const MassProperties& mp, const StandSettings& st,
-                             ClusterHierarchy* layout) {
+                             CandidateLayout* layout) {
   return build_sim_model(placed, mp, st.profile, st.platform, ContactSet::kAll, default_hull_band(placed), layout);
 }
 
+/// The body's mass properties, and the kept layout fit around `placed` at the same time (on the
+/// task pool's two threads when it has them: neither needs the other).
+MassProperties weigh_and_fit(const Mesh& placed, const StandSettings& st, CandidateLayout* layout) {
+  MassProperties mp;
+  parallel_for(layout != nullptr ? 2 : 1, [&](size_t k) {
+    if (k == 0)
+      mp = stand_mass_properties(placed, st);
+    else
+      fit_candidate_layout(placed, *layout);
+  });
+  return mp;
+}
+
 // The recorded run of `placed` from rest for `steps` steps.
-Recording forward(const Mesh& placed, const MassProperties& mp, const StandSettings& st, long steps,
-                  ClusterHierarchy* layout) {
+Recording forward(const Mesh& placed, const StandSettings& st, long steps, CandidateLayout* layout) {
+  const MassProperties mp = weigh_and_fit(placed, st, layout);
   Recording r{stand_model(placed, mp, st, layout), {}, {}, {0}, {}, 0.0};
   r.wrenches.reserve(static_cast<size_t>(steps));
   r.states.reserve(static_cast<size_t>(steps) + 1);
@@ -251,11 +265,11 @@ void vertex_gradient(const Mesh& placed, const SimModel<double>& m, const StandS
 
 }  // namespace
 
-LossValue L_stand(const Mesh& placed, const StandSettings& st, ClusterHierarchy* layout) {
+LossValue L_stand(const Mesh& placed, const StandSettings& st, CandidateLayout* layout) {
   const long steps = stand_steps(st);
   // Mass and inertia are differentiated only in the exact profile, and only when not held.
   const bool through_inertia = st.profile.mass == MassConvention::kExact && !st.held_mass_inertia;
-  const Recording rec = forward(placed, stand_mass_properties(placed, st), st, steps, layout);
+  const Recording rec = forward(placed, st, steps, layout);
   LossValue out;
   Adjoints a;
   a.state = terminal_adjoint(rec.states.back().q, &out.value);
@@ -266,9 +280,9 @@ LossValue L_stand(const Mesh& placed, const StandSettings& st, ClusterHierarchy*
   return out;
 }
 
-double L_stand_value(const Mesh& placed, const StandSettings& st, ClusterHierarchy* layout) {
+double L_stand_value(const Mesh& placed, const StandSettings& st, CandidateLayout* layout) {
   const long steps = stand_steps(st);
-  const SimModel<double> model = stand_model(placed, stand_mass_properties(placed, st), st, layout);
+  const SimModel<double> model = stand_model(placed, weigh_and_fit(placed, st, layout), st, layout);
   StepObserver nothing_kept;
   const LoopEnd end = stand_run(placed, model, st, steps, rest_state(model), nothing_kept);
   double value = 0;

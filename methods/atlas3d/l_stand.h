@@ -7,7 +7,7 @@
 
 #include "engine/mesh/mass_properties.h"
 #include "engine/mesh/mesh.h"
-#include "engine/mesh/point_clusters.h"
+#include "engine/sim/build_sim_model.h"
 #include "engine/sim/physics_profile.h"
 #include "engine/sim/platform.h"
 #include "methods/atlas3d/loss_value.h"
@@ -38,10 +38,10 @@ struct StandSettings {
 /// call to call on its iterates of one mesh: it is refit, not rebuilt (build_sim_model), which
 /// leaves only the mass properties and the runs themselves to pay per call. The value and gradient
 /// do not depend on it.
-LossValue L_stand(const Mesh& placed, const StandSettings& settings = {}, ClusterHierarchy* layout = nullptr);
+LossValue L_stand(const Mesh& placed, const StandSettings& settings = {}, CandidateLayout* layout = nullptr);
 
 /// L_stand's value alone, from the same run unrecorded: what a forward evaluation of the loss
 /// costs (the value equals L_stand(...).value).
-double L_stand_value(const Mesh& placed, const StandSettings& settings = {}, ClusterHierarchy* layout = nullptr);
+double L_stand_value(const Mesh& placed, const StandSettings& settings = {}, CandidateLayout* layout = nullptr);
 
 }  // namespace atlas

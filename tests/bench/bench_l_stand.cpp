@@ -36,11 +36,11 @@ std::array<Mesh, 2> iterates(const Mesh& mesh) {
 void BM_StandValue(benchmark::State& state, const Mesh* mesh, bool keep_layout) {
   const StandSettings st;
   const std::array<Mesh, 2> it = iterates(*mesh);
-  ClusterHierarchy layout;
+  CandidateLayout layout;
   double value = 0;
   size_t k = 0;
   for (auto _ : state) {
-    if (!keep_layout) layout = ClusterHierarchy{};
+    if (!keep_layout) layout = CandidateLayout{};
     value = L_stand_value(it[k++ % 2], st, &layout);
     benchmark::DoNotOptimize(value);
   }
@@ -57,11 +57,11 @@ void BM_StandSimulate(benchmark::State& state, const Mesh* mesh) {
 void BM_StandGradient(benchmark::State& state, const Mesh* mesh, bool keep_layout) {
   const StandSettings st;
   const std::array<Mesh, 2> it = iterates(*mesh);
-  ClusterHierarchy layout;
+  CandidateLayout layout;
   double value = 0;
   size_t k = 0;
   for (auto _ : state) {
-    if (!keep_layout) layout = ClusterHierarchy{};
+    if (!keep_layout) layout = CandidateLayout{};
     const LossValue lv = L_stand(it[k++ % 2], st, &layout);
     value = lv.value;
     benchmark::DoNotOptimize(lv.gradient.data());

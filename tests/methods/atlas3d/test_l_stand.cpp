@@ -100,9 +100,9 @@ TEST(StandGradient, AReusedLayoutChangesNoBit) {
   place_upright(m, exact_mass_properties(m.V, m.F, 1000).com);
   StandSettings st;
   st.T = 0.3;
-  ClusterHierarchy layout;
+  CandidateLayout layout;
   const LossValue first = L_stand(m, st, &layout);
-  ASSERT_EQ(layout.order.size(), size_t(m.V.rows()));
+  ASSERT_EQ(layout.clusters.order.size(), size_t(m.V.rows()));
   EXPECT_GT(first.value, 0.0);
   Mesh moved = m;
   std::mt19937 rng(5);
