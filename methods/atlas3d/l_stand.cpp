@@ -167,9 +167,9 @@ void pull_back_linear_half(const SimModel<double>& m, const ContactWrench<double
 
 /// Step k's contacts, pulled back from the wrench's adjoint into the state's and the candidates',
 /// and into `g_R`, the adjoint of the step's rotation R(q). The geometry at the world point
-/// p = x + R c (contact point, normal, depth) gets its Jacobian from a 3-variable Jet (on a plane
-/// it is constant); the law and the kinematics around it (r = point - x, vel = v + w x r,
-/// torque r x f) are pulled back by hand.
+/// p = x + R c (contact point, normal, depth) is pulled back in closed form on a plane and through a
+/// 3-variable Jet elsewhere; the law and the kinematics around it (r = point - x, vel = v + w x r,
+/// torque r x f) by hand.
 void pull_back_contacts(const Recording& rec, size_t k, const Eigen::Matrix<double, 6, 1>& g_wrench, StateVec& g_state,
                         Eigen::MatrixX3d& g_points, Eigen::Matrix3d& g_R) {
   const SimModel<double>& m = rec.model;
@@ -177,22 +177,35 @@ void pull_back_contacts(const Recording& rec, size_t k, const Eigen::Matrix<doub
   const Eigen::Matrix3d R = s.q.toRotationMatrix();
   const size_t begin = rec.offsets[k], end = rec.offsets[k + 1];
   const Eigen::Vector3d g_force = g_wrench.head<3>(), g_torque = g_wrench.tail<3>();
+  const bool plane = m.platform.kind == Platform::Kind::kPlane;
   for (size_t t = begin; t < end; ++t) {
     const int col = rec.touched[t];
     const Eigen::Vector3d c = m.contact_points.col(col);
-    Eigen::Matrix<J3, 3, 1> pj;
     const Eigen::Vector3d p = s.x_com + R * c;
-    for (int i = 0; i < 3; ++i) pj[i] = J3(p[i], i);
-    const ContactPoint<J3> geo = contact_at<J3>(m.platform, m.thickness, pj);
-    const Eigen::Vector3d pc(geo.point[0].a, geo.point[1].a, geo.point[2].a);
-    const Eigen::Vector3d n(geo.n[0].a, geo.n[1].a, geo.n[2].a);
+    // The geometry at p: on a plane the normal is constant, the point is p - thickness n and the
+    // depth (point - platform point) . n, so d(point)/dp = I and d(depth)/dp = n; elsewhere the
+    // Jacobians come from a 3-variable Jet.
+    Eigen::Vector3d pc, n;
+    double depth = 0;
+    std::optional<ContactPoint<J3>> geo;
+    if (plane) {
+      n = m.platform.normal;
+      pc = p - m.thickness * n;
+      depth = m.platform.signed_distance(pc);
+    } else {
+      Eigen::Matrix<J3, 3, 1> pj;
+      for (int i = 0; i < 3; ++i) pj[i] = J3(p[i], i);
+      geo = contact_at<J3>(m.platform, m.thickness, pj);
+      pc = Eigen::Vector3d(geo->point[0].a, geo->point[1].a, geo->point[2].a);
+      n = Eigen::Vector3d(geo->n[0].a, geo->n[1].a, geo->n[2].a);
+      depth = geo->d.a;
+    }
     const Eigen::Vector3d r = pc - s.x_com;
     const Eigen::Vector3d vel = s.v + s.w.cross(r);
     // torque = r x f, so f's adjoint is the force's plus the torque's share
-    const Eigen::Vector3d f = contact_force(m.material, vel, n, geo.d.a);
     const Eigen::Vector3d g_f = g_force + g_torque.cross(r);
-    const ContactLawVjp law = contact_law_vjp(m.material, vel, n, geo.d.a, g_f);
-    Eigen::Vector3d g_r = f.cross(g_torque);
+    const ContactLawVjp law = contact_law_vjp(m.material, vel, n, depth, g_f);
+    Eigen::Vector3d g_r = law.f.cross(g_torque);
     // vel = v + w x r
     g_state.segment<3>(7) += law.g_vel;
     g_state.segment<3>(10) += r.cross(law.g_vel);
@@ -200,8 +213,13 @@ void pull_back_contacts(const Recording& rec, size_t k, const Eigen::Matrix<doub
     // r = point - x
     g_state.head<3>() -= g_r;
     // (point, n, d) = geometry(p)
-    Eigen::Vector3d g_p = law.g_d * geo.d.v;
-    for (int i = 0; i < 3; ++i) g_p += g_r[i] * geo.point[i].v + law.g_n[i] * geo.n[i].v;
+    Eigen::Vector3d g_p;
+    if (plane) {
+      g_p = law.g_d * n + g_r;
+    } else {
+      g_p = law.g_d * geo->d.v;
+      for (int i = 0; i < 3; ++i) g_p += g_r[i] * geo->point[i].v + law.g_n[i] * geo->n[i].v;
+    }
     // p = x + R c
     g_state.head<3>() += g_p;
     g_R += g_p * c.transpose();
