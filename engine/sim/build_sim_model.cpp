@@ -1,6 +1,7 @@
 #include "engine/sim/build_sim_model.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -178,17 +179,18 @@ SimModel<double> build_sim_model(const Mesh& mesh, const MassProperties& mp, con
   m.regions = balls_over_runs(m.groups, kGroupsPerRegion);
   m.contact_vertex = h.order;
   m.contact_points = m.contact_xyz.transpose();
-  m.reach = m.contact_points.colwise().norm().maxCoeff();
+  // Largest distances as the root of the largest square (the root is monotone and correctly
+  // rounded: the same number as the largest root, for one root instead of one per candidate).
+  m.reach = std::sqrt(m.contact_points.colwise().squaredNorm().maxCoeff());
   m.height = box.z();
   // Gravity is along -z at rest, so the body rocks about the bottom point below its centre of mass.
   m.pivot = Eigen::Vector3d(0, 0, m.contact_xyz.col(2).minCoeff());
-  m.pivot_reach.resize(static_cast<size_t>(n));
-  for (ContactCluster& c : m.clusters)
-    for (int i = c.begin; i < c.end; ++i) {
-      const double reach = (m.contact_points.col(i) - m.pivot).norm();
-      m.pivot_reach[static_cast<size_t>(i)] = reach;
-      c.pivot_reach = std::max(c.pivot_reach, reach);
-    }
+  for (ContactCluster& c : m.clusters) {
+    double squared = 0;
+    for (int i = c.begin; i < c.end; ++i)
+      squared = std::max(squared, (m.contact_points.col(i) - m.pivot).squaredNorm());
+    c.pivot_reach = std::sqrt(squared);
+  }
   for (ContactCluster& b : m.blocks)
     for (int k = b.begin; k < b.end; ++k)
       b.pivot_reach = std::max(b.pivot_reach, m.clusters[static_cast<size_t>(k)].pivot_reach);

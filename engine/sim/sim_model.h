@@ -51,7 +51,6 @@ struct SimModel {
   /// the centre of mass): where a standing body rocks. Candidates near it barely move when the
   /// body rocks, which is what lets the culling bound their travel tightly.
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();  ///< m
-  std::vector<double> pivot_reach;                  ///< |contact point i - pivot|, m
   std::vector<ContactCluster> clusters;             ///< leaves of at most kContactClusterSize candidates
   std::vector<ContactCluster> blocks;               ///< balls of about 64 candidates over ranges of `clusters`
   std::vector<ContactCluster> groups;               ///< balls of about 512 candidates over ranges of `blocks`
