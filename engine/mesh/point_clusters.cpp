@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <limits>
-#include <numeric>
 #include <utility>
 #include <vector>
 
@@ -38,6 +37,45 @@ PointCluster ball(const Eigen::MatrixX3d& P, const std::vector<int>& ids, int be
   c.begin = begin;
   c.end = end;
   return c;
+}
+
+/// refit_clusters with the points already in the clustering's order: row i of Q is the point
+/// h.order[i].
+void refit_in_order(const Eigen::MatrixX3d& Q, ClusterHierarchy& h) {
+  // Two passes over the points: the fine clusters' boxes (a coarse cluster's box is the union of its
+  // fine ones', the same corners as over its points), then every point's distance to both centres.
+  std::vector<Eigen::Vector3d> lo(h.fine.size()), hi(h.fine.size());
+  for (size_t k = 0; k < h.fine.size(); ++k) {
+    Eigen::Vector3d l = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), u = -l;
+    for (int i = h.fine[k].begin; i < h.fine[k].end; ++i) {
+      l = l.cwiseMin(Q.row(i).transpose());
+      u = u.cwiseMax(Q.row(i).transpose());
+    }
+    lo[k] = l;
+    hi[k] = u;
+    h.fine[k].center = 0.5 * (l + u);
+    h.fine[k].radius = 0;
+  }
+  for (size_t c = 0; c < h.coarse.size(); ++c) {
+    Eigen::Vector3d l = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), u = -l;
+    for (int k = h.fine_range[c].first; k < h.fine_range[c].second; ++k) {
+      l = l.cwiseMin(lo[static_cast<size_t>(k)]);
+      u = u.cwiseMax(hi[static_cast<size_t>(k)]);
+    }
+    PointCluster& coarse = h.coarse[c];
+    coarse.center = 0.5 * (l + u);
+    coarse.radius = 0;
+    for (int k = h.fine_range[c].first; k < h.fine_range[c].second; ++k) {
+      PointCluster& fine = h.fine[static_cast<size_t>(k)];
+      for (int i = fine.begin; i < fine.end; ++i) {
+        // the same expressions as ball(), so the same roundings
+        fine.radius = std::max(fine.radius, (Q.row(i).transpose() - fine.center).norm());
+        coarse.radius = std::max(coarse.radius, (Q.row(i).transpose() - coarse.center).norm());
+      }
+      fine.radius *= 1.0 + 1e-12;  // as ball() pads it
+    }
+    coarse.radius *= 1.0 + 1e-12;
+  }
 }
 
 }  // namespace
@@ -84,48 +122,11 @@ ClusterHierarchy cluster_hierarchy(const Eigen::MatrixX3d& P, std::vector<int> i
   return h;
 }
 
-void refit_clusters_in_order(const Eigen::MatrixX3d& Q, ClusterHierarchy& h) {
-  // Two passes over the points: the fine clusters' boxes (a coarse cluster's box is the union of its
-  // fine ones', the same corners as over its points), then every point's distance to both centres.
-  std::vector<Eigen::Vector3d> lo(h.fine.size()), hi(h.fine.size());
-  for (size_t k = 0; k < h.fine.size(); ++k) {
-    Eigen::Vector3d l = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), u = -l;
-    for (int i = h.fine[k].begin; i < h.fine[k].end; ++i) {
-      l = l.cwiseMin(Q.row(i).transpose());
-      u = u.cwiseMax(Q.row(i).transpose());
-    }
-    lo[k] = l;
-    hi[k] = u;
-    h.fine[k].center = 0.5 * (l + u);
-    h.fine[k].radius = 0;
-  }
-  for (size_t c = 0; c < h.coarse.size(); ++c) {
-    Eigen::Vector3d l = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), u = -l;
-    for (int k = h.fine_range[c].first; k < h.fine_range[c].second; ++k) {
-      l = l.cwiseMin(lo[static_cast<size_t>(k)]);
-      u = u.cwiseMax(hi[static_cast<size_t>(k)]);
-    }
-    PointCluster& coarse = h.coarse[c];
-    coarse.center = 0.5 * (l + u);
-    coarse.radius = 0;
-    for (int k = h.fine_range[c].first; k < h.fine_range[c].second; ++k) {
-      PointCluster& fine = h.fine[static_cast<size_t>(k)];
-      for (int i = fine.begin; i < fine.end; ++i) {
-        // the same expressions as ball(), so the same roundings
-        fine.radius = std::max(fine.radius, (Q.row(i).transpose() - fine.center).norm());
-        coarse.radius = std::max(coarse.radius, (Q.row(i).transpose() - coarse.center).norm());
-      }
-      fine.radius *= 1.0 + 1e-12;  // as ball() pads it
-    }
-    coarse.radius *= 1.0 + 1e-12;
-  }
-}
-
 void refit_clusters(const Eigen::MatrixX3d& P, ClusterHierarchy& h) {
   Eigen::MatrixX3d Q(static_cast<Eigen::Index>(h.order.size()), 3);
   for (int k = 0; k < 3; ++k)
     for (size_t i = 0; i < h.order.size(); ++i) Q(static_cast<Eigen::Index>(i), k) = P(h.order[i], k);
-  refit_clusters_in_order(Q, h);
+  refit_in_order(Q, h);
 }
 
 }  // namespace atlas

@@ -41,8 +41,4 @@ ClusterHierarchy cluster_hierarchy(const Eigen::MatrixX3d& P, std::vector<int> i
 /// moved apart. For unmoved points the result is what cluster_hierarchy builds.
 void refit_clusters(const Eigen::MatrixX3d& P, ClusterHierarchy& h);
 
-/// refit_clusters with the points already in the clustering's order: row i of Q is the point
-/// h.order[i] (what a caller that keeps them so saves a gather on).
-void refit_clusters_in_order(const Eigen::MatrixX3d& Q, ClusterHierarchy& h);
-
 }  // namespace atlas

@@ -31,7 +31,6 @@ struct Recording {
   std::vector<int> touched;                     // candidate columns touching, step after step
   std::vector<size_t> offsets;                  // step k's columns: touched[offsets[k] .. offsets[k+1])
   std::vector<ContactWrench<double>> wrenches;  // step k's summed contact force and torque
-  double max_depth = 0;
 };
 
 // Keeps every state, summed wrench and touching column of the run (the reverse pass needs them).
@@ -117,7 +116,7 @@ MassProperties weigh_and_fit(const Mesh& placed, const StandSettings& st, Candid
 // The recorded run of `placed` from rest for `steps` steps.
 Recording forward(const Mesh& placed, const StandSettings& st, long steps, CandidateLayout* layout) {
   const MassProperties mp = weigh_and_fit(placed, st, layout);
-  Recording r{stand_model(placed, mp, st, layout), {}, {}, {0}, {}, 0.0};
+  Recording r{stand_model(placed, mp, st, layout), {}, {}, {0}, {}};
   r.wrenches.reserve(static_cast<size_t>(steps));
   r.states.reserve(static_cast<size_t>(steps) + 1);
   r.offsets.reserve(static_cast<size_t>(steps) + 1);
@@ -126,7 +125,7 @@ Recording forward(const Mesh& placed, const StandSettings& st, long steps, Candi
   // has no derivative. The two starts differ by 1e-5 m.
   r.states.push_back(rest_state(r.model));
   Recorder recorder(&r, steps);
-  r.max_depth = stand_run(placed, r.model, st, steps, r.states.front(), recorder).max_depth;
+  stand_run(placed, r.model, st, steps, r.states.front(), recorder);
   return r;
 }
 
